@@ -1,0 +1,98 @@
+//! The Coriolis/centrifugal matrix C(q, dq) from the Christoffel symbols of the first kind
+//! (the C of the paper's Property 2.2), and the partial derivatives dH/dq_k it is built from.
+//!
+//! dH/dq_k is exact (no finite differences): H = sum_b m_b Jv_b^T Jv_b + Jw_b^T I_b Jw_b, whose
+//! Jacobian columns move rigidly with the joints distal to k (derivative z_k x .), while the
+//! columns of joints at or distal to k see only the motion of the body's centre of mass.
+
+use nalgebra::Matrix3;
+
+use crate::data::Data;
+use crate::error::ModelError;
+use crate::model::Model;
+
+#[inline]
+fn skew(v: &nalgebra::Vector3<f64>) -> Matrix3<f64> {
+    Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)
+}
+
+impl Model {
+    /// dH/dq_k for every k; the results are `data.dh_dq[k]`.
+    pub fn inertia_derivatives<'d>(
+        &self,
+        data: &'d mut Data,
+        q: &[f64],
+    ) -> Result<&'d [nalgebra::DMatrix<f64>], ModelError> {
+        self.check_len("q", q.len())?;
+        crate::kinematics::forward_kinematics_unchecked(data, q);
+        inertia_derivatives_unchecked(data);
+        Ok(&data.dh_dq)
+    }
+
+    /// C(q, dq) with C_ij = sum_k Gamma_ijk dq_k and
+    /// Gamma_ijk = (dH_ij/dq_k + dH_ik/dq_j - dH_jk/dq_i) / 2; the result is `data.c`.
+    pub fn coriolis_matrix<'d>(
+        &self,
+        data: &'d mut Data,
+        q: &[f64],
+        dq: &[f64],
+    ) -> Result<&'d nalgebra::DMatrix<f64>, ModelError> {
+        self.check_len("dq", dq.len())?;
+        self.inertia_derivatives(data, q)?;
+        let n = data.n;
+        for i in 0..n {
+            for j in 0..n {
+                let mut c = 0.0;
+                for (k, &dqk) in dq.iter().enumerate() {
+                    c += 0.5
+                        * (data.dh_dq[k][(i, j)] + data.dh_dq[j][(i, k)] - data.dh_dq[i][(j, k)])
+                        * dqk;
+                }
+                data.c[(i, j)] = c;
+            }
+        }
+        Ok(&data.c)
+    }
+}
+
+fn inertia_derivatives_unchecked(data: &mut Data) {
+    let n = data.n;
+    for d in data.dh_dq.iter_mut() {
+        d.fill(0.0);
+    }
+    for b in 0..n {
+        let cb = data.world_com[b];
+        let rot = data.world_from_body_rot[b];
+        let i_b = rot * data.inertia_com[b] * rot.transpose();
+        let m = data.mass[b];
+        for i in 0..=b {
+            data.jac_v[i] = data.world_axis[i].cross(&(cb - data.world_from_body_pos[i]));
+        }
+        for k in 0..=b {
+            let zk = data.world_axis[k];
+            let di_b = skew(&zk) * i_b - i_b * skew(&zk);
+            for i in 0..=b {
+                let zi = data.world_axis[i];
+                if k < i {
+                    data.djac_v[i] = zk.cross(&data.jac_v[i]);
+                    data.djac_w[i] = zk.cross(&zi);
+                } else {
+                    data.djac_v[i] = zi.cross(&data.jac_v[k]);
+                    data.djac_w[i] = nalgebra::Vector3::zeros();
+                }
+            }
+            let dh = &mut data.dh_dq[k];
+            for i in 0..=b {
+                let zi = data.world_axis[i];
+                for j in 0..=b {
+                    let zj = data.world_axis[j];
+                    dh[(i, j)] += m
+                        * (data.djac_v[i].dot(&data.jac_v[j]) + data.jac_v[i].dot(&data.djac_v[j]))
+                        + data.djac_w[i].dot(&(i_b * zj))
+                        + zi.dot(&(i_b * data.djac_w[j]))
+                        + zi.dot(&(di_b * zj));
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,61 @@
+//! The joint-space inertia matrix H(q) by the composite-rigid-body algorithm, in the world frame.
+//!
+//! For the subtree of bodies i..n (composite mass M, first moment h = sum m c, inertia J about
+//! the world origin), a unit rate of joint i (axis z_i through o_i) gives the linear momentum
+//! L = z_i x (h - M o_i) and the angular momentum about the origin K = J z_i - h x (z_i x o_i).
+//! For j <= i, H_ji = z_j . (K - o_j x L): the moment of that momentum about joint j's axis.
+
+use nalgebra::Matrix3;
+
+use crate::data::Data;
+use crate::error::ModelError;
+use crate::model::Model;
+
+impl Model {
+    /// H(q), symmetric, armature on its diagonal; the result is `data.h`.
+    pub fn crba<'d>(
+        &self,
+        data: &'d mut Data,
+        q: &[f64],
+    ) -> Result<&'d nalgebra::DMatrix<f64>, ModelError> {
+        self.check_len("q", q.len())?;
+        crate::kinematics::forward_kinematics_unchecked(data, q);
+        crba_unchecked(data);
+        Ok(&data.h)
+    }
+}
+
+/// CRBA after `forward_kinematics_unchecked`; writes `data.h`.
+pub(crate) fn crba_unchecked(data: &mut Data) {
+    let n = data.n;
+    let mut mass = 0.0;
+    let mut first = nalgebra::Vector3::zeros();
+    let mut inertia = Matrix3::zeros();
+    for i in (0..n).rev() {
+        let rot = data.world_from_body_rot[i];
+        let c = data.world_com[i];
+        let m = data.mass[i];
+        let i_world = rot * data.inertia_com[i] * rot.transpose();
+        mass += m;
+        first += c * m;
+        // Parallel-axis shift to the world origin: m (|c|^2 I - c c^T).
+        inertia += i_world + (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * m;
+        data.comp_mass[i] = mass;
+        data.comp_first[i] = first;
+        data.comp_inertia[i] = inertia;
+    }
+    for i in 0..n {
+        let z = data.world_axis[i];
+        let o = data.world_from_body_pos[i];
+        let (m, h, j) = (data.comp_mass[i], data.comp_first[i], data.comp_inertia[i]);
+        let lin = z.cross(&(h - o * m));
+        let ang = j * z - h.cross(&z.cross(&o));
+        for jj in 0..=i {
+            let oj = data.world_from_body_pos[jj];
+            let v = data.world_axis[jj].dot(&(ang - oj.cross(&lin)));
+            data.h[(jj, i)] = v;
+            data.h[(i, jj)] = v;
+        }
+        data.h[(i, i)] += data.armature[i];
+    }
+}

@@ -1,0 +1,95 @@
+//! Forward dynamics of the paper's model (1): ddq = H^-1 (tau + tau_p - C dq - D dq - g), with
+//! H from the CRBA, C dq + g from the RNEA, and an in-place Cholesky factorisation.
+
+use crate::data::Data;
+use crate::error::ModelError;
+use crate::model::Model;
+
+impl Model {
+    /// Joint accelerations under the joint torques `tau` (input plus perturbation, N m), with the
+    /// model's viscous friction D dq; the result is `data.ddq`.
+    pub fn forward_dynamics<'d>(
+        &self,
+        data: &'d mut Data,
+        q: &[f64],
+        dq: &[f64],
+        tau: &[f64],
+    ) -> Result<&'d [f64], ModelError> {
+        self.check_len("q", q.len())?;
+        self.check_len("dq", dq.len())?;
+        self.check_len("tau", tau.len())?;
+        forward_dynamics_unchecked(data, q, dq, tau).map_err(|(pivot, value)| {
+            ModelError::NotPositiveDefinite {
+                q: q.to_vec(),
+                pivot,
+                value,
+            }
+        })?;
+        Ok(data.ddq.as_slice())
+    }
+}
+
+/// Forward dynamics without length checks; `Err((pivot, value))` when H is not positive
+/// definite.
+pub(crate) fn forward_dynamics_unchecked(
+    data: &mut Data,
+    q: &[f64],
+    dq: &[f64],
+    tau: &[f64],
+) -> Result<(), (usize, f64)> {
+    crate::kinematics::forward_kinematics_unchecked(data, q);
+    crate::crba::crba_unchecked(data);
+    let zeros = std::mem::take(&mut data.zeros);
+    crate::rnea::rnea_unchecked(data, dq, zeros.as_slice(), true);
+    data.zeros = zeros;
+    let n = data.n;
+    for i in 0..n {
+        data.rhs[i] = tau[i] - data.tau[i] - data.damping[i] * dq[i];
+    }
+    cholesky_solve(&data.h, &mut data.chol, &mut data.rhs)?;
+    data.ddq.copy_from(&data.rhs);
+    Ok(())
+}
+
+/// Solves `a x = b` for symmetric positive definite `a`, in place in `b`; `l` receives the
+/// Cholesky factor. No allocation.
+pub(crate) fn cholesky_solve(
+    a: &nalgebra::DMatrix<f64>,
+    l: &mut nalgebra::DMatrix<f64>,
+    b: &mut nalgebra::DVector<f64>,
+) -> Result<(), (usize, f64)> {
+    let n = a.nrows();
+    for j in 0..n {
+        let mut d = a[(j, j)];
+        for k in 0..j {
+            d -= l[(j, k)] * l[(j, k)];
+        }
+        if !(d > 0.0) {
+            return Err((j, d));
+        }
+        let d = d.sqrt();
+        l[(j, j)] = d;
+        for i in j + 1..n {
+            let mut s = a[(i, j)];
+            for k in 0..j {
+                s -= l[(i, k)] * l[(j, k)];
+            }
+            l[(i, j)] = s / d;
+        }
+    }
+    for i in 0..n {
+        let mut s = b[i];
+        for k in 0..i {
+            s -= l[(i, k)] * b[k];
+        }
+        b[i] = s / l[(i, i)];
+    }
+    for i in (0..n).rev() {
+        let mut s = b[i];
+        for k in i + 1..n {
+            s -= l[(k, i)] * b[k];
+        }
+        b[i] = s / l[(i, i)];
+    }
+    Ok(())
+}

@@ -1,0 +1,31 @@
+//! `control`: the headless core of the workspace.
+//!
+//! A URDF robot model and its rigid-body dynamics (RNEA, CRBA, Christoffel C, forward
+//! dynamics), the model properties of the paper's Section II, the analytic plant, and (in later
+//! modules) the controllers, trajectories, perturbations, simulation loop, metrics and theory.
+//!
+//! Conventions: f64, SI units, radians. The paper's model (1) is
+//! H(q) ddq + C(q, dq) dq + D dq + g(q) = tau + tau_p.
+
+pub mod analytic_plant;
+pub mod coriolis;
+pub mod crba;
+pub mod data;
+pub mod energy;
+pub mod error;
+pub mod forward_dynamics;
+pub mod kinematics;
+pub mod model;
+pub mod plant;
+pub mod properties;
+pub mod rigid_body;
+pub mod rnea;
+pub mod urdf_import;
+
+pub use analytic_plant::AnalyticPlant;
+pub use data::Data;
+pub use plant::{Plant, PlantError};
+pub use error::ModelError;
+pub use model::{Geometry, Joint, JointLimits, LinkFrame, LinkShape, Model, ShapeRole};
+pub use properties::{BoundsSearch, ModelBounds};
+pub use rigid_body::RigidBodyInertia;
