@@ -15,7 +15,7 @@
   * Geometry: primitives sized like the real arm, for viewing only; they play no part in the
     dynamics.
 -->
-<robot name="crs_a465">
+<robot name="crs_a465" version="1.2">
   <material name="crs_white"><color rgba="0.92 0.92 0.90 1.0"/></material>
   <material name="crs_grey"><color rgba="0.35 0.37 0.40 1.0"/></material>
   <material name="crs_blue"><color rgba="0.15 0.35 0.70 1.0"/></material>

@@ -86,9 +86,13 @@ impl AnalyticPlant {
         }
         let h6 = h / 6.0;
         for i in 0..n {
-            self.q[i] += h6 * (self.k_q[0][i] + 2.0 * self.k_q[1][i] + 2.0 * self.k_q[2][i] + self.k_q[3][i]);
+            self.q[i] += h6
+                * (self.k_q[0][i] + 2.0 * self.k_q[1][i] + 2.0 * self.k_q[2][i] + self.k_q[3][i]);
             self.dq[i] += h6
-                * (self.k_dq[0][i] + 2.0 * self.k_dq[1][i] + 2.0 * self.k_dq[2][i] + self.k_dq[3][i]);
+                * (self.k_dq[0][i]
+                    + 2.0 * self.k_dq[1][i]
+                    + 2.0 * self.k_dq[2][i]
+                    + self.k_dq[3][i]);
         }
         Ok(())
     }

@@ -16,6 +16,8 @@ pub struct Data {
     pub(crate) placement_rot: Vec<Matrix3<f64>>,
     pub(crate) placement_pos: Vec<Vector3<f64>>,
     pub(crate) axis: Vec<Vector3<f64>>,
+    pub(crate) axis_kind: Vec<crate::kinematics::AxisKind>,
+    pub(crate) placement_rot_is_identity: Vec<bool>,
     pub(crate) mass: Vec<f64>,
     pub(crate) com: Vec<Vector3<f64>>,
     pub(crate) inertia_com: Vec<Matrix3<f64>>,
@@ -81,6 +83,19 @@ impl Data {
                 .map(|j| j.parent_from_joint.translation.vector)
                 .collect(),
             axis: model.joints.iter().map(|j| j.axis.into_inner()).collect(),
+            axis_kind: model
+                .joints
+                .iter()
+                .map(|j| crate::kinematics::AxisKind::of(&j.axis))
+                .collect(),
+            placement_rot_is_identity: model
+                .joints
+                .iter()
+                .map(|j| {
+                    *j.parent_from_joint.rotation.to_rotation_matrix().matrix()
+                        == Matrix3::identity()
+                })
+                .collect(),
             mass: model.joints.iter().map(|j| j.inertia.mass).collect(),
             com: model.joints.iter().map(|j| j.inertia.com).collect(),
             inertia_com: model.joints.iter().map(|j| j.inertia.inertia_com).collect(),

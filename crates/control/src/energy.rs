@@ -6,7 +6,12 @@ use crate::model::Model;
 
 impl Model {
     /// Kinetic energy (1/2) dq^T H(q) dq, J.
-    pub fn kinetic_energy(&self, data: &mut Data, q: &[f64], dq: &[f64]) -> Result<f64, ModelError> {
+    pub fn kinetic_energy(
+        &self,
+        data: &mut Data,
+        q: &[f64],
+        dq: &[f64],
+    ) -> Result<f64, ModelError> {
         self.check_len("dq", dq.len())?;
         let h = self.crba(data, q)?;
         let mut e = 0.0;

@@ -13,7 +13,9 @@ pub enum ModelError {
     },
     #[error("cannot parse URDF {origin}: {message}")]
     Parse { origin: String, message: String },
-    #[error("URDF {origin}: joint `{joint}` has type {joint_type}, but only revolute, continuous and fixed joints are supported")]
+    #[error(
+        "URDF {origin}: joint `{joint}` has type {joint_type}, but only revolute, continuous and fixed joints are supported"
+    )]
     UnsupportedJoint {
         origin: String,
         joint: String,
@@ -25,7 +27,9 @@ pub enum ModelError {
         joint: String,
         link: String,
     },
-    #[error("URDF {origin}: expected exactly one root link (a link that is no joint's child), found {roots:?}")]
+    #[error(
+        "URDF {origin}: expected exactly one root link (a link that is no joint's child), found {roots:?}"
+    )]
     Root { origin: String, roots: Vec<String> },
     #[error("URDF {origin}: link `{link}` is the child of more than one joint ({joints:?})")]
     MultipleParents {
@@ -33,15 +37,21 @@ pub enum ModelError {
         link: String,
         joints: Vec<String>,
     },
-    #[error("URDF {origin}: the moving joints do not form a serial chain: link `{link}` carries the moving joints {joints:?} (a branching tree is not supported)")]
+    #[error(
+        "URDF {origin}: the moving joints do not form a serial chain: link `{link}` carries the moving joints {joints:?} (a branching tree is not supported)"
+    )]
     BranchingTree {
         origin: String,
         link: String,
         joints: Vec<String>,
     },
-    #[error("URDF {origin}: the links {links:?} cannot be reached from the root (a cycle in the joints?)")]
+    #[error(
+        "URDF {origin}: the links {links:?} cannot be reached from the root (a cycle in the joints?)"
+    )]
     Unreachable { origin: String, links: Vec<String> },
-    #[error("URDF {origin}: the body moved by joint `{joint}` (link `{link}` and the links fixed to it) has no inertial: its total mass is {mass} kg, expected > 0")]
+    #[error(
+        "URDF {origin}: the body moved by joint `{joint}` (link `{link}` and the links fixed to it) has no inertial: its total mass is {mass} kg, expected > 0"
+    )]
     MissingInertial {
         origin: String,
         joint: String,
@@ -73,5 +83,9 @@ pub enum ModelError {
     #[error("the armature of joint {index} is {value}, expected a finite value >= 0")]
     BadArmature { index: usize, value: f64 },
     #[error("the inertia matrix is not positive definite at q = {q:?} (pivot {pivot} = {value})")]
-    NotPositiveDefinite { q: Vec<f64>, pivot: usize, value: f64 },
+    NotPositiveDefinite {
+        q: Vec<f64>,
+        pivot: usize,
+        value: f64,
+    },
 }

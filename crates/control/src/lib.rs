@@ -7,6 +7,10 @@
 //! Conventions: f64, SI units, radians. The paper's model (1) is
 //! H(q) ddq + C(q, dq) dq + D dq + g(q) = tau + tau_p.
 
+// Numeric kernels index several parallel per-joint arrays in one loop, and `!(x > 0.0)` is the
+// check that also rejects NaN: both are deliberate here.
+#![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod analytic_plant;
 pub mod coriolis;
 pub mod crba;
@@ -20,12 +24,13 @@ pub mod plant;
 pub mod properties;
 pub mod rigid_body;
 pub mod rnea;
+pub mod trig;
 pub mod urdf_import;
 
 pub use analytic_plant::AnalyticPlant;
 pub use data::Data;
-pub use plant::{Plant, PlantError};
 pub use error::ModelError;
 pub use model::{Geometry, Joint, JointLimits, LinkFrame, LinkShape, Model, ShapeRole};
+pub use plant::{Plant, PlantError};
 pub use properties::{BoundsSearch, ModelBounds};
 pub use rigid_body::RigidBodyInertia;

@@ -132,13 +132,26 @@ impl Model {
 #[derive(Clone, Debug, PartialEq)]
 pub enum Geometry {
     /// Full extents along x, y, z (m).
-    Box { size: Vector3<f64> },
+    Box {
+        size: Vector3<f64>,
+    },
     /// Along the shape frame's z.
-    Cylinder { radius: f64, length: f64 },
+    Cylinder {
+        radius: f64,
+        length: f64,
+    },
     /// Along the shape frame's z; `length` is that of the cylindrical part.
-    Capsule { radius: f64, length: f64 },
-    Sphere { radius: f64 },
-    Mesh { filename: String, scale: Vector3<f64> },
+    Capsule {
+        radius: f64,
+        length: f64,
+    },
+    Sphere {
+        radius: f64,
+    },
+    Mesh {
+        filename: String,
+        scale: Vector3<f64>,
+    },
 }
 
 /// Whether a shape came from `<visual>` or `<collision>`.

@@ -42,7 +42,11 @@ pub trait Plant {
     fn name(&self) -> &str;
 }
 
-pub(crate) fn check_len(what: &'static str, found: usize, expected: usize) -> Result<(), PlantError> {
+pub(crate) fn check_len(
+    what: &'static str,
+    found: usize,
+    expected: usize,
+) -> Result<(), PlantError> {
     if found == expected {
         Ok(())
     } else {

@@ -109,9 +109,7 @@ impl Model {
             let z = self.joints[0].parent_from_joint.rotation * self.joints[0].axis.into_inner();
             z.cross(&self.gravity).norm() < 1e-9 * self.gravity.norm().max(1.0)
         };
-        let searched: Vec<usize> = (0..n)
-            .filter(|&k| k > 0 || !first_axis_vertical)
-            .collect();
+        let searched: Vec<usize> = (0..n).filter(|&k| k > 0 || !first_axis_vertical).collect();
         let grid = search.grid.max(2);
         let directions = unit_directions(n, search.directions);
         let q_at = |index: &[usize]| -> Vec<f64> {
@@ -125,7 +123,12 @@ impl Model {
         // Objective values at q: (lambda_min, lambda_max, k_c, |g|).
         let eval = |q: &[f64], data: &mut Data| -> Result<[f64; 4], ModelError> {
             let (lmin, lmax) = eigen_extremes(self.crba(data, q)?);
-            let g = self.gravity(data, q)?.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let g = self
+                .gravity(data, q)?
+                .iter()
+                .map(|x| x * x)
+                .sum::<f64>()
+                .sqrt();
             let mut kc: f64 = 0.0;
             for x in &directions {
                 let c = self.coriolis_matrix(data, q, x)?;
@@ -146,7 +149,11 @@ impl Model {
             let q = q_at(&index);
             let v = eval(&q, &mut data)?;
             for m in 0..4 {
-                let better = if m == 0 { v[m] < best[m] } else { v[m] > best[m] };
+                let better = if m == 0 {
+                    v[m] < best[m]
+                } else {
+                    v[m] > best[m]
+                };
                 if better {
                     best[m] = v[m];
                     best_q[m] = q.clone();

@@ -19,7 +19,7 @@ impl Model {
         self.check_len("q", q.len())?;
         self.check_len("dq", dq.len())?;
         self.check_len("ddq", ddq.len())?;
-        crate::kinematics::forward_kinematics_unchecked(data, q);
+        crate::kinematics::local_kinematics_unchecked(data, q);
         rnea_unchecked(data, dq, ddq, true);
         Ok(data.tau.as_slice())
     }
@@ -27,7 +27,7 @@ impl Model {
     /// The gravity torques g(q); the result is `data.g`.
     pub fn gravity<'d>(&self, data: &'d mut Data, q: &[f64]) -> Result<&'d [f64], ModelError> {
         self.check_len("q", q.len())?;
-        crate::kinematics::forward_kinematics_unchecked(data, q);
+        crate::kinematics::local_kinematics_unchecked(data, q);
         let zeros = std::mem::take(&mut data.zeros);
         rnea_unchecked(data, zeros.as_slice(), zeros.as_slice(), true);
         data.zeros = zeros;
@@ -44,7 +44,7 @@ impl Model {
     ) -> Result<&'d [f64], ModelError> {
         self.check_len("q", q.len())?;
         self.check_len("dq", dq.len())?;
-        crate::kinematics::forward_kinematics_unchecked(data, q);
+        crate::kinematics::local_kinematics_unchecked(data, q);
         let zeros = std::mem::take(&mut data.zeros);
         rnea_unchecked(data, dq, zeros.as_slice(), true);
         data.zeros = zeros;
@@ -52,7 +52,7 @@ impl Model {
     }
 }
 
-/// RNEA after `forward_kinematics_unchecked(data, q)`; writes `data.tau`.
+/// RNEA after `local_kinematics_unchecked(data, q)`; writes `data.tau`.
 pub(crate) fn rnea_unchecked(data: &mut Data, dq: &[f64], ddq: &[f64], with_gravity: bool) {
     let n = data.n;
     let mut w_prev = Vector3::zeros();
@@ -64,13 +64,13 @@ pub(crate) fn rnea_unchecked(data: &mut Data, dq: &[f64], ddq: &[f64], with_grav
         Vector3::zeros()
     };
     for i in 0..n {
-        let rt = data.parent_from_body_rot[i].transpose();
+        let r = &data.parent_from_body_rot[i];
         let p = data.parent_from_body_pos[i];
         let axis = data.axis[i];
-        let w_in = rt * w_prev;
+        let w_in = r.tr_mul(&w_prev);
         let w = w_in + axis * dq[i];
-        let dw = rt * dw_prev + axis * ddq[i] + w_in.cross(&(axis * dq[i]));
-        let a = rt * (a_prev + dw_prev.cross(&p) + w_prev.cross(&w_prev.cross(&p)));
+        let dw = r.tr_mul(&dw_prev) + axis * ddq[i] + w_in.cross(&(axis * dq[i]));
+        let a = r.tr_mul(&(a_prev + dw_prev.cross(&p) + w_prev.cross(&w_prev.cross(&p))));
         let c = data.com[i];
         let a_com = a + dw.cross(&c) + w.cross(&w.cross(&c));
         let i_c = data.inertia_com[i];

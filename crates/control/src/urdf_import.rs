@@ -85,11 +85,7 @@ fn link_inertia(link: &urdf_rs::Link, origin: &str) -> Result<RigidBodyInertia, 
         let eig = inertia.symmetric_eigenvalues();
         let (a, b, c) = (eig[0], eig[1], eig[2]);
         let tol = 1e-12 * (a.abs() + b.abs() + c.abs());
-        if eig.iter().any(|&e| e < -tol)
-            || a + b < c - tol
-            || a + c < b - tol
-            || b + c < a - tol
-        {
+        if eig.iter().any(|&e| e < -tol) || a + b < c - tol || a + c < b - tol || b + c < a - tol {
             return Err(bad(format!(
                 "inertia principal moments {eig:?} kg m^2 are not those of a physical body (expected >= 0 and satisfying the triangle inequality)",
                 eig = [a, b, c]
@@ -125,7 +121,9 @@ fn convert_geometry(g: &urdf_rs::Geometry) -> Geometry {
         urdf_rs::Geometry::Sphere { radius } => Geometry::Sphere { radius: *radius },
         urdf_rs::Geometry::Mesh { filename, scale } => Geometry::Mesh {
             filename: filename.clone(),
-            scale: scale.as_ref().map_or(Vector3::repeat(1.0), |s| Vector3::from(s.0)),
+            scale: scale
+                .as_ref()
+                .map_or(Vector3::repeat(1.0), |s| Vector3::from(s.0)),
         },
     }
 }
@@ -175,7 +173,13 @@ fn from_robot(robot: &urdf_rs::Robot, origin: &str) -> Result<Model, ModelError>
         parent_joint[child] = Some(ji);
         children[parent].push(ji);
         if !finite(&joint.origin.xyz.0) || !finite(&joint.origin.rpy.0) {
-            return Err(bad_joint(origin, joint, "origin", format!("{:?} {:?}", joint.origin.xyz.0, joint.origin.rpy.0), "finite numbers"));
+            return Err(bad_joint(
+                origin,
+                joint,
+                "origin",
+                format!("{:?} {:?}", joint.origin.xyz.0, joint.origin.rpy.0),
+                "finite numbers",
+            ));
         }
     }
     let roots: Vec<usize> = (0..robot.links.len())
@@ -211,7 +215,12 @@ fn from_robot(robot: &urdf_rs::Robot, origin: &str) -> Result<Model, ModelError>
                 let k = joints.len();
                 moving_children[body.map_or(0, |b| b + 1)].push(joint.name.clone());
                 moving_children.push(Vec::new());
-                joints.push(build_joint(joint, &robot.links[child].name, parent_from_joint, origin)?);
+                joints.push(build_joint(
+                    joint,
+                    &robot.links[child].name,
+                    parent_from_joint,
+                    origin,
+                )?);
                 link_body[child] = Some(Some(k));
                 body_from_link[child] = Isometry3::identity();
             }
@@ -335,11 +344,23 @@ fn build_joint(
 ) -> Result<Joint, ModelError> {
     let axis = Vector3::from(joint.axis.xyz.0);
     if !finite(axis.as_slice()) || axis.norm() < 1e-9 {
-        return Err(bad_joint(origin, joint, "axis", format!("{:?}", joint.axis.xyz.0), "a finite non-zero vector"));
+        return Err(bad_joint(
+            origin,
+            joint,
+            "axis",
+            format!("{:?}", joint.axis.xyz.0),
+            "a finite non-zero vector",
+        ));
     }
     let damping = joint.dynamics.as_ref().map_or(0.0, |d| d.damping);
     if !(damping.is_finite() && damping >= 0.0) {
-        return Err(bad_joint(origin, joint, "dynamics damping", damping.to_string(), "a finite value >= 0"));
+        return Err(bad_joint(
+            origin,
+            joint,
+            "dynamics damping",
+            damping.to_string(),
+            "a finite value >= 0",
+        ));
     }
     let l = &joint.limit;
     let positive_or_inf = |v: f64| if v > 0.0 { v } else { f64::INFINITY };
@@ -347,13 +368,25 @@ fn build_joint(
         (f64::NEG_INFINITY, f64::INFINITY)
     } else {
         if !(l.lower.is_finite() && l.upper.is_finite() && l.lower <= l.upper) {
-            return Err(bad_joint(origin, joint, "limit lower/upper", format!("[{}, {}]", l.lower, l.upper), "finite numbers with lower <= upper"));
+            return Err(bad_joint(
+                origin,
+                joint,
+                "limit lower/upper",
+                format!("[{}, {}]", l.lower, l.upper),
+                "finite numbers with lower <= upper",
+            ));
         }
         (l.lower, l.upper)
     };
     for (field, v) in [("limit velocity", l.velocity), ("limit effort", l.effort)] {
         if v.is_nan() || v < 0.0 {
-            return Err(bad_joint(origin, joint, field, v.to_string(), "a value >= 0 (0 means unlimited)"));
+            return Err(bad_joint(
+                origin,
+                joint,
+                field,
+                v.to_string(),
+                "a value >= 0 (0 means unlimited)",
+            ));
         }
     }
     Ok(Joint {
