@@ -96,3 +96,40 @@ fn inertia_derivatives_unchecked(data: &mut Data) {
         }
     }
 }
+
+impl Model {
+    /// C(q, x) y for the Christoffel C, without forming C: the Christoffel symbols are
+    /// symmetric in their last two indices, so C(q, x) y is the symmetric bilinear form whose
+    /// quadratic form c(v) = C(q, v) v is the RNEA's velocity product. By polarisation,
+    /// C(q, x) y = (c(x + y) - c(x - y)) / 4. Two RNEA passes; the result is `data.tau`.
+    pub fn coriolis_product<'d>(
+        &self,
+        data: &'d mut Data,
+        q: &[f64],
+        x: &[f64],
+        y: &[f64],
+    ) -> Result<&'d [f64], ModelError> {
+        self.check_len("q", q.len())?;
+        self.check_len("x", x.len())?;
+        self.check_len("y", y.len())?;
+        crate::kinematics::local_kinematics_unchecked(data, q);
+        let n = data.n;
+        let mut sum = std::mem::take(&mut data.rhs);
+        let mut diff = std::mem::take(&mut data.ddq);
+        let zeros = std::mem::take(&mut data.zeros);
+        for i in 0..n {
+            sum[i] = x[i] + y[i];
+            diff[i] = x[i] - y[i];
+        }
+        crate::rnea::rnea_unchecked(data, sum.as_slice(), zeros.as_slice(), false);
+        sum.copy_from(&data.tau);
+        crate::rnea::rnea_unchecked(data, diff.as_slice(), zeros.as_slice(), false);
+        for i in 0..n {
+            data.tau[i] = 0.25 * (sum[i] - data.tau[i]);
+        }
+        data.rhs = sum;
+        data.ddq = diff;
+        data.zeros = zeros;
+        Ok(data.tau.as_slice())
+    }
+}

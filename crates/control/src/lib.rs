@@ -12,6 +12,8 @@
 #![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod analytic_plant;
+pub mod controller;
+pub mod controllers;
 pub mod coriolis;
 pub mod crba;
 pub mod data;
@@ -19,11 +21,18 @@ pub mod energy;
 pub mod error;
 pub mod forward_dynamics;
 pub mod kinematics;
+pub mod metrics;
 pub mod model;
+pub mod perturbation;
 pub mod plant;
 pub mod properties;
 pub mod rigid_body;
 pub mod rnea;
+pub mod scenario;
+pub mod simulation;
+pub mod study;
+pub mod theorem;
+pub mod trajectory;
 pub mod trig;
 pub mod urdf_import;
 

@@ -1,0 +1,111 @@
+//! Performance figures of a run, accumulated online at every control sample (so that they do
+//! not depend on how finely the run is recorded).
+
+/// What a run reports, per joint unless noted. Degrees only here, in reports.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Metrics {
+    /// sqrt(mean over the run of e_i^2), degrees (Table I).
+    pub rmse_deg: Vec<f64>,
+    /// max |e_i| after `transient_end`, degrees.
+    pub max_abs_e_after_deg: Vec<f64>,
+    /// The time after which `max_abs_e_after_deg` is taken, s.
+    pub transient_end: f64,
+    /// RMS torque, N m.
+    pub rms_tau: Vec<f64>,
+    /// Peak |tau|, N m.
+    pub max_abs_tau: Vec<f64>,
+    /// Total variation of the torque per second, sum_k |tau_k - tau_k-1| / T, N m/s: a
+    /// chattering figure.
+    pub torque_tv_per_s: Vec<f64>,
+    /// The first time at which ||s|| (or ||sigma||) enters the band and stays in it to the end
+    /// of the run; `None` if it is outside at the end.
+    pub reach_time_s: Option<f64>,
+    /// The band for `reach_time_s`, in the sliding variable's units.
+    pub reach_band: f64,
+    /// The number of control samples the figures are taken over.
+    pub samples: usize,
+}
+
+/// Online accumulator of [`Metrics`].
+#[derive(Clone, Debug)]
+pub struct MetricsAccumulator {
+    n: usize,
+    transient_end: f64,
+    band: f64,
+    samples: usize,
+    sum_e2: Vec<f64>,
+    max_e_after: Vec<f64>,
+    sum_tau2: Vec<f64>,
+    max_tau: Vec<f64>,
+    tv: Vec<f64>,
+    last_tau: Vec<f64>,
+    t_first: f64,
+    t_last: f64,
+    entered_at: Option<f64>,
+}
+
+impl MetricsAccumulator {
+    pub fn new(n: usize, transient_end: f64, band: f64) -> Self {
+        Self {
+            n,
+            transient_end,
+            band,
+            samples: 0,
+            sum_e2: vec![0.0; n],
+            max_e_after: vec![0.0; n],
+            sum_tau2: vec![0.0; n],
+            max_tau: vec![0.0; n],
+            tv: vec![0.0; n],
+            last_tau: vec![0.0; n],
+            t_first: 0.0,
+            t_last: 0.0,
+            entered_at: None,
+        }
+    }
+
+    /// Adds one control sample: tracking error `e` (rad), sliding variable `s`, applied torque.
+    pub fn add(&mut self, t: f64, e: &[f64], s: &[f64], tau: &[f64]) {
+        if self.samples == 0 {
+            self.t_first = t;
+            self.last_tau.copy_from_slice(tau);
+        }
+        self.t_last = t;
+        self.samples += 1;
+        for i in 0..self.n {
+            self.sum_e2[i] += e[i] * e[i];
+            if t >= self.transient_end {
+                self.max_e_after[i] = self.max_e_after[i].max(e[i].abs());
+            }
+            self.sum_tau2[i] += tau[i] * tau[i];
+            self.max_tau[i] = self.max_tau[i].max(tau[i].abs());
+            self.tv[i] += (tau[i] - self.last_tau[i]).abs();
+            self.last_tau[i] = tau[i];
+        }
+        let s_norm = s.iter().map(|x| x * x).sum::<f64>().sqrt();
+        if s_norm <= self.band {
+            self.entered_at.get_or_insert(t);
+        } else {
+            self.entered_at = None;
+        }
+    }
+
+    /// The figures over the samples so far; `duration` is the run's length, s.
+    pub fn finish(&self, duration: f64) -> Metrics {
+        let count = self.samples.max(1) as f64;
+        Metrics {
+            rmse_deg: self
+                .sum_e2
+                .iter()
+                .map(|s| (s / count).sqrt().to_degrees())
+                .collect(),
+            max_abs_e_after_deg: self.max_e_after.iter().map(|e| e.to_degrees()).collect(),
+            transient_end: self.transient_end,
+            rms_tau: self.sum_tau2.iter().map(|s| (s / count).sqrt()).collect(),
+            max_abs_tau: self.max_tau.clone(),
+            torque_tv_per_s: self.tv.iter().map(|v| v / duration).collect(),
+            reach_time_s: self.entered_at,
+            reach_band: self.band,
+            samples: self.samples,
+        }
+    }
+}

@@ -1,0 +1,171 @@
+//! External perturbation torques tau_p(t) of the paper's model (1) (Assumption 3.1: bounded).
+
+/// One component of a perturbation; a [`Perturbation`] sums them.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PerturbationTerm {
+    /// tau_p,i(t) = a_i sin(w_i t + phi_i) for t >= start, zero before (the paper's Fig. 3).
+    Sinusoid {
+        start: f64,
+        amplitude: Vec<f64>,
+        omega: Vec<f64>,
+        phase: Vec<f64>,
+    },
+    /// A constant torque from `start` on.
+    Step { start: f64, value: Vec<f64> },
+    /// Bounded noise: on each interval of length `hold`, tau_p,i is uniform in
+    /// [-amplitude_i, amplitude_i], drawn from `seed` and the interval's index, so that the
+    /// value is a pure function of t (reproducible, independent of the sampling).
+    Noise {
+        start: f64,
+        amplitude: Vec<f64>,
+        hold: f64,
+        seed: u64,
+    },
+}
+
+/// A sum of perturbation terms, zero when empty.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Perturbation {
+    pub terms: Vec<PerturbationTerm>,
+}
+
+/// Why a perturbation is not acceptable.
+#[derive(Debug, thiserror::Error)]
+#[error("perturbation term {term}: {message}")]
+pub struct PerturbationError {
+    pub term: usize,
+    pub message: String,
+}
+
+fn splitmix(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+impl Perturbation {
+    pub fn none() -> Self {
+        Self::default()
+    }
+
+    /// Checks every term against `n` joints.
+    pub fn validate(&self, n: usize) -> Result<(), PerturbationError> {
+        for (term, p) in self.terms.iter().enumerate() {
+            let err = |message: String| PerturbationError { term, message };
+            let (start, vectors): (f64, Vec<(&str, &Vec<f64>)>) = match p {
+                PerturbationTerm::Sinusoid {
+                    start,
+                    amplitude,
+                    omega,
+                    phase,
+                } => (
+                    *start,
+                    vec![("amplitude", amplitude), ("omega", omega), ("phase", phase)],
+                ),
+                PerturbationTerm::Step { start, value } => (*start, vec![("value", value)]),
+                PerturbationTerm::Noise {
+                    start,
+                    amplitude,
+                    hold,
+                    ..
+                } => {
+                    if !(hold.is_finite() && *hold > 0.0) {
+                        return Err(err(format!("hold = {hold}, expected a finite value > 0 s")));
+                    }
+                    if amplitude.iter().any(|a| *a < 0.0) {
+                        return Err(err(format!(
+                            "amplitude = {amplitude:?}, expected values >= 0"
+                        )));
+                    }
+                    (*start, vec![("amplitude", amplitude)])
+                }
+            };
+            if !start.is_finite() {
+                return Err(err(format!("start = {start}, expected a finite time")));
+            }
+            for (name, v) in vectors {
+                if v.len() != n {
+                    return Err(err(format!(
+                        "{name} has {} entries, expected {n} (one per joint)",
+                        v.len()
+                    )));
+                }
+                if let Some(x) = v.iter().find(|x| !x.is_finite()) {
+                    return Err(err(format!("{name} contains {x}, expected finite numbers")));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Writes tau_p(t) into `out`.
+    pub fn sample(&self, t: f64, out: &mut [f64]) {
+        out.iter_mut().for_each(|v| *v = 0.0);
+        for p in &self.terms {
+            match p {
+                PerturbationTerm::Sinusoid {
+                    start,
+                    amplitude,
+                    omega,
+                    phase,
+                } => {
+                    if t >= *start {
+                        for i in 0..out.len() {
+                            out[i] += amplitude[i] * (omega[i] * t + phase[i]).sin();
+                        }
+                    }
+                }
+                PerturbationTerm::Step { start, value } => {
+                    if t >= *start {
+                        for i in 0..out.len() {
+                            out[i] += value[i];
+                        }
+                    }
+                }
+                PerturbationTerm::Noise {
+                    start,
+                    amplitude,
+                    hold,
+                    seed,
+                } => {
+                    if t >= *start {
+                        let k = ((t - start) / hold).floor() as u64;
+                        for i in 0..out.len() {
+                            let h = splitmix(
+                                seed ^ splitmix(k.wrapping_mul(31).wrapping_add(i as u64)),
+                            );
+                            let u = (h >> 11) as f64 / (1u64 << 53) as f64;
+                            out[i] += amplitude[i] * (2.0 * u - 1.0);
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// The time of the first switch-on, if any term starts after t = -inf.
+    pub fn first_start(&self) -> Option<f64> {
+        self.terms
+            .iter()
+            .map(|p| match p {
+                PerturbationTerm::Sinusoid { start, .. }
+                | PerturbationTerm::Step { start, .. }
+                | PerturbationTerm::Noise { start, .. } => *start,
+            })
+            .reduce(f64::min)
+    }
+
+    /// A bound p_max >= ||tau_p(t)|| for all t (Assumption 3.1): the sum of each term's bound,
+    /// where a term's bound is the norm of its amplitudes (conservative when terms partly cancel).
+    pub fn bound(&self) -> f64 {
+        self.terms
+            .iter()
+            .map(|p| match p {
+                PerturbationTerm::Sinusoid { amplitude, .. } => crate::trajectory::norm(amplitude),
+                PerturbationTerm::Step { value, .. } => crate::trajectory::norm(value),
+                PerturbationTerm::Noise { amplitude, .. } => crate::trajectory::norm(amplitude),
+            })
+            .sum()
+    }
+}

@@ -1,0 +1,324 @@
+//! Reference trajectories q_d(t) with analytic first and second derivatives.
+
+use crate::model::Model;
+
+/// One sample of a reference: q_d, dq_d, ddq_d (rad, rad/s, rad/s^2).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Reference {
+    pub q: Vec<f64>,
+    pub dq: Vec<f64>,
+    pub ddq: Vec<f64>,
+}
+
+impl Reference {
+    pub fn zeros(n: usize) -> Self {
+        Self {
+            q: vec![0.0; n],
+            dq: vec![0.0; n],
+            ddq: vec![0.0; n],
+        }
+    }
+}
+
+/// Why a trajectory is not acceptable.
+#[derive(Debug, thiserror::Error)]
+pub enum TrajectoryError {
+    #[error("trajectory {field}: {message}")]
+    Invalid { field: String, message: String },
+    #[error(
+        "trajectory leaves the ratings of joint `{joint}`: {quantity} reaches {value:.4} at t = {t:.3} s, rated {limit:.4}"
+    )]
+    Limit {
+        joint: String,
+        quantity: &'static str,
+        value: f64,
+        limit: f64,
+        t: f64,
+    },
+}
+
+/// A reference trajectory.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Trajectory {
+    /// q_d,i(t) = qbar_i + sum_k A_ik sin(w_k t + phi_ik): the paper's "sum of six different
+    /// sinusoidal signals for each joint". `omega` (rad/s) is shared by the joints.
+    SumOfSines {
+        offset: Vec<f64>,
+        omega: Vec<f64>,
+        amplitude: Vec<Vec<f64>>,
+        phase: Vec<Vec<f64>>,
+    },
+    /// A quintic (minimum-jerk) move from `start` to `goal` over [t0, t0 + duration], with zero
+    /// velocity and acceleration at both ends; constant outside it.
+    Quintic {
+        start: Vec<f64>,
+        goal: Vec<f64>,
+        t0: f64,
+        duration: f64,
+    },
+    /// A constant set point.
+    Constant { q: Vec<f64> },
+}
+
+fn invalid(field: &str, message: String) -> TrajectoryError {
+    TrajectoryError::Invalid {
+        field: field.to_string(),
+        message,
+    }
+}
+
+fn all_finite(field: &str, v: &[f64]) -> Result<(), TrajectoryError> {
+    match v.iter().position(|x| !x.is_finite()) {
+        Some(i) => Err(invalid(
+            field,
+            format!("entry {i} is {}, expected a finite number", v[i]),
+        )),
+        None => Ok(()),
+    }
+}
+
+impl Trajectory {
+    /// The number of joints, after checking the shapes and values.
+    pub fn validate(&self) -> Result<usize, TrajectoryError> {
+        match self {
+            Trajectory::SumOfSines {
+                offset,
+                omega,
+                amplitude,
+                phase,
+            } => {
+                let n = offset.len();
+                all_finite("offset", offset)?;
+                all_finite("omega", omega)?;
+                if amplitude.len() != n || phase.len() != n {
+                    return Err(invalid(
+                        "amplitude/phase",
+                        format!(
+                            "expected one row per joint ({n}), got {} amplitude and {} phase rows",
+                            amplitude.len(),
+                            phase.len()
+                        ),
+                    ));
+                }
+                for (i, (a, p)) in amplitude.iter().zip(phase).enumerate() {
+                    if a.len() != omega.len() || p.len() != omega.len() {
+                        return Err(invalid(
+                            "amplitude/phase",
+                            format!(
+                                "row {i} has {} amplitudes and {} phases, expected {} (one per frequency)",
+                                a.len(),
+                                p.len(),
+                                omega.len()
+                            ),
+                        ));
+                    }
+                    all_finite("amplitude", a)?;
+                    all_finite("phase", p)?;
+                }
+                Ok(n)
+            }
+            Trajectory::Quintic {
+                start,
+                goal,
+                t0,
+                duration,
+            } => {
+                all_finite("start", start)?;
+                all_finite("goal", goal)?;
+                if start.len() != goal.len() {
+                    return Err(invalid(
+                        "goal",
+                        format!("has {} entries, start has {}", goal.len(), start.len()),
+                    ));
+                }
+                if !t0.is_finite() {
+                    return Err(invalid("t0", format!("{t0}, expected a finite time")));
+                }
+                if !(duration.is_finite() && *duration > 0.0) {
+                    return Err(invalid("duration", format!("{duration}, expected > 0 s")));
+                }
+                Ok(start.len())
+            }
+            Trajectory::Constant { q } => {
+                all_finite("q", q)?;
+                Ok(q.len())
+            }
+        }
+    }
+
+    /// The number of joints.
+    pub fn dof(&self) -> usize {
+        match self {
+            Trajectory::SumOfSines { offset, .. } => offset.len(),
+            Trajectory::Quintic { start, .. } => start.len(),
+            Trajectory::Constant { q } => q.len(),
+        }
+    }
+
+    /// Writes q_d(t), dq_d(t), ddq_d(t) into `out`.
+    pub fn sample(&self, t: f64, out: &mut Reference) {
+        match self {
+            Trajectory::SumOfSines {
+                offset,
+                omega,
+                amplitude,
+                phase,
+            } => {
+                for i in 0..offset.len() {
+                    let (mut q, mut dq, mut ddq) = (offset[i], 0.0, 0.0);
+                    for k in 0..omega.len() {
+                        let w = omega[k];
+                        let a = amplitude[i][k];
+                        let (s, c) = crate::trig::sin_cos(w * t + phase[i][k]);
+                        q += a * s;
+                        dq += a * w * c;
+                        ddq -= a * w * w * s;
+                    }
+                    out.q[i] = q;
+                    out.dq[i] = dq;
+                    out.ddq[i] = ddq;
+                }
+            }
+            Trajectory::Quintic {
+                start,
+                goal,
+                t0,
+                duration,
+            } => {
+                let tau = ((t - t0) / duration).clamp(0.0, 1.0);
+                let inside = t > *t0 && t < t0 + duration;
+                // s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5.
+                let s = tau * tau * tau * (10.0 + tau * (-15.0 + 6.0 * tau));
+                let ds = if inside {
+                    30.0 * tau * tau * (1.0 - tau) * (1.0 - tau) / duration
+                } else {
+                    0.0
+                };
+                let dds = if inside {
+                    60.0 * tau * (1.0 - tau) * (1.0 - 2.0 * tau) / (duration * duration)
+                } else {
+                    0.0
+                };
+                for i in 0..start.len() {
+                    let d = goal[i] - start[i];
+                    out.q[i] = start[i] + d * s;
+                    out.dq[i] = d * ds;
+                    out.ddq[i] = d * dds;
+                }
+            }
+            Trajectory::Constant { q } => {
+                out.q.copy_from_slice(q);
+                out.dq.iter_mut().for_each(|v| *v = 0.0);
+                out.ddq.iter_mut().for_each(|v| *v = 0.0);
+            }
+        }
+    }
+
+    /// The extremes of the reference over [t0, t1], sampled every `dt`.
+    pub fn bounds(&self, t0: f64, t1: f64, dt: f64) -> TrajectoryBounds {
+        let n = self.dof();
+        let mut r = Reference::zeros(n);
+        let mut b = TrajectoryBounds {
+            q_min: vec![f64::INFINITY; n],
+            q_max: vec![f64::NEG_INFINITY; n],
+            dq_abs_max: vec![0.0; n],
+            ddq_abs_max: vec![0.0; n],
+            v_max: 0.0,
+            a_max: 0.0,
+            t_at: vec![[0.0; 4]; n],
+        };
+        let steps = ((t1 - t0) / dt).ceil().max(1.0) as usize;
+        for s in 0..=steps {
+            let t = (t0 + s as f64 * dt).min(t1);
+            self.sample(t, &mut r);
+            for i in 0..n {
+                if r.q[i] < b.q_min[i] {
+                    b.q_min[i] = r.q[i];
+                    b.t_at[i][0] = t;
+                }
+                if r.q[i] > b.q_max[i] {
+                    b.q_max[i] = r.q[i];
+                    b.t_at[i][1] = t;
+                }
+                if r.dq[i].abs() > b.dq_abs_max[i] {
+                    b.dq_abs_max[i] = r.dq[i].abs();
+                    b.t_at[i][2] = t;
+                }
+                if r.ddq[i].abs() > b.ddq_abs_max[i] {
+                    b.ddq_abs_max[i] = r.ddq[i].abs();
+                    b.t_at[i][3] = t;
+                }
+            }
+            b.v_max = b.v_max.max(norm(&r.dq));
+            b.a_max = b.a_max.max(norm(&r.ddq));
+        }
+        b
+    }
+
+    /// Checks the reference over [t0, t1] against the model's joint range, rated speed and
+    /// rated acceleration. Returns the violations; `strict` makes the first one an error.
+    pub fn check_limits(
+        &self,
+        model: &Model,
+        t0: f64,
+        t1: f64,
+        strict: bool,
+    ) -> Result<Vec<TrajectoryError>, TrajectoryError> {
+        let b = self.bounds(t0, t1, 1e-3);
+        let mut found = Vec::new();
+        for (i, joint) in model.joints.iter().enumerate().take(self.dof()) {
+            let l = &joint.limits;
+            let checks = [
+                ("position (min)", -b.q_min[i], -l.lower, b.t_at[i][0]),
+                ("position (max)", b.q_max[i], l.upper, b.t_at[i][1]),
+                ("speed", b.dq_abs_max[i], l.velocity, b.t_at[i][2]),
+                (
+                    "acceleration",
+                    b.ddq_abs_max[i],
+                    l.acceleration,
+                    b.t_at[i][3],
+                ),
+            ];
+            for (quantity, value, limit, t) in checks {
+                if value > limit {
+                    let (value, limit) = if quantity == "position (min)" {
+                        (-value, -limit)
+                    } else {
+                        (value, limit)
+                    };
+                    let e = TrajectoryError::Limit {
+                        joint: joint.name.clone(),
+                        quantity,
+                        value,
+                        limit,
+                        t,
+                    };
+                    if strict {
+                        return Err(e);
+                    }
+                    found.push(e);
+                }
+            }
+        }
+        Ok(found)
+    }
+}
+
+/// Extremes of a sampled reference.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TrajectoryBounds {
+    pub q_min: Vec<f64>,
+    pub q_max: Vec<f64>,
+    pub dq_abs_max: Vec<f64>,
+    pub ddq_abs_max: Vec<f64>,
+    /// max_t ||dq_d(t)|| (Theorem 3.1's v_max).
+    pub v_max: f64,
+    /// max_t ||ddq_d(t)|| (Theorem 3.1's a_max).
+    pub a_max: f64,
+    /// Times of the per-joint extremes: q_min, q_max, |dq|, |ddq|.
+    pub t_at: Vec<[f64; 4]>,
+}
+
+pub(crate) fn norm(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
