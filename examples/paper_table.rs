@@ -39,24 +39,15 @@ const RATES_HZ: [f64; 6] = [1e3, 2e3, 5e3, 10e3, 20e3, 50e3];
 fn main() -> Result<()> {
     let args = Args::parse();
     let scenario = Scenario::load(&args.scenario)?;
-    let mut make_plant = |model: &control::Model, step: f64| args.plant.build(model, step);
-    let mut results = Vec::new();
-    for section in &scenario.controllers {
-        results.push(study::run_controller(
-            &scenario,
-            section,
-            &mut make_plant,
-            &scenario.config,
-        )?);
-    }
+    let plant_kind = args.plant;
+    let make_plant = move |model: &control::Model, step: f64| plant_kind.build(model, step);
+    let study_start = std::time::Instant::now();
+    let results = study::run_all(&scenario, &make_plant, &scenario.config)?;
+    let study_wall_s = study_start.elapsed().as_secs_f64();
     let bounds = study::model_bounds(&scenario)?;
     let theorem = study::theorem_report(&scenario, &bounds);
     let rates = if args.sampling_study {
-        Some(study::sampling_study(
-            &scenario,
-            &RATES_HZ,
-            &mut make_plant,
-        )?)
+        Some(study::sampling_study(&scenario, &RATES_HZ, &make_plant)?)
     } else {
         None
     };
@@ -83,6 +74,7 @@ fn main() -> Result<()> {
                 "reach_band": r.metrics.reach_band,
                 "wall_s": r.wall_s,
             })).collect::<Vec<_>>(),
+            "study_wall_s": study_wall_s,
             "theorem": theorem,
             "paper_table_i": PAPER_TABLE_I.iter().map(|(name, v)| serde_json::json!({"name": name, "rmse_deg": v})).collect::<Vec<_>>(),
             "sampling_study": rates,

@@ -73,6 +73,13 @@ impl AnalyticPlant {
                     self.dqs[i] = self.dq[i] + a * self.k_dq[s - 1][i];
                 }
             }
+            if self.qs.iter().chain(&self.dqs).any(|v| !v.is_finite()) {
+                return Err(PlantError::NonFinite {
+                    t: self.t,
+                    q: self.qs.clone(),
+                    dq: self.dqs.clone(),
+                });
+            }
             forward_dynamics_unchecked(&mut self.data, &self.qs, &self.dqs, &self.tau_total)
                 .map_err(|(pivot, value)| {
                     PlantError::Model(crate::error::ModelError::NotPositiveDefinite {
@@ -138,17 +145,19 @@ impl Plant for AnalyticPlant {
         }
         let substeps = (duration / self.max_step - 1e-9).ceil().max(1.0) as usize;
         let h = duration / substeps as f64;
-        for _ in 0..substeps {
+        let t_start = self.t;
+        for k in 0..substeps {
+            self.t = t_start + k as f64 * h;
             self.rk4(h)?;
+            if self.q.iter().chain(&self.dq).any(|v| !v.is_finite()) {
+                return Err(PlantError::NonFinite {
+                    t: self.t + h,
+                    q: self.q.clone(),
+                    dq: self.dq.clone(),
+                });
+            }
         }
-        self.t += duration;
-        if self.q.iter().chain(&self.dq).any(|v| !v.is_finite()) {
-            return Err(PlantError::NonFinite {
-                t: self.t,
-                q: self.q.clone(),
-                dq: self.dq.clone(),
-            });
-        }
+        self.t = t_start + duration;
         Ok(())
     }
 

@@ -61,35 +61,39 @@ fn inertia_derivatives_unchecked(data: &mut Data) {
         d.fill(0.0);
     }
     for b in 0..n {
-        let cb = data.world_com[b];
-        let rot = data.world_from_body_rot[b];
-        let i_b = rot * data.inertia_com[b] * rot.transpose();
-        let m = data.mass[b];
+        let cb = data.bodies[b].world_com;
+        let i_b = data.bodies[b].world_inertia_com;
+        let m = data.joints[b].mass;
         for i in 0..=b {
-            data.jac_v[i] = data.world_axis[i].cross(&(cb - data.world_from_body_pos[i]));
+            data.dynamics[i].jac_v = data.bodies[i]
+                .world_axis
+                .cross(&(cb - data.bodies[i].world_from_body_pos));
         }
         for k in 0..=b {
-            let zk = data.world_axis[k];
+            let zk = data.bodies[k].world_axis;
             let di_b = skew(&zk) * i_b - i_b * skew(&zk);
+            let jac_v_k = data.dynamics[k].jac_v;
             for i in 0..=b {
-                let zi = data.world_axis[i];
+                let zi = data.bodies[i].world_axis;
+                let d = &mut data.dynamics[i];
                 if k < i {
-                    data.djac_v[i] = zk.cross(&data.jac_v[i]);
-                    data.djac_w[i] = zk.cross(&zi);
+                    d.djac_v = zk.cross(&d.jac_v);
+                    d.djac_w = zk.cross(&zi);
                 } else {
-                    data.djac_v[i] = zi.cross(&data.jac_v[k]);
-                    data.djac_w[i] = nalgebra::Vector3::zeros();
+                    d.djac_v = zi.cross(&jac_v_k);
+                    d.djac_w = nalgebra::Vector3::zeros();
                 }
             }
             let dh = &mut data.dh_dq[k];
             for i in 0..=b {
-                let zi = data.world_axis[i];
+                let zi = data.bodies[i].world_axis;
+                let di = &data.dynamics[i];
                 for j in 0..=b {
-                    let zj = data.world_axis[j];
-                    dh[(i, j)] += m
-                        * (data.djac_v[i].dot(&data.jac_v[j]) + data.jac_v[i].dot(&data.djac_v[j]))
-                        + data.djac_w[i].dot(&(i_b * zj))
-                        + zi.dot(&(i_b * data.djac_w[j]))
+                    let zj = data.bodies[j].world_axis;
+                    let dj = &data.dynamics[j];
+                    dh[(i, j)] += m * (di.djac_v.dot(&dj.jac_v) + di.jac_v.dot(&dj.djac_v))
+                        + di.djac_w.dot(&(i_b * zj))
+                        + zi.dot(&(i_b * dj.djac_w))
                         + zi.dot(&(di_b * zj));
                 }
             }
@@ -112,24 +116,22 @@ impl Model {
         self.check_len("q", q.len())?;
         self.check_len("x", x.len())?;
         self.check_len("y", y.len())?;
-        crate::kinematics::local_kinematics_unchecked(data, q);
+        crate::kinematics::forward_kinematics_unchecked(data, q);
         let n = data.n;
         let mut sum = std::mem::take(&mut data.rhs);
         let mut diff = std::mem::take(&mut data.ddq);
-        let zeros = std::mem::take(&mut data.zeros);
         for i in 0..n {
             sum[i] = x[i] + y[i];
             diff[i] = x[i] - y[i];
         }
-        crate::rnea::rnea_unchecked(data, sum.as_slice(), zeros.as_slice(), false);
+        crate::rnea::rnea_unchecked(data, sum.as_slice(), None, false);
         sum.copy_from(&data.tau);
-        crate::rnea::rnea_unchecked(data, diff.as_slice(), zeros.as_slice(), false);
+        crate::rnea::rnea_unchecked(data, diff.as_slice(), None, false);
         for i in 0..n {
             data.tau[i] = 0.25 * (sum[i] - data.tau[i]);
         }
         data.rhs = sum;
         data.ddq = diff;
-        data.zeros = zeros;
         Ok(data.tau.as_slice())
     }
 }

@@ -32,30 +32,34 @@ pub(crate) fn crba_unchecked(data: &mut Data) {
     let mut first = nalgebra::Vector3::zeros();
     let mut inertia = Matrix3::zeros();
     for i in (0..n).rev() {
-        let rot = data.world_from_body_rot[i];
-        let c = data.world_com[i];
-        let m = data.mass[i];
-        let i_world = rot * data.inertia_com[i] * rot.transpose();
+        let b = &data.bodies[i];
+        let c = b.world_com;
+        let m = data.joints[i].mass;
         mass += m;
         first += c * m;
         // Parallel-axis shift to the world origin: m (|c|^2 I - c c^T).
-        inertia += i_world + (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * m;
-        data.comp_mass[i] = mass;
-        data.comp_first[i] = first;
-        data.comp_inertia[i] = inertia;
+        inertia +=
+            b.world_inertia_com + (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * m;
+        let d = &mut data.dynamics[i];
+        d.comp_mass = mass;
+        d.comp_first = first;
+        d.comp_inertia = inertia;
     }
     for i in 0..n {
-        let z = data.world_axis[i];
-        let o = data.world_from_body_pos[i];
-        let (m, h, j) = (data.comp_mass[i], data.comp_first[i], data.comp_inertia[i]);
+        let z = data.bodies[i].world_axis;
+        let o = data.bodies[i].world_from_body_pos;
+        let d = &data.dynamics[i];
+        let (m, h, j) = (d.comp_mass, d.comp_first, d.comp_inertia);
         let lin = z.cross(&(h - o * m));
         let ang = j * z - h.cross(&z.cross(&o));
         for jj in 0..=i {
-            let oj = data.world_from_body_pos[jj];
-            let v = data.world_axis[jj].dot(&(ang - oj.cross(&lin)));
+            let bj = &data.bodies[jj];
+            let v = bj
+                .world_axis
+                .dot(&(ang - bj.world_from_body_pos.cross(&lin)));
             data.h[(jj, i)] = v;
             data.h[(i, jj)] = v;
         }
-        data.h[(i, i)] += data.armature[i];
+        data.h[(i, i)] += data.joints[i].armature;
     }
 }

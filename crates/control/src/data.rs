@@ -3,51 +3,67 @@
 
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
+use crate::kinematics::AxisKind;
 use crate::model::Model;
 
-/// Per-joint kinematic and dynamic quantities, and the results of the last algorithm calls.
-///
-/// Names carry their frames: `parent_from_body_rot` rotates body-frame vectors into the parent
-/// frame; `world_from_body_*` is the body's pose in the world (= base) frame.
+/// The constants of one joint and its body, cached from the model in the layout the kernels
+/// read.
+#[derive(Clone, Debug)]
+pub(crate) struct JointConstants {
+    pub(crate) placement_rot: Matrix3<f64>,
+    pub(crate) placement_rot_is_identity: bool,
+    pub(crate) placement_pos: Vector3<f64>,
+    pub(crate) axis: Vector3<f64>,
+    pub(crate) axis_kind: AxisKind,
+    pub(crate) mass: f64,
+    pub(crate) com: Vector3<f64>,
+    pub(crate) inertia_com: Matrix3<f64>,
+    pub(crate) armature: f64,
+    pub(crate) damping: f64,
+}
+
+/// One body's kinematics in the world (= base) frame, from the last kinematics pass.
+/// Names carry their frames.
+#[derive(Clone, Debug)]
+pub struct BodyKinematics {
+    /// Rotation of the body frame into the world frame.
+    pub world_from_body_rot: Matrix3<f64>,
+    /// The body frame's origin (the joint's origin) in the world.
+    pub world_from_body_pos: Vector3<f64>,
+    /// The joint axis in the world.
+    pub world_axis: Vector3<f64>,
+    /// The centre of mass in the world.
+    pub world_com: Vector3<f64>,
+    /// The inertia tensor about the centre of mass, world axes.
+    pub world_inertia_com: Matrix3<f64>,
+}
+
+/// Per-body quantities of the recursive algorithms, world frame.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct BodyDynamics {
+    /// Net force and moment (about the COM) that the body's motion requires.
+    pub(crate) force: Vector3<f64>,
+    pub(crate) moment: Vector3<f64>,
+    // Composite of the subtree from this body on: mass, first moment, inertia about the origin.
+    pub(crate) comp_mass: f64,
+    pub(crate) comp_first: Vector3<f64>,
+    pub(crate) comp_inertia: Matrix3<f64>,
+    // Body-Jacobian scratch for dH/dq.
+    pub(crate) jac_v: Vector3<f64>,
+    pub(crate) djac_v: Vector3<f64>,
+    pub(crate) djac_w: Vector3<f64>,
+}
+
+/// Scratch memory and the results of the last algorithm calls.
 #[derive(Clone, Debug)]
 pub struct Data {
     pub(crate) n: usize,
-    // Cached from the model.
-    pub(crate) placement_rot: Vec<Matrix3<f64>>,
-    pub(crate) placement_pos: Vec<Vector3<f64>>,
-    pub(crate) axis: Vec<Vector3<f64>>,
-    pub(crate) axis_kind: Vec<crate::kinematics::AxisKind>,
-    pub(crate) placement_rot_is_identity: Vec<bool>,
-    pub(crate) mass: Vec<f64>,
-    pub(crate) com: Vec<Vector3<f64>>,
-    pub(crate) inertia_com: Vec<Matrix3<f64>>,
-    pub(crate) armature: Vec<f64>,
-    pub(crate) damping: Vec<f64>,
+    pub(crate) joints: Vec<JointConstants>,
     pub(crate) gravity: Vector3<f64>,
-    /// Kinematics at the last `forward_kinematics` call.
-    pub parent_from_body_rot: Vec<Matrix3<f64>>,
-    pub parent_from_body_pos: Vec<Vector3<f64>>,
-    pub world_from_body_rot: Vec<Matrix3<f64>>,
-    pub world_from_body_pos: Vec<Vector3<f64>>,
-    /// Joint axes in the world frame.
-    pub world_axis: Vec<Vector3<f64>>,
-    /// Centres of mass of the bodies in the world frame.
-    pub world_com: Vec<Vector3<f64>>,
-    // RNEA scratch.
-    pub(crate) omega: Vec<Vector3<f64>>,
-    pub(crate) domega: Vec<Vector3<f64>>,
-    pub(crate) acc: Vec<Vector3<f64>>,
-    pub(crate) force: Vec<Vector3<f64>>,
-    pub(crate) moment: Vec<Vector3<f64>>,
-    // Composite-rigid-body scratch (world frame): mass, first moment, inertia about the origin.
-    pub(crate) comp_mass: Vec<f64>,
-    pub(crate) comp_first: Vec<Vector3<f64>>,
-    pub(crate) comp_inertia: Vec<Matrix3<f64>>,
-    // Body-Jacobian scratch for dH/dq.
-    pub(crate) jac_v: Vec<Vector3<f64>>,
-    pub(crate) djac_v: Vec<Vector3<f64>>,
-    pub(crate) djac_w: Vec<Vector3<f64>>,
-    /// Joint torques from the last `rnea`.
+    /// Kinematics at the last `forward_kinematics` (or any algorithm that runs it).
+    pub bodies: Vec<BodyKinematics>,
+    pub(crate) dynamics: Vec<BodyDynamics>,
+    /// Joint torques from the last `rnea` (or bias).
     pub tau: DVector<f64>,
     /// Joint-space inertia matrix H from the last `crba` (both triangles filled).
     pub h: DMatrix<f64>,
@@ -68,57 +84,38 @@ pub struct Data {
 impl Data {
     pub fn new(model: &Model) -> Self {
         let n = model.dof();
-        let v3 = vec![Vector3::zeros(); n];
-        let m3 = vec![Matrix3::zeros(); n];
+        let joints = model
+            .joints
+            .iter()
+            .map(|j| {
+                let placement_rot = *j.parent_from_joint.rotation.to_rotation_matrix().matrix();
+                JointConstants {
+                    placement_rot,
+                    placement_rot_is_identity: placement_rot == Matrix3::identity(),
+                    placement_pos: j.parent_from_joint.translation.vector,
+                    axis: j.axis.into_inner(),
+                    axis_kind: AxisKind::of(&j.axis),
+                    mass: j.inertia.mass,
+                    com: j.inertia.com,
+                    inertia_com: j.inertia.inertia_com,
+                    armature: j.armature,
+                    damping: j.damping,
+                }
+            })
+            .collect();
+        let body = BodyKinematics {
+            world_from_body_rot: Matrix3::identity(),
+            world_from_body_pos: Vector3::zeros(),
+            world_axis: Vector3::zeros(),
+            world_com: Vector3::zeros(),
+            world_inertia_com: Matrix3::zeros(),
+        };
         Self {
             n,
-            placement_rot: model
-                .joints
-                .iter()
-                .map(|j| *j.parent_from_joint.rotation.to_rotation_matrix().matrix())
-                .collect(),
-            placement_pos: model
-                .joints
-                .iter()
-                .map(|j| j.parent_from_joint.translation.vector)
-                .collect(),
-            axis: model.joints.iter().map(|j| j.axis.into_inner()).collect(),
-            axis_kind: model
-                .joints
-                .iter()
-                .map(|j| crate::kinematics::AxisKind::of(&j.axis))
-                .collect(),
-            placement_rot_is_identity: model
-                .joints
-                .iter()
-                .map(|j| {
-                    *j.parent_from_joint.rotation.to_rotation_matrix().matrix()
-                        == Matrix3::identity()
-                })
-                .collect(),
-            mass: model.joints.iter().map(|j| j.inertia.mass).collect(),
-            com: model.joints.iter().map(|j| j.inertia.com).collect(),
-            inertia_com: model.joints.iter().map(|j| j.inertia.inertia_com).collect(),
-            armature: model.joints.iter().map(|j| j.armature).collect(),
-            damping: model.joints.iter().map(|j| j.damping).collect(),
+            joints,
             gravity: model.gravity,
-            parent_from_body_rot: m3.clone(),
-            parent_from_body_pos: v3.clone(),
-            world_from_body_rot: m3.clone(),
-            world_from_body_pos: v3.clone(),
-            world_axis: v3.clone(),
-            world_com: v3.clone(),
-            omega: v3.clone(),
-            domega: v3.clone(),
-            acc: v3.clone(),
-            force: v3.clone(),
-            moment: v3.clone(),
-            comp_mass: vec![0.0; n],
-            comp_first: v3.clone(),
-            comp_inertia: m3,
-            jac_v: v3.clone(),
-            djac_v: v3.clone(),
-            djac_w: v3,
+            bodies: vec![body; n],
+            dynamics: vec![BodyDynamics::default(); n],
             tau: DVector::zeros(n),
             h: DMatrix::zeros(n, n),
             chol: DMatrix::zeros(n, n),

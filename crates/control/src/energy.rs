@@ -27,7 +27,7 @@ impl Model {
     pub fn potential_energy(&self, data: &mut Data, q: &[f64]) -> Result<f64, ModelError> {
         self.forward_kinematics(data, q)?;
         Ok((0..self.dof())
-            .map(|b| -data.mass[b] * self.gravity.dot(&data.world_com[b]))
+            .map(|b| -data.joints[b].mass * self.gravity.dot(&data.bodies[b].world_com))
             .sum())
     }
 }

@@ -39,12 +39,9 @@ pub(crate) fn forward_dynamics_unchecked(
 ) -> Result<(), (usize, f64)> {
     crate::kinematics::forward_kinematics_unchecked(data, q);
     crate::crba::crba_unchecked(data);
-    let zeros = std::mem::take(&mut data.zeros);
-    crate::rnea::rnea_unchecked(data, dq, zeros.as_slice(), true);
-    data.zeros = zeros;
-    let n = data.n;
-    for i in 0..n {
-        data.rhs[i] = tau[i] - data.tau[i] - data.damping[i] * dq[i];
+    crate::rnea::rnea_unchecked(data, dq, None, true);
+    for (i, j) in data.joints.iter().enumerate() {
+        data.rhs[i] = tau[i] - data.tau[i] - j.damping * dq[i];
     }
     cholesky_solve(&data.h, &mut data.chol, &mut data.rhs)?;
     data.ddq.copy_from(&data.rhs);

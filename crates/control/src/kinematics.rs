@@ -70,8 +70,8 @@ pub(crate) fn axis_angle(axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
 }
 
 impl Model {
-    /// Computes every body's pose (`data.world_from_body_*`), the world joint axes and the
-    /// world centres of mass at `q`.
+    /// Computes every body's pose, joint axis, centre of mass and world inertia at `q`
+    /// (`data.bodies`).
     pub fn forward_kinematics(&self, data: &mut Data, q: &[f64]) -> Result<(), ModelError> {
         self.check_len("q", q.len())?;
         forward_kinematics_unchecked(data, q);
@@ -86,9 +86,9 @@ impl Model {
                 let world_from_body = match link.body {
                     None => Isometry3::identity(),
                     Some(k) => Isometry3::from_parts(
-                        Translation3::from(data.world_from_body_pos[k]),
+                        Translation3::from(data.bodies[k].world_from_body_pos),
                         UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(
-                            data.world_from_body_rot[k],
+                            data.bodies[k].world_from_body_rot,
                         )),
                     ),
                 };
@@ -98,33 +98,58 @@ impl Model {
     }
 }
 
-/// The joint placements composed with the joint rotations: `parent_from_body_*` only.
+/// `rot * Rot(axis, angle)` for a coordinate axis, as a rotation of two columns of `rot`
+/// (12 flops instead of a full product); `None` for a general axis.
 #[inline]
-pub(crate) fn local_kinematics_unchecked(data: &mut Data, q: &[f64]) {
-    for i in 0..data.n {
-        let joint = joint_rotation(data.axis_kind[i], &data.axis[i], q[i]);
-        data.parent_from_body_rot[i] = if data.placement_rot_is_identity[i] {
-            joint
-        } else {
-            data.placement_rot[i] * joint
-        };
-        data.parent_from_body_pos[i] = data.placement_pos[i];
-    }
+fn post_rotate(rot: &Matrix3<f64>, kind: AxisKind, angle: f64) -> Option<Matrix3<f64>> {
+    // Rot about x mixes columns (1, 2), about y (2, 0), about z (0, 1): for the plane (a, b),
+    // the new columns are a' = c a + s b and b' = -s a + c b.
+    let (a, b, sign) = match kind {
+        AxisKind::X(sign) => (1, 2, sign),
+        AxisKind::Y(sign) => (2, 0, sign),
+        AxisKind::Z(sign) => (0, 1, sign),
+        AxisKind::General => return None,
+    };
+    let (s, c) = crate::trig::sin_cos(sign * angle);
+    let mut out = *rot;
+    let (col_a, col_b) = (rot.column(a), rot.column(b));
+    out.set_column(a, &(col_a * c + col_b * s));
+    out.set_column(b, &(col_b * c - col_a * s));
+    Some(out)
 }
 
+/// `rot * inertia * rot^T` for a symmetric `inertia`, computing the six distinct entries.
+#[inline]
+pub(crate) fn rotate_symmetric(rot: &Matrix3<f64>, inertia: &Matrix3<f64>) -> Matrix3<f64> {
+    let a = rot * inertia;
+    let e = |i: usize, j: usize| {
+        a[(i, 0)] * rot[(j, 0)] + a[(i, 1)] * rot[(j, 1)] + a[(i, 2)] * rot[(j, 2)]
+    };
+    let (xx, yy, zz, xy, xz, yz) = (e(0, 0), e(1, 1), e(2, 2), e(0, 1), e(0, 2), e(1, 2));
+    Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz)
+}
+
+/// The kinematics pass every algorithm starts with: world pose, axis, COM and inertia of
+/// every body.
 pub(crate) fn forward_kinematics_unchecked(data: &mut Data, q: &[f64]) {
-    local_kinematics_unchecked(data, q);
     let mut rot_prev = Matrix3::identity();
     let mut pos_prev = Vector3::zeros();
-    for i in 0..data.n {
-        let r = data.parent_from_body_rot[i];
-        let p = data.parent_from_body_pos[i];
-        let pos = pos_prev + rot_prev * p;
-        let rot = rot_prev * r;
-        data.world_axis[i] = rot * data.axis[i];
-        data.world_com[i] = pos + rot * data.com[i];
-        data.world_from_body_rot[i] = rot;
-        data.world_from_body_pos[i] = pos;
+    for ((c, b), &qi) in data.joints.iter().zip(data.bodies.iter_mut()).zip(q) {
+        let pos = pos_prev + rot_prev * c.placement_pos;
+        let fast = if c.placement_rot_is_identity {
+            post_rotate(&rot_prev, c.axis_kind, qi)
+        } else {
+            None
+        };
+        let rot = fast.unwrap_or_else(|| {
+            let joint = joint_rotation(c.axis_kind, &c.axis, qi);
+            rot_prev * (c.placement_rot * joint)
+        });
+        b.world_axis = rot * c.axis;
+        b.world_com = pos + rot * c.com;
+        b.world_inertia_com = rotate_symmetric(&rot, &c.inertia_com);
+        b.world_from_body_rot = rot;
+        b.world_from_body_pos = pos;
         rot_prev = rot;
         pos_prev = pos;
     }

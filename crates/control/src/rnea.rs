@@ -1,5 +1,7 @@
-//! Inverse dynamics by the recursive Newton-Euler algorithm (Luh, Walker and Paul), in body
-//! frames: tau = H(q) ddq + C(q, dq) dq + g(q) (+ armature ddq). Friction D dq is not part of it.
+//! Inverse dynamics by the recursive Newton-Euler algorithm (Luh, Walker and Paul), with every
+//! quantity in the world frame (so that the kinematics pass's world axes, centres of mass and
+//! inertias serve it and the CRBA alike): tau = H(q) ddq + C(q, dq) dq + g(q) (+ armature ddq).
+//! Friction D dq is not part of it.
 
 use nalgebra::Vector3;
 
@@ -19,17 +21,17 @@ impl Model {
         self.check_len("q", q.len())?;
         self.check_len("dq", dq.len())?;
         self.check_len("ddq", ddq.len())?;
-        crate::kinematics::local_kinematics_unchecked(data, q);
-        rnea_unchecked(data, dq, ddq, true);
+        crate::kinematics::forward_kinematics_unchecked(data, q);
+        rnea_unchecked(data, dq, Some(ddq), true);
         Ok(data.tau.as_slice())
     }
 
     /// The gravity torques g(q); the result is `data.g`.
     pub fn gravity<'d>(&self, data: &'d mut Data, q: &[f64]) -> Result<&'d [f64], ModelError> {
         self.check_len("q", q.len())?;
-        crate::kinematics::local_kinematics_unchecked(data, q);
+        crate::kinematics::forward_kinematics_unchecked(data, q);
         let zeros = std::mem::take(&mut data.zeros);
-        rnea_unchecked(data, zeros.as_slice(), zeros.as_slice(), true);
+        rnea_unchecked(data, zeros.as_slice(), None, true);
         data.zeros = zeros;
         data.g.copy_from(&data.tau);
         Ok(data.g.as_slice())
@@ -44,56 +46,56 @@ impl Model {
     ) -> Result<&'d [f64], ModelError> {
         self.check_len("q", q.len())?;
         self.check_len("dq", dq.len())?;
-        crate::kinematics::local_kinematics_unchecked(data, q);
-        let zeros = std::mem::take(&mut data.zeros);
-        rnea_unchecked(data, dq, zeros.as_slice(), true);
-        data.zeros = zeros;
+        crate::kinematics::forward_kinematics_unchecked(data, q);
+        rnea_unchecked(data, dq, None, true);
         Ok(data.tau.as_slice())
     }
 }
 
-/// RNEA after `local_kinematics_unchecked(data, q)`; writes `data.tau`.
-pub(crate) fn rnea_unchecked(data: &mut Data, dq: &[f64], ddq: &[f64], with_gravity: bool) {
-    let n = data.n;
-    let mut w_prev = Vector3::zeros();
-    let mut dw_prev = Vector3::zeros();
+/// RNEA after `forward_kinematics_unchecked(data, q)`, with `ddq = None` meaning zero;
+/// writes `data.tau`.
+pub(crate) fn rnea_unchecked(data: &mut Data, dq: &[f64], ddq: Option<&[f64]>, with_gravity: bool) {
+    let mut w = Vector3::zeros();
+    let mut dw = Vector3::zeros();
     // A fixed base accelerating upward at g is equivalent to gravity acting on every body.
-    let mut a_prev = if with_gravity {
+    let mut a = if with_gravity {
         -data.gravity
     } else {
         Vector3::zeros()
     };
-    for i in 0..n {
-        let r = &data.parent_from_body_rot[i];
-        let p = data.parent_from_body_pos[i];
-        let axis = data.axis[i];
-        let w_in = r.tr_mul(&w_prev);
-        let w = w_in + axis * dq[i];
-        let dw = r.tr_mul(&dw_prev) + axis * ddq[i] + w_in.cross(&(axis * dq[i]));
-        let a = r.tr_mul(&(a_prev + dw_prev.cross(&p) + w_prev.cross(&w_prev.cross(&p))));
-        let c = data.com[i];
-        let a_com = a + dw.cross(&c) + w.cross(&w.cross(&c));
-        let i_c = data.inertia_com[i];
-        data.force[i] = a_com * data.mass[i];
-        data.moment[i] = i_c * dw + w.cross(&(i_c * w));
-        data.omega[i] = w;
-        data.domega[i] = dw;
-        data.acc[i] = a;
-        w_prev = w;
-        dw_prev = dw;
-        a_prev = a;
+    let mut o_prev = Vector3::zeros();
+    for (i, (b, d)) in data.bodies.iter().zip(data.dynamics.iter_mut()).enumerate() {
+        // Acceleration of this body's origin, a point of the parent body.
+        let lever = b.world_from_body_pos - o_prev;
+        a += dw.cross(&lever) + w.cross(&w.cross(&lever));
+        let wz = b.world_axis * dq[i];
+        dw += w.cross(&wz);
+        if let Some(ddq) = ddq {
+            dw += b.world_axis * ddq[i];
+        }
+        w += wz;
+        let r = b.world_com - b.world_from_body_pos;
+        let a_com = a + dw.cross(&r) + w.cross(&w.cross(&r));
+        let iw = &b.world_inertia_com;
+        d.force = a_com * data.joints[i].mass;
+        d.moment = iw * dw + w.cross(&(iw * w));
+        o_prev = b.world_from_body_pos;
     }
-    let mut f_child = Vector3::zeros();
-    let mut n_child = Vector3::zeros();
-    for i in (0..n).rev() {
-        // f_child, n_child: the wrench the child body exerts... expressed in this body's frame.
-        let f = data.force[i] + f_child;
-        let m = data.moment[i] + data.com[i].cross(&data.force[i]) + n_child;
-        data.tau[i] = data.axis[i].dot(&m) + data.armature[i] * ddq[i];
-        // Express in the parent frame, moments about the parent's origin.
-        let r = data.parent_from_body_rot[i];
-        let p = data.parent_from_body_pos[i];
-        f_child = r * f;
-        n_child = r * m + p.cross(&f_child);
+    // Backward: the wrench each body transmits to its parent, moments about its own origin.
+    let mut f = Vector3::zeros();
+    let mut m = Vector3::zeros();
+    let mut o_child = Vector3::zeros();
+    for i in (0..data.n).rev() {
+        let b = &data.bodies[i];
+        let d = &data.dynamics[i];
+        let o = b.world_from_body_pos;
+        m = d.moment + (b.world_com - o).cross(&d.force) + m + (o_child - o).cross(&f);
+        f += d.force;
+        let armature = match ddq {
+            Some(ddq) => data.joints[i].armature * ddq[i],
+            None => 0.0,
+        };
+        data.tau[i] = b.world_axis.dot(&m) + armature;
+        o_child = o;
     }
 }

@@ -36,14 +36,15 @@ pub enum StudyError {
     Model(#[from] crate::error::ModelError),
 }
 
-/// Builds a fresh plant for a run: (model, largest step) -> plant.
-pub type PlantFactory<'a> = dyn FnMut(&Model, f64) -> Result<Box<dyn Plant>, PlantError> + 'a;
+/// Builds a fresh plant for a run: (model, largest step) -> plant. Shared by the threads of
+/// [`run_all`].
+pub type PlantFactory<'a> = dyn Fn(&Model, f64) -> Result<Box<dyn Plant>, PlantError> + Sync + 'a;
 
 /// Runs one controller of the scenario on a new plant, with an optional control-rate override.
 pub fn run_controller(
     scenario: &Scenario,
     section: &ControllerSection,
-    make_plant: &mut PlantFactory<'_>,
+    make_plant: &PlantFactory<'_>,
     config: &SimulationConfig,
 ) -> Result<SimulationResult, StudyError> {
     let law = section.law().to_string();
@@ -70,6 +71,41 @@ pub fn run_controller(
     .map_err(|source| StudyError::Simulation {
         controller: law,
         source,
+    })
+}
+
+/// Runs every controller of the scenario, each on its own plant and thread (the runs are
+/// independent, and each is deterministic whatever the scheduling). Results in scenario order.
+pub fn run_all(
+    scenario: &Scenario,
+    make_plant: &PlantFactory<'_>,
+    config: &SimulationConfig,
+) -> Result<Vec<SimulationResult>, StudyError> {
+    let sections: Vec<&ControllerSection> = scenario.controllers.iter().collect();
+    run_sections(scenario, &sections, make_plant, config)
+}
+
+/// Runs the given controller sections in parallel, one thread each; results in their order.
+pub fn run_sections(
+    scenario: &Scenario,
+    sections: &[&ControllerSection],
+    make_plant: &PlantFactory<'_>,
+    config: &SimulationConfig,
+) -> Result<Vec<SimulationResult>, StudyError> {
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = sections
+            .iter()
+            .map(|section| {
+                scope.spawn(move || run_controller(scenario, section, make_plant, config))
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| match h.join() {
+                Ok(result) => result,
+                Err(panic) => std::panic::resume_unwind(panic),
+            })
+            .collect()
     })
 }
 
@@ -137,7 +173,7 @@ pub struct RateResult {
 pub fn sampling_study(
     scenario: &Scenario,
     rates_hz: &[f64],
-    make_plant: &mut PlantFactory<'_>,
+    make_plant: &PlantFactory<'_>,
 ) -> Result<Vec<RateResult>, StudyError> {
     let mut out = Vec::new();
     for section in &scenario.controllers {

@@ -52,6 +52,13 @@ fn single_pendulum_matches_closed_form() {
     }
 }
 
+fn com_and_rot(data: &Data) -> (Vec<Vector3<f64>>, Vec<Matrix3<f64>>) {
+    (
+        data.bodies.iter().map(|b| b.world_com).collect(),
+        data.bodies.iter().map(|b| b.world_from_body_rot).collect(),
+    )
+}
+
 /// H from its definition, sum_b m_b Jv^T Jv + Jw^T I_b Jw, with the Jacobians taken by central
 /// differences of the forward kinematics (COM positions and body rotations).
 fn h_from_fk_differences(model: &Model, q: &[f64]) -> DMatrix<f64> {
@@ -60,7 +67,7 @@ fn h_from_fk_differences(model: &Model, q: &[f64]) -> DMatrix<f64> {
     let eps = 1e-6;
     let mut h = DMatrix::zeros(n, n);
     model.forward_kinematics(&mut data, q).unwrap();
-    let rot0: Vec<Matrix3<f64>> = data.world_from_body_rot.clone();
+    let rot0: Vec<Matrix3<f64>> = data.bodies.iter().map(|b| b.world_from_body_rot).collect();
     let mut jv = vec![vec![Vector3::zeros(); n]; n];
     let mut jw = vec![vec![Vector3::zeros(); n]; n];
     for k in 0..n {
@@ -69,9 +76,9 @@ fn h_from_fk_differences(model: &Model, q: &[f64]) -> DMatrix<f64> {
         qp[k] += eps;
         qm[k] -= eps;
         model.forward_kinematics(&mut data, &qp).unwrap();
-        let (cp, rp) = (data.world_com.clone(), data.world_from_body_rot.clone());
+        let (cp, rp) = com_and_rot(&data);
         model.forward_kinematics(&mut data, &qm).unwrap();
-        let (cm, rm) = (data.world_com.clone(), data.world_from_body_rot.clone());
+        let (cm, rm) = com_and_rot(&data);
         for b in 0..n {
             jv[b][k] = (cp[b] - cm[b]) / (2.0 * eps);
             // dR/dq R^T = [w]x.

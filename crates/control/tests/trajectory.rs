@@ -1,0 +1,194 @@
+//! Trajectories' analytic derivatives against finite differences; perturbations; metrics.
+
+use control::metrics::MetricsAccumulator;
+use control::perturbation::{Perturbation, PerturbationTerm};
+use control::trajectory::{Reference, Trajectory};
+
+fn paper_trajectory() -> Trajectory {
+    let a1 = [0.20, 0.15, 0.10, 0.08, 0.05, 0.03];
+    let p1 = [0.0, 0.5, 1.0, 1.5, 2.0, 2.5];
+    Trajectory::SumOfSines {
+        offset: vec![0.0, 0.3, 0.6],
+        omega: vec![0.5, 0.9, 1.4, 2.1, 3.0, 4.2],
+        amplitude: [1.0, 0.8, 0.9]
+            .iter()
+            .map(|f| a1.iter().map(|a| a * f).collect())
+            .collect(),
+        phase: [0.0, 0.3, 0.6]
+            .iter()
+            .map(|d| p1.iter().map(|p| p + d).collect())
+            .collect(),
+    }
+}
+
+fn check_derivatives(traj: &Trajectory, times: &[f64]) {
+    let n = traj.dof();
+    let (mut r, mut rp, mut rm) = (
+        Reference::zeros(n),
+        Reference::zeros(n),
+        Reference::zeros(n),
+    );
+    let h = 1e-5;
+    for &t in times {
+        traj.sample(t, &mut r);
+        traj.sample(t + h, &mut rp);
+        traj.sample(t - h, &mut rm);
+        for i in 0..n {
+            let dq = (rp.q[i] - rm.q[i]) / (2.0 * h);
+            let ddq = (rp.dq[i] - rm.dq[i]) / (2.0 * h);
+            assert!(
+                (dq - r.dq[i]).abs() < 1e-8,
+                "t = {t}: dq {dq} vs {}",
+                r.dq[i]
+            );
+            assert!(
+                (ddq - r.ddq[i]).abs() < 1e-7,
+                "t = {t}: ddq {ddq} vs {}",
+                r.ddq[i]
+            );
+        }
+    }
+}
+
+#[test]
+fn sum_of_sines_derivatives_match_finite_differences() {
+    let traj = paper_trajectory();
+    assert_eq!(traj.validate().unwrap(), 3);
+    check_derivatives(&traj, &[0.0, 0.37, 1.0, 2.5, 7.77, 9.99]);
+    // The spec's initial reference: q_d(0) = qbar + sum A sin(phi).
+    let mut r = Reference::zeros(3);
+    traj.sample(0.0, &mut r);
+    let expected: f64 = [0.0, 0.5, 1.0, 1.5, 2.0, 2.5]
+        .iter()
+        .zip([0.20, 0.15, 0.10, 0.08, 0.05, 0.03])
+        .map(|(p, a)| a * f64::sin(*p))
+        .sum();
+    assert!((r.q[0] - expected).abs() < 1e-15);
+}
+
+#[test]
+fn quintic_derivatives_and_endpoints() {
+    let traj = Trajectory::Quintic {
+        start: vec![0.0, 1.0],
+        goal: vec![1.0, -1.0],
+        t0: 0.5,
+        duration: 2.0,
+    };
+    check_derivatives(&traj, &[0.7, 1.0, 1.5, 2.2]);
+    let mut r = Reference::zeros(2);
+    traj.sample(2.5, &mut r);
+    assert_eq!(r.q, vec![1.0, -1.0]);
+    assert_eq!(r.dq, vec![0.0, 0.0]);
+    traj.sample(0.0, &mut r);
+    assert_eq!(r.q, vec![0.0, 1.0]);
+    assert!(
+        Trajectory::Quintic {
+            start: vec![0.0],
+            goal: vec![1.0],
+            t0: 0.0,
+            duration: 0.0
+        }
+        .validate()
+        .is_err()
+    );
+}
+
+#[test]
+fn limits_are_checked_against_the_urdf() {
+    let model = control::Model::from_urdf_file(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../assets/crs_a465/crs_a465.urdf"
+    ))
+    .unwrap();
+    // The paper's trajectory is inside the ratings.
+    assert!(
+        paper_trajectory()
+            .check_limits(&model, 0.0, 10.0, true)
+            .unwrap()
+            .is_empty()
+    );
+    // A fast move is not: 1 rad in 0.2 s peaks at 9.4 rad/s > pi rad/s.
+    let fast = Trajectory::Quintic {
+        start: vec![0.0; 3],
+        goal: vec![1.0, 0.0, 0.0],
+        t0: 0.0,
+        duration: 0.2,
+    };
+    let warnings = fast.check_limits(&model, 0.0, 1.0, false).unwrap();
+    assert!(
+        warnings.iter().any(|w| w.to_string().contains("speed")),
+        "{warnings:?}"
+    );
+    let err = fast.check_limits(&model, 0.0, 1.0, true).unwrap_err();
+    assert!(err.to_string().contains("waist"), "{err}");
+}
+
+#[test]
+fn perturbation_switches_on_and_is_bounded() {
+    let p = Perturbation {
+        terms: vec![PerturbationTerm::Sinusoid {
+            start: 2.0,
+            amplitude: vec![2.0, 1.5, 1.0],
+            omega: vec![2.0, 3.0, 4.0],
+            phase: vec![0.0, 1.0, 2.0],
+        }],
+    };
+    p.validate(3).unwrap();
+    let mut out = [0.0; 3];
+    p.sample(1.999, &mut out);
+    assert_eq!(out, [0.0; 3]);
+    p.sample(2.5, &mut out);
+    assert!((out[1] - 1.5 * (3.0f64 * 2.5 + 1.0).sin()).abs() < 1e-15);
+    assert!((p.bound() - (4.0f64 + 2.25 + 1.0).sqrt()).abs() < 1e-12);
+    // Noise: bounded, reproducible, and not constant.
+    let noise = Perturbation {
+        terms: vec![PerturbationTerm::Noise {
+            start: 0.0,
+            amplitude: vec![0.5; 3],
+            hold: 1e-3,
+            seed: 7,
+        }],
+    };
+    let mut a = [0.0; 3];
+    let mut b = [0.0; 3];
+    let mut distinct = std::collections::BTreeSet::new();
+    for k in 0..1000 {
+        let t = k as f64 * 1e-3 + 1e-4;
+        noise.sample(t, &mut a);
+        noise.sample(t, &mut b);
+        assert_eq!(a, b);
+        assert!(a.iter().all(|v| v.abs() <= 0.5));
+        distinct.insert(a[0].to_bits());
+    }
+    assert!(distinct.len() > 900);
+    assert!(
+        Perturbation {
+            terms: vec![PerturbationTerm::Step {
+                start: 0.0,
+                value: vec![1.0; 2]
+            }]
+        }
+        .validate(3)
+        .is_err()
+    );
+}
+
+#[test]
+fn metrics_of_known_signals() {
+    // e = A sin(w t) sampled over whole periods: RMSE = A / sqrt(2); tau = 0 then 1 (one jump).
+    let mut m = MetricsAccumulator::new(1, 0.5, 0.1);
+    let (a, w, dt) = (0.01, std::f64::consts::TAU, 1e-4);
+    for k in 0..10_000 {
+        let t = k as f64 * dt;
+        let tau = if t < 0.5 { 0.0 } else { 1.0 };
+        let s = if t < 0.3 { 1.0 } else { 0.01 };
+        m.add(t, &[a * (w * t).sin()], &[s], &[tau]);
+    }
+    let r = m.finish(1.0);
+    assert!((r.rmse_deg[0] - (a / 2f64.sqrt()).to_degrees()).abs() < 1e-9);
+    assert!((r.torque_tv_per_s[0] - 1.0).abs() < 1e-12);
+    assert!((r.rms_tau[0] - 0.5f64.sqrt()).abs() < 1e-3);
+    assert_eq!(r.max_abs_tau[0], 1.0);
+    assert!((r.reach_time_s.unwrap() - 0.3).abs() < 1e-9);
+    assert!((r.max_abs_e_after_deg[0] - a.to_degrees()).abs() < 1e-6);
+}
