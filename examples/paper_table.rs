@@ -23,6 +23,9 @@ struct Args {
     /// The plant: the analytic model (RK4) or the rapier multibody.
     #[arg(long, value_enum, default_value_t = PlantKind::Analytic)]
     plant: PlantKind,
+    /// Override the scenario's step for the chosen plant, s (RK4 step, or rapier step).
+    #[arg(long, value_name = "SECONDS")]
+    plant_step: Option<f64>,
     /// Print only one JSON object.
     #[arg(long)]
     json: bool,
@@ -38,9 +41,21 @@ const RATES_HZ: [f64; 6] = [1e3, 2e3, 5e3, 10e3, 20e3, 50e3];
 
 fn main() -> Result<()> {
     let args = Args::parse();
-    let scenario = Scenario::load(&args.scenario)?;
+    let mut scenario = Scenario::load(&args.scenario)?;
+    if let Some(step) = args.plant_step {
+        if !(step.is_finite() && step > 0.0 && step <= scenario.config.control_period) {
+            anyhow::bail!(
+                "--plant-step {step}: expected a value > 0 and at most the control period ({} s)",
+                scenario.config.control_period
+            );
+        }
+        match args.plant {
+            PlantKind::Analytic => scenario.plant_step = step,
+            PlantKind::Rapier => scenario.rapier_step = step,
+        }
+    }
     let plant_kind = args.plant;
-    let make_plant = move |model: &control::Model, step: f64| plant_kind.build(model, step);
+    let make_plant = move |s: &Scenario, period: f64| plant_kind.build_for(s, period);
     let study_start = std::time::Instant::now();
     let results = study::run_all(&scenario, &make_plant, &scenario.config)?;
     let study_wall_s = study_start.elapsed().as_secs_f64();
@@ -84,7 +99,7 @@ fn main() -> Result<()> {
     } else {
         print_report(
             &scenario,
-            args.plant.name(),
+            args.plant,
             &results,
             theorem.as_ref(),
             rates.as_deref(),
@@ -95,7 +110,7 @@ fn main() -> Result<()> {
 
 fn print_report(
     scenario: &Scenario,
-    plant: &str,
+    plant: PlantKind,
     results: &[SimulationResult],
     theorem: Option<&TheoremReport>,
     rates: Option<&[RateResult]>,
@@ -109,7 +124,7 @@ fn print_report(
         "  {} s, control {} kHz, plant step {} us, saturation {}",
         scenario.config.duration,
         1e-3 / scenario.config.control_period,
-        scenario.plant_step * 1e6,
+        plant.step(scenario) * 1e6,
         if scenario.config.saturation.is_some() {
             "on"
         } else {

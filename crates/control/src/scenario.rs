@@ -137,8 +137,10 @@ pub struct SimulationSection {
     pub duration: f64,
     /// Control sampling rate, Hz.
     pub control_rate: f64,
-    /// Largest integration step of the plant, s (RK4 step of the analytic plant; rapier step).
+    /// Largest integration step of the analytic plant's RK4, s.
     pub plant_step: f64,
+    /// Largest step of the rapier plant, s (default: `plant_step`).
+    pub rapier_step: Option<f64>,
     /// Clamp the torque at the URDF's rated effort.
     #[serde(default)]
     pub saturation: bool,
@@ -337,8 +339,10 @@ pub struct Scenario {
     pub q0: Vec<f64>,
     pub dq0: Vec<f64>,
     pub config: SimulationConfig,
-    /// The plant's largest integration step, s.
+    /// The analytic plant's largest RK4 step, s.
     pub plant_step: f64,
+    /// The rapier plant's largest step, s.
+    pub rapier_step: f64,
     pub controllers: Vec<ControllerSection>,
     /// Where the trajectory leaves the URDF's ratings (when not strict).
     pub warnings: Vec<String>,
@@ -504,6 +508,15 @@ impl Scenario {
         positive("simulation.duration", sim.duration, "s")?;
         positive("simulation.control_rate", sim.control_rate, "Hz")?;
         positive("simulation.plant_step", sim.plant_step, "s")?;
+        let rapier_step = sim.rapier_step.unwrap_or(sim.plant_step);
+        positive("simulation.rapier_step", rapier_step, "s")?;
+        if rapier_step > 1.0 / sim.control_rate {
+            return Err(invalid(
+                "simulation.rapier_step",
+                rapier_step.to_string(),
+                format!("at most the control period ({} s)", 1.0 / sim.control_rate),
+            ));
+        }
         positive("simulation.record_rate", sim.record_rate, "Hz")?;
         positive("simulation.max_speed", sim.max_speed, "rad/s")?;
         positive("simulation.reach_band", sim.reach_band, "")?;
@@ -650,6 +663,7 @@ impl Scenario {
             dq0,
             config,
             plant_step: sim.plant_step,
+            rapier_step,
             controllers: file.controllers,
             warnings,
         })

@@ -1,7 +1,6 @@
 //! The paper's study on a scenario: every controller of the scenario on a plant, the metrics,
 //! Theorem 3.1's figures, and the sampling-rate study.
 
-use crate::model::Model;
 use crate::plant::{Plant, PlantError};
 use crate::properties::{BoundsSearch, ModelBounds};
 use crate::scenario::{ControllerSection, Scenario};
@@ -36,9 +35,10 @@ pub enum StudyError {
     Model(#[from] crate::error::ModelError),
 }
 
-/// Builds a fresh plant for a run: (model, largest step) -> plant. Shared by the threads of
-/// [`run_all`].
-pub type PlantFactory<'a> = dyn Fn(&Model, f64) -> Result<Box<dyn Plant>, PlantError> + Sync + 'a;
+/// Builds a fresh plant for a run of the scenario at a control period (s); the factory picks
+/// the plant's step (at most the period). Shared by the threads of [`run_all`].
+pub type PlantFactory<'a> =
+    dyn Fn(&Scenario, f64) -> Result<Box<dyn Plant>, PlantError> + Sync + 'a;
 
 /// Runs one controller of the scenario on a new plant, with an optional control-rate override.
 pub fn run_controller(
@@ -55,10 +55,7 @@ pub fn run_controller(
                 controller: law.clone(),
                 source,
             })?;
-    let mut plant = make_plant(
-        &scenario.model,
-        scenario.plant_step.min(config.control_period),
-    )?;
+    let mut plant = make_plant(scenario, config.control_period)?;
     simulate(
         plant.as_mut(),
         controller.as_mut(),

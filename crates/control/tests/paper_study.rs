@@ -5,7 +5,7 @@
 use control::scenario::Scenario;
 use control::simulation::{SimulationError, simulate};
 use control::study::{self, StudyError};
-use control::{AnalyticPlant, Model, Plant, PlantError};
+use control::{AnalyticPlant, Plant, PlantError};
 
 fn paper() -> Scenario {
     Scenario::load(concat!(
@@ -15,8 +15,11 @@ fn paper() -> Scenario {
     .unwrap()
 }
 
-fn analytic(model: &Model, step: f64) -> Result<Box<dyn Plant>, PlantError> {
-    Ok(Box::new(AnalyticPlant::new(model.clone(), step)?))
+fn analytic(scenario: &Scenario, period: f64) -> Result<Box<dyn Plant>, PlantError> {
+    Ok(Box::new(AnalyticPlant::new(
+        scenario.model.clone(),
+        scenario.plant_step.min(period),
+    )?))
 }
 
 #[test]

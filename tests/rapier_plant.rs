@@ -1,0 +1,173 @@
+//! The rapier multibody plant against the core's analytic model of the same URDF.
+
+use control::{AnalyticPlant, Data, Model, Plant};
+use plant::RapierPlant;
+
+fn crs_a465() -> Model {
+    Model::from_urdf_file(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/assets/crs_a465/crs_a465.urdf"
+    ))
+    .unwrap()
+}
+
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn vector(&mut self, n: usize, lo: f64, hi: f64) -> Vec<f64> {
+        (0..n).map(|_| lo + (hi - lo) * self.next()).collect()
+    }
+}
+
+#[test]
+fn mass_matrix_equals_crba() {
+    let model = crs_a465();
+    let mut data = Data::new(&model);
+    let mut plant = RapierPlant::new(&model, 1e-6).unwrap();
+    let mut rng = Rng(11);
+    for _ in 0..20 {
+        let q = rng.vector(3, -2.0, 2.0);
+        let dq = rng.vector(3, -1.0, 1.0);
+        plant.set_state(0.0, &q, &dq).unwrap();
+        plant.step(&[0.0; 3], &[0.0; 3], 1e-6).unwrap();
+        let q_at = plant.q_at_last_step().to_vec();
+        for i in 0..3 {
+            assert!(
+                (q_at[i] - q[i]).abs() < 1e-15,
+                "set_state did not take: {q_at:?} vs {q:?}"
+            );
+        }
+        let m = plant.mass_matrix().unwrap();
+        let h = model.crba(&mut data, &q).unwrap();
+        let scale = h.norm();
+        let err = (&m - h).norm() / scale;
+        assert!(err < 1e-9, "relative error {err:e}\nrapier {m}\ncrba {h}");
+    }
+}
+
+#[test]
+fn one_step_acceleration_tends_to_forward_dynamics() {
+    let model = crs_a465();
+    let mut data = Data::new(&model);
+    let q = [0.3, 0.5, -0.7];
+    let dq = [0.8, -0.6, 1.1];
+    let tau = [2.0, -5.0, 1.5];
+    let expected = model
+        .forward_dynamics(&mut data, &q, &dq, &tau)
+        .unwrap()
+        .to_vec();
+    let mut errors = Vec::new();
+    for dt in [1e-3, 1e-4, 1e-5, 1e-6] {
+        let mut plant = RapierPlant::new(&model, dt).unwrap();
+        plant.set_state(0.0, &q, &dq).unwrap();
+        plant.step(&tau, &[0.0; 3], dt).unwrap();
+        let acc: Vec<f64> = (0..3).map(|i| (plant.dq()[i] - dq[i]) / dt).collect();
+        let err = (0..3)
+            .map(|i| (acc[i] - expected[i]).powi(2))
+            .sum::<f64>()
+            .sqrt()
+            / expected.iter().map(|a| a * a).sum::<f64>().sqrt();
+        errors.push(err);
+    }
+    eprintln!("relative acceleration errors at dt = 1e-3..1e-6: {errors:?}");
+    for w in errors.windows(2) {
+        assert!(w[1] < w[0] * 0.5, "not converging: {errors:?}");
+    }
+    assert!(errors[3] < 1e-4, "{errors:?}");
+}
+
+/// Max |q_rapier - q_rk4| over a 1 s free swing from rest (tau = 0), rapier at `step`.
+fn free_swing_error(model: &Model, step: f64) -> f64 {
+    let q0 = [0.2, 0.6, -0.4];
+    let mut rapier = RapierPlant::new(model, step).unwrap();
+    let mut rk4 = AnalyticPlant::new(model.clone(), 25e-6).unwrap();
+    rapier.set_state(0.0, &q0, &[0.0; 3]).unwrap();
+    rk4.set_state(0.0, &q0, &[0.0; 3]).unwrap();
+    let mut worst: f64 = 0.0;
+    for _ in 0..1000 {
+        rapier.step(&[0.0; 3], &[0.0; 3], 1e-3).unwrap();
+        rk4.step(&[0.0; 3], &[0.0; 3], 1e-3).unwrap();
+        for i in 0..3 {
+            worst = worst.max((rapier.q()[i] - rk4.q()[i]).abs());
+        }
+    }
+    // The arm really swings: the shoulder falls through several radians.
+    assert!((rk4.q()[1] - q0[1]).abs() > 1.0);
+    worst
+}
+
+#[test]
+fn free_swing_agrees_with_rk4() {
+    // rapier integrates to first order: its error against RK4 (whose own error at 25 us is
+    // below 1e-10 rad here) is proportional to its step. Tolerance: 2e-4 rad at 50 us, 1e-4 rad
+    // at 25 us (measured 1.6e-4 and 8e-5), and halving the step must about halve the error.
+    let model = crs_a465();
+    let e50 = free_swing_error(&model, 50e-6);
+    let e25 = free_swing_error(&model, 25e-6);
+    eprintln!(
+        "free swing, 1 s: max |q_rapier - q_rk4| = {e50:e} rad at 50 us, {e25:e} rad at 25 us"
+    );
+    assert!(e50 < 2e-4 && e25 < 1e-4, "{e50} {e25}");
+    let ratio = e50 / e25;
+    assert!(
+        ratio > 1.7 && ratio < 2.3,
+        "first-order convergence expected, ratio {ratio}"
+    );
+}
+
+#[test]
+fn paper_scenario_rmse_agrees_with_the_analytic_plant() {
+    use control::scenario::Scenario;
+    use control::study;
+    use plant::PlantKind;
+    let scenario = Scenario::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/assets/scenarios/paper.toml"
+    ))
+    .unwrap();
+    let run = |kind: PlantKind| {
+        let factory = move |s: &Scenario, period: f64| kind.build_for(s, period);
+        study::run_all(&scenario, &factory, &scenario.config).unwrap()
+    };
+    let analytic = run(PlantKind::Analytic);
+    let rapier = run(PlantKind::Rapier);
+    for (a, r) in analytic.iter().zip(&rapier) {
+        assert_eq!(a.controller, r.controller);
+        for i in 0..3 {
+            let rel = (r.metrics.rmse_deg[i] - a.metrics.rmse_deg[i]).abs() / a.metrics.rmse_deg[i];
+            eprintln!(
+                "{} joint {i}: RMSE analytic {:.5} rapier {:.5} ({:.3} %)",
+                a.controller,
+                a.metrics.rmse_deg[i],
+                r.metrics.rmse_deg[i],
+                100.0 * rel
+            );
+            assert!(rel < 0.01, "{} joint {i}: {rel}", a.controller);
+        }
+    }
+}
+
+#[test]
+fn unrepresentable_urdfs_are_clear_errors() {
+    let urdf = r#"<robot name="m"><link name="base"/>
+      <joint name="j" type="revolute"><parent link="base"/><child link="a"/><axis xyz="0 0 1"/>
+        <limit lower="-1" upper="1" velocity="1" effort="1"/></joint>
+      <link name="a"><inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>
+        <collision><geometry><mesh filename="package://arm/a.stl"/></geometry></collision></link></robot>"#;
+    let model = Model::from_urdf_str(urdf).unwrap();
+    let e = RapierPlant::new(&model, 1e-4)
+        .err()
+        .expect("a mesh collider is refused");
+    let msg = e.to_string();
+    assert!(msg.contains("`a`") && msg.contains("mesh"), "{msg}");
+    let e = RapierPlant::new(&crs_a465(), 0.0)
+        .err()
+        .expect("a zero step is refused");
+    assert!(e.to_string().contains("step"));
+}
