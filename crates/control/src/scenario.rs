@@ -210,7 +210,72 @@ pub enum ControllerSection {
     },
 }
 
+/// Every law this crate implements, by its command-line name.
+pub const KNOWN_LAWS: [&str; 5] = [
+    "proposed",
+    "sfssmc",
+    "pd_gravity",
+    "computed_torque",
+    "slotine_li",
+];
+
 impl ControllerSection {
+    /// Default gains for a law that a scenario does not configure: the paper's for `proposed`
+    /// and `sfssmc`; for the baselines, gains chosen for the CRS A465 (this project's choice):
+    /// PD + gravity Kp = 400 N m/rad, Kd = 40 N m s/rad; computed torque Kp = 100 1/s^2,
+    /// Kd = 20 1/s (critically damped at 10 rad/s); Slotine-Li Lambda = 10 1/s, K = 20 N m,
+    /// boundary layer 0.1 rad/s. `None` for an unknown law.
+    pub fn default_for(law: &str) -> Option<Self> {
+        let g = Gain::Scalar;
+        Some(match law {
+            "proposed" => {
+                let p = ProposedGains::paper();
+                ControllerSection::Proposed {
+                    lambda: Gain::PerJoint(p.lambda),
+                    kv: Gain::PerJoint(p.kv),
+                    kp: Gain::PerJoint(p.kp),
+                    lambda_s: Gain::PerJoint(p.lambda_s),
+                    mu_s: Gain::PerJoint(p.mu_s),
+                }
+            }
+            "sfssmc" => {
+                let p = SfssmcGains::paper();
+                ControllerSection::Sfssmc {
+                    delta: p.delta,
+                    gamma1: p.gamma1,
+                    gamma2: p.gamma2,
+                    alpha: p.alpha,
+                    r: p.r,
+                    beta: p.beta,
+                    c1: Gain::PerJoint(p.c1),
+                    c2: Gain::PerJoint(p.c2),
+                    k1: Gain::PerJoint(p.k1),
+                    k2: Gain::PerJoint(p.k2),
+                    nu1: p.nu1,
+                    nu2: p.nu2,
+                    a0: p.a0,
+                    a1: p.a1,
+                }
+            }
+            "pd_gravity" => ControllerSection::PdGravity {
+                kp: g(400.0),
+                kd: g(40.0),
+                lambda: g(10.0),
+            },
+            "computed_torque" => ControllerSection::ComputedTorque {
+                kp: g(100.0),
+                kd: g(20.0),
+                lambda: g(10.0),
+            },
+            "slotine_li" => ControllerSection::SlotineLi {
+                lambda: g(10.0),
+                k: g(20.0),
+                phi: g(0.1),
+            },
+            _ => return None,
+        })
+    }
+
     /// The law's name, as used on the command line.
     pub fn law(&self) -> &'static str {
         match self {

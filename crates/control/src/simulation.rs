@@ -197,14 +197,22 @@ impl SimulationConfig {
     }
 }
 
+/// A run that may have stopped early: what was recorded up to the stop, and how it ended.
+#[derive(Debug)]
+pub struct Run {
+    pub controller: String,
+    pub sliding_symbol: &'static str,
+    pub plant: String,
+    pub recording: Recording,
+    pub events: Vec<Event>,
+    pub wall_s: f64,
+    /// The metrics of a completed run, or why it stopped (divergence, overflow, ...).
+    pub outcome: Result<Metrics, SimulationError>,
+}
+
 /// Runs `controller` on `plant` from the initial state (`q0`, `dq0`) at `config.t0`, tracking
-/// `trajectory` under `perturbation`.
-///
-/// Each control period: sample the reference at t_k, measure (with optional noise), compute
-/// tau_k, saturate (optional), and let the plant integrate over the period with tau_k and
-/// tau_p(t_k) held. The metrics are taken at every sample; the recording at every
-/// `record_every`-th. A non-finite state, a speed beyond `max_speed`, or a non-finite torque ends
-/// the run with an error that says when and in what state.
+/// `trajectory` under `perturbation`. See [`simulate_run`]; a run that stops early is an
+/// error here.
 #[allow(clippy::too_many_arguments)]
 pub fn simulate(
     plant: &mut dyn Plant,
@@ -215,6 +223,38 @@ pub fn simulate(
     dq0: &[f64],
     config: &SimulationConfig,
 ) -> Result<SimulationResult, SimulationError> {
+    let run = simulate_run(plant, controller, trajectory, perturbation, q0, dq0, config)?;
+    let metrics = run.outcome?;
+    Ok(SimulationResult {
+        controller: run.controller,
+        sliding_symbol: run.sliding_symbol,
+        plant: run.plant,
+        recording: run.recording,
+        metrics,
+        events: run.events,
+        wall_s: run.wall_s,
+    })
+}
+
+/// Runs `controller` on `plant` from the initial state (`q0`, `dq0`) at `config.t0`, tracking
+/// `trajectory` under `perturbation`, keeping what was recorded when the run stops early.
+///
+/// Each control period: sample the reference at t_k, measure (with optional noise), compute
+/// tau_k, saturate (optional), and let the plant integrate over the period with tau_k and
+/// tau_p(t_k) held. The metrics are taken at every sample; the recording at every
+/// `record_every`-th. A non-finite state, a speed beyond `max_speed`, or a non-finite torque ends
+/// the run with an error that says when and in what state.
+/// Bad settings, mismatched dimensions or a bad initial state are errors before the run starts.
+#[allow(clippy::too_many_arguments)]
+pub fn simulate_run(
+    plant: &mut dyn Plant,
+    controller: &mut dyn Controller,
+    trajectory: &Trajectory,
+    perturbation: &Perturbation,
+    q0: &[f64],
+    dq0: &[f64],
+    config: &SimulationConfig,
+) -> Result<Run, SimulationError> {
     config.validate()?;
     let n = plant.dof();
     if controller.dof() != n || trajectory.dof() != n {
@@ -247,69 +287,84 @@ pub fn simulate(
     let mut dq_meas = vec![0.0; n];
     let mut e = vec![0.0; n];
     let mut saturated_once = vec![false; n];
-    for k in 0..steps {
-        let t = config.t0 + k as f64 * config.control_period;
-        let (q, dq) = (plant.q(), plant.dq());
-        if let Some(i) = (0..n).find(|&i| !(dq[i].abs() <= config.max_speed) || !q[i].is_finite()) {
-            return Err(SimulationError::Diverged {
-                t,
-                reason: format!(
-                    "joint {i} speed {:.3e} rad/s exceeds the bound {} rad/s",
-                    dq[i], config.max_speed
-                ),
-                q: q.to_vec(),
-                dq: dq.to_vec(),
-            });
-        }
-        trajectory.sample(t, &mut reference);
-        q_meas.copy_from_slice(q);
-        dq_meas.copy_from_slice(dq);
-        if let Some(noise_cfg) = &config.measurement_noise {
-            for i in 0..n {
-                q_meas[i] += noise_cfg.q * noise(noise_cfg.seed, k as u64, 2 * i as u64);
-                dq_meas[i] += noise_cfg.dq * noise(noise_cfg.seed, k as u64, 2 * i as u64 + 1);
+    let mut run_loop = || -> Result<(), SimulationError> {
+        for k in 0..steps {
+            let t = config.t0 + k as f64 * config.control_period;
+            let (q, dq) = (plant.q(), plant.dq());
+            if let Some(i) =
+                (0..n).find(|&i| !(dq[i].abs() <= config.max_speed) || !q[i].is_finite())
+            {
+                return Err(SimulationError::Diverged {
+                    t,
+                    reason: format!(
+                        "joint {i} speed {:.3e} rad/s exceeds the bound {} rad/s",
+                        dq[i], config.max_speed
+                    ),
+                    q: q.to_vec(),
+                    dq: dq.to_vec(),
+                });
             }
-        }
-        controller.compute(t, &q_meas, &dq_meas, &reference, &mut tau)?;
-        if let Some(limit) = &config.saturation {
-            for i in 0..n {
-                if tau[i].abs() > limit[i] {
-                    tau[i] = tau[i].clamp(-limit[i], limit[i]);
-                    if !saturated_once[i] {
-                        saturated_once[i] = true;
-                        events.push(Event {
-                            t,
-                            message: format!("joint {i} torque saturated at +-{} N m", limit[i]),
-                        });
+            trajectory.sample(t, &mut reference);
+            q_meas.copy_from_slice(q);
+            dq_meas.copy_from_slice(dq);
+            if let Some(noise_cfg) = &config.measurement_noise {
+                for i in 0..n {
+                    q_meas[i] += noise_cfg.q * noise(noise_cfg.seed, k as u64, 2 * i as u64);
+                    dq_meas[i] += noise_cfg.dq * noise(noise_cfg.seed, k as u64, 2 * i as u64 + 1);
+                }
+            }
+            controller.compute(t, &q_meas, &dq_meas, &reference, &mut tau)?;
+            if let Some(limit) = &config.saturation {
+                for i in 0..n {
+                    if tau[i].abs() > limit[i] {
+                        tau[i] = tau[i].clamp(-limit[i], limit[i]);
+                        if !saturated_once[i] {
+                            saturated_once[i] = true;
+                            events.push(Event {
+                                t,
+                                message: format!(
+                                    "joint {i} torque saturated at +-{} N m",
+                                    limit[i]
+                                ),
+                            });
+                        }
                     }
                 }
             }
+            perturbation.sample(t, &mut tau_p);
+            let (q, dq) = (plant.q(), plant.dq());
+            for i in 0..n {
+                e[i] = q[i] - reference.q[i];
+            }
+            let s = controller.sliding();
+            metrics.add(t, &e, s, &tau);
+            if k % config.record_every == 0 {
+                recording.t.push(t);
+                recording.q.extend_from_slice(q);
+                recording.dq.extend_from_slice(dq);
+                recording.q_d.extend_from_slice(&reference.q);
+                recording.dq_d.extend_from_slice(&reference.dq);
+                recording.e.extend_from_slice(&e);
+                recording
+                    .de
+                    .extend(dq.iter().zip(&reference.dq).map(|(a, b)| a - b));
+                recording.s.extend_from_slice(s);
+                recording.tau.extend_from_slice(&tau);
+                recording.tau_p.extend_from_slice(&tau_p);
+            }
+            plant.step(&tau, &tau_p, config.control_period)?;
         }
-        perturbation.sample(t, &mut tau_p);
-        let (q, dq) = (plant.q(), plant.dq());
-        for i in 0..n {
-            e[i] = q[i] - reference.q[i];
-        }
-        let s = controller.sliding();
-        metrics.add(t, &e, s, &tau);
-        if k % config.record_every == 0 {
-            recording.t.push(t);
-            recording.q.extend_from_slice(q);
-            recording.dq.extend_from_slice(dq);
-            recording.q_d.extend_from_slice(&reference.q);
-            recording.dq_d.extend_from_slice(&reference.dq);
-            recording.e.extend_from_slice(&e);
-            recording
-                .de
-                .extend(dq.iter().zip(&reference.dq).map(|(a, b)| a - b));
-            recording.s.extend_from_slice(s);
-            recording.tau.extend_from_slice(&tau);
-            recording.tau_p.extend_from_slice(&tau_p);
-        }
-        plant.step(&tau, &tau_p, config.control_period)?;
-    }
+        Ok(())
+    };
+    let stopped = run_loop().err();
     let metrics = metrics.finish(config.duration);
-    if let Some(t) = metrics.reach_time_s {
+    if let Some(stop) = &stopped {
+        events.push(Event {
+            t: stop.diverged_at().unwrap_or(f64::NAN),
+            message: format!("run stopped: {stop}"),
+        });
+    }
+    if let (None, Some(t)) = (&stopped, metrics.reach_time_s) {
         events.push(Event {
             t,
             message: format!(
@@ -320,13 +375,16 @@ pub fn simulate(
         });
     }
     events.sort_by(|a, b| a.t.total_cmp(&b.t));
-    Ok(SimulationResult {
+    Ok(Run {
         controller: controller.name().to_string(),
         sliding_symbol: controller.sliding_symbol(),
         plant: plant.name().to_string(),
         recording,
-        metrics,
         events,
         wall_s: start.elapsed().as_secs_f64(),
+        outcome: match stopped {
+            None => Ok(metrics),
+            Some(e) => Err(e),
+        },
     })
 }

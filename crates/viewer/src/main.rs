@@ -1,1 +1,177 @@
-fn main() {}
+//! `viewer`: runs a scenario's controllers and shows them in Rerun, live or as a recording.
+
+mod args;
+mod blueprint;
+mod log_scene;
+mod log_series;
+mod output;
+mod palette;
+mod simulate;
+
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+use anyhow::{Context, Result, bail};
+use clap::Parser;
+use control::scenario::Scenario;
+use control::simulation::Run;
+use control::study;
+
+use crate::args::Args;
+use crate::output::Target;
+
+fn main() -> Result<()> {
+    let args = Args::parse();
+    let mut scenario = Scenario::load(&args.scenario)?;
+    apply_overrides(&mut scenario, &args)?;
+    let sections = simulate::choose_controllers(&scenario, &args.controllers)?;
+    for w in &scenario.warnings {
+        eprintln!("warning: {w}");
+    }
+    let start = Instant::now();
+    let runs = simulate::run_all(&scenario, &sections, args.plant)?;
+    let sim_wall = start.elapsed().as_secs_f64();
+    for run in &runs {
+        match &run.outcome {
+            Ok(m) => eprintln!(
+                "{} on {}: RMSE [{}] deg, {:.3} s wall",
+                run.controller,
+                run.plant,
+                m.rmse_deg
+                    .iter()
+                    .map(|x| format!("{x:.4}"))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                run.wall_s
+            ),
+            Err(e) => eprintln!("{} on {}: {e}", run.controller, run.plant),
+        }
+    }
+
+    let log_start = Instant::now();
+    let (rec, storage) = rerun::RecordingStreamBuilder::new("smc_arm").memory()?;
+    let warnings = log_all(&rec, &scenario, &runs)?;
+    blueprint::blueprint(scenario.model.dof())
+        .send(&rec, rerun::blueprint::BlueprintActivation::default())?;
+    rec.flush_blocking()?;
+    let log_wall = log_start.elapsed().as_secs_f64();
+    for w in &warnings {
+        eprintln!("warning: {w}");
+    }
+    eprintln!("simulation {sim_wall:.3} s, logging {log_wall:.3} s");
+
+    let fallback = PathBuf::from(format!("{}.rrd", scenario.name));
+    let target = match (&args.save, args.spawn, &args.connect) {
+        (Some(path), _, _) => Target::Save(path.clone()),
+        (None, true, _) => Target::Spawn,
+        (None, false, Some(url)) => Target::Connect(url.clone()),
+        (None, false, None) => Target::Auto(fallback.clone()),
+    };
+    if !(args.viewer_timeout.is_finite() && args.viewer_timeout > 0.0) {
+        bail!(
+            "--viewer-timeout {}: expected a value > 0 s",
+            args.viewer_timeout
+        );
+    }
+    let message = output::deliver(
+        &storage,
+        &target,
+        &fallback,
+        Duration::from_secs_f64(args.viewer_timeout),
+    )?;
+    println!("{message}");
+    // A gRPC stream's background work must not hold the process open.
+    std::mem::forget(rec);
+    Ok(())
+}
+
+fn apply_overrides(scenario: &mut Scenario, args: &Args) -> Result<()> {
+    if let Some(d) = args.duration {
+        if !(d.is_finite() && d > 0.0) {
+            bail!("--duration {d}: expected a value > 0 s");
+        }
+        scenario.config.duration = d;
+        scenario.config.transient_end = scenario.config.transient_end.min(scenario.config.t0 + d);
+    }
+    if let Some(rate) = args.control_rate {
+        if !(rate.is_finite() && rate > 0.0) {
+            bail!("--control-rate {rate}: expected a value > 0 Hz");
+        }
+        scenario.config.control_period = 1.0 / rate;
+    }
+    let control_rate = 1.0 / scenario.config.control_period;
+    if !(args.log_rate.is_finite() && args.log_rate > 0.0) {
+        bail!("--log-rate {}: expected a value > 0 Hz", args.log_rate);
+    }
+    if args.log_rate > control_rate * (1.0 + 1e-9) {
+        bail!(
+            "--log-rate {}: expected at most the control rate ({control_rate} Hz)",
+            args.log_rate
+        );
+    }
+    scenario.config.record_every = (control_rate / args.log_rate).round().max(1.0) as usize;
+    if scenario.config.control_period > scenario.config.duration {
+        bail!("--control-rate: the control period exceeds the duration");
+    }
+    Ok(())
+}
+
+/// Logs the scene, the series and the events; returns warnings for the user.
+fn log_all(rec: &rerun::RecordingStream, scenario: &Scenario, runs: &[Run]) -> Result<Vec<String>> {
+    let model = &scenario.model;
+    let mut warnings = Vec::new();
+    rec.log_static("world", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP())?;
+    let bounds = study::model_bounds(scenario).context("model bounds")?;
+    for (k, run) in runs.iter().enumerate() {
+        log_scene::log_arm(rec, model, run, k, runs.len(), &mut warnings)?;
+        log_series::log_controller(rec, model, bounds.lambda_h, run, k)?;
+    }
+    if let Some(longest) = runs.iter().max_by_key(|r| r.recording.len()) {
+        log_series::log_shared(rec, longest)?;
+    }
+    // Events: the runs' own (perturbation on, saturation, reaching, a stop), and Theorem 3.1.
+    let mut events: Vec<(f64, String, &str)> = Vec::new();
+    for run in runs {
+        for e in &run.events {
+            let level = if e.message.starts_with("run stopped") {
+                "WARN"
+            } else {
+                "INFO"
+            };
+            events.push((e.t, format!("{}: {}", run.controller, e.message), level));
+        }
+    }
+    let t0 = scenario.config.t0;
+    match study::theorem_report(scenario, &bounds) {
+        Some(th) => match th.figures.t_max {
+            Some(t_max) => events.push((
+                t0 + t_max,
+                format!("Theorem 3.1: s reaches zero by T_max = {t_max:.3} s (T_s1 = {:.3} s)", th.figures.t_s1),
+                "INFO",
+            )),
+            None => events.push((
+                t0,
+                format!(
+                    "Theorem 3.1: condition (12) fails (k_v = {} <= {:.1} N m): no T_max for this scenario",
+                    th.figures.k_v, th.figures.k_v_required
+                ),
+                "WARN",
+            )),
+        },
+        None => {}
+    }
+    events.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let t_end = t0 + scenario.config.duration;
+    for (t, message, level) in events {
+        rec.set_duration_secs(
+            "sim_time",
+            if t.is_finite() {
+                t.clamp(t0, t_end)
+            } else {
+                t0
+            },
+        );
+        rec.log("events", &rerun::TextLog::new(message).with_level(level))?;
+    }
+    Ok(warnings)
+}

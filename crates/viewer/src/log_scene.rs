@@ -1,0 +1,187 @@
+//! The 3D scene: each controller's arm with the URDF's link geometry, posed at every logged
+//! step; a translucent ghost arm at the desired pose; the end effector's desired and actual
+//! paths. z up. Poses are the model's forward kinematics of the logged joint positions (the
+//! rapier plant's own link poses agree with it to rounding: tests/rapier_plant.rs).
+
+use anyhow::Result;
+use control::simulation::Run;
+use control::{Data, Geometry, Model, ShapeRole};
+use nalgebra::Isometry3;
+use rerun::{RecordingStream, TimeColumn};
+
+/// Spacing of the arms along the world y axis, m.
+pub const ARM_SPACING: f64 = 0.9;
+
+fn f32x3(v: &nalgebra::Vector3<f64>) -> [f32; 3] {
+    [v.x as f32, v.y as f32, v.z as f32]
+}
+
+fn quaternion(iso: &Isometry3<f64>) -> rerun::Quaternion {
+    let q = iso.rotation.quaternion();
+    rerun::Quaternion::from_xyzw([q.i as f32, q.j as f32, q.k as f32, q.w as f32])
+}
+
+fn static_transform(iso: &Isometry3<f64>) -> rerun::Transform3D {
+    rerun::Transform3D::from_translation_rotation(f32x3(&iso.translation.vector), quaternion(iso))
+}
+
+/// The link that stands for the end effector: `tcp` if the URDF has one, else the last link.
+pub fn end_effector(model: &Model) -> usize {
+    model.link_index("tcp").unwrap_or(model.links.len() - 1)
+}
+
+/// Logs the static geometry of every link under `root/<link>`, with `alpha` opacity.
+fn log_geometry(
+    rec: &RecordingStream,
+    model: &Model,
+    root: &str,
+    alpha: f32,
+    warnings: &mut Vec<String>,
+) -> Result<()> {
+    for (k, shape) in model
+        .shapes
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| s.role == ShapeRole::Visual)
+    {
+        let link = &model.links[shape.link].name;
+        let path = format!("{root}/{link}/visual_{k}");
+        let rgba = shape.rgba.unwrap_or([0.8, 0.8, 0.8, 1.0]);
+        let color = rerun::Color::from_unmultiplied_rgba(
+            (rgba[0] * 255.0) as u8,
+            (rgba[1] * 255.0) as u8,
+            (rgba[2] * 255.0) as u8,
+            (rgba[3] as f32 * alpha * 255.0) as u8,
+        );
+        rec.log_static(path.as_str(), &static_transform(&shape.link_from_shape))?;
+        let fill = rerun::components::FillMode::Solid;
+        match &shape.geometry {
+            Geometry::Box { size } => rec.log_static(
+                path.as_str(),
+                &rerun::Boxes3D::from_half_sizes([[
+                    size.x as f32 / 2.0,
+                    size.y as f32 / 2.0,
+                    size.z as f32 / 2.0,
+                ]])
+                .with_colors([color])
+                .with_fill_mode(fill),
+            )?,
+            Geometry::Cylinder { radius, length } => rec.log_static(
+                path.as_str(),
+                &rerun::Cylinders3D::from_lengths_and_radii([*length as f32], [*radius as f32])
+                    .with_colors([color])
+                    .with_fill_mode(fill),
+            )?,
+            Geometry::Capsule { radius, length } => rec.log_static(
+                path.as_str(),
+                // rerun's capsule runs from 0 to `length` along z; URDF's is centred.
+                &rerun::Capsules3D::from_lengths_and_radii([*length as f32], [*radius as f32])
+                    .with_translations([[0.0, 0.0, -(*length as f32) / 2.0]])
+                    .with_colors([color])
+                    .with_fill_mode(fill),
+            )?,
+            Geometry::Sphere { radius } => rec.log_static(
+                path.as_str(),
+                &rerun::Ellipsoids3D::from_radii([*radius as f32])
+                    .with_colors([color])
+                    .with_fill_mode(fill),
+            )?,
+            Geometry::Mesh { filename, .. } => {
+                warnings.push(format!(
+                    "link `{link}`: mesh {filename} is not shown (meshes are not loaded)"
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Logs, under `root/<link>`, each link's pose at every sample of `joint_samples`
+/// (row-major q, n per sample) as one column.
+fn log_poses(
+    rec: &RecordingStream,
+    model: &Model,
+    root: &str,
+    times: &[f64],
+    joint_samples: &[f64],
+) -> Result<Vec<Vec<[f32; 3]>>> {
+    let n = model.dof();
+    let mut data = Data::new(model);
+    let links = model.links.len();
+    let mut translations = vec![Vec::with_capacity(times.len()); links];
+    let mut rotations = vec![Vec::with_capacity(times.len()); links];
+    for q in joint_samples.chunks_exact(n) {
+        model.forward_kinematics(&mut data, q)?;
+        for (l, world_from_link) in model.world_from_links(&data).iter().enumerate() {
+            translations[l].push(f32x3(&world_from_link.translation.vector));
+            rotations[l].push(quaternion(world_from_link));
+        }
+    }
+    for (l, link) in model.links.iter().enumerate() {
+        let path = format!("{root}/{}", link.name);
+        if link.body.is_none() {
+            rec.log_static(path.as_str(), &static_transform(&Isometry3::identity()))?;
+            continue;
+        }
+        let time = TimeColumn::new_duration_secs("sim_time", times.iter().copied());
+        rec.send_columns(
+            path.as_str(),
+            [time],
+            rerun::Transform3D::update_fields()
+                .with_many_translation(translations[l].iter().copied())
+                .with_many_quaternion(rotations[l].iter().copied())
+                .columns_of_unit_batches()?,
+        )?;
+    }
+    Ok(translations)
+}
+
+/// Logs one controller's arm, ghost and paths under `world/<name>`.
+pub fn log_arm(
+    rec: &RecordingStream,
+    model: &Model,
+    run: &Run,
+    index: usize,
+    count: usize,
+    warnings: &mut Vec<String>,
+) -> Result<()> {
+    let name = &run.controller;
+    let root = format!("world/{name}");
+    let offset = (index as f64 - (count as f64 - 1.0) / 2.0) * ARM_SPACING;
+    rec.log_static(
+        root.as_str(),
+        &rerun::Transform3D::from_translation([0.0, offset as f32, 0.0]),
+    )?;
+    rec.log_static(
+        format!("{root}/label").as_str(),
+        &rerun::Points3D::new([[0.0f32, 0.0, 1.25]])
+            .with_labels([format!("{name} ({})", run.plant)])
+            .with_colors([crate::palette::controller(index)])
+            .with_radii([0.01f32]),
+    )?;
+    log_geometry(rec, model, &format!("{root}/arm"), 1.0, warnings)?;
+    log_geometry(rec, model, &format!("{root}/ghost"), 0.22, warnings)?;
+    let rec_data = &run.recording;
+    let actual = log_poses(rec, model, &format!("{root}/arm"), &rec_data.t, &rec_data.q)?;
+    let desired = log_poses(
+        rec,
+        model,
+        &format!("{root}/ghost"),
+        &rec_data.t,
+        &rec_data.q_d,
+    )?;
+    let ee = end_effector(model);
+    rec.log_static(
+        format!("{root}/path_desired").as_str(),
+        &rerun::LineStrips3D::new([desired[ee].clone()])
+            .with_colors([crate::palette::desired()])
+            .with_radii([0.002f32]),
+    )?;
+    rec.log_static(
+        format!("{root}/path_actual").as_str(),
+        &rerun::LineStrips3D::new([actual[ee].clone()])
+            .with_colors([crate::palette::controller(index)])
+            .with_radii([0.002f32]),
+    )?;
+    Ok(())
+}

@@ -1,0 +1,116 @@
+//! Time series on the `sim_time` timeline, logged as columns: per joint q and q_d, e, s (sigma
+//! for SFSSMC), tau, tau_p; ||s|| and V_s of (15). Every controller in the same plots.
+//! Positions and errors in degrees (plots are reports), the rest in SI units.
+
+use anyhow::Result;
+use control::simulation::Run;
+use control::{Data, Model};
+use rerun::{RecordingStream, TimeColumn};
+
+use crate::palette;
+
+/// Sends `values` (one per time) to `path` as a scalar column.
+pub fn send_series(
+    rec: &RecordingStream,
+    path: &str,
+    times: &[f64],
+    values: impl IntoIterator<Item = f64>,
+) -> Result<()> {
+    rec.send_columns(
+        path,
+        [TimeColumn::new_duration_secs(
+            "sim_time",
+            times.iter().copied(),
+        )],
+        rerun::Scalars::new(values).columns_of_unit_batches()?,
+    )?;
+    Ok(())
+}
+
+fn style(rec: &RecordingStream, path: &str, name: &str, color: rerun::Color) -> Result<()> {
+    rec.log_static(
+        path,
+        &rerun::SeriesLines::new()
+            .with_colors([color])
+            .with_names([name])
+            .with_widths([1.5f32]),
+    )?;
+    Ok(())
+}
+
+/// Plots of one quantity, per joint: entity `plots/<quantity>/joint<i>/<series>`.
+pub fn joint_path(quantity: &str, joint: usize, series: &str) -> String {
+    format!("plots/{quantity}/joint{}/{series}", joint + 1)
+}
+
+/// Logs one controller's series.
+pub fn log_controller(
+    rec: &RecordingStream,
+    model: &Model,
+    lambda_h: f64,
+    run: &Run,
+    index: usize,
+) -> Result<()> {
+    let r = &run.recording;
+    let n = r.n;
+    let name = run.controller.as_str();
+    let color = palette::controller(index);
+    let sym = run.sliding_symbol;
+    for i in 0..n {
+        for (quantity, series, scale) in [
+            ("q", &r.q, 180.0 / std::f64::consts::PI),
+            ("e", &r.e, 180.0 / std::f64::consts::PI),
+            ("s", &r.s, 1.0),
+            ("tau", &r.tau, 1.0),
+        ] {
+            let path = joint_path(quantity, i, name);
+            let label = if quantity == "s" {
+                format!("{name} ({sym})")
+            } else {
+                name.to_string()
+            };
+            style(rec, &path, &label, color)?;
+            send_series(rec, &path, &r.t, r.joint(series, i).map(|v| v * scale))?;
+        }
+    }
+    let norm_path = format!("plots/s_norm/{name}");
+    style(rec, &norm_path, &format!("{name} ||{sym}||"), color)?;
+    send_series(
+        rec,
+        &norm_path,
+        &r.t,
+        r.s.chunks_exact(n)
+            .map(|s| s.iter().map(|x| x * x).sum::<f64>().sqrt()),
+    )?;
+    // V_s = s^T H(q) s / lambda_h of (15), with H of the model at the logged q.
+    let mut data = Data::new(model);
+    let mut v_s = Vec::with_capacity(r.len());
+    for (q, s) in r.q.chunks_exact(n).zip(r.s.chunks_exact(n)) {
+        let h = model.crba(&mut data, q)?;
+        let mut v = 0.0;
+        for a in 0..n {
+            for b in 0..n {
+                v += s[a] * h[(a, b)] * s[b];
+            }
+        }
+        v_s.push(v / lambda_h);
+    }
+    let v_path = format!("plots/V_s/{name}");
+    style(rec, &v_path, &format!("{name} V_s"), color)?;
+    send_series(rec, &v_path, &r.t, v_s)?;
+    Ok(())
+}
+
+/// Logs the series every controller shares: q_d and tau_p, from the longest run.
+pub fn log_shared(rec: &RecordingStream, run: &Run) -> Result<()> {
+    let r = &run.recording;
+    for i in 0..r.n {
+        let path = joint_path("q", i, "desired");
+        style(rec, &path, "desired", palette::desired())?;
+        send_series(rec, &path, &r.t, r.joint(&r.q_d, i).map(f64::to_degrees))?;
+        let path = format!("plots/tau_p/joint{}", i + 1);
+        style(rec, &path, &format!("tau_p{}", i + 1), palette::joint(i))?;
+        send_series(rec, &path, &r.t, r.joint(&r.tau_p, i))?;
+    }
+    Ok(())
+}

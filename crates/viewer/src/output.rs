@@ -1,0 +1,167 @@
+//! Where the recording goes. Everything is first logged into memory, so that nothing depends
+//! on a viewer: then it is saved to a file (written whole, then moved into place), or streamed
+//! to a viewer that has been seen to listen, or, when none answers, saved instead.
+
+use std::net::{SocketAddr, TcpStream, ToSocketAddrs};
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use anyhow::{Context, Result};
+use rerun::log::LogMsg;
+use rerun::sink::{GrpcSink, LogSink, MemorySinkStorage};
+
+/// What the user asked for.
+#[derive(Clone, Debug)]
+pub enum Target {
+    Save(PathBuf),
+    Spawn,
+    Connect(String),
+    /// Spawn a viewer if one is on PATH, else save to this path.
+    Auto(PathBuf),
+}
+
+/// Whether an executable named `name` is on PATH.
+pub fn on_path(name: &str) -> bool {
+    std::env::var_os("PATH").is_some_and(|paths| {
+        std::env::split_paths(&paths).any(|dir| {
+            let candidate = dir.join(name);
+            candidate.is_file()
+        })
+    })
+}
+
+/// Encodes messages as an .rrd file's bytes.
+pub fn encode(msgs: &[LogMsg]) -> Result<Vec<u8>> {
+    rerun::external::re_log_encoding::Encoder::encode(msgs.iter().map(Ok))
+        .context("cannot encode the recording")
+}
+
+/// Writes `bytes` to `path` atomically: a temporary file beside it, synced, then renamed, so
+/// that `path` is either absent or complete.
+pub fn write_atomic(bytes: &[u8], path: &Path) -> Result<()> {
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    std::fs::create_dir_all(dir)
+        .with_context(|| format!("cannot create the folder {}", dir.display()))?;
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "recording.rrd".into());
+    let tmp = dir.join(format!(".{name}.partial"));
+    let write = || -> std::io::Result<()> {
+        std::fs::write(&tmp, bytes)?;
+        std::fs::File::open(&tmp)?.sync_all()?;
+        std::fs::rename(&tmp, path)
+    };
+    if let Err(e) = write() {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(e).with_context(|| format!("cannot write the recording to {}", path.display()));
+    }
+    Ok(())
+}
+
+/// The host:port of a `rerun+http://host:port/proxy` URL.
+fn socket_of(url: &str) -> Result<SocketAddr> {
+    let rest = url
+        .strip_prefix("rerun+http://")
+        .or_else(|| url.strip_prefix("rerun+https://"))
+        .or_else(|| url.strip_prefix("rerun://"))
+        .with_context(|| {
+            format!("--connect {url}: expected a URL like rerun+http://127.0.0.1:9876/proxy")
+        })?;
+    let authority = rest.split('/').next().unwrap_or(rest);
+    authority
+        .to_socket_addrs()
+        .ok()
+        .and_then(|mut a| a.next())
+        .with_context(|| {
+            format!("--connect {url}: cannot resolve `{authority}` (expected host:port)")
+        })
+}
+
+/// Waits up to `timeout` for something to listen at `addr`.
+fn wait_for_listener(addr: SocketAddr, timeout: Duration) -> bool {
+    let deadline = Instant::now() + timeout;
+    loop {
+        if TcpStream::connect_timeout(&addr, Duration::from_millis(300)).is_ok() {
+            return true;
+        }
+        if Instant::now() >= deadline {
+            return false;
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    }
+}
+
+/// Streams `msgs` to the viewer at `url`; an error when it does not take them in time. The
+/// sink is never dropped (a gRPC sink with unsent data blocks in its destructor): the process
+/// ends soon after.
+fn stream(url: &str, msgs: Vec<LogMsg>, timeout: Duration) -> Result<()> {
+    let uri: rerun::external::re_uri::ProxyUri = url
+        .parse()
+        .with_context(|| format!("--connect {url}: not a Rerun proxy URL"))?;
+    let sink = GrpcSink::new(uri);
+    sink.send_all(msgs);
+    let flushed = sink.flush_blocking(timeout);
+    std::mem::forget(sink);
+    flushed.map_err(|e| anyhow::anyhow!("the viewer at {url} did not take the recording: {e}"))
+}
+
+/// Sends the recording where `target` says; returns what happened, for the user.
+pub fn deliver(
+    storage: &MemorySinkStorage,
+    target: &Target,
+    fallback: &Path,
+    timeout: Duration,
+) -> Result<String> {
+    let msgs = storage.take();
+    // The encoded recording is kept until a viewer has taken it: nothing is lost.
+    let bytes = encode(&msgs)?;
+    let saved = |path: &Path, why: Option<String>| -> Result<String> {
+        write_atomic(&bytes, path)?;
+        let size = bytes.len() as f64 / 1e6;
+        let lead = why.map(|w| format!("{w}\n")).unwrap_or_default();
+        Ok(format!(
+            "{lead}saved the recording ({size:.1} MB) to {}; open it with:\n  rerun {}",
+            path.display(),
+            path.display()
+        ))
+    };
+    let no_viewer = "no `rerun` executable on PATH (pip install rerun-sdk==0.36.3)";
+    let url = match target {
+        Target::Save(path) => return saved(path, None),
+        Target::Auto(path) if !on_path("rerun") => return saved(path, Some(no_viewer.into())),
+        Target::Spawn if !on_path("rerun") => {
+            return saved(fallback, Some(format!("--spawn: {no_viewer}")));
+        }
+        Target::Auto(_) | Target::Spawn => {
+            let info = match rerun::spawn(&rerun::SpawnOptions::default()) {
+                Ok(info) => info,
+                Err(e) => return saved(fallback, Some(format!("could not spawn a viewer: {e}"))),
+            };
+            let addr = SocketAddr::from(([127, 0, 0, 1], info.port));
+            if !wait_for_listener(addr, timeout) {
+                return saved(
+                    fallback,
+                    Some(format!(
+                        "the spawned viewer did not listen on {addr} within {timeout:?}"
+                    )),
+                );
+            }
+            format!("rerun+http://{addr}/proxy")
+        }
+        Target::Connect(url) => {
+            let addr = socket_of(url)?;
+            if !wait_for_listener(addr, Duration::from_secs(2).min(timeout)) {
+                return saved(fallback, Some(format!("no viewer answers at {url}")));
+            }
+            url.clone()
+        }
+    };
+    match stream(&url, msgs, timeout) {
+        Ok(()) => Ok(format!("streamed the recording to the viewer at {url}")),
+        Err(e) => saved(fallback, Some(e.to_string())),
+    }
+}

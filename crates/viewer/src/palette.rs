@@ -1,0 +1,30 @@
+//! Colours: one per controller, so that every plot and arm of a controller shares it.
+
+use rerun::Color;
+
+const CONTROLLER_COLORS: [[u8; 3]; 6] = [
+    [31, 119, 180], // blue: the first controller (the proposed law, in the paper scenario)
+    [255, 127, 14], // orange
+    [44, 160, 44],  // green
+    [214, 39, 40],  // red
+    [148, 103, 189], // purple
+    [140, 86, 75],  // brown
+];
+
+/// The colour of the `index`-th controller.
+pub fn controller(index: usize) -> Color {
+    let [r, g, b] = CONTROLLER_COLORS[index % CONTROLLER_COLORS.len()];
+    Color::from_rgb(r, g, b)
+}
+
+/// The reference (desired) trajectory: grey.
+pub fn desired() -> Color {
+    Color::from_rgb(110, 110, 110)
+}
+
+/// Perturbation torques, per joint.
+pub fn joint(index: usize) -> Color {
+    const J: [[u8; 3]; 3] = [[23, 190, 207], [188, 189, 34], [227, 119, 194]];
+    let [r, g, b] = J[index % J.len()];
+    Color::from_rgb(r, g, b)
+}

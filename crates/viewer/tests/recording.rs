@@ -1,0 +1,270 @@
+//! The `viewer` binary, headless: it records a short scenario to .rrd, which is decoded here
+//! with rerun's own decoder and checked against a simulation run here; `--spawn` and
+//! `--connect` without a viewer return within seconds and keep the data; bad input is a clear
+//! error.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::time::{Duration, Instant};
+
+use control::scenario::Scenario;
+use control::simulation::simulate;
+use re_chunk::Chunk;
+use re_log_encoding::DecoderApp;
+
+const VIEWER: &str = env!("CARGO_BIN_EXE_viewer");
+
+fn paper() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/scenarios/paper.toml")
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("smc_arm_viewer_{name}_{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn run(args: &[&str], dir: &Path, path_env: Option<&str>) -> (Output, Duration) {
+    let mut cmd = Command::new(VIEWER);
+    cmd.args(args).current_dir(dir).env_remove("CI");
+    if let Some(p) = path_env {
+        cmd.env("PATH", p);
+    }
+    let start = Instant::now();
+    let out = cmd.output().expect("the viewer binary runs");
+    (out, start.elapsed())
+}
+
+/// Entity path -> (times in s, values) of every temporal scalar column in the recording.
+fn decode_scalars(path: &Path) -> (BTreeMap<String, (Vec<f64>, Vec<f64>)>, Vec<String>) {
+    let file = std::fs::File::open(path).unwrap();
+    let mut scalars: BTreeMap<String, (Vec<f64>, Vec<f64>)> = BTreeMap::new();
+    let mut entities = Vec::new();
+    for msg in DecoderApp::decode_eager(std::io::BufReader::new(file)).unwrap() {
+        let msg = msg.unwrap();
+        let re_log_types::LogMsg::ArrowMsg(store, arrow) = &msg else {
+            continue;
+        };
+        if !store.is_recording() {
+            continue;
+        }
+        let chunk = Chunk::from_arrow_msg(arrow).unwrap();
+        let entity = chunk.entity_path().to_string();
+        entities.push(entity.clone());
+        let Some(time) = chunk
+            .timelines()
+            .iter()
+            .find(|(name, _)| name.as_str() == "sim_time")
+            .map(|(_, t)| t)
+        else {
+            continue;
+        };
+        let times: Vec<f64> = time
+            .times_raw()
+            .iter()
+            .map(|ns| *ns as f64 * 1e-9)
+            .collect();
+        for component in chunk.components_identifiers() {
+            if !component.as_str().ends_with("scalars") {
+                continue;
+            }
+            let values: Vec<f64> = chunk
+                .iter_slices::<f64>(component)
+                .flat_map(|s| s.to_vec())
+                .collect();
+            let entry = scalars.entry(entity.clone()).or_default();
+            entry.0.extend(&times);
+            entry.1.extend(values);
+        }
+    }
+    (scalars, entities)
+}
+
+#[test]
+fn saved_recording_holds_the_simulated_values() {
+    let dir = temp_dir("save");
+    let rrd = dir.join("short.rrd");
+    let scenario_path = paper();
+    let (out, _) = run(
+        &[
+            "--scenario",
+            scenario_path.to_str().unwrap(),
+            "--duration",
+            "0.2",
+            "--plant",
+            "analytic",
+            "--log-rate",
+            "1000",
+            "--save",
+            rrd.to_str().unwrap(),
+        ],
+        &dir,
+        None,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        String::from_utf8_lossy(&out.stdout).contains("rerun "),
+        "prints how to open it"
+    );
+    let (scalars, entities) = decode_scalars(&rrd);
+
+    // The entity paths of the scene and the plots.
+    for expected in [
+        "/world/proposed/arm/forearm",
+        "/world/sfssmc/ghost/upper_arm",
+        "/world/proposed/path_desired",
+        "/plots/q/joint1/desired",
+        "/plots/e/joint3/sfssmc",
+        "/plots/s/joint2/proposed",
+        "/plots/tau/joint1/proposed",
+        "/plots/tau_p/joint2",
+        "/plots/s_norm/proposed",
+        "/plots/V_s/sfssmc",
+        "/events",
+    ] {
+        assert!(
+            entities.iter().any(|e| e == expected),
+            "missing {expected}; have {entities:?}"
+        );
+    }
+
+    // The same simulation, here.
+    let mut scenario = Scenario::load(&scenario_path).unwrap();
+    scenario.config.duration = 0.2;
+    scenario.config.transient_end = 0.2;
+    scenario.config.record_every = 20;
+    for section in &scenario.controllers {
+        let mut controller = section.build(&scenario.model).unwrap();
+        let mut plant =
+            control::AnalyticPlant::new(scenario.model.clone(), scenario.plant_step).unwrap();
+        let r = simulate(
+            &mut plant,
+            controller.as_mut(),
+            &scenario.trajectory,
+            &scenario.perturbation,
+            &scenario.q0,
+            &scenario.dq0,
+            &scenario.config,
+        )
+        .unwrap();
+        let rec = &r.recording;
+        assert_eq!(rec.len(), 200);
+        for i in 0..3 {
+            let (times, e) = &scalars[&format!("/plots/e/joint{}/{}", i + 1, r.controller)];
+            assert_eq!(e.len(), 200, "one logged point per 1 ms");
+            for k in 0..200 {
+                assert!((times[k] - rec.t[k]).abs() < 1e-9);
+                assert_eq!(
+                    e[k],
+                    rec.e[3 * k + i].to_degrees(),
+                    "{} e{} at {k}",
+                    r.controller,
+                    i + 1
+                );
+            }
+            let (_, tau) = &scalars[&format!("/plots/tau/joint{}/{}", i + 1, r.controller)];
+            let expected: Vec<f64> = rec.joint(&rec.tau, i).collect();
+            assert_eq!(tau, &expected);
+            let (_, s) = &scalars[&format!("/plots/s/joint{}/{}", i + 1, r.controller)];
+            let expected: Vec<f64> = rec.joint(&rec.s, i).collect();
+            assert_eq!(s, &expected);
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn spawn_and_connect_without_a_viewer_return_and_keep_the_data() {
+    let dir = temp_dir("noviewer");
+    let scenario_path = paper();
+    let common = [
+        "--scenario",
+        scenario_path.to_str().unwrap(),
+        "--duration",
+        "0.05",
+        "--plant",
+        "analytic",
+    ];
+    // --spawn with no `rerun` on PATH.
+    let (out, took) = run(
+        &[&common[..], &["--spawn"]].concat(),
+        &dir,
+        Some("/nonexistent"),
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(took < Duration::from_secs(30), "took {took:?}");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains("no `rerun` executable") && stdout.contains("paper.rrd"),
+        "{stdout}"
+    );
+    assert!(dir.join("paper.rrd").is_file());
+    std::fs::remove_file(dir.join("paper.rrd")).unwrap();
+    // --connect to a port nobody listens on.
+    let port = std::net::TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port();
+    let url = format!("rerun+http://127.0.0.1:{port}/proxy");
+    let (out, took) = run(&[&common[..], &["--connect", &url]].concat(), &dir, None);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(took < Duration::from_secs(30), "took {took:?}");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains("no viewer answers") && stdout.contains("paper.rrd"),
+        "{stdout}"
+    );
+    let (scalars, _) = decode_scalars(&dir.join("paper.rrd"));
+    assert!(scalars.contains_key("/plots/e/joint1/proposed"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bad_flags_and_scenarios_are_clear_errors() {
+    let dir = temp_dir("bad");
+    let scenario_path = paper();
+    let s = scenario_path.to_str().unwrap();
+    let cases: [(&[&str], &[&str]); 5] = [
+        (
+            &["--scenario", s, "--controller", "magic"],
+            &["magic", "proposed", "sfssmc", "slotine_li"],
+        ),
+        (
+            &["--scenario", "/nonexistent/x.toml"],
+            &["/nonexistent/x.toml"],
+        ),
+        (&["--scenario", s, "--log-rate", "0"], &["--log-rate"]),
+        (&["--scenario", s, "--duration", "-1"], &["--duration"]),
+        (&["--scenario", s, "--plant", "mujoco"], &["mujoco"]),
+    ];
+    for (args, needles) in cases {
+        let (out, _) = run(args, &dir, None);
+        assert!(!out.status.success(), "{args:?} should fail");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        for n in needles {
+            assert!(stderr.contains(n), "{args:?}: `{stderr}` lacks `{n}`");
+        }
+        assert!(!stderr.contains("panicked"), "{stderr}");
+    }
+    let bad = dir.join("bad.toml");
+    std::fs::write(&bad, "name = 3\n").unwrap();
+    let (out, _) = run(&["--scenario", bad.to_str().unwrap()], &dir, None);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("bad.toml"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
