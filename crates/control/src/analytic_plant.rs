@@ -3,7 +3,7 @@
 use crate::data::Data;
 use crate::forward_dynamics::forward_dynamics_unchecked;
 use crate::model::Model;
-use crate::plant::{Plant, PlantError, check_len};
+use crate::plant::{Plant, PlantError, check_state, check_step};
 
 /// The [`Model`]'s dynamics (1) integrated by RK4 at a fixed internal step no larger than
 /// `max_step`: a call to `step(.., duration)` takes ceil(duration / max_step) equal substeps.
@@ -123,8 +123,7 @@ impl Plant for AnalyticPlant {
     }
 
     fn set_state(&mut self, t: f64, q: &[f64], dq: &[f64]) -> Result<(), PlantError> {
-        check_len("q", q.len(), self.dof())?;
-        check_len("dq", dq.len(), self.dof())?;
+        check_state(self.dof(), q, dq)?;
         self.t = t;
         self.q.copy_from_slice(q);
         self.dq.copy_from_slice(dq);
@@ -132,14 +131,7 @@ impl Plant for AnalyticPlant {
     }
 
     fn step(&mut self, tau: &[f64], tau_p: &[f64], duration: f64) -> Result<(), PlantError> {
-        check_len("tau", tau.len(), self.dof())?;
-        check_len("tau_p", tau_p.len(), self.dof())?;
-        if !(duration.is_finite() && duration > 0.0) {
-            return Err(PlantError::BadStep {
-                what: "step duration",
-                value: duration,
-            });
-        }
+        check_step(self.dof(), tau, tau_p, duration)?;
         for i in 0..tau.len() {
             self.tau_total[i] = tau[i] + tau_p[i];
         }

@@ -42,6 +42,26 @@ pub trait Plant {
     fn name(&self) -> &str;
 }
 
+/// Checks the arguments of [`Plant::step`] for a plant of `n` joints: one torque and one
+/// perturbation per joint, and a finite duration > 0. For implementations of the trait.
+pub fn check_step(n: usize, tau: &[f64], tau_p: &[f64], duration: f64) -> Result<(), PlantError> {
+    check_len("tau", tau.len(), n)?;
+    check_len("tau_p", tau_p.len(), n)?;
+    if !(duration.is_finite() && duration > 0.0) {
+        return Err(PlantError::BadStep {
+            what: "step duration",
+            value: duration,
+        });
+    }
+    Ok(())
+}
+
+/// Checks the arguments of [`Plant::set_state`] for a plant of `n` joints.
+pub fn check_state(n: usize, q: &[f64], dq: &[f64]) -> Result<(), PlantError> {
+    check_len("q", q.len(), n)?;
+    check_len("dq", dq.len(), n)
+}
+
 pub(crate) fn check_len(
     what: &'static str,
     found: usize,

@@ -4,7 +4,7 @@
 use crate::plant::{Plant, PlantError};
 use crate::properties::{BoundsSearch, ModelBounds};
 use crate::scenario::{ControllerSection, Scenario};
-use crate::simulation::{SimulationConfig, SimulationError, SimulationResult, simulate};
+use crate::simulation::{Run, SimulationConfig, SimulationError, SimulationResult, simulate_run};
 use crate::theorem::{TheoremFigures, TheoremInputs, theorem_3_1};
 use crate::trajectory::Reference;
 
@@ -40,13 +40,14 @@ pub enum StudyError {
 pub type PlantFactory<'a> =
     dyn Fn(&Scenario, f64) -> Result<Box<dyn Plant>, PlantError> + Sync + 'a;
 
-/// Runs one controller of the scenario on a new plant, with an optional control-rate override.
-pub fn run_controller(
+/// Runs one controller of the scenario on a new plant, keeping what it recorded if it stops
+/// early (see [`simulate_run`]).
+pub fn run_controller_partial(
     scenario: &Scenario,
     section: &ControllerSection,
     make_plant: &PlantFactory<'_>,
     config: &SimulationConfig,
-) -> Result<SimulationResult, StudyError> {
+) -> Result<Run, StudyError> {
     let law = section.law().to_string();
     let mut controller =
         section
@@ -56,7 +57,7 @@ pub fn run_controller(
                 source,
             })?;
     let mut plant = make_plant(scenario, config.control_period)?;
-    simulate(
+    simulate_run(
         plant.as_mut(),
         controller.as_mut(),
         &scenario.trajectory,
@@ -71,6 +72,29 @@ pub fn run_controller(
     })
 }
 
+/// Runs one controller of the scenario on a new plant; a run that stops early is an error.
+pub fn run_controller(
+    scenario: &Scenario,
+    section: &ControllerSection,
+    make_plant: &PlantFactory<'_>,
+    config: &SimulationConfig,
+) -> Result<SimulationResult, StudyError> {
+    let run = run_controller_partial(scenario, section, make_plant, config)?;
+    let metrics = run.outcome.map_err(|source| StudyError::Simulation {
+        controller: run.controller.clone(),
+        source,
+    })?;
+    Ok(SimulationResult {
+        controller: run.controller,
+        sliding_symbol: run.sliding_symbol,
+        plant: run.plant,
+        recording: run.recording,
+        metrics,
+        events: run.events,
+        wall_s: run.wall_s,
+    })
+}
+
 /// Runs every controller of the scenario, each on its own plant and thread (the runs are
 /// independent, and each is deterministic whatever the scheduling). Results in scenario order.
 pub fn run_all(
@@ -79,22 +103,36 @@ pub fn run_all(
     config: &SimulationConfig,
 ) -> Result<Vec<SimulationResult>, StudyError> {
     let sections: Vec<&ControllerSection> = scenario.controllers.iter().collect();
-    run_sections(scenario, &sections, make_plant, config)
+    in_parallel(&sections, |section| {
+        run_controller(scenario, section, make_plant, config)
+    })
+    .into_iter()
+    .collect()
 }
 
-/// Runs the given controller sections in parallel, one thread each; results in their order.
-pub fn run_sections(
+/// Runs the given sections in parallel, one thread each, keeping partial runs; results in
+/// their order.
+pub fn run_sections_partial(
     scenario: &Scenario,
     sections: &[&ControllerSection],
     make_plant: &PlantFactory<'_>,
     config: &SimulationConfig,
-) -> Result<Vec<SimulationResult>, StudyError> {
+) -> Vec<Result<Run, StudyError>> {
+    in_parallel(sections, |section| {
+        run_controller_partial(scenario, section, make_plant, config)
+    })
+}
+
+/// `f` on every section, one scoped thread each, results in order.
+fn in_parallel<T: Send>(
+    sections: &[&ControllerSection],
+    f: impl Fn(&ControllerSection) -> T + Sync,
+) -> Vec<T> {
     std::thread::scope(|scope| {
+        let f = &f;
         let handles: Vec<_> = sections
             .iter()
-            .map(|section| {
-                scope.spawn(move || run_controller(scenario, section, make_plant, config))
-            })
+            .map(|section| scope.spawn(move || f(section)))
             .collect();
         handles
             .into_iter()

@@ -246,3 +246,46 @@ fn dimension_errors_are_reported() {
         .unwrap_err();
     assert!(err.to_string().contains("q has 2 entries"), "{err}");
 }
+
+#[test]
+fn six_axis_arm_loads_and_satisfies_the_identities() {
+    // The full 6-axis A465: the bundled URDF with its three wrist joints unlocked.
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../assets/crs_a465/crs_a465.urdf"
+    ))
+    .unwrap();
+    let limit = r#"<limit lower="-3" upper="3" velocity="3" effort="10"/>"#;
+    let text = text
+        .replace(
+            r#"<joint name="wrist_roll_locked" type="fixed">"#,
+            &format!(r#"<joint name="wrist_roll" type="revolute"><axis xyz="0 0 1"/>{limit}"#),
+        )
+        .replace(
+            r#"<joint name="wrist_pitch_locked" type="fixed">"#,
+            &format!(r#"<joint name="wrist_pitch" type="revolute"><axis xyz="0 -1 0"/>{limit}"#),
+        )
+        .replace(
+            r#"<joint name="tool_roll_locked" type="fixed">"#,
+            &format!(r#"<joint name="tool_roll" type="revolute"><axis xyz="0 0 1"/>{limit}"#),
+        );
+    let model = Model::from_urdf_str(&text).unwrap();
+    assert_eq!(model.dof(), 6);
+    let mut data = Data::new(&model);
+    let mut rng = Rng::new(6);
+    for _ in 0..20 {
+        let (q, dq, ddq) = random_state(&mut rng, 6);
+        let h = model.crba(&mut data, &q).unwrap().clone();
+        assert!(max_abs(&(&h - h_from_fk_differences(&model, &q))) < 1e-8);
+        assert!(h.clone().symmetric_eigenvalues().min() > 0.0);
+        let tau = model.rnea(&mut data, &q, &dq, &ddq).unwrap().to_vec();
+        let c = model.coriolis_matrix(&mut data, &q, &dq).unwrap().clone();
+        let g = model.gravity(&mut data, &q).unwrap().to_vec();
+        let rhs = &h * nalgebra::DVector::from_column_slice(&ddq)
+            + &c * nalgebra::DVector::from_column_slice(&dq)
+            + nalgebra::DVector::from_column_slice(&g);
+        for i in 0..6 {
+            assert!((tau[i] - rhs[i]).abs() < 1e-10 * (1.0 + tau[i].abs()));
+        }
+    }
+}

@@ -409,16 +409,7 @@ impl Plant for RapierPlant {
     }
 
     fn set_state(&mut self, t: f64, q: &[f64], dq: &[f64]) -> Result<(), PlantError> {
-        let n = self.dof();
-        for (what, v) in [("q", q), ("dq", dq)] {
-            if v.len() != n {
-                return Err(PlantError::Dimension {
-                    what,
-                    found: v.len(),
-                    expected: n,
-                });
-            }
-        }
+        control::plant::check_state(self.dof(), q, dq)?;
         self.read_state()?;
         let current = self.q.clone();
         let mb = self
@@ -444,22 +435,7 @@ impl Plant for RapierPlant {
     }
 
     fn step(&mut self, tau: &[f64], tau_p: &[f64], duration: f64) -> Result<(), PlantError> {
-        let n = self.dof();
-        for (what, v) in [("tau", tau), ("tau_p", tau_p)] {
-            if v.len() != n {
-                return Err(PlantError::Dimension {
-                    what,
-                    found: v.len(),
-                    expected: n,
-                });
-            }
-        }
-        if !(duration.is_finite() && duration > 0.0) {
-            return Err(PlantError::BadStep {
-                what: "step duration",
-                value: duration,
-            });
-        }
+        control::plant::check_step(self.dof(), tau, tau_p, duration)?;
         let total: Vec<f64> = tau.iter().zip(tau_p).map(|(a, b)| a + b).collect();
         let substeps = (duration / self.max_step - 1e-9).ceil().max(1.0) as usize;
         let dt = duration / substeps as f64;

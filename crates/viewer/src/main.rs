@@ -142,11 +142,14 @@ fn log_all(rec: &rerun::RecordingStream, scenario: &Scenario, runs: &[Run]) -> R
         }
     }
     let t0 = scenario.config.t0;
-    match study::theorem_report(scenario, &bounds) {
-        Some(th) => match th.figures.t_max {
+    if let Some(th) = study::theorem_report(scenario, &bounds) {
+        match th.figures.t_max {
             Some(t_max) => events.push((
                 t0 + t_max,
-                format!("Theorem 3.1: s reaches zero by T_max = {t_max:.3} s (T_s1 = {:.3} s)", th.figures.t_s1),
+                format!(
+                    "Theorem 3.1: s reaches zero by T_max = {t_max:.3} s (T_s1 = {:.3} s)",
+                    th.figures.t_s1
+                ),
                 "INFO",
             )),
             None => events.push((
@@ -157,8 +160,7 @@ fn log_all(rec: &rerun::RecordingStream, scenario: &Scenario, runs: &[Run]) -> R
                 ),
                 "WARN",
             )),
-        },
-        None => {}
+        }
     }
     events.sort_by(|a, b| a.0.total_cmp(&b.0));
     let t_end = t0 + scenario.config.duration;

@@ -3,7 +3,8 @@
 
 use anyhow::{Result, bail};
 use control::scenario::{ControllerSection, KNOWN_LAWS, Scenario};
-use control::simulation::{Run, simulate_run};
+use control::simulation::Run;
+use control::study;
 use plant::PlantKind;
 
 /// The scenario's sections for `names`, or every section of the scenario when `names` is
@@ -35,38 +36,16 @@ pub fn choose_controllers(scenario: &Scenario, names: &[String]) -> Result<Vec<C
     Ok(out)
 }
 
-/// Runs every section on a fresh plant of `kind`, in parallel.
+/// Runs every section on a fresh plant of `kind`, in parallel, keeping partial runs.
 pub fn run_all(
     scenario: &Scenario,
     sections: &[ControllerSection],
     kind: PlantKind,
 ) -> Result<Vec<Run>> {
-    let results: Vec<Result<Run>> = std::thread::scope(|scope| {
-        let handles: Vec<_> = sections
-            .iter()
-            .map(|section| {
-                scope.spawn(move || -> Result<Run> {
-                    let mut controller = section.build(&scenario.model)?;
-                    let mut plant = kind.build_for(scenario, scenario.config.control_period)?;
-                    Ok(simulate_run(
-                        plant.as_mut(),
-                        controller.as_mut(),
-                        &scenario.trajectory,
-                        &scenario.perturbation,
-                        &scenario.q0,
-                        &scenario.dq0,
-                        &scenario.config,
-                    )?)
-                })
-            })
-            .collect();
-        handles
-            .into_iter()
-            .map(|h| match h.join() {
-                Ok(r) => r,
-                Err(panic) => std::panic::resume_unwind(panic),
-            })
-            .collect()
-    });
-    results.into_iter().collect()
+    let refs: Vec<&ControllerSection> = sections.iter().collect();
+    let factory = move |s: &Scenario, period: f64| kind.build_for(s, period);
+    study::run_sections_partial(scenario, &refs, &factory, &scenario.config)
+        .into_iter()
+        .map(|r| r.map_err(anyhow::Error::from))
+        .collect()
 }

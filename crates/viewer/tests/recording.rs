@@ -37,10 +37,13 @@ fn run(args: &[&str], dir: &Path, path_env: Option<&str>) -> (Output, Duration) 
     (out, start.elapsed())
 }
 
-/// Entity path -> (times in s, values) of every temporal scalar column in the recording.
-fn decode_scalars(path: &Path) -> (BTreeMap<String, (Vec<f64>, Vec<f64>)>, Vec<String>) {
+/// Entity path -> (times in s, values).
+type ScalarSeries = BTreeMap<String, (Vec<f64>, Vec<f64>)>;
+
+/// Every temporal scalar column in the recording, and every entity path.
+fn decode_scalars(path: &Path) -> (ScalarSeries, Vec<String>) {
     let file = std::fs::File::open(path).unwrap();
-    let mut scalars: BTreeMap<String, (Vec<f64>, Vec<f64>)> = BTreeMap::new();
+    let mut scalars = ScalarSeries::new();
     let mut entities = Vec::new();
     for msg in DecoderApp::decode_eager(std::io::BufReader::new(file)).unwrap() {
         let msg = msg.unwrap();
