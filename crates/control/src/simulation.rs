@@ -223,17 +223,23 @@ pub fn simulate(
     dq0: &[f64],
     config: &SimulationConfig,
 ) -> Result<SimulationResult, SimulationError> {
-    let run = simulate_run(plant, controller, trajectory, perturbation, q0, dq0, config)?;
-    let metrics = run.outcome?;
-    Ok(SimulationResult {
-        controller: run.controller,
-        sliding_symbol: run.sliding_symbol,
-        plant: run.plant,
-        recording: run.recording,
-        metrics,
-        events: run.events,
-        wall_s: run.wall_s,
-    })
+    simulate_run(plant, controller, trajectory, perturbation, q0, dq0, config)?.into_result()
+}
+
+impl Run {
+    /// The completed run's result, or why it stopped.
+    pub fn into_result(self) -> Result<SimulationResult, SimulationError> {
+        let metrics = self.outcome?;
+        Ok(SimulationResult {
+            controller: self.controller,
+            sliding_symbol: self.sliding_symbol,
+            plant: self.plant,
+            recording: self.recording,
+            metrics,
+            events: self.events,
+            wall_s: self.wall_s,
+        })
+    }
 }
 
 /// Runs `controller` on `plant` from the initial state (`q0`, `dq0`) at `config.t0`, tracking

@@ -80,19 +80,9 @@ pub fn run_controller(
     config: &SimulationConfig,
 ) -> Result<SimulationResult, StudyError> {
     let run = run_controller_partial(scenario, section, make_plant, config)?;
-    let metrics = run.outcome.map_err(|source| StudyError::Simulation {
-        controller: run.controller.clone(),
-        source,
-    })?;
-    Ok(SimulationResult {
-        controller: run.controller,
-        sliding_symbol: run.sliding_symbol,
-        plant: run.plant,
-        recording: run.recording,
-        metrics,
-        events: run.events,
-        wall_s: run.wall_s,
-    })
+    let controller = run.controller.clone();
+    run.into_result()
+        .map_err(|source| StudyError::Simulation { controller, source })
 }
 
 /// Runs every controller of the scenario, each on its own plant and thread (the runs are
