@@ -49,44 +49,51 @@ pub(crate) fn forward_dynamics_unchecked(
 }
 
 /// Solves `a x = b` for symmetric positive definite `a`, in place in `b`; `l` receives the
-/// Cholesky factor. No allocation.
+/// Cholesky factor (lower triangle). No allocation; column-major slices, no index checks in
+/// the inner loops beyond the slices' own.
 pub(crate) fn cholesky_solve(
     a: &nalgebra::DMatrix<f64>,
     l: &mut nalgebra::DMatrix<f64>,
     b: &mut nalgebra::DVector<f64>,
 ) -> Result<(), (usize, f64)> {
     let n = a.nrows();
+    let a = a.as_slice();
+    let l = l.as_mut_slice();
+    let b = b.as_mut_slice();
+    // Element (i, j) of a column-major n x n matrix.
+    let at = |i: usize, j: usize| j * n + i;
     for j in 0..n {
-        let mut d = a[(j, j)];
+        let mut d = a[at(j, j)];
         for k in 0..j {
-            d -= l[(j, k)] * l[(j, k)];
+            d -= l[at(j, k)] * l[at(j, k)];
         }
         if !(d > 0.0) {
             return Err((j, d));
         }
         let d = d.sqrt();
-        l[(j, j)] = d;
+        l[at(j, j)] = d;
+        let inv = 1.0 / d;
         for i in j + 1..n {
-            let mut s = a[(i, j)];
+            let mut s = a[at(i, j)];
             for k in 0..j {
-                s -= l[(i, k)] * l[(j, k)];
+                s -= l[at(i, k)] * l[at(j, k)];
             }
-            l[(i, j)] = s / d;
+            l[at(i, j)] = s * inv;
         }
     }
     for i in 0..n {
         let mut s = b[i];
         for k in 0..i {
-            s -= l[(i, k)] * b[k];
+            s -= l[at(i, k)] * b[k];
         }
-        b[i] = s / l[(i, i)];
+        b[i] = s / l[at(i, i)];
     }
     for i in (0..n).rev() {
         let mut s = b[i];
         for k in i + 1..n {
-            s -= l[(k, i)] * b[k];
+            s -= l[at(k, i)] * b[k];
         }
-        b[i] = s / l[(i, i)];
+        b[i] = s / l[at(i, i)];
     }
     Ok(())
 }

@@ -56,7 +56,7 @@ fn biased_exponent(x: f64) -> i64 {
 }
 
 /// (sin x, cos x).
-#[inline]
+#[inline(always)]
 pub fn sin_cos(x: f64) -> (f64, f64) {
     let ax = x.abs();
     if ax <= std::f64::consts::FRAC_PI_4 {
