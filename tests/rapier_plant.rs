@@ -171,3 +171,88 @@ fn unrepresentable_urdfs_are_clear_errors() {
         .expect("a zero step is refused");
     assert!(e.to_string().contains("step"));
 }
+
+/// A chain with rotated joint frames (rpy), general axes and off-diagonal inertias: rapier and
+/// the core model are independent implementations of the URDF's kinematics, so their agreement
+/// checks the rpy convention, the general-axis rotation and the inertia transforms.
+fn skewed_chain() -> Model {
+    let link = |name: &str, com: &str, rpy: &str| {
+        format!(
+            r#"<link name="{name}"><inertial><origin xyz="{com}" rpy="{rpy}"/><mass value="1.3"/>
+               <inertia ixx="0.02" ixy="0.003" ixz="-0.002" iyy="0.03" iyz="0.004" izz="0.025"/></inertial></link>"#
+        )
+    };
+    let joint = |name: &str, parent: &str, child: &str, xyz: &str, rpy: &str, axis: &str| {
+        format!(
+            r#"<joint name="{name}" type="revolute"><parent link="{parent}"/><child link="{child}"/>
+               <origin xyz="{xyz}" rpy="{rpy}"/><axis xyz="{axis}"/>
+               <limit lower="-3" upper="3" velocity="5" effort="50"/><dynamics damping="0.2"/></joint>"#
+        )
+    };
+    let text = format!(
+        r#"<robot name="skewed"><link name="base"/>{}{}{}{}{}{}</robot>"#,
+        link("a", "0.05 0.02 0.1", "0.1 0.2 0.3"),
+        link("b", "0.0 0.1 0.15", "-0.4 0.0 0.7"),
+        link("c", "0.03 -0.02 0.2", "0.0 0.5 0.0"),
+        joint("ja", "base", "a", "0 0 0.2", "0.3 -0.5 1.0", "0 0 1"),
+        joint("jb", "a", "b", "0.1 0 0.3", "1.2 0.1 -0.4", "0.6 0.8 0"),
+        joint(
+            "jc",
+            "b",
+            "c",
+            "0 0.05 0.25",
+            "-0.2 0.9 0.3",
+            "0.267 -0.534 0.802"
+        ),
+    );
+    Model::from_urdf_str(&text).unwrap()
+}
+
+#[test]
+fn rotated_frames_and_general_axes_agree_with_rapier() {
+    let model = skewed_chain();
+    let mut data = Data::new(&model);
+    let mut plant = RapierPlant::new(&model, 1e-6).unwrap();
+    let mut rng = Rng(5);
+    for _ in 0..10 {
+        let q = rng.vector(3, -2.0, 2.0);
+        plant.set_state(0.0, &q, &[0.0; 3]).unwrap();
+        plant.step(&[0.0; 3], &[0.0; 3], 1e-6).unwrap();
+        let m = plant.mass_matrix().unwrap();
+        let h = model.crba(&mut data, &q).unwrap();
+        let err = (&m - h).norm() / h.norm();
+        assert!(err < 1e-9, "relative error {err:e}\nrapier {m}\ncrba {h}");
+        // Link poses: rapier's bodies against the model's forward kinematics.
+        model.forward_kinematics(&mut data, plant.q()).unwrap();
+        for (a, b) in plant
+            .world_from_links()
+            .iter()
+            .zip(model.world_from_links(&data))
+        {
+            assert!((a.translation.vector - b.translation.vector).norm() < 1e-9);
+            assert!(a.rotation.angle_to(&b.rotation) < 1e-9);
+        }
+    }
+    // Gravity and damping too: a short free swing.
+    let mut rapier = RapierPlant::new(&model, 10e-6).unwrap();
+    let mut rk4 = AnalyticPlant::new(model.clone(), 25e-6).unwrap();
+    let q0 = [0.4, -0.3, 0.8];
+    rapier.set_state(0.0, &q0, &[0.0; 3]).unwrap();
+    rk4.set_state(0.0, &q0, &[0.0; 3]).unwrap();
+    for _ in 0..200 {
+        rapier.step(&[0.0; 3], &[0.0; 3], 1e-3).unwrap();
+        rk4.step(&[0.0; 3], &[0.0; 3], 1e-3).unwrap();
+    }
+    for i in 0..3 {
+        assert!(
+            (rapier.q()[i] - rk4.q()[i]).abs() < 1e-4,
+            "{:?} vs {:?}",
+            rapier.q(),
+            rk4.q()
+        );
+    }
+    assert!(
+        (rk4.q()[0] - q0[0]).abs() + (rk4.q()[1] - q0[1]).abs() > 0.05,
+        "the chain moved"
+    );
+}
