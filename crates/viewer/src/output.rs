@@ -81,15 +81,43 @@ fn socket_of(url: &str) -> Result<SocketAddr> {
         })
 }
 
-/// Waits up to `timeout` for something to listen at `addr`.
-fn wait_for_listener(addr: SocketAddr, timeout: Duration) -> bool {
+/// Whether process `pid` still runs. On Linux from /proc (an exited child that nobody reaped
+/// is a zombie, state Z); elsewhere it is assumed to run.
+fn running(pid: u32) -> bool {
+    if !cfg!(target_os = "linux") {
+        return true;
+    }
+    match std::fs::read_to_string(format!("/proc/{pid}/stat")) {
+        // The state follows the parenthesised command name.
+        Ok(stat) => stat
+            .rsplit(')')
+            .next()
+            .and_then(|rest| rest.split_whitespace().next())
+            .is_some_and(|state| state != "Z" && state != "X"),
+        Err(_) => false,
+    }
+}
+
+/// How waiting for a viewer ended.
+enum Listening {
+    Yes,
+    TimedOut,
+    Exited,
+}
+
+/// Waits up to `timeout` for something to listen at `addr`, giving up early when the process
+/// that should listen has exited.
+fn wait_for_listener(addr: SocketAddr, timeout: Duration, pid: Option<u32>) -> Listening {
     let deadline = Instant::now() + timeout;
     loop {
         if TcpStream::connect_timeout(&addr, Duration::from_millis(300)).is_ok() {
-            return true;
+            return Listening::Yes;
+        }
+        if pid.is_some_and(|pid| !running(pid)) {
+            return Listening::Exited;
         }
         if Instant::now() >= deadline {
-            return false;
+            return Listening::TimedOut;
         }
         std::thread::sleep(Duration::from_millis(100));
     }
@@ -142,19 +170,26 @@ pub fn deliver(
                 Err(e) => return saved(fallback, Some(format!("could not spawn a viewer: {e}"))),
             };
             let addr = SocketAddr::from(([127, 0, 0, 1], info.port));
-            if !wait_for_listener(addr, timeout) {
-                return saved(
-                    fallback,
-                    Some(format!(
-                        "the spawned viewer did not listen on {addr} within {timeout:?}"
-                    )),
-                );
+            let why = match wait_for_listener(addr, timeout, info.child_pid) {
+                Listening::Yes => None,
+                Listening::Exited => Some(format!(
+                    "the spawned viewer exited before listening on {addr} (no display?)"
+                )),
+                Listening::TimedOut => Some(format!(
+                    "the spawned viewer did not listen on {addr} within {timeout:?}"
+                )),
+            };
+            if let Some(why) = why {
+                return saved(fallback, Some(why));
             }
             format!("rerun+http://{addr}/proxy")
         }
         Target::Connect(url) => {
             let addr = socket_of(url)?;
-            if !wait_for_listener(addr, Duration::from_secs(2).min(timeout)) {
+            if !matches!(
+                wait_for_listener(addr, Duration::from_secs(2).min(timeout), None),
+                Listening::Yes
+            ) {
                 return saved(fallback, Some(format!("no viewer answers at {url}")));
             }
             url.clone()

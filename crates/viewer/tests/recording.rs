@@ -213,6 +213,41 @@ fn spawn_and_connect_without_a_viewer_return_and_keep_the_data() {
     );
     assert!(dir.join("paper.rrd").is_file());
     std::fs::remove_file(dir.join("paper.rrd")).unwrap();
+    // --spawn with a `rerun` on PATH that exits at once (as a viewer without a display does):
+    // noticed before the 10 s viewer timeout.
+    let fake_bin = dir.join("bin");
+    std::fs::create_dir_all(&fake_bin).unwrap();
+    let fake = fake_bin.join("rerun");
+    std::fs::write(
+        &fake,
+        "#!/bin/sh\nif [ \"$1\" = \"--version\" ]; then echo 'rerun-cli 0.36.3'; fi\nexit 0\n",
+    )
+    .unwrap();
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(&fake, std::fs::Permissions::from_mode(0o755)).unwrap();
+    }
+    let (out, took) = run(
+        &[&common[..], &["--spawn"]].concat(),
+        &dir,
+        Some(fake_bin.to_str().unwrap()),
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("paper.rrd"), "{stdout}");
+    if cfg!(target_os = "linux") {
+        assert!(stdout.contains("exited before listening"), "{stdout}");
+        assert!(
+            took < Duration::from_secs(9),
+            "took {took:?}: the early exit was not noticed"
+        );
+    }
+    std::fs::remove_file(dir.join("paper.rrd")).unwrap();
     // --connect to a port nobody listens on.
     let port = std::net::TcpListener::bind("127.0.0.1:0")
         .unwrap()
