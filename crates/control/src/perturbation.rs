@@ -1,7 +1,9 @@
 //! External perturbation torques tau_p(t) of the paper's model (1) (Assumption 3.1: bounded).
 
-/// One component of a perturbation; a [`Perturbation`] sums them.
-#[derive(Clone, Debug, PartialEq)]
+/// One component of a perturbation; a [`Perturbation`] sums them. In a scenario file, a
+/// `[[perturbation]]` table with `kind = "sinusoid" | "step" | "noise"` and the variant's fields.
+#[derive(Clone, Debug, PartialEq, serde::Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum PerturbationTerm {
     /// tau_p,i(t) = a_i sin(w_i t + phi_i) for t >= start, zero before (the paper's Fig. 3).
     Sinusoid {

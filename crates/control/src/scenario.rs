@@ -76,47 +76,6 @@ pub struct ModelSection {
     pub armature: Option<Gain>,
 }
 
-#[derive(Clone, Debug, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
-pub enum TrajectorySection {
-    SumOfSines {
-        offset: Vec<f64>,
-        omega: Vec<f64>,
-        amplitude: Vec<Vec<f64>>,
-        phase: Vec<Vec<f64>>,
-    },
-    Quintic {
-        start: Vec<f64>,
-        goal: Vec<f64>,
-        t0: f64,
-        duration: f64,
-    },
-    Constant {
-        q: Vec<f64>,
-    },
-}
-
-#[derive(Clone, Debug, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
-pub enum PerturbationSection {
-    Sinusoid {
-        start: f64,
-        amplitude: Vec<f64>,
-        omega: Vec<f64>,
-        phase: Vec<f64>,
-    },
-    Step {
-        start: f64,
-        value: Vec<f64>,
-    },
-    Noise {
-        start: f64,
-        amplitude: Vec<f64>,
-        hold: f64,
-        seed: u64,
-    },
-}
-
 /// q(t0) = q_d(t0) + q_offset_deg (degrees) and dq(t0) = dq_d(t0) + dq_offset, or absolute
 /// `q`, `dq`.
 #[derive(Clone, Debug, Deserialize)]
@@ -383,9 +342,9 @@ pub struct ScenarioFile {
     #[serde(default)]
     pub description: String,
     pub model: ModelSection,
-    pub trajectory: TrajectorySection,
+    pub trajectory: Trajectory,
     #[serde(default)]
-    pub perturbation: Vec<PerturbationSection>,
+    pub perturbation: Vec<PerturbationTerm>,
     pub initial_state: InitialStateSection,
     pub simulation: SimulationSection,
     pub controllers: Vec<ControllerSection>,
@@ -474,31 +433,7 @@ impl Scenario {
             model.set_armature(&a).map_err(model_err)?;
         }
 
-        let trajectory = match file.trajectory.clone() {
-            TrajectorySection::SumOfSines {
-                offset,
-                omega,
-                amplitude,
-                phase,
-            } => Trajectory::SumOfSines {
-                offset,
-                omega,
-                amplitude,
-                phase,
-            },
-            TrajectorySection::Quintic {
-                start,
-                goal,
-                t0,
-                duration,
-            } => Trajectory::Quintic {
-                start,
-                goal,
-                t0,
-                duration,
-            },
-            TrajectorySection::Constant { q } => Trajectory::Constant { q },
-        };
+        let trajectory = file.trajectory.clone();
         let dof = trajectory
             .validate()
             .map_err(|e| invalid("trajectory", format!("{e}"), "a valid trajectory".into()))?;
@@ -511,37 +446,7 @@ impl Scenario {
         }
 
         let perturbation = Perturbation {
-            terms: file
-                .perturbation
-                .iter()
-                .map(|p| match p.clone() {
-                    PerturbationSection::Sinusoid {
-                        start,
-                        amplitude,
-                        omega,
-                        phase,
-                    } => PerturbationTerm::Sinusoid {
-                        start,
-                        amplitude,
-                        omega,
-                        phase,
-                    },
-                    PerturbationSection::Step { start, value } => {
-                        PerturbationTerm::Step { start, value }
-                    }
-                    PerturbationSection::Noise {
-                        start,
-                        amplitude,
-                        hold,
-                        seed,
-                    } => PerturbationTerm::Noise {
-                        start,
-                        amplitude,
-                        hold,
-                        seed,
-                    },
-                })
-                .collect(),
+            terms: file.perturbation.clone(),
         };
         perturbation.validate(n).map_err(|e| {
             invalid(

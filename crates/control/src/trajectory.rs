@@ -37,8 +37,10 @@ pub enum TrajectoryError {
     },
 }
 
-/// A reference trajectory.
-#[derive(Clone, Debug, PartialEq)]
+/// A reference trajectory. In a scenario file it is a `[trajectory]` table with
+/// `kind = "sum_of_sines" | "quintic" | "constant"` and the variant's fields.
+#[derive(Clone, Debug, PartialEq, serde::Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Trajectory {
     /// q_d,i(t) = qbar_i + sum_k A_ik sin(w_k t + phi_ik): the paper's "sum of six different
     /// sinusoidal signals for each joint". `omega` (rad/s) is shared by the joints.
