@@ -120,22 +120,36 @@ impl Model {
             }
             q
         };
-        // Objective values at q: (lambda_min, lambda_max, k_c, |g|).
-        let eval = |q: &[f64], data: &mut Data| -> Result<[f64; 4], ModelError> {
-            let (lmin, lmax) = eigen_extremes(self.crba(data, q)?);
-            let g = self
-                .gravity(data, q)?
-                .iter()
-                .map(|x| x * x)
-                .sum::<f64>()
-                .sqrt();
-            let mut kc: f64 = 0.0;
-            for x in &directions {
-                let c = self.coriolis_matrix(data, q, x)?;
-                kc = kc.max(c.clone().singular_values().max());
-            }
-            Ok([lmin, lmax, kc, g])
-        };
+        // Objective `m` at q: 0 lambda_min, 1 lambda_max (one eigen-decomposition serves both),
+        // 2 k_c, 3 |g|; `only` restricts the work to one objective (the refinement), the
+        // others are then left at NaN.
+        let eval =
+            |q: &[f64], data: &mut Data, only: Option<usize>| -> Result<[f64; 4], ModelError> {
+                let wants = |m: usize| only.is_none_or(|o| o == m);
+                let mut v = [f64::NAN; 4];
+                if wants(0) || wants(1) {
+                    let (lmin, lmax) = eigen_extremes(self.crba(data, q)?);
+                    v[0] = lmin;
+                    v[1] = lmax;
+                }
+                if wants(2) {
+                    let mut kc: f64 = 0.0;
+                    for x in &directions {
+                        let c = self.coriolis_matrix(data, q, x)?;
+                        kc = kc.max(c.clone().singular_values().max());
+                    }
+                    v[2] = kc;
+                }
+                if wants(3) {
+                    v[3] = self
+                        .gravity(data, q)?
+                        .iter()
+                        .map(|x| x * x)
+                        .sum::<f64>()
+                        .sqrt();
+                }
+                Ok(v)
+            };
         let total = grid.pow(searched.len() as u32);
         let mut best = [f64::INFINITY, f64::NEG_INFINITY, 0.0, 0.0];
         let mut best_q: [Vec<f64>; 4] = std::array::from_fn(|_| vec![0.0; n]);
@@ -147,7 +161,7 @@ impl Model {
                 r /= grid;
             }
             let q = q_at(&index);
-            let v = eval(&q, &mut data)?;
+            let v = eval(&q, &mut data, None)?;
             for m in 0..4 {
                 let better = if m == 0 {
                     v[m] < best[m]
@@ -175,7 +189,7 @@ impl Model {
                     for dir in [-1.0, 1.0] {
                         let mut trial = q.clone();
                         trial[k] = (trial[k] + dir * step[k]).clamp(ranges[k].0, ranges[k].1);
-                        let v = eval(&trial, &mut data)?[m];
+                        let v = eval(&trial, &mut data, Some(m))?[m];
                         if sign * v > sign * value {
                             value = v;
                             q = trial;
