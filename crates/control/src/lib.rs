@@ -26,6 +26,7 @@ pub mod model;
 pub mod perturbation;
 pub mod plant;
 pub mod properties;
+mod random;
 pub mod rigid_body;
 pub mod rnea;
 pub mod scenario;

@@ -1,5 +1,7 @@
 //! External perturbation torques tau_p(t) of the paper's model (1) (Assumption 3.1: bounded).
 
+use crate::random::{signed_unit, splitmix64};
+
 /// One component of a perturbation; a [`Perturbation`] sums them. In a scenario file, a
 /// `[[perturbation]]` table with `kind = "sinusoid" | "step" | "noise"` and the variant's fields.
 #[derive(Clone, Debug, PartialEq, serde::Deserialize)]
@@ -37,13 +39,6 @@ pub struct Perturbation {
 pub struct PerturbationError {
     pub term: usize,
     pub message: String,
-}
-
-fn splitmix(mut z: u64) -> u64 {
-    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
 }
 
 impl Perturbation {
@@ -134,11 +129,10 @@ impl Perturbation {
                     if t >= *start {
                         let k = ((t - start) / hold).floor() as u64;
                         for i in 0..out.len() {
-                            let h = splitmix(
-                                seed ^ splitmix(k.wrapping_mul(31).wrapping_add(i as u64)),
+                            let h = splitmix64(
+                                seed ^ splitmix64(k.wrapping_mul(31).wrapping_add(i as u64)),
                             );
-                            let u = (h >> 11) as f64 / (1u64 << 53) as f64;
-                            out[i] += amplitude[i] * (2.0 * u - 1.0);
+                            out[i] += amplitude[i] * signed_unit(h);
                         }
                     }
                 }

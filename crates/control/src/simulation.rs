@@ -6,6 +6,7 @@ use crate::controller::{ControlError, Controller};
 use crate::metrics::{Metrics, MetricsAccumulator};
 use crate::perturbation::Perturbation;
 use crate::plant::{Plant, PlantError};
+use crate::random::uniform_pm1;
 use crate::trajectory::{Reference, Trajectory};
 
 /// Bounded measurement noise: q and dq are read with uniform noise in [-q, q] and [-dq, dq],
@@ -151,15 +152,6 @@ pub struct SimulationResult {
     pub events: Vec<Event>,
     /// Wall-clock time of the loop, s.
     pub wall_s: f64,
-}
-
-fn noise(seed: u64, k: u64, i: u64) -> f64 {
-    let mut z =
-        seed ^ k.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ i.wrapping_mul(0xD1B5_4A32_D192_ED03);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^= z >> 31;
-    2.0 * ((z >> 11) as f64 / (1u64 << 53) as f64) - 1.0
 }
 
 impl SimulationConfig {
@@ -315,8 +307,9 @@ pub fn simulate_run(
             dq_meas.copy_from_slice(dq);
             if let Some(noise_cfg) = &config.measurement_noise {
                 for i in 0..n {
-                    q_meas[i] += noise_cfg.q * noise(noise_cfg.seed, k as u64, 2 * i as u64);
-                    dq_meas[i] += noise_cfg.dq * noise(noise_cfg.seed, k as u64, 2 * i as u64 + 1);
+                    q_meas[i] += noise_cfg.q * uniform_pm1(noise_cfg.seed, k as u64, 2 * i as u64);
+                    dq_meas[i] +=
+                        noise_cfg.dq * uniform_pm1(noise_cfg.seed, k as u64, 2 * i as u64 + 1);
                 }
             }
             controller.compute(t, &q_meas, &dq_meas, &reference, &mut tau)?;
