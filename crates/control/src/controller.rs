@@ -35,6 +35,18 @@ pub enum ControlError {
     },
 }
 
+impl ControlError {
+    /// The error of a model call made by `controller` (the model-based laws).
+    pub(crate) fn model(
+        controller: &'static str,
+    ) -> impl Fn(crate::error::ModelError) -> Self + Copy {
+        move |source| ControlError::Model {
+            controller: controller.to_string(),
+            source: Box::new(source),
+        }
+    }
+}
+
 /// A sampled controller: at each sample it maps the time, the measured joint state and the
 /// reference sample to joint torques. It may keep state between samples.
 pub trait Controller {

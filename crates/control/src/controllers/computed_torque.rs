@@ -68,10 +68,7 @@ impl Controller for ComputedTorque {
         let id = self
             .model
             .rnea(&mut self.data, q, dq, &self.ddq_cmd)
-            .map_err(|source| ControlError::Model {
-                controller: "computed_torque".into(),
-                source: Box::new(source),
-            })?;
+            .map_err(ControlError::model("computed_torque"))?;
         for i in 0..n {
             tau[i] = id[i] + self.model.joints[i].damping * dq[i];
         }

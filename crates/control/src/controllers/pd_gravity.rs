@@ -58,10 +58,7 @@ impl Controller for PdGravity {
         let g = self
             .model
             .gravity(&mut self.data, q)
-            .map_err(|source| ControlError::Model {
-                controller: "pd_gravity".into(),
-                source: Box::new(source),
-            })?;
+            .map_err(ControlError::model("pd_gravity"))?;
         for i in 0..self.s.len() {
             let e = q[i] - reference.q[i];
             let de = dq[i] - reference.dq[i];

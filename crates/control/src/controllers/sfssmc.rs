@@ -223,13 +223,10 @@ impl Controller for Sfssmc {
                 - rho * if sigma == 0.0 { 0.0 } else { sigma.signum() };
         }
         // C(q, dq) dq + g(q): the RNEA at zero acceleration.
-        let bias =
-            self.model
-                .bias(&mut self.data, q, dq)
-                .map_err(|source| ControlError::Model {
-                    controller: "sfssmc".into(),
-                    source: Box::new(source),
-                })?;
+        let bias = self
+            .model
+            .bias(&mut self.data, q, dq)
+            .map_err(ControlError::model("sfssmc"))?;
         let h0 = g.h0();
         for i in 0..n {
             tau[i] = h0 * self.v[i] + bias[i] + self.model.joints[i].damping * dq[i];

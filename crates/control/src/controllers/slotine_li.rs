@@ -77,10 +77,7 @@ impl Controller for SlotineLi {
             self.dq_r[i] = reference.dq[i] - g.lambda[i] * e;
             self.ddq_r[i] = reference.ddq[i] - g.lambda[i] * de;
         }
-        let err = |source| ControlError::Model {
-            controller: "slotine_li".into(),
-            source: Box::new(source),
-        };
+        let err = ControlError::model("slotine_li");
         // H ddq_r + g from the RNEA at zero velocity, then C(q, dq) dq_r by polarisation.
         let h_ddq_g = self
             .model
