@@ -40,6 +40,8 @@ pub struct RapierPlant {
     link_ids: Vec<usize>,
     /// Each joint's index in the generalized coordinates.
     dofs: Vec<usize>,
+    /// The held torque tau + tau_p of the current step (scratch, no allocation per step).
+    tau_total: Vec<f64>,
     /// q at the start of the last rapier step (where its mass matrix was assembled).
     q_last_step: Vec<f64>,
     last_dt: f64,
@@ -233,6 +235,7 @@ impl RapierPlant {
             q: vec![0.0; n],
             dq: vec![0.0; n],
             q_last_step: vec![0.0; n],
+            tau_total: vec![0.0; n],
             last_dt: max_step,
             mb_index: index,
             link_ids: Vec::new(),
@@ -382,6 +385,31 @@ impl RapierPlant {
         }
     }
 
+    /// Steps rapier over `duration` with the joint torques `total` held.
+    fn advance(&mut self, total: &[f64], duration: f64) -> Result<(), PlantError> {
+        let substeps = (duration / self.max_step - 1e-9).ceil().max(1.0) as usize;
+        let dt = duration / substeps as f64;
+        self.world.integration_parameters.dt = dt;
+        self.last_dt = dt;
+        let t_start = self.t;
+        for k in 0..substeps {
+            self.q_last_step.copy_from_slice(&self.q);
+            self.reset_torques();
+            self.apply_torques(total);
+            self.world.step();
+            self.read_state()?;
+            if self.q.iter().chain(&self.dq).any(|v| !v.is_finite()) {
+                return Err(PlantError::NonFinite {
+                    t: t_start + (k + 1) as f64 * dt,
+                    q: self.q.clone(),
+                    dq: self.dq.clone(),
+                });
+            }
+        }
+        self.t = t_start + duration;
+        Ok(())
+    }
+
     fn reset_torques(&mut self) {
         for &handle in self.bodies.iter().chain(std::iter::once(&self.base)) {
             if let Some(rb) = self.world.bodies.get_mut(handle) {
@@ -436,28 +464,13 @@ impl Plant for RapierPlant {
 
     fn step(&mut self, tau: &[f64], tau_p: &[f64], duration: f64) -> Result<(), PlantError> {
         control::plant::check_step(self.dof(), tau, tau_p, duration)?;
-        let total: Vec<f64> = tau.iter().zip(tau_p).map(|(a, b)| a + b).collect();
-        let substeps = (duration / self.max_step - 1e-9).ceil().max(1.0) as usize;
-        let dt = duration / substeps as f64;
-        self.world.integration_parameters.dt = dt;
-        self.last_dt = dt;
-        let t_start = self.t;
-        for k in 0..substeps {
-            self.q_last_step.copy_from_slice(&self.q);
-            self.reset_torques();
-            self.apply_torques(&total);
-            self.world.step();
-            self.read_state()?;
-            if self.q.iter().chain(&self.dq).any(|v| !v.is_finite()) {
-                return Err(PlantError::NonFinite {
-                    t: t_start + (k + 1) as f64 * dt,
-                    q: self.q.clone(),
-                    dq: self.dq.clone(),
-                });
-            }
+        let mut total = std::mem::take(&mut self.tau_total);
+        for ((sum, a), b) in total.iter_mut().zip(tau).zip(tau_p) {
+            *sum = a + b;
         }
-        self.t = t_start + duration;
-        Ok(())
+        let result = self.advance(&total, duration);
+        self.tau_total = total;
+        result
     }
 
     fn name(&self) -> &str {
