@@ -80,8 +80,6 @@ fn main() -> Result<()> {
         Duration::from_secs_f64(args.viewer_timeout),
     )?;
     println!("{message}");
-    // A gRPC stream's background work must not hold the process open.
-    std::mem::forget(rec);
     Ok(())
 }
 
