@@ -5,7 +5,7 @@
 
 use anyhow::{Context, Result, bail};
 use clap::Parser;
-use control::{BoundsSearch, Data, Model};
+use dynamics::{BoundsSearch, Data, Model};
 
 #[derive(Parser)]
 #[command(about = "Print H, C, g, D and the model bounds of a URDF arm at (q, dq) as JSON")]

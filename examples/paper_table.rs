@@ -9,10 +9,8 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use clap::Parser;
-use control::scenario::Scenario;
-use control::simulation::SimulationResult;
-use control::study::{self, PAPER_TABLE_I, RateResult, TheoremReport};
-use plant::PlantKind;
+use control::Run;
+use study::{PAPER_TABLE_I, PlantKind, RateResult, Scenario, TheoremReport};
 
 #[derive(Parser)]
 #[command(about = "Run the paper's study (Table I, Theorem 3.1) on a scenario")]
@@ -43,26 +41,30 @@ fn main() -> Result<()> {
     let args = Args::parse();
     let mut scenario = Scenario::load(&args.scenario)?;
     if let Some(step) = args.plant_step {
-        if !(step.is_finite() && step > 0.0 && step <= scenario.config.control_period) {
-            anyhow::bail!(
-                "--plant-step {step}: expected a value > 0 and at most the control period ({} s)",
-                scenario.config.control_period
-            );
-        }
-        match args.plant {
-            PlantKind::Analytic => scenario.plant_step = step,
-            PlantKind::Rapier => scenario.rapier_step = step,
-        }
+        let step = study::scenario::settings::plant_step(step, scenario.config.control_period)
+            .map_err(|e| anyhow::anyhow!("--plant-step {e}"))?;
+        args.plant.set_step(&mut scenario.plants, step);
     }
-    let plant_kind = args.plant;
-    let make_plant = move |s: &Scenario, period: f64| plant_kind.build_for(s, period);
     let study_start = std::time::Instant::now();
-    let results = study::run_all(&scenario, &make_plant, &scenario.config)?;
+    let runs = study::run_controllers(
+        &scenario,
+        &scenario.controllers,
+        args.plant,
+        &scenario.config,
+    )?;
     let study_wall_s = study_start.elapsed().as_secs_f64();
+    let results = runs
+        .into_iter()
+        .map(|run| {
+            let name = run.controller.clone();
+            run.completed()
+                .with_context(|| format!("controller `{name}` on the {} plant", args.plant))
+        })
+        .collect::<Result<Vec<Run>>>()?;
     let bounds = study::model_bounds(&scenario)?;
     let theorem = study::theorem_report(&scenario, &bounds);
     let rates = if args.sampling_study {
-        Some(study::sampling_study(&scenario, &RATES_HZ, &make_plant)?)
+        Some(study::sampling_study(&scenario, &RATES_HZ, args.plant)?)
     } else {
         None
     };
@@ -111,7 +113,7 @@ fn main() -> Result<()> {
 fn print_report(
     scenario: &Scenario,
     plant: PlantKind,
-    results: &[SimulationResult],
+    results: &[Run],
     theorem: Option<&TheoremReport>,
     rates: Option<&[RateResult]>,
 ) {
@@ -124,7 +126,7 @@ fn print_report(
         "  {} s, control {} kHz, plant step {} us, saturation {}",
         scenario.config.duration,
         1e-3 / scenario.config.control_period,
-        plant.step(scenario) * 1e6,
+        plant.step(&scenario.plants) * 1e6,
         if scenario.config.saturation.is_some() {
             "on"
         } else {
@@ -273,7 +275,7 @@ fn print_report(
 }
 
 /// Writes one controller's recording as CSV, through a temporary file renamed into place.
-fn write_csv(dir: &Path, r: &SimulationResult) -> Result<()> {
+fn write_csv(dir: &Path, r: &Run) -> Result<()> {
     std::fs::create_dir_all(dir)
         .with_context(|| format!("cannot create the CSV folder {}", dir.display()))?;
     let path = dir.join(format!("{}.csv", r.controller));

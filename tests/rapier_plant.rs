@@ -1,14 +1,13 @@
 //! The rapier multibody plant against the core's analytic model of the same URDF.
+// Tests unwrap: a failure is the test failing.
+#![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
 
-use control::{AnalyticPlant, Data, Model, Plant};
+use control::{AnalyticPlant, Plant};
+use dynamics::{Data, Model};
 use plant::RapierPlant;
 
 fn crs_a465() -> Model {
-    Model::from_urdf_file(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/assets/crs_a465/crs_a465.urdf"
-    ))
-    .unwrap()
+    dynamics::sample::crs_a465().unwrap()
 }
 
 struct Rng(u64);
@@ -123,17 +122,18 @@ fn free_swing_agrees_with_rk4() {
 
 #[test]
 fn paper_scenario_rmse_agrees_with_the_analytic_plant() {
-    use control::scenario::Scenario;
-    use control::study;
-    use plant::PlantKind;
+    use study::{PlantKind, Scenario};
     let scenario = Scenario::load(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/assets/scenarios/paper.toml"
     ))
     .unwrap();
     let run = |kind: PlantKind| {
-        let factory = move |s: &Scenario, period: f64| kind.build_for(s, period);
-        study::run_all(&scenario, &factory, &scenario.config).unwrap()
+        study::run_controllers(&scenario, &scenario.controllers, kind, &scenario.config)
+            .unwrap()
+            .into_iter()
+            .map(|run| run.completed().unwrap())
+            .collect::<Vec<_>>()
     };
     let analytic = run(PlantKind::Analytic);
     let rapier = run(PlantKind::Rapier);
@@ -227,7 +227,7 @@ fn rotated_frames_and_general_axes_agree_with_rapier() {
         for (a, b) in plant
             .world_from_links()
             .iter()
-            .zip(model.world_from_links(&data))
+            .zip(model.world_from_links(&data).unwrap())
         {
             assert!((a.translation.vector - b.translation.vector).norm() < 1e-9);
             assert!(a.rotation.angle_to(&b.rotation) < 1e-9);

@@ -1,9 +1,23 @@
 //! The analytic plant: the model's forward dynamics integrated by fixed-step classical RK4.
 
-use crate::data::Data;
-use crate::forward_dynamics::forward_dynamics_unchecked;
-use crate::model::Model;
+use dynamics::{Data, Model};
+use serde::{Deserialize, Serialize};
+
 use crate::plant::{Plant, PlantError, check_state, check_step};
+
+/// The analytic plant's settings, the `[plant.analytic]` table of a scenario file.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AnalyticSettings {
+    /// The largest RK4 step, s (at most the control period is used). Default 25 us.
+    pub step: f64,
+}
+
+impl Default for AnalyticSettings {
+    fn default() -> Self {
+        Self { step: 25e-6 }
+    }
+}
 
 /// The [`Model`]'s dynamics (1) integrated by RK4 at a fixed internal step no larger than
 /// `max_step`: a call to `step(.., duration)` takes ceil(duration / max_step) equal substeps.
@@ -49,6 +63,7 @@ impl AnalyticPlant {
         })
     }
 
+    /// The model it integrates.
     pub fn model(&self) -> &Model {
         &self.model
     }
@@ -80,16 +95,14 @@ impl AnalyticPlant {
                     dq: self.dqs.clone(),
                 });
             }
-            forward_dynamics_unchecked(&mut self.data, &self.qs, &self.dqs, &self.tau_total)
-                .map_err(|(pivot, value)| {
-                    PlantError::Model(crate::error::ModelError::NotPositiveDefinite {
-                        q: self.qs.clone(),
-                        pivot,
-                        value,
-                    })
-                })?;
+            let ddq = self.model.forward_dynamics(
+                &mut self.data,
+                &self.qs,
+                &self.dqs,
+                &self.tau_total,
+            )?;
+            self.k_dq[s].copy_from_slice(ddq);
             self.k_q[s].copy_from_slice(&self.dqs);
-            self.k_dq[s].copy_from_slice(self.data.ddq.as_slice());
         }
         let h6 = h / 6.0;
         for i in 0..n {

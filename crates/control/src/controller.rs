@@ -1,47 +1,63 @@
-//! The `Controller` trait for sampled tracking controllers.
+//! The `Controller` trait for sampled tracking controllers, and its error.
 
+use crate::gain::GainError;
 use crate::trajectory::Reference;
 
 /// Why a controller could not be built or could not compute a torque.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum ControlError {
-    #[error("controller `{controller}`: gain {gain} = {value}, expected {expected}")]
+    /// A gain out of range.
+    #[error("controller `{controller}`: {source}")]
     Gain {
-        controller: String,
-        gain: String,
-        value: String,
-        expected: String,
+        /// The controller's name.
+        controller: &'static str,
+        /// Which gain, its value, what it must be.
+        #[source]
+        source: GainError,
     },
+    /// The torque overflowed to a non-finite value.
     #[error(
         "controller `{controller}`: {what} overflowed to a non-finite value at t = {t} s (s = {s:?})"
     )]
     Overflow {
-        controller: String,
+        /// The controller's name.
+        controller: &'static str,
+        /// The quantity that overflowed.
         what: &'static str,
+        /// Simulated time, s.
         t: f64,
+        /// The sliding variable at the time.
         s: Vec<f64>,
     },
-    #[error("controller `{controller}` was made for {expected} joints, got {found}")]
+    /// An input of the wrong length.
+    #[error("controller `{controller}` was made for {expected} joints, but {what} has {found}")]
     Dimension {
-        controller: String,
+        /// The controller's name.
+        controller: &'static str,
+        /// The input: q, dq, the reference's q, dq or ddq, or tau.
+        what: &'static str,
+        /// Its length.
         found: usize,
+        /// The controller's joint count.
         expected: usize,
     },
+    /// A model call of a model-based law failed.
     #[error("controller `{controller}`: {source}")]
     Model {
-        controller: String,
+        /// The controller's name.
+        controller: &'static str,
+        /// The model's error.
         #[source]
-        source: Box<crate::error::ModelError>,
+        source: Box<dynamics::ModelError>,
     },
 }
 
 impl ControlError {
     /// The error of a model call made by `controller` (the model-based laws).
-    pub(crate) fn model(
-        controller: &'static str,
-    ) -> impl Fn(crate::error::ModelError) -> Self + Copy {
+    pub(crate) fn model(controller: &'static str) -> impl Fn(dynamics::ModelError) -> Self + Copy {
         move |source| ControlError::Model {
-            controller: controller.to_string(),
+            controller,
             source: Box::new(source),
         }
     }
@@ -50,13 +66,14 @@ impl ControlError {
 /// A sampled controller: at each sample it maps the time, the measured joint state and the
 /// reference sample to joint torques. It may keep state between samples.
 pub trait Controller {
-    /// The law's name ("proposed", "sfssmc", ...).
-    fn name(&self) -> &str;
+    /// The law's name ("proposed", "sfssmc", ...), as scenario files write it.
+    fn name(&self) -> &'static str;
     /// The number of joints.
     fn dof(&self) -> usize;
     /// Forgets any internal state.
     fn reset(&mut self) {}
-    /// Computes the torque `tau` (N m) at time `t` from `q`, `dq` and the reference.
+    /// Computes the torque `tau` (N m) at time `t` from `q`, `dq` and the reference. Every
+    /// input must have [`Controller::dof`] entries (an error otherwise, see [`check_inputs`]).
     fn compute(
         &mut self,
         t: f64,
@@ -74,6 +91,36 @@ pub trait Controller {
     }
 }
 
+/// Checks that every input of [`Controller::compute`] has `n` entries: what each law calls
+/// first, so that no index in a law can go out of bounds.
+pub fn check_inputs(
+    controller: &'static str,
+    n: usize,
+    q: &[f64],
+    dq: &[f64],
+    reference: &Reference,
+    tau: &[f64],
+) -> Result<(), ControlError> {
+    for (what, found) in [
+        ("q", q.len()),
+        ("dq", dq.len()),
+        ("the reference's q", reference.q.len()),
+        ("the reference's dq", reference.dq.len()),
+        ("the reference's ddq", reference.ddq.len()),
+        ("tau", tau.len()),
+    ] {
+        if found != n {
+            return Err(ControlError::Dimension {
+                controller,
+                what,
+                found,
+                expected: n,
+            });
+        }
+    }
+    Ok(())
+}
+
 /// sig^a(x) = sign(x) |x|^a.
 #[inline]
 pub fn sig(x: f64, a: f64) -> f64 {
@@ -84,49 +131,8 @@ pub fn sig(x: f64, a: f64) -> f64 {
     }
 }
 
-/// Checks that a gain vector has `n` entries, all finite and > 0.
-pub(crate) fn positive_gain(
-    controller: &str,
-    gain: &str,
-    v: &[f64],
-    n: usize,
-) -> Result<(), ControlError> {
-    let err = |value: String, expected: String| ControlError::Gain {
-        controller: controller.to_string(),
-        gain: gain.to_string(),
-        value,
-        expected,
-    };
-    if v.len() != n {
-        return Err(err(
-            format!("{v:?}"),
-            format!("{n} entries (one per joint)"),
-        ));
-    }
-    for (i, &x) in v.iter().enumerate() {
-        if !(x.is_finite() && x > 0.0) {
-            return Err(err(format!("{x} (entry {i})"), "a finite value > 0".into()));
-        }
-    }
-    Ok(())
-}
-
-pub(crate) fn positive_scalar(controller: &str, gain: &str, x: f64) -> Result<(), ControlError> {
-    positive_gain(controller, gain, &[x], 1)
-}
-
-pub(crate) fn check_dof(
-    controller: &str,
-    expected: usize,
-    found: usize,
-) -> Result<(), ControlError> {
-    if found == expected {
-        Ok(())
-    } else {
-        Err(ControlError::Dimension {
-            controller: controller.to_string(),
-            found,
-            expected,
-        })
-    }
+/// The tracking errors e = q - q_d and de = dq - dq_d of joint `i`.
+#[inline]
+pub(crate) fn errors(q: &[f64], dq: &[f64], reference: &Reference, i: usize) -> (f64, f64) {
+    (q[i] - reference.q[i], dq[i] - reference.dq[i])
 }

@@ -1,46 +1,75 @@
-//! `control`: the headless core of the workspace.
+//! `control`: sampled tracking control of a robot arm, on any [`Plant`].
 //!
-//! A URDF robot model and its rigid-body dynamics (RNEA, CRBA, Christoffel C, forward
-//! dynamics), the model properties of the paper's Section II, the analytic plant, and (in later
-//! modules) the controllers, trajectories, perturbations, simulation loop, metrics and theory.
+//! - the [`Controller`] trait and the laws, in one registry ([`LawSpec`], [`LawConfig`],
+//!   [`LAW_NAMES`]): the paper's model-free fixed-time law (6)-(7) with Theorem 3.1 beside it
+//!   ([`laws::proposed::theorem`]), SFSSMC of the paper's reference [3] as this project
+//!   reconstructs it, PD + gravity, computed torque, and Slotine-Li's boundary-layer SMC;
+//! - references: [`Trajectory`] (with analytic derivatives) and [`Perturbation`];
+//! - the [`Plant`] trait and the [`AnalyticPlant`] (the model (1) integrated by RK4);
+//! - the sampled simulation loop [`simulate`], with zero-order hold, saturation, measurement
+//!   noise and divergence detection, giving a [`Run`]: [`Recording`], typed [`Event`]s and
+//!   online [`Metrics`].
 //!
-//! Conventions: f64, SI units, radians. The paper's model (1) is
-//! H(q) ddq + C(q, dq) dq + D dq + g(q) = tau + tau_p.
+//! The paper's model (1) is H(q) ddq + C(q, dq) dq + D dq + g(q) = tau + tau_p. Conventions:
+//! f64, SI units, radians (degrees only in the metrics, which are reports).
+//!
+//! ```
+//! use control::{AnalyticPlant, LawSpec, SimulationConfig, TrackingTask, Trajectory, simulate};
+//!
+//! let model = dynamics::sample::crs_a465()?;
+//! // Computed torque holding a set point from a 0.1 rad error on the elbow.
+//! let config = LawSpec::default_for("computed_torque").unwrap().check(model.dof())?;
+//! let mut controller = config.build(&model)?;
+//! let mut plant = AnalyticPlant::new(model.clone(), 1e-4)?;
+//! let task = TrackingTask {
+//!     trajectory: Trajectory::Constant { q: vec![0.0, 0.3, 0.6] },
+//!     perturbation: Default::default(),
+//!     q0: vec![0.0, 0.3, 0.7],
+//!     dq0: vec![0.0; 3],
+//! };
+//! let sim = SimulationConfig {
+//!     duration: 2.0,
+//!     control_period: 1e-3,
+//!     transient_end: 1.5,
+//!     ..SimulationConfig::default()
+//! };
+//! let run = simulate(&mut plant, controller.as_mut(), &task, &sim)?.completed()?;
+//! assert!(run.metrics.max_abs_e_after_deg[2] < 0.01);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 // Numeric kernels index several parallel per-joint arrays in one loop, and `!(x > 0.0)` is the
 // check that also rejects NaN: both are deliberate here.
 #![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
 
-pub mod analytic_plant;
-pub mod controller;
-pub mod controllers;
-pub mod coriolis;
-pub mod crba;
-pub mod data;
-pub mod energy;
-pub mod error;
-pub mod forward_dynamics;
-pub mod kinematics;
-pub mod metrics;
-pub mod model;
-pub mod perturbation;
-pub mod plant;
-pub mod properties;
+mod analytic_plant;
+mod controller;
+mod event;
+mod gain;
+pub mod laws;
+mod metrics;
+mod perturbation;
+mod plant;
 mod random;
-pub mod rigid_body;
-pub mod rnea;
-pub mod scenario;
-pub mod simulation;
-pub mod study;
-pub mod theorem;
-pub mod trajectory;
-pub mod trig;
-pub mod urdf_import;
+mod recording;
+mod simulation;
+mod trajectory;
 
-pub use analytic_plant::AnalyticPlant;
-pub use data::Data;
-pub use error::ModelError;
-pub use model::{Geometry, Joint, JointLimits, LinkFrame, LinkShape, Model, ShapeRole};
-pub use plant::{Plant, PlantError};
-pub use properties::{BoundsSearch, ModelBounds};
-pub use rigid_body::RigidBodyInertia;
+pub use analytic_plant::{AnalyticPlant, AnalyticSettings};
+pub use controller::{ControlError, Controller, check_inputs, sig};
+pub use event::{Event, EventKind};
+pub use gain::{Gain, GainError};
+pub use laws::{LAW_NAMES, Law, LawConfig, LawSpec};
+pub use metrics::{Metrics, MetricsAccumulator};
+pub use perturbation::{Perturbation, PerturbationError, PerturbationTerm};
+pub use plant::{Plant, PlantError, check_state, check_step};
+pub use recording::Recording;
+pub use simulation::{
+    MeasurementNoise, Run, SimulationConfig, SimulationError, TrackingTask, simulate,
+};
+pub use trajectory::{Reference, Trajectory, TrajectoryBounds, TrajectoryError};
+
+/// The Euclidean norm of a vector.
+pub(crate) fn norm(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}

@@ -45,6 +45,8 @@ pub struct MetricsAccumulator {
 }
 
 impl MetricsAccumulator {
+    /// An accumulator for `n` joints; the steady-state error is taken from `transient_end`
+    /// (s) on, the reaching time for the band `band` of the sliding variable's norm.
     pub fn new(n: usize, transient_end: f64, band: f64) -> Self {
         Self {
             n,

@@ -9,20 +9,33 @@ use crate::random::{signed_unit, splitmix64};
 pub enum PerturbationTerm {
     /// tau_p,i(t) = a_i sin(w_i t + phi_i) for t >= start, zero before (the paper's Fig. 3).
     Sinusoid {
+        /// Switch-on time, s.
         start: f64,
+        /// Amplitude per joint, N m.
         amplitude: Vec<f64>,
+        /// Angular frequency per joint, rad/s.
         omega: Vec<f64>,
+        /// Phase per joint, rad.
         phase: Vec<f64>,
     },
     /// A constant torque from `start` on.
-    Step { start: f64, value: Vec<f64> },
+    Step {
+        /// Switch-on time, s.
+        start: f64,
+        /// The value reached.
+        value: Vec<f64>,
+    },
     /// Bounded noise: on each interval of length `hold`, tau_p,i is uniform in
     /// [-amplitude_i, amplitude_i], drawn from `seed` and the interval's index, so that the
     /// value is a pure function of t (reproducible, independent of the sampling).
     Noise {
+        /// Switch-on time, s.
         start: f64,
+        /// Amplitude per joint, N m.
         amplitude: Vec<f64>,
+        /// Length of each constant interval, s.
         hold: f64,
+        /// The seed of the sequence.
         seed: u64,
     },
 }
@@ -30,6 +43,7 @@ pub enum PerturbationTerm {
 /// A sum of perturbation terms, zero when empty.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Perturbation {
+    /// The terms, summed.
     pub terms: Vec<PerturbationTerm>,
 }
 
@@ -37,11 +51,14 @@ pub struct Perturbation {
 #[derive(Debug, thiserror::Error)]
 #[error("perturbation term {term}: {message}")]
 pub struct PerturbationError {
+    /// The index of the term.
     pub term: usize,
+    /// What is wrong with it.
     pub message: String,
 }
 
 impl Perturbation {
+    /// No perturbation.
     pub fn none() -> Self {
         Self::default()
     }
@@ -158,9 +175,9 @@ impl Perturbation {
         self.terms
             .iter()
             .map(|p| match p {
-                PerturbationTerm::Sinusoid { amplitude, .. } => crate::trajectory::norm(amplitude),
-                PerturbationTerm::Step { value, .. } => crate::trajectory::norm(value),
-                PerturbationTerm::Noise { amplitude, .. } => crate::trajectory::norm(amplitude),
+                PerturbationTerm::Sinusoid { amplitude, .. } => crate::norm(amplitude),
+                PerturbationTerm::Step { value, .. } => crate::norm(value),
+                PerturbationTerm::Noise { amplitude, .. } => crate::norm(amplitude),
             })
             .sum()
     }

@@ -2,21 +2,48 @@
 
 /// Why a plant could not advance.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum PlantError {
+    /// An input of the wrong length.
     #[error("{what} has {found} entries, but the plant has {expected} joints")]
     Dimension {
+        /// The input.
         what: &'static str,
+        /// Its length.
         found: usize,
+        /// The plant's joint count.
         expected: usize,
     },
+    /// A step or duration that is not a finite value > 0.
     #[error("the plant's {what} must be a finite value > 0, got {value}")]
-    BadStep { what: &'static str, value: f64 },
+    BadStep {
+        /// Which step.
+        what: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+    /// The state became non-finite.
     #[error("the plant's state became non-finite at t = {t} s (q = {q:?}, dq = {dq:?})")]
-    NonFinite { t: f64, q: Vec<f64>, dq: Vec<f64> },
+    NonFinite {
+        /// Simulated time, s.
+        t: f64,
+        /// Joint positions, rad.
+        q: Vec<f64>,
+        /// Joint velocities, rad/s.
+        dq: Vec<f64>,
+    },
+    /// The model refused a call.
     #[error(transparent)]
-    Model(#[from] crate::error::ModelError),
-    #[error("{0}")]
-    Backend(String),
+    Model(#[from] dynamics::ModelError),
+    /// A plant implementation's own error (for example a physics engine's).
+    #[error("{plant} plant: {source}")]
+    Backend {
+        /// The plant's name.
+        plant: &'static str,
+        /// Its error.
+        #[source]
+        source: Box<dyn std::error::Error + Send + Sync>,
+    },
 }
 
 /// A simulated robot driven by joint torques.
@@ -62,11 +89,7 @@ pub fn check_state(n: usize, q: &[f64], dq: &[f64]) -> Result<(), PlantError> {
     check_len("dq", dq.len(), n)
 }
 
-pub(crate) fn check_len(
-    what: &'static str,
-    found: usize,
-    expected: usize,
-) -> Result<(), PlantError> {
+fn check_len(what: &'static str, found: usize, expected: usize) -> Result<(), PlantError> {
     if found == expected {
         Ok(())
     } else {

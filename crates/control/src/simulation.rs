@@ -3,19 +3,37 @@
 use std::time::Instant;
 
 use crate::controller::{ControlError, Controller};
+use crate::event::{Event, EventKind};
 use crate::metrics::{Metrics, MetricsAccumulator};
 use crate::perturbation::Perturbation;
 use crate::plant::{Plant, PlantError};
 use crate::random::uniform_pm1;
+use crate::recording::Recording;
 use crate::trajectory::{Reference, Trajectory};
 
 /// Bounded measurement noise: q and dq are read with uniform noise in [-q, q] and [-dq, dq],
 /// drawn from `seed` and the sample index (reproducible).
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct MeasurementNoise {
+    /// Bound of the position noise, rad.
     pub q: f64,
+    /// Bound of the velocity noise, rad/s.
     pub dq: f64,
+    /// The seed of the noise sequence.
     pub seed: u64,
+}
+
+/// What a run tracks: the reference, the perturbation and the initial state at `t0`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TrackingTask {
+    /// The desired trajectory q_d(t).
+    pub trajectory: Trajectory,
+    /// The external perturbation tau_p(t).
+    pub perturbation: Perturbation,
+    /// q(t0), rad.
+    pub q0: Vec<f64>,
+    /// dq(t0), rad/s.
+    pub dq0: Vec<f64>,
 }
 
 /// How to run.
@@ -31,6 +49,7 @@ pub struct SimulationConfig {
     pub record_every: usize,
     /// Clamp the torque to +-these (N m, per joint), e.g. the URDF's rated effort.
     pub saturation: Option<Vec<f64>>,
+    /// Noise added to the measured q and dq.
     pub measurement_noise: Option<MeasurementNoise>,
     /// A joint speed beyond this (rad/s) ends the run as diverged.
     pub max_speed: f64,
@@ -42,30 +61,48 @@ pub struct SimulationConfig {
 
 /// Why a run stopped early.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum SimulationError {
+    /// A joint speed beyond the bound, or a non-finite position.
     #[error("the run diverged at t = {t:.6} s: {reason} (q = {q:?} rad, dq = {dq:?} rad/s)")]
     Diverged {
+        /// Simulated time, s.
         t: f64,
+        /// What happened.
         reason: String,
+        /// Joint positions at the time, rad.
         q: Vec<f64>,
+        /// Joint velocities at the time, rad/s.
         dq: Vec<f64>,
     },
+    /// A setting out of range.
     #[error("bad simulation setting {field} = {value}: expected {expected}")]
     Config {
+        /// The setting.
         field: &'static str,
+        /// The offending value.
         value: String,
+        /// What was expected.
         expected: &'static str,
     },
+    /// Controller, plant and task of different joint counts.
     #[error(
-        "the controller has {controller} joints, the plant {plant}, the trajectory {trajectory}"
+        "the controller has {controller} joints, the plant {plant}, the trajectory {trajectory}, the initial state {initial}"
     )]
     Dimension {
+        /// The controller's joint count.
         controller: usize,
+        /// The plant's joint count.
         plant: usize,
+        /// The trajectory's joint count.
         trajectory: usize,
+        /// The initial state's length.
+        initial: usize,
     },
+    /// The controller failed.
     #[error(transparent)]
     Control(#[from] ControlError),
+    /// The plant failed.
     #[error(transparent)]
     Plant(#[from] PlantError),
 }
@@ -82,76 +119,23 @@ impl SimulationError {
     }
 }
 
-/// What happened during a run, for the text log of a viewer.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
-pub struct Event {
-    pub t: f64,
-    pub message: String,
-}
-
-/// Columnar time series of a run: each per-joint series is row-major, `n` values per sample.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Recording {
-    pub n: usize,
-    pub t: Vec<f64>,
-    pub q: Vec<f64>,
-    pub dq: Vec<f64>,
-    pub q_d: Vec<f64>,
-    pub dq_d: Vec<f64>,
-    pub e: Vec<f64>,
-    pub de: Vec<f64>,
-    /// s of (4), or sigma for SFSSMC.
-    pub s: Vec<f64>,
-    /// The applied (possibly saturated) torque.
-    pub tau: Vec<f64>,
-    pub tau_p: Vec<f64>,
-}
-
-impl Recording {
-    fn new(n: usize, capacity: usize) -> Self {
-        let series = || Vec::with_capacity(capacity * n);
+impl Default for SimulationConfig {
+    /// One second from t = 0 at 1 kHz, every sample recorded, no saturation and no noise,
+    /// divergence beyond 50 rad/s, the steady-state error over the whole run, a reaching band
+    /// of 0.5 (rad/s for s).
+    fn default() -> Self {
         Self {
-            n,
-            t: Vec::with_capacity(capacity),
-            q: series(),
-            dq: series(),
-            q_d: series(),
-            dq_d: series(),
-            e: series(),
-            de: series(),
-            s: series(),
-            tau: series(),
-            tau_p: series(),
+            t0: 0.0,
+            duration: 1.0,
+            control_period: 1e-3,
+            record_every: 1,
+            saturation: None,
+            measurement_noise: None,
+            max_speed: 50.0,
+            transient_end: 0.0,
+            reach_band: 0.5,
         }
     }
-
-    /// The number of recorded samples.
-    pub fn len(&self) -> usize {
-        self.t.len()
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.t.is_empty()
-    }
-
-    /// Joint `i` of a row-major series.
-    pub fn joint<'a>(&self, series: &'a [f64], i: usize) -> impl Iterator<Item = f64> + 'a {
-        let n = self.n;
-        series.iter().skip(i).step_by(n).copied()
-    }
-}
-
-/// The outcome of a completed run.
-#[derive(Clone, Debug)]
-pub struct SimulationResult {
-    pub controller: String,
-    pub sliding_symbol: &'static str,
-    pub plant: String,
-    pub recording: Recording,
-    pub metrics: Metrics,
-    pub events: Vec<Event>,
-    /// Wall-clock time of the loop, s.
-    pub wall_s: f64,
 }
 
 impl SimulationConfig {
@@ -189,77 +173,74 @@ impl SimulationConfig {
     }
 }
 
-/// A run that may have stopped early: what was recorded up to the stop, and how it ended.
+/// One run of a controller on a plant: what was recorded, what happened, the metrics over the
+/// samples run, and why it stopped early, if it did.
 #[derive(Debug)]
 pub struct Run {
+    /// The controller's name.
     pub controller: String,
+    /// What the controller's sliding variable is called ("s" or "sigma").
     pub sliding_symbol: &'static str,
+    /// The plant's name.
     pub plant: String,
+    /// The recorded time series, up to the stop.
     pub recording: Recording,
+    /// What happened, in time order.
     pub events: Vec<Event>,
+    /// The metrics over every control sample run (all of them for a complete run).
+    pub metrics: Metrics,
+    /// Why the run stopped before its end (a divergence, an overflow, a plant failure), or
+    /// `None` for a complete run.
+    pub stop: Option<SimulationError>,
+    /// Wall-clock time of the loop, s.
     pub wall_s: f64,
-    /// The metrics of a completed run, or why it stopped (divergence, overflow, ...).
-    pub outcome: Result<Metrics, SimulationError>,
-}
-
-/// Runs `controller` on `plant` from the initial state (`q0`, `dq0`) at `config.t0`, tracking
-/// `trajectory` under `perturbation`. See [`simulate_run`]; a run that stops early is an
-/// error here.
-#[allow(clippy::too_many_arguments)]
-pub fn simulate(
-    plant: &mut dyn Plant,
-    controller: &mut dyn Controller,
-    trajectory: &Trajectory,
-    perturbation: &Perturbation,
-    q0: &[f64],
-    dq0: &[f64],
-    config: &SimulationConfig,
-) -> Result<SimulationResult, SimulationError> {
-    simulate_run(plant, controller, trajectory, perturbation, q0, dq0, config)?.into_result()
 }
 
 impl Run {
-    /// The completed run's result, or why it stopped.
-    pub fn into_result(self) -> Result<SimulationResult, SimulationError> {
-        let metrics = self.outcome?;
-        Ok(SimulationResult {
-            controller: self.controller,
-            sliding_symbol: self.sliding_symbol,
-            plant: self.plant,
-            recording: self.recording,
-            metrics,
-            events: self.events,
-            wall_s: self.wall_s,
-        })
+    /// Whether the run went to its end.
+    pub fn is_complete(&self) -> bool {
+        self.stop.is_none()
+    }
+
+    /// The run if it went to its end, or why it stopped.
+    pub fn completed(self) -> Result<Run, SimulationError> {
+        match self.stop {
+            None => Ok(self),
+            Some(e) => Err(e),
+        }
     }
 }
 
-/// Runs `controller` on `plant` from the initial state (`q0`, `dq0`) at `config.t0`, tracking
-/// `trajectory` under `perturbation`, keeping what was recorded when the run stops early.
+/// Runs `controller` on `plant` from the task's initial state at `config.t0`, tracking its
+/// trajectory under its perturbation, keeping what was recorded when the run stops early.
 ///
 /// Each control period: sample the reference at t_k, measure (with optional noise), compute
 /// tau_k, saturate (optional), and let the plant integrate over the period with tau_k and
 /// tau_p(t_k) held. The metrics are taken at every sample; the recording at every
 /// `record_every`-th. A non-finite state, a speed beyond `max_speed`, or a non-finite torque ends
 /// the run with an error that says when and in what state.
-/// Bad settings, mismatched dimensions or a bad initial state are errors before the run starts.
-#[allow(clippy::too_many_arguments)]
-pub fn simulate_run(
+/// Bad settings, mismatched dimensions or a bad initial state are errors before the run
+/// starts; a stop during the run is [`Run::stop`].
+pub fn simulate(
     plant: &mut dyn Plant,
     controller: &mut dyn Controller,
-    trajectory: &Trajectory,
-    perturbation: &Perturbation,
-    q0: &[f64],
-    dq0: &[f64],
+    task: &TrackingTask,
     config: &SimulationConfig,
 ) -> Result<Run, SimulationError> {
     config.validate()?;
     let n = plant.dof();
-    if controller.dof() != n || trajectory.dof() != n {
+    let TrackingTask {
+        trajectory,
+        perturbation,
+        q0,
+        dq0,
+    } = task;
+    if controller.dof() != n || trajectory.dof() != n || q0.len() != n || dq0.len() != n {
         return Err(SimulationError::Dimension {
             controller: controller.dof(),
             plant: n,
             trajectory: trajectory.dof(),
+            initial: q0.len().max(dq0.len()),
         });
     }
     let start = Instant::now();
@@ -275,7 +256,7 @@ pub fn simulate_run(
     {
         events.push(Event {
             t: t_on,
-            message: format!("perturbation switched on at t = {t_on:.3} s"),
+            kind: EventKind::PerturbationOn,
         });
     }
     let mut reference = Reference::zeros(n);
@@ -321,10 +302,10 @@ pub fn simulate_run(
                             saturated_once[i] = true;
                             events.push(Event {
                                 t,
-                                message: format!(
-                                    "joint {i} torque saturated at +-{} N m",
-                                    limit[i]
-                                ),
+                                kind: EventKind::Saturated {
+                                    joint: i,
+                                    limit: limit[i],
+                                },
                             });
                         }
                     }
@@ -359,18 +340,19 @@ pub fn simulate_run(
     let metrics = metrics.finish(config.duration);
     if let Some(stop) = &stopped {
         events.push(Event {
-            t: stop.diverged_at().unwrap_or(f64::NAN),
-            message: format!("run stopped: {stop}"),
+            t: stop.diverged_at().unwrap_or(plant.time()),
+            kind: EventKind::Stopped {
+                reason: stop.to_string(),
+            },
         });
     }
     if let (None, Some(t)) = (&stopped, metrics.reach_time_s) {
         events.push(Event {
             t,
-            message: format!(
-                "||{}|| entered the band {} and stayed in it from t = {t:.4} s",
-                controller.sliding_symbol(),
-                config.reach_band
-            ),
+            kind: EventKind::Reached {
+                symbol: controller.sliding_symbol(),
+                band: config.reach_band,
+            },
         });
     }
     events.sort_by(|a, b| a.t.total_cmp(&b.t));
@@ -380,10 +362,8 @@ pub fn simulate_run(
         plant: plant.name().to_string(),
         recording,
         events,
+        metrics,
+        stop: stopped,
         wall_s: start.elapsed().as_secs_f64(),
-        outcome: match stopped {
-            None => Ok(metrics),
-            Some(e) => Err(e),
-        },
     })
 }

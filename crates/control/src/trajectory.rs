@@ -1,16 +1,20 @@
 //! Reference trajectories q_d(t) with analytic first and second derivatives.
 
-use crate::model::Model;
+use dynamics::{Model, sin_cos};
 
 /// One sample of a reference: q_d, dq_d, ddq_d (rad, rad/s, rad/s^2).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Reference {
+    /// q_d, rad.
     pub q: Vec<f64>,
+    /// dq_d, rad/s.
     pub dq: Vec<f64>,
+    /// ddq_d, rad/s^2.
     pub ddq: Vec<f64>,
 }
 
 impl Reference {
+    /// A zero reference for `n` joints.
     pub fn zeros(n: usize) -> Self {
         Self {
             q: vec![0.0; n],
@@ -23,16 +27,28 @@ impl Reference {
 /// Why a trajectory is not acceptable.
 #[derive(Debug, thiserror::Error)]
 pub enum TrajectoryError {
+    /// A field out of shape or range.
     #[error("trajectory {field}: {message}")]
-    Invalid { field: String, message: String },
+    Invalid {
+        /// The field.
+        field: String,
+        /// What is wrong with it.
+        message: String,
+    },
     #[error(
         "trajectory leaves the ratings of joint `{joint}`: {quantity} reaches {value:.4} at t = {t:.3} s, rated {limit:.4}"
     )]
+    /// The reference leaves a joint's rating.
     Limit {
+        /// The joint's name.
         joint: String,
+        /// The quantity: position, speed or acceleration.
         quantity: &'static str,
+        /// The value reached.
         value: f64,
+        /// The rated limit.
         limit: f64,
+        /// When, s.
         t: f64,
     },
 }
@@ -45,21 +61,32 @@ pub enum Trajectory {
     /// q_d,i(t) = qbar_i + sum_k A_ik sin(w_k t + phi_ik): the paper's "sum of six different
     /// sinusoidal signals for each joint". `omega` (rad/s) is shared by the joints.
     SumOfSines {
+        /// qbar_i, rad.
         offset: Vec<f64>,
+        /// w_k, rad/s.
         omega: Vec<f64>,
+        /// A_ik, rad: one row per joint, one column per frequency.
         amplitude: Vec<Vec<f64>>,
+        /// phi_ik, rad: as `amplitude`.
         phase: Vec<Vec<f64>>,
     },
     /// A quintic (minimum-jerk) move from `start` to `goal` over [t0, t0 + duration], with zero
     /// velocity and acceleration at both ends; constant outside it.
     Quintic {
+        /// q at the start, rad.
         start: Vec<f64>,
+        /// q at the end, rad.
         goal: Vec<f64>,
+        /// Start time, s.
         t0: f64,
+        /// Length of the move, s.
         duration: f64,
     },
     /// A constant set point.
-    Constant { q: Vec<f64> },
+    Constant {
+        /// Joint positions at the time, rad.
+        q: Vec<f64>,
+    },
 }
 
 fn invalid(field: &str, message: String) -> TrajectoryError {
@@ -171,7 +198,7 @@ impl Trajectory {
                     for k in 0..omega.len() {
                         let w = omega[k];
                         let a = amplitude[i][k];
-                        let (s, c) = crate::trig::sin_cos(w * t + phase[i][k]);
+                        let (s, c) = sin_cos(w * t + phase[i][k]);
                         q += a * s;
                         dq += a * w * c;
                         ddq -= a * w * w * s;
@@ -251,8 +278,8 @@ impl Trajectory {
                     b.t_at[i][3] = t;
                 }
             }
-            b.v_max = b.v_max.max(norm(&r.dq));
-            b.a_max = b.a_max.max(norm(&r.ddq));
+            b.v_max = b.v_max.max(crate::norm(&r.dq));
+            b.a_max = b.a_max.max(crate::norm(&r.ddq));
         }
         b
     }
@@ -268,7 +295,7 @@ impl Trajectory {
     ) -> Result<Vec<TrajectoryError>, TrajectoryError> {
         let b = self.bounds(t0, t1, 1e-3);
         let mut found = Vec::new();
-        for (i, joint) in model.joints.iter().enumerate().take(self.dof()) {
+        for (i, joint) in model.joints().iter().enumerate().take(self.dof()) {
             let l = &joint.limits;
             let checks = [
                 ("position (min)", -b.q_min[i], -l.lower, b.t_at[i][0]),
@@ -309,9 +336,13 @@ impl Trajectory {
 /// Extremes of a sampled reference.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TrajectoryBounds {
+    /// min_t q_d,i, rad.
     pub q_min: Vec<f64>,
+    /// max_t q_d,i, rad.
     pub q_max: Vec<f64>,
+    /// max_t |dq_d,i|, rad/s.
     pub dq_abs_max: Vec<f64>,
+    /// max_t |ddq_d,i|, rad/s^2.
     pub ddq_abs_max: Vec<f64>,
     /// max_t ||dq_d(t)|| (Theorem 3.1's v_max).
     pub v_max: f64,
@@ -319,8 +350,4 @@ pub struct TrajectoryBounds {
     pub a_max: f64,
     /// Times of the per-joint extremes: q_min, q_max, |dq|, |ddq|.
     pub t_at: Vec<[f64; 4]>,
-}
-
-pub(crate) fn norm(v: &[f64]) -> f64 {
-    v.iter().map(|x| x * x).sum::<f64>().sqrt()
 }

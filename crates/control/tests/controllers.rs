@@ -1,14 +1,19 @@
 //! The control laws against direct evaluation, limits, symmetry and their gain checks.
+// Tests unwrap: a failure is the test failing.
+#![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
 
 mod common;
 
 use common::crs_a465;
-use control::controller::{ControlError, Controller};
-use control::controllers::proposed::{f_s, tau_s};
-use control::controllers::sfssmc::Phi;
-use control::controllers::{Proposed, ProposedGains, Sfssmc, SfssmcGains};
-use control::trajectory::Reference;
-use control::{Data, Model};
+use control::laws::proposed::{Proposed, ProposedSpec, f_s, tau_s};
+use control::laws::sfssmc::{Phi, Sfssmc, SfssmcSpec};
+use control::{ControlError, Controller, Gain, LAW_NAMES, Law, LawSpec, Reference};
+use dynamics::{Data, Model};
+
+fn proposed(spec: ProposedSpec) -> Result<Proposed, control::GainError> {
+    let gains = Proposed::parse(&spec, 3)?;
+    Ok(Proposed::new(gains, &crs_a465()).unwrap())
+}
 
 #[test]
 fn law_7_matches_direct_evaluation() {
@@ -60,7 +65,7 @@ fn reference(n: usize) -> Reference {
 
 #[test]
 fn proposed_law_computes_6_and_reports_overflow() {
-    let mut c = Proposed::new(ProposedGains::paper()).unwrap();
+    let mut c = proposed(ProposedSpec::paper()).unwrap();
     let mut tau = [0.0; 3];
     let q = [0.01, -0.02, 0.0];
     let dq = [0.1, 0.2, -0.3];
@@ -89,24 +94,113 @@ fn proposed_law_computes_6_and_reports_overflow() {
 
 #[test]
 fn proposed_gain_errors_name_the_gain() {
-    let mut g = ProposedGains::paper();
-    g.kv[1] = -1.0;
-    let e = Proposed::new(g).unwrap_err();
-    assert!(
-        matches!(&e, ControlError::Gain { gain, .. } if gain == "kv"),
-        "{e}"
-    );
-    let mut g = ProposedGains::paper();
-    g.lambda_s = vec![1.0; 3];
-    g.mu_s = vec![0.5; 3];
-    let e = Proposed::new(g).unwrap_err();
+    let mut g = ProposedSpec::paper();
+    g.kv = Gain::PerJoint(vec![700.0, -1.0, 200.0]);
+    let e = proposed(g).unwrap_err();
+    assert_eq!(e.gain, "kv[1]", "{e}");
+    assert_eq!(e.value, "-1");
+    let mut g = ProposedSpec::paper();
+    g.lambda_s = Gain::Scalar(1.0);
+    g.mu_s = Gain::Scalar(0.5);
+    let e = proposed(g).unwrap_err();
     assert!(e.to_string().contains("condition (8)"), "{e}");
-    let mut g = ProposedGains::paper();
-    g.mu_s[2] = f64::NAN;
-    assert!(Proposed::new(g).is_err());
-    let mut g = ProposedGains::paper();
-    g.kp = vec![1.0; 2];
-    assert!(Proposed::new(g).is_err());
+    let mut g = ProposedSpec::paper();
+    g.mu_s = Gain::PerJoint(vec![0.1, 0.1, f64::NAN]);
+    assert!(proposed(g).is_err());
+    let mut g = ProposedSpec::paper();
+    g.kp = Gain::PerJoint(vec![1.0; 2]);
+    let e = proposed(g).unwrap_err();
+    assert!(e.expected.contains("3 values"), "{e}");
+}
+
+/// The registry: every law by name, its defaults checked for the CRS A465, built, named as
+/// registered, and read from a scenario table that rejects unknown keys.
+#[test]
+fn every_registered_law_builds_and_parses_by_name() {
+    let model = crs_a465();
+    assert_eq!(
+        LAW_NAMES,
+        [
+            "proposed",
+            "sfssmc",
+            "pd_gravity",
+            "computed_torque",
+            "slotine_li"
+        ]
+    );
+    for &name in LAW_NAMES {
+        let spec = LawSpec::default_for(name).unwrap();
+        assert_eq!(spec.name(), name);
+        let config = spec.check(model.dof()).unwrap();
+        assert_eq!(config.name(), name);
+        let controller = config.build(&model).unwrap();
+        assert_eq!(controller.name(), name);
+        assert_eq!(controller.dof(), 3);
+        // The spec as a scenario's `[[controllers]]` table, and back.
+        let text = toml_table(&spec);
+        assert!(text.contains(&format!("law = \"{name}\"")), "{text}");
+        let again: LawSpec = toml_from(&text).unwrap();
+        assert_eq!(again, spec);
+        let unknown: Result<LawSpec, _> = toml_from(&format!("{text}\nbogus = 1.0\n"));
+        assert!(unknown.unwrap_err().contains("bogus"), "{name}");
+        // Gains checked for 3 joints do not build a 1-joint controller.
+        let pendulum = pendulum();
+        assert!(matches!(
+            config.build(&pendulum),
+            Err(ControlError::Dimension { .. })
+        ));
+    }
+    assert!(LawSpec::default_for("pid").is_none());
+}
+
+/// Every law checks every input's length: a short q, dq, reference or tau is an error that
+/// names it, never an index panic.
+#[test]
+fn every_law_rejects_inputs_of_the_wrong_length() {
+    let model = crs_a465();
+    for &name in LAW_NAMES {
+        let config = LawSpec::default_for(name).unwrap().check(3).unwrap();
+        let mut c = config.build(&model).unwrap();
+        let ok = [0.1, 0.2, 0.3];
+        let short = [0.1, 0.2];
+        let r = Reference::zeros(3);
+        let mut r_short = Reference::zeros(3);
+        r_short.ddq.pop();
+        let mut tau = [0.0; 3];
+        let mut tau_short = [0.0; 2];
+        for (what, result) in [
+            ("q", c.compute(0.0, &short, &ok, &r, &mut tau)),
+            ("dq", c.compute(0.0, &ok, &short, &r, &mut tau)),
+            ("ddq", c.compute(0.0, &ok, &ok, &r_short, &mut tau)),
+            ("tau", c.compute(0.0, &ok, &ok, &r, &mut tau_short)),
+        ] {
+            match result {
+                Err(ControlError::Dimension { what: w, .. }) => {
+                    assert!(w.contains(what), "{name}: {w} for {what}")
+                }
+                other => panic!("{name}, short {what}: {other:?}"),
+            }
+        }
+        assert!(c.compute(0.0, &ok, &ok, &r, &mut tau).is_ok(), "{name}");
+    }
+}
+
+fn pendulum() -> Model {
+    Model::from_urdf_str(
+        r#"<robot name="p"><link name="base"/>
+      <joint name="j" type="revolute"><parent link="base"/><child link="a"/><axis xyz="0 1 0"/>
+        <limit lower="-1" upper="1" velocity="1" effort="1"/></joint>
+      <link name="a"><inertial><origin xyz="0 0 -0.3"/><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link></robot>"#,
+    )
+    .unwrap()
+}
+
+fn toml_table(spec: &LawSpec) -> String {
+    toml::to_string(spec).unwrap()
+}
+
+fn toml_from(text: &str) -> Result<LawSpec, String> {
+    toml::from_str(text).map_err(|e| e.to_string())
 }
 
 #[test]
@@ -142,7 +236,7 @@ fn sfssmc_phi_is_c1_at_delta_and_odd() {
 #[test]
 fn sfssmc_uses_the_model_bias_and_h0() {
     let model = crs_a465();
-    let mut c = Sfssmc::new(SfssmcGains::paper(), model.clone()).unwrap();
+    let mut c = Sfssmc::new(Sfssmc::parse(&SfssmcSpec::paper(), 3).unwrap(), &model).unwrap();
     let q = [0.1, 0.4, -0.2];
     let dq = [0.3, -0.2, 0.5];
     let mut r = reference(3);
@@ -159,11 +253,11 @@ fn sfssmc_uses_the_model_bias_and_h0() {
         let expected = h0 * r.ddq[i] + bias[i] + 0.5 * dq[i];
         assert!((tau[i] - expected).abs() < 1e-12, "{tau:?}");
     }
-    let mut g = SfssmcGains::paper();
+    let mut g = SfssmcSpec::paper();
     g.alpha = 1.2;
-    assert!(
-        matches!(Sfssmc::new(g, model).unwrap_err(), ControlError::Gain { gain, .. } if gain == "alpha")
-    );
+    let e = Sfssmc::parse(&g, 3).unwrap_err();
+    assert_eq!(e.gain, "alpha", "{e}");
+    assert!(e.expected.contains("(0, 1)"), "{e}");
 }
 
 #[test]

@@ -1,11 +1,14 @@
 //! The analytic RK4 plant against energy conservation and the energy balance with friction.
+// Tests unwrap: a failure is the test failing.
+#![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
 
 mod common;
 
 use common::crs_a465;
-use control::{AnalyticPlant, Data, Plant};
+use control::{AnalyticPlant, Plant};
+use dynamics::Data;
 
-fn energy(model: &control::Model, data: &mut Data, q: &[f64], dq: &[f64]) -> f64 {
+fn energy(model: &dynamics::Model, data: &mut Data, q: &[f64], dq: &[f64]) -> f64 {
     model.kinetic_energy(data, q, dq).unwrap() + model.potential_energy(data, q).unwrap()
 }
 

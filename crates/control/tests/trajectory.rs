@@ -1,8 +1,8 @@
 //! Trajectories' analytic derivatives against finite differences; perturbations; metrics.
+// Tests unwrap: a failure is the test failing.
+#![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
 
-use control::metrics::MetricsAccumulator;
-use control::perturbation::{Perturbation, PerturbationTerm};
-use control::trajectory::{Reference, Trajectory};
+use control::{MetricsAccumulator, Perturbation, PerturbationTerm, Reference, Trajectory};
 
 fn paper_trajectory() -> Trajectory {
     let a1 = [0.20, 0.15, 0.10, 0.08, 0.05, 0.03];
@@ -95,11 +95,7 @@ fn quintic_derivatives_and_endpoints() {
 
 #[test]
 fn limits_are_checked_against_the_urdf() {
-    let model = control::Model::from_urdf_file(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../assets/crs_a465/crs_a465.urdf"
-    ))
-    .unwrap();
+    let model = dynamics::sample::crs_a465().unwrap();
     // The paper's trajectory is inside the ratings.
     assert!(
         paper_trajectory()

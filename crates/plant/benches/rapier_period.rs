@@ -1,18 +1,15 @@
 //! One 50 us control period of the paper scenario on the rapier plant, at its scenario step
 //! (50 us: one rapier step) and at 25 us (two): `cargo bench -p plant --bench rapier_period`.
+#![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
 
 use std::hint::black_box;
 
-use control::{Model, Plant};
+use control::Plant;
 use criterion::{Criterion, criterion_group, criterion_main};
 use plant::RapierPlant;
 
 fn bench(c: &mut Criterion) {
-    let model = Model::from_urdf_file(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../assets/crs_a465/crs_a465.urdf"
-    ))
-    .expect("bundled URDF");
+    let model = dynamics::sample::crs_a465().expect("bundled URDF");
     for (name, step) in [
         ("rapier_period_50us_step_50us", 50e-6),
         ("rapier_period_50us_step_25us", 25e-6),

@@ -2,30 +2,53 @@
 
 /// The typed error of the rapier builder: every variant names the link or joint.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum RapierBuildError {
     #[error(
         "link `{link}`: {geometry} geometry is not supported by the rapier plant (use box, cylinder, capsule or sphere collision shapes)"
     )]
-    UnsupportedGeometry { link: String, geometry: String },
+    /// A collision geometry rapier cannot take.
+    UnsupportedGeometry {
+        /// The link's name.
+        link: String,
+        /// The geometry found.
+        geometry: String,
+    },
+    /// A shape dimension that is not a finite value > 0.
     #[error("link `{link}`: {what} = {value}, expected a finite value > 0")]
     BadShape {
+        /// The link's name.
         link: String,
+        /// What is wrong.
         what: &'static str,
+        /// The offending value.
         value: f64,
     },
+    /// rapier refused a joint.
     #[error("joint `{joint}`: rapier refused the multibody joint (a loop or a second parent?)")]
-    JointRejected { joint: String },
+    JointRejected {
+        /// The joint's name.
+        joint: String,
+    },
+    /// A joint value out of range.
     #[error("joint `{joint}`: {what} = {value}, expected {expected}")]
     BadJoint {
+        /// The joint's name.
         joint: String,
+        /// What is wrong.
         what: &'static str,
+        /// The offending value.
         value: f64,
+        /// What was expected.
         expected: &'static str,
     },
 }
 
 impl From<RapierBuildError> for control::PlantError {
     fn from(e: RapierBuildError) -> Self {
-        control::PlantError::Backend(e.to_string())
+        control::PlantError::Backend {
+            plant: "rapier",
+            source: Box::new(e),
+        }
     }
 }

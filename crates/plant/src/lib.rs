@@ -1,11 +1,10 @@
-//! `plant`: simulated plants of a URDF arm behind the `control::Plant` trait: the rapier3d
-//! multibody ([`RapierPlant`]) and, through [`PlantKind`], the core's analytic plant.
+//! `plant`: the rapier3d multibody plant of a URDF arm, behind `control`'s [`control::Plant`]
+//! trait: contact-free links in one reduced-coordinate multibody, driven by joint torques,
+//! built from the same [`dynamics::Model`] as the analytic plant.
 
 mod convert;
-pub mod error;
-pub mod kind;
-pub mod rapier_plant;
+mod error;
+mod rapier_plant;
 
 pub use error::RapierBuildError;
-pub use kind::PlantKind;
-pub use rapier_plant::RapierPlant;
+pub use rapier_plant::{RapierPlant, RapierSettings};

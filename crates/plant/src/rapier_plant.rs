@@ -14,12 +14,37 @@
 //! to first order (implicit damping, semi-implicit Coriolis), so the plant takes `substeps`
 //! steps of at most `max_step` per call.
 
-use control::{Geometry, Model, Plant, PlantError, ShapeRole};
+use control::{Plant, PlantError, check_state, check_step};
+use dynamics::{Geometry, Model, ShapeRole};
 use nalgebra::{DMatrix, Isometry3, UnitQuaternion, Vector3};
 use rapier3d_f64::prelude::*;
+use serde::{Deserialize, Serialize};
 
 use crate::convert::{mat3, na_isometry, na_vec3, pose, vec3};
 use crate::error::RapierBuildError;
+
+/// The rapier plant's settings, the `[plant.rapier]` table of a scenario file.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RapierSettings {
+    /// The largest rapier step, s (at most the control period is used). rapier integrates to
+    /// first order, so its step sets its accuracy. Default 50 us.
+    pub step: f64,
+}
+
+impl Default for RapierSettings {
+    fn default() -> Self {
+        Self { step: 50e-6 }
+    }
+}
+
+/// A failure inside the rapier plant, as a [`PlantError`].
+fn backend(message: impl Into<String>) -> PlantError {
+    PlantError::Backend {
+        plant: "rapier",
+        source: message.into().into(),
+    }
+}
 
 /// The rapier multibody of a [`Model`].
 pub struct RapierPlant {
@@ -121,7 +146,7 @@ impl RapierPlant {
             });
         }
         let mut world = PhysicsWorld::new();
-        world.gravity = vec3(&model.gravity);
+        world.gravity = vec3(&model.world_gravity());
         let params = &mut world.integration_parameters;
         params.dt = max_step;
         params.num_solver_iterations = 1;
@@ -133,7 +158,7 @@ impl RapierPlant {
         let mut joints = Vec::with_capacity(model.dof());
         let mut axes = Vec::with_capacity(model.dof());
         let mut world_from_body = Isometry3::identity();
-        for joint in &model.joints {
+        for joint in model.joints() {
             for (what, value) in [("damping", joint.damping), ("armature", joint.armature)] {
                 if !(value.is_finite() && value >= 0.0) {
                     return Err(RapierBuildError::BadJoint {
@@ -185,11 +210,11 @@ impl RapierPlant {
         }
         // Colliders: the collision shapes of every link, on its body, never in contact.
         for shape in model
-            .shapes
+            .shapes()
             .iter()
             .filter(|s| s.role == ShapeRole::Collision)
         {
-            let link = &model.links[shape.link];
+            let link = &model.links()[shape.link];
             let (builder, shape_from_parry) = collider_for(&link.name, &shape.geometry)?;
             let parent = match link.body {
                 None => base,
@@ -214,7 +239,7 @@ impl RapierPlant {
             .multibody_joints
             .rigid_body_link(bodies[0])
             .map(|l| l.multibody)
-            .ok_or_else(|| PlantError::Backend("the arm is not a multibody".into()))?;
+            .ok_or_else(|| backend("the arm is not a multibody"))?;
         if let Some(mb) = world.multibody_joints.get_multibody_mut(index) {
             mb.forward_kinematics(&world.bodies, true);
         }
@@ -225,7 +250,7 @@ impl RapierPlant {
             joints,
             axes,
             links: model
-                .links
+                .links()
                 .iter()
                 .map(|l| (l.body, l.body_from_link))
                 .collect(),
@@ -247,10 +272,10 @@ impl RapierPlant {
                 .world
                 .multibody_joints
                 .get_multibody_mut(plant.mb_index)
-                .ok_or_else(|| PlantError::Backend("the arm's multibody is missing".into()))?;
+                .ok_or_else(|| backend("the arm's multibody is missing"))?;
             for (k, &i) in plant.dofs.iter().enumerate() {
-                mb.damping_mut()[i] = model.joints[k].damping;
-                mb.armature_mut()[i] = model.joints[k].armature;
+                mb.damping_mut()[i] = model.joints()[k].damping;
+                mb.armature_mut()[i] = model.joints()[k].armature;
             }
         }
         plant.set_state(0.0, &vec![0.0; n], &vec![0.0; n])?;
@@ -261,7 +286,7 @@ impl RapierPlant {
         self.world
             .multibody_joints
             .get_multibody(self.mb_index)
-            .ok_or_else(|| PlantError::Backend("the arm's multibody is missing".into()))
+            .ok_or_else(|| backend("the arm's multibody is missing"))
     }
 
     /// Locates the multibody and each joint's link and generalized-coordinate index (valid once
@@ -272,22 +297,22 @@ impl RapierPlant {
             .multibody_joints
             .rigid_body_link(self.bodies[0])
             .map(|l| l.multibody)
-            .ok_or_else(|| PlantError::Backend("the arm is not a multibody".into()))?;
+            .ok_or_else(|| backend("the arm is not a multibody"))?;
         self.mb_index = index;
         let link_ids: Vec<usize> = self
             .joints
             .iter()
             .map(|h| self.world.multibody_joints.get(*h).map(|(_, id)| id))
             .collect::<Option<_>>()
-            .ok_or_else(|| PlantError::Backend("a multibody joint disappeared".into()))?;
+            .ok_or_else(|| backend("a multibody joint disappeared"))?;
         let mb = self.multibody()?;
         let dofs = link_ids
             .iter()
             .map(|&id| mb.link(id).map(|l| l.assembly_id()))
             .collect::<Option<Vec<_>>>()
-            .ok_or_else(|| PlantError::Backend("a multibody link is missing".into()))?;
+            .ok_or_else(|| backend("a multibody link is missing"))?;
         if mb.ndofs() != self.joints.len() {
-            return Err(PlantError::Backend(format!(
+            return Err(backend(format!(
                 "the multibody has {} dofs, expected {}",
                 mb.ndofs(),
                 self.joints.len()
@@ -304,12 +329,12 @@ impl RapierPlant {
             .world
             .multibody_joints
             .get_multibody(self.mb_index)
-            .ok_or_else(|| PlantError::Backend("the arm's multibody is missing".into()))?;
+            .ok_or_else(|| backend("the arm's multibody is missing"))?;
         let velocity = mb.generalized_velocity();
         for k in 0..self.link_ids.len() {
             let link = mb
                 .link(self.link_ids[k])
-                .ok_or_else(|| PlantError::Backend("a multibody link is missing".into()))?;
+                .ok_or_else(|| backend("a multibody link is missing"))?;
             // The revolute dof is the rotation about the joint frame's x axis: coordinate 3.
             self.q[k] = link.joint().coords()[3];
             self.dq[k] = velocity[self.dofs[k]];
@@ -347,10 +372,10 @@ impl RapierPlant {
         let inverse = mb
             .inv_augmented_mass()
             .solve(&DMatrix::identity(n, n))
-            .ok_or_else(|| PlantError::Backend("rapier's mass matrix is singular".into()))?;
-        let mut m = inverse.try_inverse().ok_or_else(|| {
-            PlantError::Backend("rapier's inverse mass matrix is singular".into())
-        })?;
+            .ok_or_else(|| backend("rapier's mass matrix is singular"))?;
+        let mut m = inverse
+            .try_inverse()
+            .ok_or_else(|| backend("rapier's inverse mass matrix is singular"))?;
         let mut out = DMatrix::zeros(dofs.len(), dofs.len());
         for (a, &i) in dofs.iter().enumerate() {
             m[(i, i)] -= self.last_dt * self.damping[a];
@@ -437,14 +462,14 @@ impl Plant for RapierPlant {
     }
 
     fn set_state(&mut self, t: f64, q: &[f64], dq: &[f64]) -> Result<(), PlantError> {
-        control::plant::check_state(self.dof(), q, dq)?;
+        check_state(self.dof(), q, dq)?;
         self.read_state()?;
         let current = self.q.clone();
         let mb = self
             .world
             .multibody_joints
             .get_multibody_mut(self.mb_index)
-            .ok_or_else(|| PlantError::Backend("the arm's multibody is missing".into()))?;
+            .ok_or_else(|| backend("the arm's multibody is missing"))?;
         let mut displacement = vec![0.0; mb.ndofs()];
         for (k, &i) in self.dofs.iter().enumerate() {
             displacement[i] = q[k] - current[k];
@@ -463,7 +488,7 @@ impl Plant for RapierPlant {
     }
 
     fn step(&mut self, tau: &[f64], tau_p: &[f64], duration: f64) -> Result<(), PlantError> {
-        control::plant::check_step(self.dof(), tau, tau_p, duration)?;
+        check_step(self.dof(), tau, tau_p, duration)?;
         let mut total = std::mem::take(&mut self.tau_total);
         for ((sum, a), b) in total.iter_mut().zip(tau).zip(tau_p) {
             *sum = a + b;

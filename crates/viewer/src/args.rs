@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use clap::Parser;
-use plant::PlantKind;
+use study::PlantKind;
 
 /// Run a scenario with one or more controllers and show it in Rerun: the arms in 3D beside a
 /// ghost of the reference, and the paper's Figs. 1-4 (positions, errors, sliding variables,
@@ -14,38 +14,38 @@ use plant::PlantKind;
 /// `--connect` and no viewer answering, the recording is saved instead, never lost.
 #[derive(Debug, Parser)]
 #[command(name = "viewer", version, allow_negative_numbers = true)]
-pub struct Args {
+pub(crate) struct Args {
     /// The scenario file (TOML).
     #[arg(long, default_value = "assets/scenarios/paper.toml")]
-    pub scenario: PathBuf,
-    /// A controller to run (repeatable): proposed, sfssmc, pd_gravity, computed_torque,
-    /// slotine_li. The scenario's gains are used where it has them, defaults otherwise.
-    /// Default: every controller of the scenario.
-    #[arg(long = "controller", value_name = "NAME")]
-    pub controllers: Vec<String>,
+    pub(crate) scenario: PathBuf,
+    /// A controller to run (repeatable). The scenario's gains are used where it has them,
+    /// defaults otherwise. Default: every controller of the scenario.
+    #[arg(long = "controller", value_name = "NAME",
+          value_parser = clap::builder::PossibleValuesParser::new(control::LAW_NAMES))]
+    pub(crate) controllers: Vec<String>,
     /// Override the scenario's duration, s.
     #[arg(long, value_name = "SECONDS")]
-    pub duration: Option<f64>,
+    pub(crate) duration: Option<f64>,
     /// Override the scenario's control rate, Hz.
     #[arg(long, value_name = "HZ")]
-    pub control_rate: Option<f64>,
+    pub(crate) control_rate: Option<f64>,
     /// The plant the controllers run on.
     #[arg(long, value_enum, default_value_t = PlantKind::Rapier)]
-    pub plant: PlantKind,
+    pub(crate) plant: PlantKind,
     /// Display rate, Hz: how often the arm and the time series are logged (at most the control
     /// rate).
     #[arg(long, value_name = "HZ", default_value_t = 1000.0)]
-    pub log_rate: f64,
+    pub(crate) log_rate: f64,
     /// Save the recording to this .rrd file (written whole, then moved into place).
     #[arg(long, value_name = "PATH.rrd", conflicts_with_all = ["spawn", "connect"])]
-    pub save: Option<PathBuf>,
+    pub(crate) save: Option<PathBuf>,
     /// Spawn a Rerun viewer (the `rerun` executable on PATH) and stream to it.
     #[arg(long, conflicts_with = "connect")]
-    pub spawn: bool,
+    pub(crate) spawn: bool,
     /// Stream to a running viewer over gRPC [default URL: rerun+http://127.0.0.1:9876/proxy].
     #[arg(long, value_name = "URL", num_args = 0..=1, default_missing_value = "rerun+http://127.0.0.1:9876/proxy")]
-    pub connect: Option<String>,
+    pub(crate) connect: Option<String>,
     /// Seconds to wait for a viewer to accept the data before saving it instead.
     #[arg(long, value_name = "SECONDS", default_value_t = 10.0)]
-    pub viewer_timeout: f64,
+    pub(crate) viewer_timeout: f64,
 }

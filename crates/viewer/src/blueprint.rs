@@ -7,7 +7,7 @@ use rerun::blueprint::{
 };
 
 /// The blueprint for `n` joints.
-pub fn blueprint(n: usize) -> Blueprint {
+pub(crate) fn blueprint(n: usize) -> Blueprint {
     let mut plots: Vec<ContainerLike> = Vec::new();
     for (quantity, title) in [
         ("q", "q{i} and q_d{i} [deg]"),

@@ -4,13 +4,13 @@
 //! rapier plant's own link poses agree with it to rounding: tests/rapier_plant.rs).
 
 use anyhow::Result;
-use control::simulation::Run;
-use control::{Data, Geometry, Model, ShapeRole};
+use control::Run;
+use dynamics::{Data, Geometry, Model, ShapeRole};
 use nalgebra::Isometry3;
 use rerun::{RecordingStream, TimeColumn};
 
 /// Spacing of the arms along the world y axis, m.
-pub const ARM_SPACING: f64 = 0.9;
+pub(crate) const ARM_SPACING: f64 = 0.9;
 
 fn f32x3(v: &nalgebra::Vector3<f64>) -> [f32; 3] {
     [v.x as f32, v.y as f32, v.z as f32]
@@ -26,8 +26,8 @@ fn static_transform(iso: &Isometry3<f64>) -> rerun::Transform3D {
 }
 
 /// The link that stands for the end effector: `tcp` if the URDF has one, else the last link.
-pub fn end_effector(model: &Model) -> usize {
-    model.link_index("tcp").unwrap_or(model.links.len() - 1)
+pub(crate) fn end_effector(model: &Model) -> usize {
+    model.link_index("tcp").unwrap_or(model.links().len() - 1)
 }
 
 /// Logs the static geometry of every link under `root/<link>`, with `alpha` opacity.
@@ -39,12 +39,12 @@ fn log_geometry(
     warnings: &mut Vec<String>,
 ) -> Result<()> {
     for (k, shape) in model
-        .shapes
+        .shapes()
         .iter()
         .enumerate()
         .filter(|(_, s)| s.role == ShapeRole::Visual)
     {
-        let link = &model.links[shape.link].name;
+        let link = &model.links()[shape.link].name;
         let path = format!("{root}/{link}/visual_{k}");
         let rgba = shape.rgba.unwrap_or([0.8, 0.8, 0.8, 1.0]);
         let color = rerun::Color::from_unmultiplied_rgba(
@@ -107,17 +107,17 @@ fn log_poses(
 ) -> Result<Vec<Vec<[f32; 3]>>> {
     let n = model.dof();
     let mut data = Data::new(model);
-    let links = model.links.len();
+    let links = model.links().len();
     let mut translations = vec![Vec::with_capacity(times.len()); links];
     let mut rotations = vec![Vec::with_capacity(times.len()); links];
     for q in joint_samples.chunks_exact(n) {
         model.forward_kinematics(&mut data, q)?;
-        for (l, world_from_link) in model.world_from_links(&data).iter().enumerate() {
+        for (l, world_from_link) in model.world_from_links(&data)?.iter().enumerate() {
             translations[l].push(f32x3(&world_from_link.translation.vector));
             rotations[l].push(quaternion(world_from_link));
         }
     }
-    for (l, link) in model.links.iter().enumerate() {
+    for (l, link) in model.links().iter().enumerate() {
         let path = format!("{root}/{}", link.name);
         if link.body.is_none() {
             rec.log_static(path.as_str(), &static_transform(&Isometry3::identity()))?;
@@ -137,7 +137,7 @@ fn log_poses(
 }
 
 /// Logs one controller's arm, ghost and paths under `world/<name>`.
-pub fn log_arm(
+pub(crate) fn log_arm(
     rec: &RecordingStream,
     model: &Model,
     run: &Run,

@@ -3,14 +3,14 @@
 //! Positions and errors in degrees (plots are reports), the rest in SI units.
 
 use anyhow::Result;
-use control::simulation::Run;
-use control::{Data, Model};
+use control::Run;
+use dynamics::{Data, Model};
 use rerun::{RecordingStream, TimeColumn};
 
 use crate::palette;
 
 /// Sends `values` (one per time) to `path` as a scalar column.
-pub fn send_series(
+pub(crate) fn send_series(
     rec: &RecordingStream,
     path: &str,
     times: &[f64],
@@ -39,12 +39,12 @@ fn style(rec: &RecordingStream, path: &str, name: &str, color: rerun::Color) -> 
 }
 
 /// Plots of one quantity, per joint: entity `plots/<quantity>/joint<i>/<series>`.
-pub fn joint_path(quantity: &str, joint: usize, series: &str) -> String {
+pub(crate) fn joint_path(quantity: &str, joint: usize, series: &str) -> String {
     format!("plots/{quantity}/joint{}/{series}", joint + 1)
 }
 
 /// Logs one controller's series.
-pub fn log_controller(
+pub(crate) fn log_controller(
     rec: &RecordingStream,
     model: &Model,
     lambda_h: f64,
@@ -102,7 +102,7 @@ pub fn log_controller(
 }
 
 /// Logs the series every controller shares: q_d and tau_p, from the longest run.
-pub fn log_shared(rec: &RecordingStream, run: &Run) -> Result<()> {
+pub(crate) fn log_shared(rec: &RecordingStream, run: &Run) -> Result<()> {
     let r = &run.recording;
     for i in 0..r.n {
         let path = joint_path("q", i, "desired");

@@ -13,9 +13,8 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result, bail};
 use clap::Parser;
-use control::scenario::Scenario;
-use control::simulation::Run;
-use control::study;
+use control::{EventKind, Run};
+use study::Scenario;
 
 use crate::args::Args;
 use crate::output::Target;
@@ -29,22 +28,23 @@ fn main() -> Result<()> {
         eprintln!("warning: {w}");
     }
     let start = Instant::now();
-    let runs = simulate::run_all(&scenario, &sections, args.plant)?;
+    let runs = study::run_controllers(&scenario, &sections, args.plant, &scenario.config)?;
     let sim_wall = start.elapsed().as_secs_f64();
     for run in &runs {
-        match &run.outcome {
-            Ok(m) => eprintln!(
+        match &run.stop {
+            None => eprintln!(
                 "{} on {}: RMSE [{}] deg, {:.3} s wall",
                 run.controller,
                 run.plant,
-                m.rmse_deg
+                run.metrics
+                    .rmse_deg
                     .iter()
                     .map(|x| format!("{x:.4}"))
                     .collect::<Vec<_>>()
                     .join(", "),
                 run.wall_s
             ),
-            Err(e) => eprintln!("{} on {}: {e}", run.controller, run.plant),
+            Some(e) => eprintln!("{} on {}: {e}", run.controller, run.plant),
         }
     }
 
@@ -83,34 +83,21 @@ fn main() -> Result<()> {
     Ok(())
 }
 
+/// The command line's overrides, with the scenario loader's own range checks.
 fn apply_overrides(scenario: &mut Scenario, args: &Args) -> Result<()> {
     if let Some(d) = args.duration {
-        if !(d.is_finite() && d > 0.0) {
-            bail!("--duration {d}: expected a value > 0 s");
-        }
-        scenario.config.duration = d;
-        scenario.config.transient_end = scenario.config.transient_end.min(scenario.config.t0 + d);
+        scenario
+            .set_duration(d)
+            .map_err(|e| anyhow::anyhow!("--duration {e}"))?;
     }
     if let Some(rate) = args.control_rate {
-        if !(rate.is_finite() && rate > 0.0) {
-            bail!("--control-rate {rate}: expected a value > 0 Hz");
-        }
-        scenario.config.control_period = 1.0 / rate;
+        scenario
+            .set_control_rate(rate)
+            .map_err(|e| anyhow::anyhow!("--control-rate {e}"))?;
     }
-    let control_rate = 1.0 / scenario.config.control_period;
-    if !(args.log_rate.is_finite() && args.log_rate > 0.0) {
-        bail!("--log-rate {}: expected a value > 0 Hz", args.log_rate);
-    }
-    if args.log_rate > control_rate * (1.0 + 1e-9) {
-        bail!(
-            "--log-rate {}: expected at most the control rate ({control_rate} Hz)",
-            args.log_rate
-        );
-    }
-    scenario.config.record_every = (control_rate / args.log_rate).round().max(1.0) as usize;
-    if scenario.config.control_period > scenario.config.duration {
-        bail!("--control-rate: the control period exceeds the duration");
-    }
+    scenario
+        .set_record_rate(args.log_rate)
+        .map_err(|e| anyhow::anyhow!("--log-rate {e}"))?;
     Ok(())
 }
 
@@ -131,12 +118,11 @@ fn log_all(rec: &rerun::RecordingStream, scenario: &Scenario, runs: &[Run]) -> R
     let mut events: Vec<(f64, String, &str)> = Vec::new();
     for run in runs {
         for e in &run.events {
-            let level = if e.message.starts_with("run stopped") {
-                "WARN"
-            } else {
-                "INFO"
+            let level = match e.kind {
+                EventKind::Stopped { .. } => "WARN",
+                _ => "INFO",
             };
-            events.push((e.t, format!("{}: {}", run.controller, e.message), level));
+            events.push((e.t, format!("{}: {e}", run.controller), level));
         }
     }
     let t0 = scenario.config.t0;

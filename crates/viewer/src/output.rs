@@ -12,7 +12,7 @@ use rerun::sink::{GrpcSink, LogSink, MemorySinkStorage};
 
 /// What the user asked for.
 #[derive(Clone, Debug)]
-pub enum Target {
+pub(crate) enum Target {
     Save(PathBuf),
     Spawn,
     Connect(String),
@@ -21,7 +21,7 @@ pub enum Target {
 }
 
 /// Whether an executable named `name` is on PATH.
-pub fn on_path(name: &str) -> bool {
+pub(crate) fn on_path(name: &str) -> bool {
     std::env::var_os("PATH").is_some_and(|paths| {
         std::env::split_paths(&paths).any(|dir| {
             let candidate = dir.join(name);
@@ -31,14 +31,14 @@ pub fn on_path(name: &str) -> bool {
 }
 
 /// Encodes messages as an .rrd file's bytes.
-pub fn encode(msgs: &[LogMsg]) -> Result<Vec<u8>> {
+pub(crate) fn encode(msgs: &[LogMsg]) -> Result<Vec<u8>> {
     rerun::external::re_log_encoding::Encoder::encode(msgs.iter().map(Ok))
         .context("cannot encode the recording")
 }
 
 /// Writes `bytes` to `path` atomically: a temporary file beside it, synced, then renamed, so
 /// that `path` is either absent or complete.
-pub fn write_atomic(bytes: &[u8], path: &Path) -> Result<()> {
+pub(crate) fn write_atomic(bytes: &[u8], path: &Path) -> Result<()> {
     let dir = path
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
@@ -138,7 +138,7 @@ fn stream(url: &str, msgs: Vec<LogMsg>, timeout: Duration) -> Result<()> {
 }
 
 /// Sends the recording where `target` says; returns what happened, for the user.
-pub fn deliver(
+pub(crate) fn deliver(
     storage: &MemorySinkStorage,
     target: &Target,
     fallback: &Path,

@@ -12,18 +12,18 @@ const CONTROLLER_COLORS: [[u8; 3]; 6] = [
 ];
 
 /// The colour of the `index`-th controller.
-pub fn controller(index: usize) -> Color {
+pub(crate) fn controller(index: usize) -> Color {
     let [r, g, b] = CONTROLLER_COLORS[index % CONTROLLER_COLORS.len()];
     Color::from_rgb(r, g, b)
 }
 
 /// The reference (desired) trajectory: grey.
-pub fn desired() -> Color {
+pub(crate) fn desired() -> Color {
     Color::from_rgb(110, 110, 110)
 }
 
 /// Perturbation torques, per joint.
-pub fn joint(index: usize) -> Color {
+pub(crate) fn joint(index: usize) -> Color {
     const J: [[u8; 3]; 3] = [[23, 190, 207], [188, 189, 34], [227, 119, 194]];
     let [r, g, b] = J[index % J.len()];
     Color::from_rgb(r, g, b)

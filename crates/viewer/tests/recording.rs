@@ -2,16 +2,18 @@
 //! with rerun's own decoder and checked against a simulation run here; `--spawn` and
 //! `--connect` without a viewer return within seconds and keep the data; bad input is a clear
 //! error.
+// Tests unwrap: a failure is the test failing.
+#![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::time::{Duration, Instant};
 
-use control::scenario::Scenario;
-use control::simulation::simulate;
+use control::simulate;
 use re_chunk::Chunk;
 use re_log_encoding::DecoderApp;
+use study::Scenario;
 
 const VIEWER: &str = env!("CARGO_BIN_EXE_viewer");
 
@@ -145,16 +147,16 @@ fn saved_recording_holds_the_simulated_values() {
     for section in &scenario.controllers {
         let mut controller = section.build(&scenario.model).unwrap();
         let mut plant =
-            control::AnalyticPlant::new(scenario.model.clone(), scenario.plant_step).unwrap();
+            control::AnalyticPlant::new(scenario.model.clone(), scenario.plants.analytic.step)
+                .unwrap();
         let r = simulate(
             &mut plant,
             controller.as_mut(),
-            &scenario.trajectory,
-            &scenario.perturbation,
-            &scenario.q0,
-            &scenario.dq0,
+            &scenario.task,
             &scenario.config,
         )
+        .unwrap()
+        .completed()
         .unwrap();
         let rec = &r.recording;
         assert_eq!(rec.len(), 200);

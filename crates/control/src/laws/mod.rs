@@ -1,0 +1,153 @@
+//! The controllers: the paper's law, the reconstructed comparison law, and the usual
+//! baselines, in one registry.
+//!
+//! Each law's module owns its name, its gains as a scenario file writes them ([`Law::Spec`]),
+//! the check that turns them into per-joint gains ([`Law::parse`], run once when a scenario is
+//! read) and its defaults. [`LawSpec`] and [`LawConfig`] list the laws; adding a law is one new
+//! module and one line in the `registry!` call below.
+
+use serde::de::DeserializeOwned;
+use serde::{Deserialize, Serialize};
+
+use dynamics::{Data, Model};
+
+use crate::controller::{ControlError, Controller};
+use crate::gain::GainError;
+
+pub mod computed_torque;
+pub mod pd_gravity;
+pub mod proposed;
+pub mod sfssmc;
+pub mod slotine_li;
+
+/// A control law: its name, its gains and how it is built.
+pub trait Law: Controller + Sized + Send + 'static {
+    /// The law's name in scenario files and on the command line.
+    const NAME: &'static str;
+    /// The gains as a scenario file writes them: one value per gain or one per joint.
+    type Spec: Clone + std::fmt::Debug + PartialEq + Serialize + DeserializeOwned;
+    /// The gains checked for a model's joint count: one value per joint, every one in range.
+    type Gains: Clone + std::fmt::Debug + PartialEq + Serialize;
+    /// The gains a scenario gets when it names the law without configuring it.
+    fn default_spec() -> Self::Spec;
+    /// Checks `spec` for `dof` joints: the one place the law's gains are validated.
+    fn parse(spec: &Self::Spec, dof: usize) -> Result<Self::Gains, GainError>;
+    /// The controller with checked gains; `model` is the nominal model of a model-based law.
+    /// Fails only when the gains were checked for another joint count.
+    fn new(gains: Self::Gains, model: &Model) -> Result<Self, ControlError>;
+}
+
+/// The nominal model of a model-based law, with its memory.
+#[derive(Clone, Debug)]
+pub(crate) struct Nominal {
+    pub(crate) model: Model,
+    pub(crate) data: Data,
+}
+
+impl Nominal {
+    pub(crate) fn new(model: &Model) -> Self {
+        Self {
+            model: model.clone(),
+            data: Data::new(model),
+        }
+    }
+}
+
+/// Checks that gains made for `found` joints fit a model of `expected`.
+pub(crate) fn check_dof(
+    controller: &'static str,
+    found: usize,
+    expected: usize,
+) -> Result<(), ControlError> {
+    if found == expected {
+        Ok(())
+    } else {
+        Err(ControlError::Dimension {
+            controller,
+            what: "the gains",
+            found,
+            expected,
+        })
+    }
+}
+
+macro_rules! registry {
+    ($($(#[doc = $doc:literal])* $variant:ident($law:ty) = $name:tt,)*) => {
+        /// A law and its gains as a scenario file gives them: a `[[controllers]]` table with
+        /// `law = "<name>"` and the law's gains.
+        #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+        #[serde(tag = "law")]
+        pub enum LawSpec {
+            $($(#[doc = $doc])* #[serde(rename = $name)] $variant(<$law as Law>::Spec),)*
+        }
+
+        /// A law with gains checked for a model's joint count: ready to build.
+        #[derive(Clone, Debug, PartialEq, Serialize)]
+        #[serde(tag = "law")]
+        pub enum LawConfig {
+            $($(#[doc = $doc])* #[serde(rename = $name)] $variant(<$law as Law>::Gains),)*
+        }
+
+        /// Every law's name, in registry order.
+        pub const LAW_NAMES: &[&str] = &[$($name),*];
+
+        impl LawSpec {
+            /// The law's name.
+            pub fn name(&self) -> &'static str {
+                match self { $(Self::$variant(_) => <$law as Law>::NAME,)* }
+            }
+
+            /// The law `name` with its default gains, or `None` for an unknown name.
+            pub fn default_for(name: &str) -> Option<Self> {
+                $(if name == <$law as Law>::NAME {
+                    return Some(Self::$variant(<$law as Law>::default_spec()));
+                })*
+                None
+            }
+
+            /// Checks the gains for `dof` joints.
+            pub fn check(&self, dof: usize) -> Result<LawConfig, GainError> {
+                Ok(match self {
+                    $(Self::$variant(spec) => LawConfig::$variant(<$law as Law>::parse(spec, dof)?),)*
+                })
+            }
+        }
+
+        impl LawConfig {
+            /// The law's name.
+            pub fn name(&self) -> &'static str {
+                match self { $(Self::$variant(_) => <$law as Law>::NAME,)* }
+            }
+
+            /// The controller; `model` is the nominal model of a model-based law.
+            pub fn build(&self, model: &Model) -> Result<Box<dyn Controller + Send>, ControlError> {
+                Ok(match self {
+                    $(Self::$variant(gains) => Box::new(<$law as Law>::new(gains.clone(), model)?),)*
+                })
+            }
+        }
+    };
+}
+
+registry! {
+    /// The paper's model-free fixed-time law (6)-(7).
+    Proposed(proposed::Proposed) = "proposed",
+    /// SFSSMC of the paper's reference [3] (this project's reconstruction).
+    Sfssmc(sfssmc::Sfssmc) = "sfssmc",
+    /// PD with gravity compensation.
+    PdGravity(pd_gravity::PdGravity) = "pd_gravity",
+    /// Computed torque (inverse dynamics + PD).
+    ComputedTorque(computed_torque::ComputedTorque) = "computed_torque",
+    /// Boundary-layer sliding-mode control in the style of Slotine and Li.
+    SlotineLi(slotine_li::SlotineLi) = "slotine_li",
+}
+
+impl LawConfig {
+    /// The proposed law's gains, when this is the proposed law (for Theorem 3.1).
+    pub fn proposed(&self) -> Option<&proposed::ProposedGains> {
+        match self {
+            LawConfig::Proposed(g) => Some(g),
+            _ => None,
+        }
+    }
+}

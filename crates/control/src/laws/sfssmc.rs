@@ -1,0 +1,271 @@
+//! SFSSMC: the singularity-free fixed-time sliding-mode controller of the paper's reference [3],
+//! as this project reconstructs it (`docs/controllers.md`, section 2).
+//!
+//! This is a reconstruction: the paper gives only the parameter values of [3], whose text was
+//! not available. Every parameter is used in the role a standard fixed-time SMC gives it. Unlike
+//! the proposed law it is model-based: it uses the model's C, D and g exactly and the constant
+//! nominal inertia H0 = 2 / (gamma1 + gamma2) I.
+
+use dynamics::Model;
+use serde::{Deserialize, Serialize};
+
+use crate::controller::{ControlError, Controller, check_inputs, errors, sig};
+use crate::gain::{Gain, GainError, Range};
+use crate::laws::{Law, Nominal, check_dof};
+use crate::trajectory::Reference;
+
+/// The reconstructed SFSSMC's parameters as a scenario file writes them, with the paper's
+/// names.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SfssmcSpec {
+    /// Half-width of the singularity-free region of phi, rad.
+    pub delta: f64,
+    /// gamma1 of H0 = 2 / (gamma1 + gamma2) I.
+    pub gamma1: f64,
+    /// gamma2 of H0.
+    pub gamma2: f64,
+    /// Exponent of sig^alpha, 0 < alpha < 1.
+    pub alpha: f64,
+    /// Exponent of the fixed-time term sig^r, r > 1.
+    pub r: f64,
+    /// Exponent of the inner polynomial of phi, beta > 1.
+    pub beta: f64,
+    /// C1, per joint.
+    pub c1: Gain,
+    /// C2, per joint.
+    pub c2: Gain,
+    /// K1, per joint.
+    pub k1: Gain,
+    /// K2, per joint.
+    pub k2: Gain,
+    /// Exponent of the K1 term, > 1.
+    pub nu1: f64,
+    /// Exponent of the K2 term, 0 < nu2 < 1.
+    pub nu2: f64,
+    /// a0 of rho = a0 + a1 ||dq||^2.
+    pub a0: f64,
+    /// a1 of rho.
+    pub a1: f64,
+}
+
+impl SfssmcSpec {
+    /// The paper's parameter values (Section IV).
+    pub fn paper() -> Self {
+        Self {
+            delta: 0.3,
+            gamma1: 0.0873,
+            gamma2: 4.6129,
+            alpha: 0.7,
+            r: 1.7,
+            beta: 1.9,
+            c1: Gain::Scalar(3.0),
+            c2: Gain::Scalar(3.0),
+            k1: Gain::Scalar(5.0),
+            k2: Gain::Scalar(5.0),
+            nu1: 2.5,
+            nu2: 0.5,
+            a0: 12.0,
+            a1: 2.2,
+        }
+    }
+}
+
+/// Checked SFSSMC parameters: the scalars in range, the matrix gains one per joint.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SfssmcGains {
+    delta: f64,
+    gamma1: f64,
+    gamma2: f64,
+    alpha: f64,
+    r: f64,
+    beta: f64,
+    c1: Vec<f64>,
+    c2: Vec<f64>,
+    k1: Vec<f64>,
+    k2: Vec<f64>,
+    nu1: f64,
+    nu2: f64,
+    a0: f64,
+    a1: f64,
+}
+
+impl SfssmcGains {
+    /// The nominal inertia H0 = 2 / (gamma1 + gamma2), kg m^2 (times I).
+    pub fn h0(&self) -> f64 {
+        2.0 / (self.gamma1 + self.gamma2)
+    }
+}
+
+/// The singularity-free replacement of sig^alpha near zero and its derivative.
+#[derive(Clone, Copy, Debug)]
+pub struct Phi {
+    alpha: f64,
+    beta: f64,
+    delta: f64,
+    l1: f64,
+    l2: f64,
+}
+
+impl Phi {
+    /// phi for the exponents `alpha` < 1 < `beta` and the half-width `delta`.
+    pub fn new(alpha: f64, beta: f64, delta: f64) -> Self {
+        let l2 = (alpha - 1.0) / (beta - 1.0) * delta.powf(alpha - beta);
+        let l1 = delta.powf(alpha - 1.0) - l2 * delta.powf(beta - 1.0);
+        Self {
+            alpha,
+            beta,
+            delta,
+            l1,
+            l2,
+        }
+    }
+
+    /// phi(x) = sig^alpha(x) for |x| >= delta, l1 x + l2 sig^beta(x) inside.
+    #[inline]
+    pub fn value(&self, x: f64) -> f64 {
+        if x.abs() >= self.delta {
+            sig(x, self.alpha)
+        } else {
+            self.l1 * x + self.l2 * sig(x, self.beta)
+        }
+    }
+
+    /// phi'(x): alpha |x|^(alpha-1) outside, l1 + l2 beta |x|^(beta-1) inside.
+    #[inline]
+    pub fn derivative(&self, x: f64) -> f64 {
+        let a = x.abs();
+        if a >= self.delta {
+            self.alpha * a.powf(self.alpha - 1.0)
+        } else {
+            self.l1 + self.l2 * self.beta * a.powf(self.beta - 1.0)
+        }
+    }
+}
+
+/// The reconstructed SFSSMC:
+/// sigma = de + C1 phi(e) + C2 sig^r(e);
+/// v = ddq_d - C1 phi'(e) de - C2 r |e|^(r-1) de - K1 sig^nu1(sigma) - K2 sig^nu2(sigma)
+///     - rho sign(sigma), rho = a0 + a1 ||dq||^2;
+/// tau = H0 v + C(q, dq) dq + D dq + g(q), with the nominal model's C, D and g.
+#[derive(Clone, Debug)]
+pub struct Sfssmc {
+    gains: SfssmcGains,
+    phi: Phi,
+    nominal: Nominal,
+    sigma: Vec<f64>,
+    v: Vec<f64>,
+}
+
+impl Law for Sfssmc {
+    const NAME: &'static str = "sfssmc";
+    type Spec = SfssmcSpec;
+    type Gains = SfssmcGains;
+
+    fn default_spec() -> SfssmcSpec {
+        SfssmcSpec::paper()
+    }
+
+    fn parse(s: &SfssmcSpec, n: usize) -> Result<SfssmcGains, GainError> {
+        let p = Range::Positive;
+        Ok(SfssmcGains {
+            delta: p.check("delta", s.delta)?,
+            gamma1: p.check("gamma1", s.gamma1)?,
+            gamma2: p.check("gamma2", s.gamma2)?,
+            alpha: Range::Between(0.0, 1.0).check("alpha", s.alpha)?,
+            r: Range::Above(1.0).check("r", s.r)?,
+            beta: Range::Above(1.0).check("beta", s.beta)?,
+            c1: s.c1.resolve("c1", n, p)?,
+            c2: s.c2.resolve("c2", n, p)?,
+            k1: s.k1.resolve("k1", n, p)?,
+            k2: s.k2.resolve("k2", n, p)?,
+            nu1: Range::Above(1.0).check("nu1", s.nu1)?,
+            nu2: Range::Between(0.0, 1.0).check("nu2", s.nu2)?,
+            a0: p.check("a0", s.a0)?,
+            a1: Range::NonNegative.check("a1", s.a1)?,
+        })
+    }
+
+    /// `model` is the nominal model whose C, D and g the law uses.
+    fn new(gains: SfssmcGains, model: &Model) -> Result<Self, ControlError> {
+        check_dof(Self::NAME, gains.c1.len(), model.dof())?;
+        let n = model.dof();
+        Ok(Self {
+            phi: Phi::new(gains.alpha, gains.beta, gains.delta),
+            gains,
+            nominal: Nominal::new(model),
+            sigma: vec![0.0; n],
+            v: vec![0.0; n],
+        })
+    }
+}
+
+impl Sfssmc {
+    /// The law's parameters.
+    pub fn gains(&self) -> &SfssmcGains {
+        &self.gains
+    }
+}
+
+impl Controller for Sfssmc {
+    fn name(&self) -> &'static str {
+        Self::NAME
+    }
+
+    fn dof(&self) -> usize {
+        self.sigma.len()
+    }
+
+    fn compute(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        dq: &[f64],
+        reference: &Reference,
+        tau: &mut [f64],
+    ) -> Result<(), ControlError> {
+        let n = self.sigma.len();
+        check_inputs(Self::NAME, n, q, dq, reference, tau)?;
+        let g = &self.gains;
+        let dq_norm2: f64 = dq.iter().map(|x| x * x).sum();
+        let rho = g.a0 + g.a1 * dq_norm2;
+        for i in 0..n {
+            let (e, de) = errors(q, dq, reference, i);
+            let sigma = de + g.c1[i] * self.phi.value(e) + g.c2[i] * sig(e, g.r);
+            self.sigma[i] = sigma;
+            self.v[i] = reference.ddq[i]
+                - g.c1[i] * self.phi.derivative(e) * de
+                - g.c2[i] * g.r * e.abs().powf(g.r - 1.0) * de
+                - g.k1[i] * sig(sigma, g.nu1)
+                - g.k2[i] * sig(sigma, g.nu2)
+                - rho * if sigma == 0.0 { 0.0 } else { sigma.signum() };
+        }
+        // C(q, dq) dq + g(q): the RNEA at zero acceleration.
+        let nominal = &mut self.nominal;
+        let bias = nominal
+            .model
+            .bias(&mut nominal.data, q, dq)
+            .map_err(ControlError::model(Self::NAME))?;
+        let h0 = g.h0();
+        for i in 0..n {
+            tau[i] = h0 * self.v[i] + bias[i] + nominal.model.joints()[i].damping * dq[i];
+            if !tau[i].is_finite() {
+                return Err(ControlError::Overflow {
+                    controller: Self::NAME,
+                    what: "tau",
+                    t,
+                    s: self.sigma.clone(),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    fn sliding(&self) -> &[f64] {
+        &self.sigma
+    }
+
+    fn sliding_symbol(&self) -> &'static str {
+        "sigma"
+    }
+}

@@ -1,0 +1,55 @@
+//! Criterion benches of the dynamics on the 3-DOF CRS A465 (release):
+//! `cargo bench -p dynamics --bench dynamics`.
+#![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use dynamics::{Data, Model};
+
+fn model() -> Model {
+    dynamics::sample::crs_a465().expect("bundled URDF")
+}
+
+fn bench(c: &mut Criterion) {
+    let model = model();
+    let mut data = Data::new(&model);
+    let q = [0.1, 0.2, 0.3];
+    let dq = [0.4, -0.5, 0.6];
+    let ddq = [1.0, -2.0, 3.0];
+    let tau = [1.0, 2.0, -1.0];
+    c.bench_function("rnea", |b| {
+        b.iter(|| {
+            model
+                .rnea(&mut data, black_box(&q), black_box(&dq), black_box(&ddq))
+                .map(|t| t[0])
+        })
+    });
+    c.bench_function("forward_kinematics", |b| {
+        b.iter(|| model.forward_kinematics(&mut data, black_box(&q)))
+    });
+    c.bench_function("crba", |b| {
+        b.iter(|| model.crba(&mut data, black_box(&q)).map(|h| h[(0, 0)]))
+    });
+    c.bench_function("forward_dynamics", |b| {
+        b.iter(|| {
+            model
+                .forward_dynamics(&mut data, black_box(&q), black_box(&dq), black_box(&tau))
+                .map(|a| a[0])
+        })
+    });
+    c.bench_function("coriolis_matrix", |b| {
+        b.iter(|| {
+            model
+                .coriolis_matrix(&mut data, black_box(&q), black_box(&dq))
+                .map(|m| m[(0, 0)])
+        })
+    });
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().warm_up_time(std::time::Duration::from_millis(500)).measurement_time(std::time::Duration::from_secs(2));
+    targets = bench
+}
+criterion_main!(benches);

@@ -1,0 +1,141 @@
+//! The Coriolis/centrifugal matrix C(q, dq) from the Christoffel symbols of the first kind
+//! (the C of the paper's Property 2.2), and the partial derivatives dH/dq_k it is built from.
+//!
+//! dH/dq_k is exact (no finite differences): H = sum_b m_b Jv_b^T Jv_b + Jw_b^T I_b Jw_b, whose
+//! Jacobian columns move rigidly with the joints distal to k (derivative z_k x .), while the
+//! columns of joints at or distal to k see only the motion of the body's centre of mass.
+
+use nalgebra::Matrix3;
+
+use crate::data::Data;
+use crate::error::ModelError;
+use crate::model::Model;
+
+#[inline]
+fn skew(v: &nalgebra::Vector3<f64>) -> Matrix3<f64> {
+    Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)
+}
+
+impl Model {
+    /// dH/dq_k for every k; the results are `data.dh_dq[k]`.
+    pub fn inertia_derivatives<'d>(
+        &self,
+        data: &'d mut Data,
+        q: &[f64],
+    ) -> Result<&'d [nalgebra::DMatrix<f64>], ModelError> {
+        self.check_data(data)?;
+        self.check_len("q", q.len())?;
+        crate::kinematics::forward_kinematics_unchecked(self, data, q);
+        inertia_derivatives_unchecked(self, data);
+        Ok(&data.dh_dq)
+    }
+
+    /// C(q, dq) with C_ij = sum_k Gamma_ijk dq_k and
+    /// Gamma_ijk = (dH_ij/dq_k + dH_ik/dq_j - dH_jk/dq_i) / 2; the result is `data.c`.
+    pub fn coriolis_matrix<'d>(
+        &self,
+        data: &'d mut Data,
+        q: &[f64],
+        dq: &[f64],
+    ) -> Result<&'d nalgebra::DMatrix<f64>, ModelError> {
+        self.check_len("dq", dq.len())?;
+        self.inertia_derivatives(data, q)?;
+        let n = data.n;
+        for i in 0..n {
+            for j in 0..n {
+                let mut c = 0.0;
+                for (k, &dqk) in dq.iter().enumerate() {
+                    c += 0.5
+                        * (data.dh_dq[k][(i, j)] + data.dh_dq[j][(i, k)] - data.dh_dq[i][(j, k)])
+                        * dqk;
+                }
+                data.c[(i, j)] = c;
+            }
+        }
+        Ok(&data.c)
+    }
+}
+
+fn inertia_derivatives_unchecked(model: &Model, data: &mut Data) {
+    let n = data.n;
+    let constants = model.constants();
+    let dynamics = &mut data.scratch.dynamics;
+    for d in data.dh_dq.iter_mut() {
+        d.fill(0.0);
+    }
+    for b in 0..n {
+        let cb = data.bodies[b].world_com;
+        let i_b = data.bodies[b].world_inertia_com;
+        let m = constants[b].mass;
+        for i in 0..=b {
+            dynamics[i].jac_v = data.bodies[i]
+                .world_axis
+                .cross(&(cb - data.bodies[i].world_from_body_pos));
+        }
+        for k in 0..=b {
+            let zk = data.bodies[k].world_axis;
+            let di_b = skew(&zk) * i_b - i_b * skew(&zk);
+            let jac_v_k = dynamics[k].jac_v;
+            for i in 0..=b {
+                let zi = data.bodies[i].world_axis;
+                let d = &mut dynamics[i];
+                if k < i {
+                    d.djac_v = zk.cross(&d.jac_v);
+                    d.djac_w = zk.cross(&zi);
+                } else {
+                    d.djac_v = zi.cross(&jac_v_k);
+                    d.djac_w = nalgebra::Vector3::zeros();
+                }
+            }
+            let dh = &mut data.dh_dq[k];
+            for i in 0..=b {
+                let zi = data.bodies[i].world_axis;
+                let di = &dynamics[i];
+                for j in 0..=b {
+                    let zj = data.bodies[j].world_axis;
+                    let dj = &dynamics[j];
+                    dh[(i, j)] += m * (di.djac_v.dot(&dj.jac_v) + di.jac_v.dot(&dj.djac_v))
+                        + di.djac_w.dot(&(i_b * zj))
+                        + zi.dot(&(i_b * dj.djac_w))
+                        + zi.dot(&(di_b * zj));
+                }
+            }
+        }
+    }
+}
+
+impl Model {
+    /// C(q, x) y for the Christoffel C, without forming C: the Christoffel symbols are
+    /// symmetric in their last two indices, so C(q, x) y is the symmetric bilinear form whose
+    /// quadratic form c(v) = C(q, v) v is the RNEA's velocity product. By polarisation,
+    /// C(q, x) y = (c(x + y) - c(x - y)) / 4. Two RNEA passes; the result is `data.tau`.
+    pub fn coriolis_product<'d>(
+        &self,
+        data: &'d mut Data,
+        q: &[f64],
+        x: &[f64],
+        y: &[f64],
+    ) -> Result<&'d [f64], ModelError> {
+        self.check_data(data)?;
+        self.check_len("q", q.len())?;
+        self.check_len("x", x.len())?;
+        self.check_len("y", y.len())?;
+        crate::kinematics::forward_kinematics_unchecked(self, data, q);
+        let n = data.n;
+        let mut sum = std::mem::take(&mut data.scratch.sum);
+        let mut diff = std::mem::take(&mut data.scratch.diff);
+        for i in 0..n {
+            sum[i] = x[i] + y[i];
+            diff[i] = x[i] - y[i];
+        }
+        crate::rnea::rnea_unchecked(self, data, sum.as_slice(), None, false);
+        sum.copy_from(&data.tau);
+        crate::rnea::rnea_unchecked(self, data, diff.as_slice(), None, false);
+        for i in 0..n {
+            data.tau[i] = 0.25 * (sum[i] - data.tau[i]);
+        }
+        data.scratch.sum = sum;
+        data.scratch.diff = diff;
+        Ok(data.tau.as_slice())
+    }
+}

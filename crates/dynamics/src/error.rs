@@ -1,0 +1,187 @@
+//! The typed error of the robot model: every variant carries the offending names and values.
+
+use std::path::PathBuf;
+
+/// Why a URDF could not become a [`crate::Model`], or why a model call got bad input.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum ModelError {
+    /// The URDF file could not be read.
+    #[error("cannot read URDF file {path}: {source}")]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// The underlying error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The URDF text is not valid URDF XML.
+    #[error("cannot parse URDF {origin}: {source}")]
+    Parse {
+        /// Where the model came from (a file path or "<string>").
+        origin: String,
+        /// The underlying error.
+        #[source]
+        source: urdf_rs::UrdfError,
+    },
+    #[error(
+        "URDF {origin}: joint `{joint}` has type {joint_type}, but only revolute, continuous and fixed joints are supported"
+    )]
+    /// A joint type the model does not support.
+    UnsupportedJoint {
+        /// Where the model came from (a file path or "<string>").
+        origin: String,
+        /// The joint's name.
+        joint: String,
+        /// The URDF joint type found.
+        joint_type: String,
+    },
+    /// A joint names a link that does not exist.
+    #[error("URDF {origin}: joint `{joint}` names link `{link}`, which is not defined")]
+    UnknownLink {
+        /// Where the model came from (a file path or "<string>").
+        origin: String,
+        /// The joint's name.
+        joint: String,
+        /// The link's name.
+        link: String,
+    },
+    #[error(
+        "URDF {origin}: expected exactly one root link (a link that is no joint's child), found {roots:?}"
+    )]
+    /// Not exactly one root link.
+    Root {
+        /// Where the model came from (a file path or "<string>").
+        origin: String,
+        /// The root links found.
+        roots: Vec<String>,
+    },
+    /// A link is the child of two joints.
+    #[error("URDF {origin}: link `{link}` is the child of more than one joint ({joints:?})")]
+    MultipleParents {
+        /// Where the model came from (a file path or "<string>").
+        origin: String,
+        /// The link's name.
+        link: String,
+        /// The joints concerned.
+        joints: Vec<String>,
+    },
+    #[error(
+        "URDF {origin}: the moving joints do not form a serial chain: link `{link}` carries the moving joints {joints:?} (a branching tree is not supported)"
+    )]
+    /// The moving joints branch.
+    BranchingTree {
+        /// Where the model came from (a file path or "<string>").
+        origin: String,
+        /// The link's name.
+        link: String,
+        /// The joints concerned.
+        joints: Vec<String>,
+    },
+    #[error(
+        "URDF {origin}: the links {links:?} cannot be reached from the root (a cycle in the joints?)"
+    )]
+    /// Links that the root does not reach.
+    Unreachable {
+        /// Where the model came from (a file path or "<string>").
+        origin: String,
+        /// The links concerned.
+        links: Vec<String>,
+    },
+    #[error(
+        "URDF {origin}: the body moved by joint `{joint}` (link `{link}` and the links fixed to it) has no inertial: its total mass is {mass} kg, expected > 0"
+    )]
+    /// A moving body without mass.
+    MissingInertial {
+        /// Where the model came from (a file path or "<string>").
+        origin: String,
+        /// The joint's name.
+        joint: String,
+        /// The link's name.
+        link: String,
+        /// The total mass found, kg.
+        mass: f64,
+    },
+    /// An inertial that no physical body has.
+    #[error("URDF {origin}: link `{link}` has an invalid inertial: {what}")]
+    BadInertial {
+        /// Where the model came from (a file path or "<string>").
+        origin: String,
+        /// The link's name.
+        link: String,
+        /// What is wrong.
+        what: String,
+    },
+    /// A joint attribute out of range.
+    #[error("URDF {origin}: joint `{joint}` has an invalid {field} = {value}: expected {expected}")]
+    BadJointValue {
+        /// Where the model came from (a file path or "<string>").
+        origin: String,
+        /// The joint's name.
+        joint: String,
+        /// The field or attribute.
+        field: &'static str,
+        /// The offending value.
+        value: String,
+        /// What was expected.
+        expected: &'static str,
+    },
+    /// No moving joint.
+    #[error("URDF {origin}: the model has no moving joint")]
+    NoJoints {
+        /// Where the model came from (a file path or "<string>").
+        origin: String,
+    },
+    /// A vector of the wrong length.
+    #[error("{what} has {found} entries, but the model has {expected} joints")]
+    Dimension {
+        /// What is wrong.
+        what: &'static str,
+        /// How many entries were given.
+        found: usize,
+        /// What was expected.
+        expected: usize,
+    },
+    /// A negative or non-finite armature.
+    #[error("the armature of joint {index} is {value}, expected a finite value >= 0")]
+    BadArmature {
+        /// The joint index.
+        index: usize,
+        /// The offending value.
+        value: f64,
+    },
+    /// A negative or non-finite damping.
+    #[error("the damping of joint {index} is {value}, expected a finite value >= 0")]
+    BadDamping {
+        /// The joint index.
+        index: usize,
+        /// The offending value.
+        value: f64,
+    },
+    /// A non-finite gravity vector.
+    #[error("gravity {gravity:?} m/s^2: expected finite numbers")]
+    BadGravity {
+        /// The gravity vector given.
+        gravity: [f64; 3],
+    },
+    /// A Data made for a model of another size.
+    #[error(
+        "the Data has {data} joints, but the model has {model}: make it with Data::new(&model)"
+    )]
+    DataMismatch {
+        /// The joint count of the Data.
+        data: usize,
+        /// The joint count of the model.
+        model: usize,
+    },
+    /// H(q) is not positive definite (a degenerate model or state).
+    #[error("the inertia matrix is not positive definite at q = {q:?} (pivot {pivot} = {value})")]
+    NotPositiveDefinite {
+        /// Joint positions at the time, rad.
+        q: Vec<f64>,
+        /// The pivot at which the factorisation failed.
+        pivot: usize,
+        /// The offending value.
+        value: f64,
+    },
+}

@@ -1,0 +1,160 @@
+//! Forward kinematics: the pose of every body and link, and the joint axes, in the world.
+
+use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
+
+use crate::data::Data;
+use crate::error::ModelError;
+use crate::model::Model;
+use crate::trig::sin_cos;
+
+/// A joint axis, with the coordinate axes singled out so that their rotations cost less.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum AxisKind {
+    X(f64),
+    Y(f64),
+    Z(f64),
+    General,
+}
+
+impl AxisKind {
+    pub(crate) fn of(axis: &Vector3<f64>) -> Self {
+        let unit = |v: f64| v.abs() == 1.0;
+        if unit(axis.x) && axis.y == 0.0 && axis.z == 0.0 {
+            AxisKind::X(axis.x)
+        } else if unit(axis.y) && axis.x == 0.0 && axis.z == 0.0 {
+            AxisKind::Y(axis.y)
+        } else if unit(axis.z) && axis.x == 0.0 && axis.y == 0.0 {
+            AxisKind::Z(axis.z)
+        } else {
+            AxisKind::General
+        }
+    }
+}
+
+/// Rotation by `angle` about the unit vector `axis`.
+#[inline]
+pub(crate) fn joint_rotation(kind: AxisKind, axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
+    match kind {
+        AxisKind::X(sign) => {
+            let (s, c) = sin_cos(sign * angle);
+            Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c)
+        }
+        AxisKind::Y(sign) => {
+            let (s, c) = sin_cos(sign * angle);
+            Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
+        }
+        AxisKind::Z(sign) => {
+            let (s, c) = sin_cos(sign * angle);
+            Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
+        }
+        AxisKind::General => axis_angle(axis, angle),
+    }
+}
+
+/// Rotation by `angle` about the unit vector `axis` (Rodrigues' formula).
+#[inline]
+pub(crate) fn axis_angle(axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
+    let (s, c) = sin_cos(angle);
+    let t = 1.0 - c;
+    let (x, y, z) = (axis.x, axis.y, axis.z);
+    Matrix3::new(
+        t * x * x + c,
+        t * x * y - s * z,
+        t * x * z + s * y,
+        t * x * y + s * z,
+        t * y * y + c,
+        t * y * z - s * x,
+        t * x * z - s * y,
+        t * y * z + s * x,
+        t * z * z + c,
+    )
+}
+
+impl Model {
+    /// Computes every body's pose, joint axis, centre of mass and world inertia at `q`
+    /// (`data.bodies`).
+    pub fn forward_kinematics(&self, data: &mut Data, q: &[f64]) -> Result<(), ModelError> {
+        self.check_data(data)?;
+        self.check_len("q", q.len())?;
+        forward_kinematics_unchecked(self, data, q);
+        Ok(())
+    }
+
+    /// `world_from_link` for every URDF link, after [`Model::forward_kinematics`] on `data`.
+    pub fn world_from_links(&self, data: &Data) -> Result<Vec<Isometry3<f64>>, ModelError> {
+        self.check_data(data)?;
+        Ok(self
+            .links()
+            .iter()
+            .map(|link| {
+                let world_from_body = match link.body {
+                    None => Isometry3::identity(),
+                    Some(k) => Isometry3::from_parts(
+                        Translation3::from(data.bodies[k].world_from_body_pos),
+                        UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(
+                            data.bodies[k].world_from_body_rot,
+                        )),
+                    ),
+                };
+                world_from_body * link.body_from_link
+            })
+            .collect())
+    }
+}
+
+/// `rot * Rot(axis, angle)` for a coordinate axis, as a rotation of two columns of `rot`
+/// (12 flops instead of a full product); `None` for a general axis.
+#[inline]
+fn post_rotate(rot: &Matrix3<f64>, kind: AxisKind, angle: f64) -> Option<Matrix3<f64>> {
+    // Rot about x mixes columns (1, 2), about y (2, 0), about z (0, 1): for the plane (a, b),
+    // the new columns are a' = c a + s b and b' = -s a + c b.
+    let (a, b, sign) = match kind {
+        AxisKind::X(sign) => (1, 2, sign),
+        AxisKind::Y(sign) => (2, 0, sign),
+        AxisKind::Z(sign) => (0, 1, sign),
+        AxisKind::General => return None,
+    };
+    let (s, c) = sin_cos(sign * angle);
+    let mut out = *rot;
+    let (col_a, col_b) = (rot.column(a), rot.column(b));
+    out.set_column(a, &(col_a * c + col_b * s));
+    out.set_column(b, &(col_b * c - col_a * s));
+    Some(out)
+}
+
+/// `rot * inertia * rot^T` for a symmetric `inertia`, computing the six distinct entries.
+#[inline]
+pub(crate) fn rotate_symmetric(rot: &Matrix3<f64>, inertia: &Matrix3<f64>) -> Matrix3<f64> {
+    let a = rot * inertia;
+    let e = |i: usize, j: usize| {
+        a[(i, 0)] * rot[(j, 0)] + a[(i, 1)] * rot[(j, 1)] + a[(i, 2)] * rot[(j, 2)]
+    };
+    let (xx, yy, zz, xy, xz, yz) = (e(0, 0), e(1, 1), e(2, 2), e(0, 1), e(0, 2), e(1, 2));
+    Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz)
+}
+
+/// The kinematics pass every algorithm starts with: world pose, axis, COM and inertia of
+/// every body.
+pub(crate) fn forward_kinematics_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
+    let mut rot_prev = Matrix3::identity();
+    let mut pos_prev = Vector3::zeros();
+    for ((c, b), &qi) in model.constants().iter().zip(data.bodies.iter_mut()).zip(q) {
+        let pos = pos_prev + rot_prev * c.placement_pos;
+        let fast = if c.placement_rot_is_identity {
+            post_rotate(&rot_prev, c.axis_kind, qi)
+        } else {
+            None
+        };
+        let rot = fast.unwrap_or_else(|| {
+            let joint = joint_rotation(c.axis_kind, &c.axis, qi);
+            rot_prev * (c.placement_rot * joint)
+        });
+        b.world_axis = rot * c.axis;
+        b.world_com = pos + rot * c.com;
+        b.world_inertia_com = rotate_symmetric(&rot, &c.inertia_com);
+        b.world_from_body_rot = rot;
+        b.world_from_body_pos = pos;
+        rot_prev = rot;
+        pos_prev = pos;
+    }
+}

@@ -1,0 +1,55 @@
+//! `dynamics`: URDF robot models and their rigid-body dynamics.
+//!
+//! A [`Model`] is a fixed-base serial chain of revolute joints built from a URDF (fixed joints
+//! merged into their parent body, as Pinocchio does); a [`Data`] is the memory its algorithms
+//! work in, made once so that no call allocates. The algorithms are methods of the model:
+//! forward kinematics, inverse dynamics (RNEA), the joint-space inertia matrix H (CRBA), the
+//! Christoffel C(q, dq) and dH/dq, C(q, x) y by polarisation, forward dynamics of
+//! H ddq + C dq + D dq + g = tau, mechanical energy, and numerical estimates of the model bounds
+//! of Properties 2.1-2.4 of the paper (lambda_h, lambda_H, k_c, k_g).
+//!
+//! Conventions: f64, SI units, radians; every quantity named by its frames
+//! (`world_from_body_rot`). Gravity is 9.81 m/s^2 along the base's -z for a URDF model.
+//!
+//! ```
+//! use dynamics::{Data, Model};
+//!
+//! let model = dynamics::sample::crs_a465()?;
+//! let mut data = Data::new(&model);
+//! let (q, dq) = ([0.1, 0.2, 0.3], [0.4, -0.5, 0.6]);
+//! // RNEA at zero acceleration is the bias C(q, dq) dq + g(q) ...
+//! let bias = model.bias(&mut data, &q, &dq)?.to_vec();
+//! // ... so forward dynamics under tau = bias + D dq accelerates nowhere.
+//! let tau: Vec<f64> = (0..3).map(|i| bias[i] + model.damping()[i] * dq[i]).collect();
+//! let ddq = model.forward_dynamics(&mut data, &q, &dq, &tau)?;
+//! assert!(ddq.iter().all(|a| a.abs() < 1e-9));
+//! # Ok::<(), dynamics::ModelError>(())
+//! ```
+
+// Numeric kernels index several parallel per-joint arrays in one loop, and `!(x > 0.0)` is the
+// check that also rejects NaN: both are deliberate here.
+#![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
+
+mod bounds;
+mod coriolis;
+mod crba;
+mod data;
+mod energy;
+mod error;
+mod forward_dynamics;
+mod geometry;
+mod kinematics;
+mod model;
+mod rigid_body;
+mod rnea;
+pub mod sample;
+mod trig;
+mod urdf_import;
+
+pub use bounds::{BoundsSearch, ModelBounds};
+pub use data::{BodyKinematics, Data};
+pub use error::ModelError;
+pub use geometry::{Geometry, LinkShape, ShapeRole};
+pub use model::{Joint, JointLimits, LinkFrame, Model, STANDARD_GRAVITY};
+pub use rigid_body::RigidBodyInertia;
+pub use trig::sin_cos;

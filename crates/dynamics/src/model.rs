@@ -1,0 +1,369 @@
+//! The robot model: a serial chain of revolute joints between rigid bodies, built from a URDF
+//! by [`Model::from_urdf_file`] or by hand with [`Model::new`]. The model is the one source of
+//! truth for every constant the algorithms read (placements, axes, inertias, damping, armature,
+//! gravity); the per-call memory lives in [`crate::Data`], which holds no model constant.
+
+use nalgebra::{Isometry3, Matrix3, Unit, Vector3};
+
+use crate::error::ModelError;
+use crate::geometry::LinkShape;
+use crate::kinematics::AxisKind;
+use crate::rigid_body::RigidBodyInertia;
+
+/// Standard gravity (m/s^2); a URDF model's gravity is `-STANDARD_GRAVITY` along the base's z.
+pub const STANDARD_GRAVITY: f64 = 9.81;
+
+/// The limits of one joint, as the URDF gives them (SI units, radians).
+#[derive(Clone, Debug, PartialEq)]
+pub struct JointLimits {
+    /// Lower end of the range (rad); `-inf` for a continuous joint.
+    pub lower: f64,
+    /// Upper end of the range (rad); `+inf` for a continuous joint.
+    pub upper: f64,
+    /// Rated speed (rad/s); infinite when the URDF gives none.
+    pub velocity: f64,
+    /// Rated effort (N m); infinite when the URDF gives none.
+    pub effort: f64,
+    /// Rated acceleration (rad/s^2), the ROS 2 `acceleration` attribute; infinite when absent.
+    pub acceleration: f64,
+}
+
+impl JointLimits {
+    /// No limit on anything: a continuous joint without ratings.
+    pub fn unlimited() -> Self {
+        Self {
+            lower: f64::NEG_INFINITY,
+            upper: f64::INFINITY,
+            velocity: f64::INFINITY,
+            effort: f64::INFINITY,
+            acceleration: f64::INFINITY,
+        }
+    }
+}
+
+/// One moving joint and the rigid body it moves.
+///
+/// Frames: the body's frame is the URDF child link's frame. At q = 0 it is `parent_from_joint`
+/// in the parent body's frame (the URDF joint origin, composed with any fixed joints merged
+/// between the parent body and this joint); at q it is `parent_from_joint * Rot(axis, q)`.
+#[derive(Clone, Debug)]
+pub struct Joint {
+    /// The URDF joint name.
+    pub name: String,
+    /// The URDF link whose frame is this body's frame.
+    pub link: String,
+    /// This joint's frame in its parent body's frame at q = 0 (the parent of the first joint
+    /// is the base).
+    pub parent_from_joint: Isometry3<f64>,
+    /// The joint axis in the joint's (and body's) frame.
+    pub axis: Unit<Vector3<f64>>,
+    /// The body moved by this joint, with every link fixed to it merged in, in the body frame.
+    pub inertia: RigidBodyInertia,
+    /// Viscous friction coefficient (N m s/rad) from the URDF's `<dynamics damping>`.
+    pub damping: f64,
+    /// Rotor inertia reflected at the joint (kg m^2), added to H's diagonal. Zero from a URDF.
+    pub armature: f64,
+    /// Range and ratings.
+    pub limits: JointLimits,
+}
+
+/// A URDF link and the body it is rigidly attached to, for kinematics and viewing.
+#[derive(Clone, Debug)]
+pub struct LinkFrame {
+    /// The URDF link name.
+    pub name: String,
+    /// The moving body (joint index) the link is fixed to, or `None` for the base.
+    pub body: Option<usize>,
+    /// The link's frame in that body's frame.
+    pub body_from_link: Isometry3<f64>,
+}
+
+/// The constants of one joint and its body, in the layout the kernels read; derived from the
+/// joints whenever they change, never edited on their own.
+#[derive(Clone, Debug)]
+pub(crate) struct JointConstants {
+    pub(crate) placement_rot: Matrix3<f64>,
+    pub(crate) placement_rot_is_identity: bool,
+    pub(crate) placement_pos: Vector3<f64>,
+    pub(crate) axis: Vector3<f64>,
+    pub(crate) axis_kind: AxisKind,
+    pub(crate) mass: f64,
+    pub(crate) com: Vector3<f64>,
+    pub(crate) inertia_com: Matrix3<f64>,
+    pub(crate) armature: f64,
+    pub(crate) damping: f64,
+}
+
+impl JointConstants {
+    fn of(joint: &Joint) -> Self {
+        let placement_rot = *joint
+            .parent_from_joint
+            .rotation
+            .to_rotation_matrix()
+            .matrix();
+        Self {
+            placement_rot,
+            placement_rot_is_identity: placement_rot == Matrix3::identity(),
+            placement_pos: joint.parent_from_joint.translation.vector,
+            axis: joint.axis.into_inner(),
+            axis_kind: AxisKind::of(&joint.axis),
+            mass: joint.inertia.mass,
+            com: joint.inertia.com,
+            inertia_com: joint.inertia.inertia_com,
+            armature: joint.armature,
+            damping: joint.damping,
+        }
+    }
+}
+
+/// A serial-chain rigid-body model with a fixed base.
+///
+/// Read-only once built, except through the setters, which keep the kernels' constants in step
+/// with the joints.
+#[derive(Clone, Debug)]
+pub struct Model {
+    name: String,
+    origin: String,
+    base_link: String,
+    joints: Vec<Joint>,
+    links: Vec<LinkFrame>,
+    shapes: Vec<LinkShape>,
+    gravity: Vector3<f64>,
+    constants: Vec<JointConstants>,
+}
+
+impl Model {
+    /// A model from its parts. `origin` names where it came from in error messages (a file
+    /// path, or "<string>"). The joints form a serial chain in order: joint k's parent body is
+    /// joint k - 1's body (the base for k = 0). Every link names its body by joint index.
+    ///
+    /// Checks: at least one joint; every body has a positive finite mass and a finite
+    /// inertia; finite placements and a finite non-zero axis (normalised by `Unit`); damping
+    /// and armature finite and >= 0; links and shapes name existing bodies and links; gravity
+    /// finite.
+    pub fn new(
+        name: impl Into<String>,
+        origin: impl Into<String>,
+        base_link: impl Into<String>,
+        joints: Vec<Joint>,
+        links: Vec<LinkFrame>,
+        shapes: Vec<LinkShape>,
+        gravity: Vector3<f64>,
+    ) -> Result<Self, ModelError> {
+        let origin = origin.into();
+        if joints.is_empty() {
+            return Err(ModelError::NoJoints { origin });
+        }
+        let bad = |joint: &Joint, field: &'static str, value: String, expected: &'static str| {
+            ModelError::BadJointValue {
+                origin: origin.clone(),
+                joint: joint.name.clone(),
+                field,
+                value,
+                expected,
+            }
+        };
+        for joint in &joints {
+            let p = &joint.parent_from_joint;
+            let finite_pose = p.translation.vector.iter().all(|v| v.is_finite())
+                && p.rotation.coords.iter().all(|v| v.is_finite());
+            if !finite_pose {
+                return Err(bad(joint, "origin", format!("{p:?}"), "finite numbers"));
+            }
+            let axis = joint.axis.into_inner();
+            if !axis.iter().all(|v| v.is_finite()) || (axis.norm() - 1.0).abs() > 1e-9 {
+                return Err(bad(
+                    joint,
+                    "axis",
+                    format!("{:?}", axis.as_slice()),
+                    "a finite unit vector",
+                ));
+            }
+            let i = &joint.inertia;
+            if !(i.mass.is_finite() && i.mass > 0.0) {
+                return Err(ModelError::MissingInertial {
+                    origin: origin.clone(),
+                    joint: joint.name.clone(),
+                    link: joint.link.clone(),
+                    mass: i.mass,
+                });
+            }
+            if !(i.com.iter().chain(i.inertia_com.iter())).all(|v| v.is_finite()) {
+                return Err(ModelError::BadInertial {
+                    origin: origin.clone(),
+                    link: joint.link.clone(),
+                    what: "a centre of mass or inertia value is not a finite number".into(),
+                });
+            }
+            for (field, value) in [
+                ("dynamics damping", joint.damping),
+                ("armature", joint.armature),
+            ] {
+                if !(value.is_finite() && value >= 0.0) {
+                    return Err(bad(joint, field, value.to_string(), "a finite value >= 0"));
+                }
+            }
+        }
+        for link in &links {
+            if let Some(b) = link.body
+                && b >= joints.len()
+            {
+                return Err(ModelError::Dimension {
+                    what: "a link's body index",
+                    found: b,
+                    expected: joints.len(),
+                });
+            }
+        }
+        for shape in &shapes {
+            if shape.link >= links.len() {
+                return Err(ModelError::Dimension {
+                    what: "a shape's link index",
+                    found: shape.link,
+                    expected: links.len(),
+                });
+            }
+        }
+        if !gravity.iter().all(|v| v.is_finite()) {
+            return Err(ModelError::BadGravity {
+                gravity: gravity.into(),
+            });
+        }
+        let constants = joints.iter().map(JointConstants::of).collect();
+        Ok(Self {
+            name: name.into(),
+            origin,
+            base_link: base_link.into(),
+            joints,
+            links,
+            shapes,
+            gravity,
+            constants,
+        })
+    }
+
+    /// The robot's name (the URDF `<robot name>`).
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Where the model came from (a file path or "<string>"), for error messages.
+    pub fn origin(&self) -> &str {
+        &self.origin
+    }
+
+    /// The root link, fixed to the world at the identity.
+    pub fn base_link(&self) -> &str {
+        &self.base_link
+    }
+
+    /// The moving joints, base to tip.
+    pub fn joints(&self) -> &[Joint] {
+        &self.joints
+    }
+
+    /// Every URDF link, in file order.
+    pub fn links(&self) -> &[LinkFrame] {
+        &self.links
+    }
+
+    /// Visual and collision shapes of every link.
+    pub fn shapes(&self) -> &[LinkShape] {
+        &self.shapes
+    }
+
+    /// Gravity in the world (= base) frame, m/s^2.
+    pub fn world_gravity(&self) -> Vector3<f64> {
+        self.gravity
+    }
+
+    /// The number of moving joints.
+    pub fn dof(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// The viscous friction matrix D (diagonal), as its diagonal, N m s/rad.
+    pub fn damping(&self) -> Vec<f64> {
+        self.joints.iter().map(|j| j.damping).collect()
+    }
+
+    /// Sets the rotor inertia of every joint (kg m^2): an optional model term that no URDF
+    /// carries.
+    pub fn set_armature(&mut self, armature: &[f64]) -> Result<(), ModelError> {
+        self.check_len("armature", armature.len())?;
+        for (index, &value) in armature.iter().enumerate() {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(ModelError::BadArmature { index, value });
+            }
+        }
+        for ((joint, c), &a) in self
+            .joints
+            .iter_mut()
+            .zip(&mut self.constants)
+            .zip(armature)
+        {
+            joint.armature = a;
+            c.armature = a;
+        }
+        Ok(())
+    }
+
+    /// Sets every joint's viscous damping (N m s/rad).
+    pub fn set_damping(&mut self, damping: &[f64]) -> Result<(), ModelError> {
+        self.check_len("damping", damping.len())?;
+        for (index, &value) in damping.iter().enumerate() {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(ModelError::BadDamping { index, value });
+            }
+        }
+        for ((joint, c), &d) in self.joints.iter_mut().zip(&mut self.constants).zip(damping) {
+            joint.damping = d;
+            c.damping = d;
+        }
+        Ok(())
+    }
+
+    /// Sets gravity in the world frame, m/s^2.
+    pub fn set_gravity(&mut self, gravity: Vector3<f64>) -> Result<(), ModelError> {
+        if !gravity.iter().all(|v| v.is_finite()) {
+            return Err(ModelError::BadGravity {
+                gravity: gravity.into(),
+            });
+        }
+        self.gravity = gravity;
+        Ok(())
+    }
+
+    /// Index of the link named `name`.
+    pub fn link_index(&self, name: &str) -> Option<usize> {
+        self.links.iter().position(|l| l.name == name)
+    }
+
+    pub(crate) fn constants(&self) -> &[JointConstants] {
+        &self.constants
+    }
+
+    pub(crate) fn check_len(&self, what: &'static str, found: usize) -> Result<(), ModelError> {
+        if found == self.dof() {
+            Ok(())
+        } else {
+            Err(ModelError::Dimension {
+                what,
+                found,
+                expected: self.dof(),
+            })
+        }
+    }
+
+    /// Checks that `data` was made for a model of this size.
+    pub(crate) fn check_data(&self, data: &crate::Data) -> Result<(), ModelError> {
+        if data.dof() == self.dof() {
+            Ok(())
+        } else {
+            Err(ModelError::DataMismatch {
+                data: data.dof(),
+                model: self.dof(),
+            })
+        }
+    }
+}

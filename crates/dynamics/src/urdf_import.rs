@@ -1,0 +1,402 @@
+//! Building a [`Model`] from a URDF.
+//!
+//! Supported: a tree of links joined by revolute, continuous and fixed joints whose moving
+//! joints form one serial chain. Fixed joints are merged into their parent body, as Pinocchio
+//! does: the body moved by a joint is its child link plus every link fixed to it, with the
+//! composite mass, centre of mass and inertia (parallel-axis theorem). A continuous joint is a
+//! revolute joint without range limits. The root link is fixed to the world at the identity.
+//! Modelling assumptions: URDF `<dynamics friction>` (Coulomb) is not modelled; `damping` is
+//! the viscous coefficient of D; gravity is 9.81 m/s^2 along the root's -z.
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use nalgebra::{Isometry3, Matrix3, Translation3, Unit, UnitQuaternion, Vector3};
+use urdf_rs::JointType;
+
+use crate::error::ModelError;
+use crate::geometry::{Geometry, LinkShape, ShapeRole};
+use crate::model::{Joint, JointLimits, LinkFrame, Model, STANDARD_GRAVITY};
+use crate::rigid_body::RigidBodyInertia;
+
+impl Model {
+    /// Loads a URDF file.
+    pub fn from_urdf_file(path: impl AsRef<Path>) -> Result<Self, ModelError> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|source| ModelError::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::from_urdf_str_with_origin(&text, &path.display().to_string())
+    }
+
+    /// Parses URDF text.
+    pub fn from_urdf_str(text: &str) -> Result<Self, ModelError> {
+        Self::from_urdf_str_with_origin(text, "<string>")
+    }
+
+    /// Parses URDF text; `origin` names it in error messages.
+    pub fn from_urdf_str_with_origin(text: &str, origin: &str) -> Result<Self, ModelError> {
+        let robot = urdf_rs::read_from_string(text).map_err(|source| ModelError::Parse {
+            origin: origin.to_string(),
+            source,
+        })?;
+        from_robot(&robot, origin)
+    }
+}
+
+fn pose_to_isometry(pose: &urdf_rs::Pose) -> Isometry3<f64> {
+    let [x, y, z] = pose.xyz.0;
+    let [r, p, yaw] = pose.rpy.0;
+    Isometry3::from_parts(
+        Translation3::new(x, y, z),
+        UnitQuaternion::from_euler_angles(r, p, yaw),
+    )
+}
+
+fn finite(values: &[f64]) -> bool {
+    values.iter().all(|v| v.is_finite())
+}
+
+fn link_inertia(link: &urdf_rs::Link, origin: &str) -> Result<RigidBodyInertia, ModelError> {
+    let inertial = &link.inertial;
+    let bad = |what: String| ModelError::BadInertial {
+        origin: origin.to_string(),
+        link: link.name.clone(),
+        what,
+    };
+    let m = inertial.mass.value;
+    let i = &inertial.inertia;
+    if !finite(&[m, i.ixx, i.ixy, i.ixz, i.iyy, i.iyz, i.izz])
+        || !finite(&inertial.origin.xyz.0)
+        || !finite(&inertial.origin.rpy.0)
+    {
+        return Err(bad("a value is not a finite number".into()));
+    }
+    if m < 0.0 {
+        return Err(bad(format!("mass = {m} kg, expected >= 0")));
+    }
+    let inertia = Matrix3::new(
+        i.ixx, i.ixy, i.ixz, //
+        i.ixy, i.iyy, i.iyz, //
+        i.ixz, i.iyz, i.izz,
+    );
+    if m > 0.0 {
+        let eig = inertia.symmetric_eigenvalues();
+        let (a, b, c) = (eig[0], eig[1], eig[2]);
+        let tol = 1e-12 * (a.abs() + b.abs() + c.abs());
+        if eig.iter().any(|&e| e < -tol) || a + b < c - tol || a + c < b - tol || b + c < a - tol {
+            return Err(bad(format!(
+                "inertia principal moments {eig:?} kg m^2 are not those of a physical body (expected >= 0 and satisfying the triangle inequality)",
+                eig = [a, b, c]
+            )));
+        }
+    }
+    let link_from_inertial = pose_to_isometry(&inertial.origin);
+    Ok(RigidBodyInertia {
+        mass: m,
+        com: Vector3::zeros(),
+        inertia_com: inertia,
+    }
+    .transformed(&link_from_inertial))
+}
+
+fn joint_type_name(t: &JointType) -> String {
+    format!("{t:?}").to_lowercase()
+}
+
+fn convert_geometry(g: &urdf_rs::Geometry) -> Geometry {
+    match g {
+        urdf_rs::Geometry::Box { size } => Geometry::Box {
+            size: Vector3::from(size.0),
+        },
+        urdf_rs::Geometry::Cylinder { radius, length } => Geometry::Cylinder {
+            radius: *radius,
+            length: *length,
+        },
+        urdf_rs::Geometry::Capsule { radius, length } => Geometry::Capsule {
+            radius: *radius,
+            length: *length,
+        },
+        urdf_rs::Geometry::Sphere { radius } => Geometry::Sphere { radius: *radius },
+        urdf_rs::Geometry::Mesh { filename, scale } => Geometry::Mesh {
+            filename: filename.clone(),
+            scale: scale
+                .as_ref()
+                .map_or(Vector3::repeat(1.0), |s| Vector3::from(s.0)),
+        },
+    }
+}
+
+fn from_robot(robot: &urdf_rs::Robot, origin: &str) -> Result<Model, ModelError> {
+    let org = || origin.to_string();
+    let link_index: HashMap<&str, usize> = robot
+        .links
+        .iter()
+        .enumerate()
+        .map(|(i, l)| (l.name.as_str(), i))
+        .collect();
+
+    // Validate joints and find each link's parent joint.
+    let mut parent_joint: Vec<Option<usize>> = vec![None; robot.links.len()];
+    let mut children: Vec<Vec<usize>> = vec![Vec::new(); robot.links.len()];
+    for (ji, joint) in robot.joints.iter().enumerate() {
+        match joint.joint_type {
+            JointType::Revolute | JointType::Continuous | JointType::Fixed => {}
+            ref other => {
+                return Err(ModelError::UnsupportedJoint {
+                    origin: org(),
+                    joint: joint.name.clone(),
+                    joint_type: joint_type_name(other),
+                });
+            }
+        }
+        let lookup = |name: &str| {
+            link_index
+                .get(name)
+                .copied()
+                .ok_or_else(|| ModelError::UnknownLink {
+                    origin: org(),
+                    joint: joint.name.clone(),
+                    link: name.to_string(),
+                })
+        };
+        let parent = lookup(&joint.parent.link)?;
+        let child = lookup(&joint.child.link)?;
+        if let Some(previous) = parent_joint[child] {
+            return Err(ModelError::MultipleParents {
+                origin: org(),
+                link: joint.child.link.clone(),
+                joints: vec![robot.joints[previous].name.clone(), joint.name.clone()],
+            });
+        }
+        parent_joint[child] = Some(ji);
+        children[parent].push(ji);
+        if !finite(&joint.origin.xyz.0) || !finite(&joint.origin.rpy.0) {
+            return Err(bad_joint(
+                origin,
+                joint,
+                "origin",
+                format!("{:?} {:?}", joint.origin.xyz.0, joint.origin.rpy.0),
+                "finite numbers",
+            ));
+        }
+    }
+    let roots: Vec<usize> = (0..robot.links.len())
+        .filter(|&l| parent_joint[l].is_none())
+        .collect();
+    if roots.len() != 1 {
+        return Err(ModelError::Root {
+            origin: org(),
+            roots: roots.iter().map(|&l| robot.links[l].name.clone()).collect(),
+        });
+    }
+    let root = roots[0];
+
+    // Walk the tree from the root; every link gets its body and pose in that body.
+    // body: None = base, Some(k) = moved by the k-th moving joint.
+    let mut link_body: Vec<Option<Option<usize>>> = vec![None; robot.links.len()];
+    let mut body_from_link: Vec<Isometry3<f64>> = vec![Isometry3::identity(); robot.links.len()];
+    let mut joints: Vec<Joint> = Vec::new();
+    // Moving joints carried by each body (index: None -> 0, Some(k) -> k + 1).
+    let mut moving_children: Vec<Vec<String>> = vec![Vec::new()];
+    let mut stack = vec![root];
+    link_body[root] = Some(None);
+    while let Some(link) = stack.pop() {
+        let body = link_body[link].flatten();
+        for &ji in &children[link] {
+            let joint = &robot.joints[ji];
+            let child = link_index[joint.child.link.as_str()];
+            let parent_from_joint = body_from_link[link] * pose_to_isometry(&joint.origin);
+            if joint.joint_type == JointType::Fixed {
+                link_body[child] = Some(body);
+                body_from_link[child] = parent_from_joint;
+            } else {
+                let k = joints.len();
+                moving_children[body.map_or(0, |b| b + 1)].push(joint.name.clone());
+                moving_children.push(Vec::new());
+                joints.push(build_joint(
+                    joint,
+                    &robot.links[child].name,
+                    parent_from_joint,
+                    origin,
+                )?);
+                link_body[child] = Some(Some(k));
+                body_from_link[child] = Isometry3::identity();
+            }
+            stack.push(child);
+        }
+    }
+    let unreachable: Vec<String> = (0..robot.links.len())
+        .filter(|&l| link_body[l].is_none())
+        .map(|l| robot.links[l].name.clone())
+        .collect();
+    if !unreachable.is_empty() {
+        return Err(ModelError::Unreachable {
+            origin: org(),
+            links: unreachable,
+        });
+    }
+    for (b, moving) in moving_children.iter().enumerate() {
+        if moving.len() > 1 {
+            let link = if b == 0 {
+                robot.links[root].name.clone()
+            } else {
+                joints[b - 1].link.clone()
+            };
+            return Err(ModelError::BranchingTree {
+                origin: org(),
+                link,
+                joints: moving.clone(),
+            });
+        }
+    }
+    if joints.is_empty() {
+        return Err(ModelError::NoJoints { origin: org() });
+    }
+    // Serial chain: joint k's parent body is joint k - 1's body (the walk found them in order,
+    // since each body carries at most one moving joint).
+
+    // Merge the inertia of every link into its body.
+    let mut links = Vec::with_capacity(robot.links.len());
+    let mut shapes = Vec::new();
+    for (li, link) in robot.links.iter().enumerate() {
+        let body = link_body[li].flatten();
+        let inertia = link_inertia(link, origin)?;
+        if let Some(k) = body {
+            let merged = inertia.transformed(&body_from_link[li]);
+            joints[k].inertia = joints[k].inertia.combined(&merged);
+        }
+        links.push(LinkFrame {
+            name: link.name.clone(),
+            body,
+            body_from_link: body_from_link[li],
+        });
+        for v in &link.visual {
+            shapes.push(LinkShape {
+                link: li,
+                role: ShapeRole::Visual,
+                link_from_shape: pose_to_isometry(&v.origin),
+                geometry: convert_geometry(&v.geometry),
+                rgba: v.material.as_ref().and_then(|m| {
+                    m.color.as_ref().map(|c| c.rgba.0).or_else(|| {
+                        robot
+                            .materials
+                            .iter()
+                            .find(|g| g.name == m.name)
+                            .and_then(|g| g.color.as_ref().map(|c| c.rgba.0))
+                    })
+                }),
+            });
+        }
+        for c in &link.collision {
+            shapes.push(LinkShape {
+                link: li,
+                role: ShapeRole::Collision,
+                link_from_shape: pose_to_isometry(&c.origin),
+                geometry: convert_geometry(&c.geometry),
+                rgba: None,
+            });
+        }
+    }
+    Model::new(
+        robot.name.clone(),
+        org(),
+        robot.links[root].name.clone(),
+        joints,
+        links,
+        shapes,
+        Vector3::new(0.0, 0.0, -STANDARD_GRAVITY),
+    )
+}
+
+fn bad_joint(
+    origin: &str,
+    joint: &urdf_rs::Joint,
+    field: &'static str,
+    value: String,
+    expected: &'static str,
+) -> ModelError {
+    ModelError::BadJointValue {
+        origin: origin.to_string(),
+        joint: joint.name.clone(),
+        field,
+        value,
+        expected,
+    }
+}
+
+fn build_joint(
+    joint: &urdf_rs::Joint,
+    link: &str,
+    parent_from_joint: Isometry3<f64>,
+    origin: &str,
+) -> Result<Joint, ModelError> {
+    let axis = Vector3::from(joint.axis.xyz.0);
+    if !finite(axis.as_slice()) || axis.norm() < 1e-9 {
+        return Err(bad_joint(
+            origin,
+            joint,
+            "axis",
+            format!("{:?}", joint.axis.xyz.0),
+            "a finite non-zero vector",
+        ));
+    }
+    let damping = joint.dynamics.as_ref().map_or(0.0, |d| d.damping);
+    if !(damping.is_finite() && damping >= 0.0) {
+        return Err(bad_joint(
+            origin,
+            joint,
+            "dynamics damping",
+            damping.to_string(),
+            "a finite value >= 0",
+        ));
+    }
+    let l = &joint.limit;
+    let positive_or_inf = |v: f64| if v > 0.0 { v } else { f64::INFINITY };
+    let (lower, upper) = if joint.joint_type == JointType::Continuous {
+        (f64::NEG_INFINITY, f64::INFINITY)
+    } else {
+        if !(l.lower.is_finite() && l.upper.is_finite() && l.lower <= l.upper) {
+            return Err(bad_joint(
+                origin,
+                joint,
+                "limit lower/upper",
+                format!("[{}, {}]", l.lower, l.upper),
+                "finite numbers with lower <= upper",
+            ));
+        }
+        (l.lower, l.upper)
+    };
+    for (field, v) in [("limit velocity", l.velocity), ("limit effort", l.effort)] {
+        if v.is_nan() || v < 0.0 {
+            return Err(bad_joint(
+                origin,
+                joint,
+                field,
+                v.to_string(),
+                "a value >= 0 (0 means unlimited)",
+            ));
+        }
+    }
+    Ok(Joint {
+        name: joint.name.clone(),
+        link: link.to_string(),
+        parent_from_joint,
+        axis: Unit::new_normalize(axis),
+        inertia: RigidBodyInertia::zero(),
+        damping,
+        armature: 0.0,
+        limits: JointLimits {
+            lower,
+            upper,
+            velocity: positive_or_inf(l.velocity),
+            effort: positive_or_inf(l.effort),
+            acceleration: if l.acceleration.is_finite() && l.acceleration > 0.0 {
+                l.acceleration
+            } else {
+                f64::INFINITY
+            },
+        },
+    })
+}

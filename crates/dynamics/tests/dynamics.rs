@@ -1,0 +1,367 @@
+//! The dynamics against truths that do not come from the algorithms under test: closed-form
+//! pendulum dynamics, Jacobians from finite differences of forward kinematics, finite
+//! differences of the potential energy and of H, and energy conservation.
+// Tests unwrap: a failure is the test failing.
+#![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
+
+mod common;
+
+use common::{Rng, crs_a465};
+use dynamics::{Data, Model};
+use nalgebra::{DMatrix, Matrix3, Vector3};
+
+fn random_state(rng: &mut Rng, n: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    (
+        rng.vector(n, -2.0, 2.0),
+        rng.vector(n, -3.0, 3.0),
+        rng.vector(n, -10.0, 10.0),
+    )
+}
+
+fn max_abs(m: &DMatrix<f64>) -> f64 {
+    m.iter().fold(0.0, |a, &b| a.max(b.abs()))
+}
+
+/// A rod about y at its top: COM 0.4 m below the axis, mass 2 kg, I_yy about COM 0.05.
+fn pendulum_urdf() -> String {
+    r#"<robot name="pendulum">
+      <link name="world_link"/>
+      <joint name="pivot" type="revolute">
+        <parent link="world_link"/><child link="rod"/>
+        <origin xyz="0 0 1"/><axis xyz="0 1 0"/>
+        <limit lower="-3" upper="3" velocity="10" effort="10"/>
+        <dynamics damping="0.3"/>
+      </joint>
+      <link name="rod"><inertial><origin xyz="0 0 -0.4"/><mass value="2"/>
+        <inertia ixx="0.05" ixy="0" ixz="0" iyy="0.05" iyz="0" izz="0.001"/></inertial></link>
+    </robot>"#
+        .to_string()
+}
+
+#[test]
+fn single_pendulum_matches_closed_form() {
+    let urdf = pendulum_urdf();
+    let urdf = urdf.as_str();
+    let model = Model::from_urdf_str(urdf).unwrap();
+    let mut data = Data::new(&model);
+    let (m, l, i, g) = (2.0, 0.4, 0.05, 9.81);
+    for &q in &[-1.3, 0.0, 0.7, 2.5] {
+        let h = model.crba(&mut data, &[q]).unwrap()[(0, 0)];
+        assert!((h - (i + m * l * l)).abs() < 1e-14);
+        // Rotating about +y by q moves the COM (0,0,-l) to (-l sin q, 0, -l cos q): the
+        // gravity torque about +y is m g l sin q.
+        let gq = model.gravity(&mut data, &[q]).unwrap()[0];
+        assert!((gq - m * g * l * q.sin()).abs() < 1e-12, "g({q}) = {gq}");
+        let ddq = model
+            .forward_dynamics(&mut data, &[q], &[1.5], &[0.8])
+            .unwrap()[0];
+        let expected = (0.8 - 0.3 * 1.5 - m * g * l * q.sin()) / (i + m * l * l);
+        assert!((ddq - expected).abs() < 1e-12);
+    }
+}
+
+fn com_and_rot(data: &Data) -> (Vec<Vector3<f64>>, Vec<Matrix3<f64>>) {
+    (
+        data.bodies().iter().map(|b| b.world_com).collect(),
+        data.bodies()
+            .iter()
+            .map(|b| b.world_from_body_rot)
+            .collect(),
+    )
+}
+
+/// H from its definition, sum_b m_b Jv^T Jv + Jw^T I_b Jw, with the Jacobians taken by central
+/// differences of the forward kinematics (COM positions and body rotations).
+fn h_from_fk_differences(model: &Model, q: &[f64]) -> DMatrix<f64> {
+    let n = model.dof();
+    let mut data = Data::new(model);
+    let eps = 1e-6;
+    let mut h = DMatrix::zeros(n, n);
+    model.forward_kinematics(&mut data, q).unwrap();
+    let rot0: Vec<Matrix3<f64>> = data
+        .bodies()
+        .iter()
+        .map(|b| b.world_from_body_rot)
+        .collect();
+    let mut jv = vec![vec![Vector3::zeros(); n]; n];
+    let mut jw = vec![vec![Vector3::zeros(); n]; n];
+    for k in 0..n {
+        let mut qp = q.to_vec();
+        let mut qm = q.to_vec();
+        qp[k] += eps;
+        qm[k] -= eps;
+        model.forward_kinematics(&mut data, &qp).unwrap();
+        let (cp, rp) = com_and_rot(&data);
+        model.forward_kinematics(&mut data, &qm).unwrap();
+        let (cm, rm) = com_and_rot(&data);
+        for b in 0..n {
+            jv[b][k] = (cp[b] - cm[b]) / (2.0 * eps);
+            // dR/dq R^T = [w]x.
+            let w = (rp[b] - rm[b]) / (2.0 * eps) * rot0[b].transpose();
+            jw[b][k] = Vector3::new(w[(2, 1)], w[(0, 2)], w[(1, 0)]);
+        }
+    }
+    for b in 0..n {
+        let joint = &model.joints()[b];
+        let i_world = rot0[b] * joint.inertia.inertia_com * rot0[b].transpose();
+        for i in 0..n {
+            for j in 0..n {
+                h[(i, j)] += joint.inertia.mass * jv[b][i].dot(&jv[b][j])
+                    + jw[b][i].dot(&(i_world * jw[b][j]));
+            }
+        }
+    }
+    h
+}
+
+#[test]
+fn crba_matches_jacobian_definition_and_is_spd() {
+    let model = crs_a465();
+    let mut data = Data::new(&model);
+    let mut rng = Rng::new(1);
+    for _ in 0..50 {
+        let (q, _, _) = random_state(&mut rng, 3);
+        let h = model.crba(&mut data, &q).unwrap().clone();
+        let reference = h_from_fk_differences(&model, &q);
+        assert!(max_abs(&(&h - &reference)) < 1e-8, "H {h} vs {reference}");
+        assert!(max_abs(&(&h - h.transpose())) < 1e-15);
+        let eig = h.clone().symmetric_eigenvalues();
+        assert!(eig.min() > 0.0, "H not positive definite at {q:?}");
+    }
+}
+
+#[test]
+fn rnea_equals_h_ddq_plus_c_dq_plus_g() {
+    let model = crs_a465();
+    let mut data = Data::new(&model);
+    let mut rng = Rng::new(2);
+    for _ in 0..50 {
+        let (q, dq, ddq) = random_state(&mut rng, 3);
+        let tau = model.rnea(&mut data, &q, &dq, &ddq).unwrap().to_vec();
+        let h = model.crba(&mut data, &q).unwrap().clone();
+        let c = model.coriolis_matrix(&mut data, &q, &dq).unwrap().clone();
+        let g = model.gravity(&mut data, &q).unwrap().to_vec();
+        let rhs = &h * nalgebra::DVector::from_column_slice(&ddq)
+            + &c * nalgebra::DVector::from_column_slice(&dq)
+            + nalgebra::DVector::from_column_slice(&g);
+        for i in 0..3 {
+            assert!(
+                (tau[i] - rhs[i]).abs() < 1e-10 * (1.0 + tau[i].abs()),
+                "{tau:?} vs {rhs}"
+            );
+        }
+    }
+}
+
+#[test]
+fn gravity_is_gradient_of_potential_energy() {
+    let model = crs_a465();
+    let mut data = Data::new(&model);
+    let mut rng = Rng::new(3);
+    let eps = 1e-6;
+    for _ in 0..30 {
+        let q = rng.vector(3, -2.0, 2.0);
+        let g = model.gravity(&mut data, &q).unwrap().to_vec();
+        for k in 0..3 {
+            let mut qp = q.clone();
+            let mut qm = q.clone();
+            qp[k] += eps;
+            qm[k] -= eps;
+            let dv = (model.potential_energy(&mut data, &qp).unwrap()
+                - model.potential_energy(&mut data, &qm).unwrap())
+                / (2.0 * eps);
+            assert!(
+                (g[k] - dv).abs() < 1e-7,
+                "g[{k}] = {} vs dV/dq = {dv}",
+                g[k]
+            );
+        }
+    }
+}
+
+#[test]
+fn inertia_derivatives_match_finite_differences() {
+    let model = crs_a465();
+    let mut data = Data::new(&model);
+    let mut rng = Rng::new(4);
+    let eps = 1e-6;
+    for _ in 0..20 {
+        let q = rng.vector(3, -2.0, 2.0);
+        let dh = model.inertia_derivatives(&mut data, &q).unwrap().to_vec();
+        for k in 0..3 {
+            let mut qp = q.clone();
+            let mut qm = q.clone();
+            qp[k] += eps;
+            qm[k] -= eps;
+            let hp = model.crba(&mut data, &qp).unwrap().clone();
+            let hm = model.crba(&mut data, &qm).unwrap().clone();
+            let fd = (hp - hm) / (2.0 * eps);
+            assert!(
+                max_abs(&(&dh[k] - &fd)) < 1e-8,
+                "dH/dq{k}: {} vs {fd}",
+                dh[k]
+            );
+        }
+    }
+}
+
+#[test]
+fn hdot_minus_2c_is_skew_symmetric() {
+    let model = crs_a465();
+    let mut data = Data::new(&model);
+    let mut rng = Rng::new(5);
+    let eps = 1e-6;
+    for _ in 0..30 {
+        let (q, dq, _) = random_state(&mut rng, 3);
+        let qp: Vec<f64> = q.iter().zip(&dq).map(|(a, b)| a + eps * b).collect();
+        let qm: Vec<f64> = q.iter().zip(&dq).map(|(a, b)| a - eps * b).collect();
+        let hp = model.crba(&mut data, &qp).unwrap().clone();
+        let hm = model.crba(&mut data, &qm).unwrap().clone();
+        let hdot = (hp - hm) / (2.0 * eps);
+        let c = model.coriolis_matrix(&mut data, &q, &dq).unwrap().clone();
+        let n = &hdot - 2.0 * &c;
+        assert!(
+            max_abs(&(&n + n.transpose())) < 1e-7,
+            "N + N^T = {}",
+            &n + n.transpose()
+        );
+        // And C is not trivially skew-compatible: C dq is the Coriolis vector.
+        let cdq = &c * nalgebra::DVector::from_column_slice(&dq);
+        let bias = model.bias(&mut data, &q, &dq).unwrap().to_vec();
+        let g = model.gravity(&mut data, &q).unwrap().to_vec();
+        for i in 0..3 {
+            assert!((cdq[i] - (bias[i] - g[i])).abs() < 1e-10);
+        }
+    }
+}
+
+#[test]
+fn armature_adds_to_the_diagonal() {
+    let mut model = crs_a465();
+    let q = [0.3, -0.4, 0.9];
+    let h0 = model.crba(&mut Data::new(&model), &q).unwrap().clone();
+    model.set_armature(&[0.1, 0.2, 0.3]).unwrap();
+    let h1 = model.crba(&mut Data::new(&model), &q).unwrap().clone();
+    let diff = h1 - h0;
+    assert!(
+        max_abs(
+            &(diff - DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![0.1, 0.2, 0.3])))
+        ) < 1e-15
+    );
+    assert!(model.set_armature(&[0.1, -1.0, 0.0]).is_err());
+    assert!(model.set_armature(&[0.1]).is_err());
+}
+
+/// The model is the one source of truth: a `Data` made before a change of the model's damping,
+/// armature or gravity computes with the changed values (the friction in forward dynamics,
+/// H's diagonal, g), exactly as a fresh `Data` does.
+#[test]
+fn model_changes_after_data_new_are_honoured() {
+    let mut model = crs_a465();
+    let mut stale = Data::new(&model);
+    let (q, dq, tau) = ([0.3, -0.4, 0.9], [0.5, -0.2, 0.7], [1.0, -2.0, 0.5]);
+    model.set_armature(&[0.1, 0.2, 0.3]).unwrap();
+    model.set_damping(&[2.0, 3.0, 4.0]).unwrap();
+    model
+        .set_gravity(nalgebra::Vector3::new(0.0, 0.0, -1.62))
+        .unwrap();
+    let mut fresh = Data::new(&model);
+    let a = model
+        .forward_dynamics(&mut stale, &q, &dq, &tau)
+        .unwrap()
+        .to_vec();
+    let b = model
+        .forward_dynamics(&mut fresh, &q, &dq, &tau)
+        .unwrap()
+        .to_vec();
+    assert_eq!(a, b);
+    // And the change did something: armature on H's diagonal, friction D dq, lunar gravity.
+    let h = model.crba(&mut stale, &q).unwrap().clone();
+    let mut plain = crs_a465();
+    let h_plain = plain.crba(&mut Data::new(&plain), &q).unwrap().clone();
+    assert!(((h[(2, 2)] - h_plain[(2, 2)]) - 0.3).abs() < 1e-15);
+    let g = model.gravity(&mut stale, &q).unwrap().to_vec();
+    let g_plain = plain.gravity(&mut Data::new(&plain), &q).unwrap().to_vec();
+    for i in 0..3 {
+        assert!(
+            (g[i] - g_plain[i] * 1.62 / 9.81).abs() < 1e-12,
+            "{g:?} {g_plain:?}"
+        );
+    }
+    plain.set_damping(&[2.0, 3.0, 4.0]).unwrap();
+    assert!(plain.set_damping(&[2.0, -3.0, 4.0]).is_err());
+    assert!(
+        plain
+            .set_gravity(nalgebra::Vector3::new(0.0, f64::NAN, 0.0))
+            .is_err()
+    );
+}
+
+/// A `Data` made for a model of another size is an error naming both sizes, never a panic.
+#[test]
+fn data_of_another_size_is_an_error() {
+    let model = crs_a465();
+    let pendulum = Model::from_urdf_str(&pendulum_urdf()).unwrap();
+    let mut small = Data::new(&pendulum);
+    let err = model.crba(&mut small, &[0.0; 3]).unwrap_err();
+    assert!(
+        err.to_string()
+            .contains("the Data has 1 joints, but the model has 3"),
+        "{err}"
+    );
+    assert!(model.forward_kinematics(&mut small, &[0.0; 3]).is_err());
+    assert!(model.world_from_links(&small).is_err());
+}
+
+#[test]
+fn dimension_errors_are_reported() {
+    let model = crs_a465();
+    let mut data = Data::new(&model);
+    let err = model
+        .rnea(&mut data, &[0.0; 2], &[0.0; 3], &[0.0; 3])
+        .unwrap_err();
+    assert!(err.to_string().contains("q has 2 entries"), "{err}");
+}
+
+#[test]
+fn six_axis_arm_loads_and_satisfies_the_identities() {
+    // The full 6-axis A465: the bundled URDF with its three wrist joints unlocked.
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../assets/crs_a465/crs_a465.urdf"
+    ))
+    .unwrap();
+    let limit = r#"<limit lower="-3" upper="3" velocity="3" effort="10"/>"#;
+    let text = text
+        .replace(
+            r#"<joint name="wrist_roll_locked" type="fixed">"#,
+            &format!(r#"<joint name="wrist_roll" type="revolute"><axis xyz="0 0 1"/>{limit}"#),
+        )
+        .replace(
+            r#"<joint name="wrist_pitch_locked" type="fixed">"#,
+            &format!(r#"<joint name="wrist_pitch" type="revolute"><axis xyz="0 -1 0"/>{limit}"#),
+        )
+        .replace(
+            r#"<joint name="tool_roll_locked" type="fixed">"#,
+            &format!(r#"<joint name="tool_roll" type="revolute"><axis xyz="0 0 1"/>{limit}"#),
+        );
+    let model = Model::from_urdf_str(&text).unwrap();
+    assert_eq!(model.dof(), 6);
+    let mut data = Data::new(&model);
+    let mut rng = Rng::new(6);
+    for _ in 0..20 {
+        let (q, dq, ddq) = random_state(&mut rng, 6);
+        let h = model.crba(&mut data, &q).unwrap().clone();
+        assert!(max_abs(&(&h - h_from_fk_differences(&model, &q))) < 1e-8);
+        assert!(h.clone().symmetric_eigenvalues().min() > 0.0);
+        let tau = model.rnea(&mut data, &q, &dq, &ddq).unwrap().to_vec();
+        let c = model.coriolis_matrix(&mut data, &q, &dq).unwrap().clone();
+        let g = model.gravity(&mut data, &q).unwrap().to_vec();
+        let rhs = &h * nalgebra::DVector::from_column_slice(&ddq)
+            + &c * nalgebra::DVector::from_column_slice(&dq)
+            + nalgebra::DVector::from_column_slice(&g);
+        for i in 0..6 {
+            assert!((tau[i] - rhs[i]).abs() < 1e-10 * (1.0 + tau[i].abs()));
+        }
+    }
+}

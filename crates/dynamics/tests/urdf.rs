@@ -1,0 +1,197 @@
+//! Loading the bundled URDF (against the spec's figures) and every bad-URDF error.
+// Tests unwrap: a failure is the test failing.
+#![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
+
+mod common;
+
+use common::crs_a465;
+use dynamics::{BoundsSearch, Model, ModelError};
+
+fn rel(a: f64, b: f64) -> f64 {
+    ((a - b) / b).abs()
+}
+
+#[test]
+fn bundled_urdf_is_the_spec_model() {
+    let model = crs_a465();
+    assert_eq!(model.dof(), 3);
+    let names: Vec<&str> = model.joints().iter().map(|j| j.name.as_str()).collect();
+    assert_eq!(names, ["waist", "shoulder", "elbow"]);
+    // The lumped forearm of docs/model.md, in the elbow frame.
+    let forearm = &model.joints()[2].inertia;
+    assert!(rel(forearm.mass, 3.43187) < 1e-5);
+    assert!(rel(forearm.com.z, 0.176243) < 1e-5);
+    assert!(forearm.com.x.abs() < 1e-12 && forearm.com.y.abs() < 1e-12);
+    let i = forearm.inertia_com;
+    assert!(rel(i[(0, 0)], 0.0507599) < 1e-4, "{i}");
+    assert!(rel(i[(1, 1)], 0.0507607) < 1e-4, "{i}");
+    assert!(rel(i[(2, 2)], 0.00549808) < 1e-4, "{i}");
+    // Axes z, y, -y; damping 0.5; limits.
+    let axes: Vec<[f64; 3]> = model
+        .joints()
+        .iter()
+        .map(|j| [j.axis.x, j.axis.y, j.axis.z])
+        .collect();
+    assert_eq!(axes, [[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [0.0, -1.0, 0.0]]);
+    assert_eq!(model.damping(), vec![0.5; 3]);
+    assert!(rel(model.joints()[1].limits.effort, 66.08) < 1e-12);
+    assert!(rel(model.joints()[2].limits.upper, 110f64.to_radians()) < 1e-12);
+    assert!(rel(model.joints()[0].limits.acceleration, 12.566) < 1e-12);
+    // Shoulder 0.33 m above the base, elbow 0.305 m above it, wrist centre 0.33 m above that.
+    let mut data = dynamics::Data::new(&model);
+    model.forward_kinematics(&mut data, &[0.0; 3]).unwrap();
+    let links = model.world_from_links(&data).unwrap();
+    let z = |name: &str| links[model.link_index(name).unwrap()].translation.vector.z;
+    assert!((z("upper_arm") - 0.33).abs() < 1e-12);
+    assert!((z("forearm") - 0.635).abs() < 1e-12);
+    assert!((z("wrist_pitch") - 0.965).abs() < 1e-12);
+    assert!((z("tcp") - 1.041).abs() < 1e-12);
+}
+
+#[test]
+fn bounds_match_the_spec_figures() {
+    let b = crs_a465().bounds(&BoundsSearch::default()).unwrap();
+    assert!(rel(b.lambda_h, 0.0307) < 0.01, "lambda_h = {}", b.lambda_h);
+    assert!(
+        rel(b.lambda_big_h, 1.113) < 0.01,
+        "lambda_H = {}",
+        b.lambda_big_h
+    );
+    assert!(rel(b.k_g, 21.5) < 0.01, "k_g = {}", b.k_g);
+    assert!(b.k_c > 0.0 && b.k_c.is_finite());
+}
+
+const GOOD_LINK: &str = r#"<inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>"#;
+
+fn robot(body: &str) -> String {
+    format!(r#"<robot name="r">{body}</robot>"#)
+}
+
+fn revolute(name: &str, parent: &str, child: &str) -> String {
+    format!(
+        r#"<joint name="{name}" type="revolute"><parent link="{parent}"/><child link="{child}"/>
+           <axis xyz="0 0 1"/><limit lower="-1" upper="1" velocity="1" effort="1"/></joint>"#
+    )
+}
+
+fn link(name: &str) -> String {
+    format!(r#"<link name="{name}">{GOOD_LINK}</link>"#)
+}
+
+fn load(body: &str) -> Result<Model, ModelError> {
+    Model::from_urdf_str(&robot(body))
+}
+
+#[test]
+fn bad_urdfs_give_named_errors() {
+    let base = r#"<link name="base"/>"#;
+    // Unsupported joint type.
+    let prismatic = format!(
+        r#"{base}{}<joint name="slider" type="prismatic"><parent link="base"/><child link="a"/><limit lower="0" upper="1" velocity="1" effort="1"/></joint>"#,
+        link("a")
+    );
+    let e = load(&prismatic).unwrap_err();
+    assert!(
+        matches!(&e, ModelError::UnsupportedJoint { joint, joint_type, .. } if joint == "slider" && joint_type == "prismatic"),
+        "{e}"
+    );
+    for t in ["floating", "planar"] {
+        let text = format!(
+            r#"{base}{}<joint name="j" type="{t}"><parent link="base"/><child link="a"/></joint>"#,
+            link("a")
+        );
+        assert!(matches!(
+            load(&text).unwrap_err(),
+            ModelError::UnsupportedJoint { .. }
+        ));
+    }
+    // Branching tree of moving joints.
+    let branching = format!(
+        "{base}{}{}{}{}",
+        link("a"),
+        link("b"),
+        revolute("ja", "base", "a"),
+        revolute("jb", "base", "b")
+    );
+    let e = load(&branching).unwrap_err();
+    assert!(
+        matches!(&e, ModelError::BranchingTree { link, joints, .. } if link == "base" && joints.len() == 2),
+        "{e}"
+    );
+    // Moving link without an inertial.
+    let massless = format!(r#"{base}<link name="a"/>{}"#, revolute("ja", "base", "a"));
+    let e = load(&massless).unwrap_err();
+    assert!(
+        matches!(&e, ModelError::MissingInertial { joint, link, .. } if joint == "ja" && link == "a"),
+        "{e}"
+    );
+    assert!(e.to_string().contains("`a`"));
+    // Unknown link.
+    let unknown = format!("{base}{}", revolute("ja", "base", "ghost"));
+    assert!(
+        matches!(load(&unknown).unwrap_err(), ModelError::UnknownLink { link, .. } if link == "ghost")
+    );
+    // Two roots.
+    let two_roots = format!(
+        "{base}{}{}{}",
+        link("a"),
+        link("loose"),
+        revolute("ja", "base", "a")
+    );
+    assert!(
+        matches!(load(&two_roots).unwrap_err(), ModelError::Root { roots, .. } if roots.len() == 2)
+    );
+    // No moving joint.
+    assert!(matches!(
+        load(base).unwrap_err(),
+        ModelError::NoJoints { .. }
+    ));
+    // Bad inertia (triangle inequality violated).
+    let bad_inertia = format!(
+        r#"{base}<link name="a"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>{}"#,
+        revolute("ja", "base", "a")
+    );
+    assert!(
+        matches!(load(&bad_inertia).unwrap_err(), ModelError::BadInertial { link, .. } if link == "a")
+    );
+    // Zero axis; inverted limits.
+    let zero_axis = format!(
+        r#"{base}{}<joint name="ja" type="revolute"><parent link="base"/><child link="a"/><axis xyz="0 0 0"/><limit lower="-1" upper="1" velocity="1" effort="1"/></joint>"#,
+        link("a")
+    );
+    assert!(matches!(
+        load(&zero_axis).unwrap_err(),
+        ModelError::BadJointValue { field: "axis", .. }
+    ));
+    let inverted = format!(
+        r#"{base}{}<joint name="ja" type="revolute"><parent link="base"/><child link="a"/><axis xyz="0 0 1"/><limit lower="1" upper="-1" velocity="1" effort="1"/></joint>"#,
+        link("a")
+    );
+    assert!(matches!(
+        load(&inverted).unwrap_err(),
+        ModelError::BadJointValue { .. }
+    ));
+    // Not XML; missing file.
+    assert!(matches!(
+        Model::from_urdf_str("<robot").unwrap_err(),
+        ModelError::Parse { .. }
+    ));
+    let e = Model::from_urdf_file("/nonexistent/arm.urdf").unwrap_err();
+    assert!(e.to_string().contains("/nonexistent/arm.urdf"), "{e}");
+}
+
+#[test]
+fn fixed_joints_merge_and_continuous_joints_load() {
+    // A moving massless link with a massive fixed child is one body with the child's inertia.
+    let text = format!(
+        r#"<link name="base"/><link name="a"/>{}{}
+           <joint name="fix" type="fixed"><parent link="a"/><child link="b"/><origin xyz="0 0 0.5"/></joint>"#,
+        link("b"),
+        revolute("ja", "base", "a").replace("revolute", "continuous")
+    );
+    let model = load(&text).unwrap();
+    assert_eq!(model.dof(), 1);
+    assert!((model.joints()[0].inertia.mass - 1.0).abs() < 1e-15);
+    assert!((model.joints()[0].inertia.com.z - 0.5).abs() < 1e-15);
+    assert!(model.joints()[0].limits.upper.is_infinite());
+}

@@ -1,0 +1,85 @@
+//! The study layer's typed errors.
+
+use std::path::PathBuf;
+
+/// Why a scenario could not be loaded.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum ScenarioError {
+    /// The file could not be read.
+    #[error("cannot read scenario file {path}: {source}")]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// The underlying error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The file is not valid TOML, or a key is unknown, missing or of the wrong type.
+    #[error("scenario {path}: {source}")]
+    Parse {
+        /// The file.
+        path: PathBuf,
+        /// The TOML error, with its line and column.
+        #[source]
+        source: toml::de::Error,
+    },
+    /// A value out of range.
+    #[error("scenario {path}: `{key}` = {value}: expected {expected}")]
+    Invalid {
+        /// The file.
+        path: PathBuf,
+        /// The key, dotted (`simulation.duration`, `controllers[1].kv`).
+        key: String,
+        /// The offending value.
+        value: String,
+        /// What was expected.
+        expected: String,
+    },
+    /// The URDF could not become a model.
+    #[error("scenario {path}: model: {source}")]
+    Model {
+        /// The file.
+        path: PathBuf,
+        /// The model's error.
+        #[source]
+        source: dynamics::ModelError,
+    },
+}
+
+/// Why a study could not be run (a run that stops early is not an error: see
+/// [`control::Run::stop`]).
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum StudyError {
+    /// A run could not start.
+    #[error("controller `{controller}`: {source}")]
+    Simulation {
+        /// The controller's name.
+        controller: String,
+        /// Why.
+        #[source]
+        source: control::SimulationError,
+    },
+    /// A plant could not be built.
+    #[error("cannot build the {plant} plant: {source}")]
+    Plant {
+        /// The plant's name.
+        plant: &'static str,
+        /// Why.
+        #[source]
+        source: control::PlantError,
+    },
+    /// A controller could not be built.
+    #[error("controller `{controller}`: {source}")]
+    Controller {
+        /// The controller's name.
+        controller: &'static str,
+        /// Why.
+        #[source]
+        source: control::ControlError,
+    },
+    /// The model bounds could not be computed.
+    #[error("model bounds: {0}")]
+    Model(#[from] dynamics::ModelError),
+}

@@ -1,0 +1,38 @@
+//! `study`: studies of the workspace's controllers, from scenario files.
+//!
+//! - [`Scenario`]: a TOML file (model, trajectory, perturbation, initial state, sampling, each
+//!   plant's `[plant.<name>]` table, controllers with their gains), checked once when read,
+//!   with errors that name the file, the key and the value;
+//! - [`PlantKind`]: the plant to run on, by name (the analytic RK4 plant or the rapier
+//!   multibody);
+//! - [`run_controllers`]: the scenario's controllers, each on its own plant and thread;
+//! - [`theorem_report`]: Theorem 3.1's figures for the scenario's proposed law;
+//! - [`sampling_study`]: every controller at several control rates;
+//! - [`PAPER_TABLE_I`]: the paper's published Table I.
+//!
+//! ```no_run
+//! use study::{PlantKind, Scenario, run_controllers};
+//!
+//! let scenario = Scenario::load("assets/scenarios/paper.toml")?;
+//! let runs = run_controllers(&scenario, &scenario.controllers, PlantKind::Analytic, &scenario.config)?;
+//! for run in &runs {
+//!     println!("{}: RMSE {:?} deg", run.controller, run.metrics.rmse_deg);
+//! }
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+mod error;
+mod paper;
+mod plant_kind;
+mod runner;
+mod sampling;
+pub mod scenario;
+mod theorem_report;
+
+pub use error::{ScenarioError, StudyError};
+pub use paper::PAPER_TABLE_I;
+pub use plant_kind::{PlantKind, PlantSettings};
+pub use runner::run_controllers;
+pub use sampling::{RateResult, sampling_study};
+pub use scenario::Scenario;
+pub use theorem_report::{TheoremReport, model_bounds, theorem_report};

@@ -1,0 +1,59 @@
+//! The study runner: controllers of a scenario, each on its own plant and thread.
+
+use control::{LawConfig, Run, SimulationConfig, simulate};
+
+use crate::error::StudyError;
+use crate::plant_kind::PlantKind;
+use crate::scenario::Scenario;
+
+/// Runs each of `controllers` on a new plant of `plant`, with `config`, one thread each (the
+/// runs are independent, and each is deterministic whatever the scheduling). Results in the
+/// order given; a run that stops early is a [`Run`] with its [`Run::stop`], holding what it
+/// recorded up to the stop. Errors are only for runs that cannot start (a plant or controller
+/// that cannot be built, bad settings).
+pub fn run_controllers(
+    scenario: &Scenario,
+    controllers: &[LawConfig],
+    plant: PlantKind,
+    config: &SimulationConfig,
+) -> Result<Vec<Run>, StudyError> {
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = controllers
+            .iter()
+            .map(|law| scope.spawn(move || run_one(scenario, law, plant, config)))
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| match h.join() {
+                Ok(result) => result,
+                Err(panic) => std::panic::resume_unwind(panic),
+            })
+            .collect()
+    })
+}
+
+fn run_one(
+    scenario: &Scenario,
+    law: &LawConfig,
+    kind: PlantKind,
+    config: &SimulationConfig,
+) -> Result<Run, StudyError> {
+    let mut controller = law
+        .build(&scenario.model)
+        .map_err(|source| StudyError::Controller {
+            controller: law.name(),
+            source,
+        })?;
+    let mut plant = kind
+        .build(&scenario.model, &scenario.plants, config.control_period)
+        .map_err(|source| StudyError::Plant {
+            plant: kind.name(),
+            source,
+        })?;
+    simulate(plant.as_mut(), controller.as_mut(), &scenario.task, config).map_err(|source| {
+        StudyError::Simulation {
+            controller: law.name().to_string(),
+            source,
+        }
+    })
+}

@@ -1,0 +1,55 @@
+//! The sampling-rate study: every controller of a scenario at each of several control rates.
+
+use crate::error::StudyError;
+use crate::plant_kind::PlantKind;
+use crate::runner::run_controllers;
+use crate::scenario::Scenario;
+
+/// One cell of the sampling-rate study.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct RateResult {
+    /// The controller's name.
+    pub controller: String,
+    /// The control rate, Hz.
+    pub control_rate_hz: f64,
+    /// Whether the run went to its end.
+    pub stable: bool,
+    /// When the run diverged, s.
+    pub diverged_at_s: Option<f64>,
+    /// RMSE per joint, degrees, for a completed run.
+    pub rmse_deg: Option<Vec<f64>>,
+    /// max |e| after the transient, degrees, for a completed run.
+    pub max_abs_e_after_deg: Option<Vec<f64>>,
+    /// Wall-clock time of the run, s.
+    pub wall_s: f64,
+}
+
+/// Every controller of the scenario at each control rate (Hz); each plant's step stays the
+/// scenario's (or the control period, if shorter). Nothing is recorded.
+pub fn sampling_study(
+    scenario: &Scenario,
+    rates_hz: &[f64],
+    plant: PlantKind,
+) -> Result<Vec<RateResult>, StudyError> {
+    let mut out = Vec::new();
+    for law in &scenario.controllers {
+        for &rate in rates_hz {
+            let mut config = scenario.config.clone();
+            config.control_period = 1.0 / rate;
+            config.record_every = usize::MAX / 2;
+            for run in run_controllers(scenario, std::slice::from_ref(law), plant, &config)? {
+                let complete = run.is_complete();
+                out.push(RateResult {
+                    controller: run.controller.clone(),
+                    control_rate_hz: rate,
+                    stable: complete,
+                    diverged_at_s: run.stop.as_ref().and_then(|s| s.diverged_at()),
+                    rmse_deg: complete.then(|| run.metrics.rmse_deg.clone()),
+                    max_abs_e_after_deg: complete.then(|| run.metrics.max_abs_e_after_deg.clone()),
+                    wall_s: run.wall_s,
+                });
+            }
+        }
+    }
+    Ok(out)
+}

@@ -1,0 +1,320 @@
+//! Scenario files (TOML): model, trajectory, perturbation, initial state, sampling, duration,
+//! each plant's settings, and the controllers with their gains. Unknown keys are errors; every
+//! value is checked once, here, with errors that name the file, the key and the value.
+
+mod file;
+mod initial_state;
+pub mod settings;
+
+use std::path::{Path, PathBuf};
+
+use control::{
+    LawConfig, MeasurementNoise, Perturbation, Reference, SimulationConfig, TrackingTask,
+};
+use dynamics::Model;
+
+use crate::error::ScenarioError;
+use crate::plant_kind::PlantSettings;
+use file::{ScenarioFile, SimulationSection};
+use settings::SettingError;
+
+/// A loaded, checked scenario.
+#[derive(Clone, Debug)]
+pub struct Scenario {
+    /// The scenario file.
+    pub path: PathBuf,
+    /// The scenario's name (the `name` key).
+    pub name: String,
+    /// The `description` key.
+    pub description: String,
+    /// The URDF file, resolved against the scenario's folder.
+    pub urdf: PathBuf,
+    /// The model, with the scenario's damping and armature.
+    pub model: Model,
+    /// The trajectory, the perturbation and the initial state.
+    pub task: TrackingTask,
+    /// How to run.
+    pub config: SimulationConfig,
+    /// Each plant's settings.
+    pub plants: PlantSettings,
+    /// The controllers, gains checked for the model.
+    pub controllers: Vec<LawConfig>,
+    /// Where the trajectory leaves the URDF's ratings (when not strict), and deprecated keys.
+    pub warnings: Vec<String>,
+}
+
+/// Names the file and the key of a setting error.
+pub(crate) fn at(path: &Path, key: &str) -> impl Fn(SettingError) -> ScenarioError {
+    move |e| ScenarioError::Invalid {
+        path: path.to_path_buf(),
+        key: key.to_string(),
+        value: e.value,
+        expected: e.expected,
+    }
+}
+
+impl Scenario {
+    /// Loads and checks a scenario file.
+    pub fn load(path: impl AsRef<Path>) -> Result<Self, ScenarioError> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::from_toml(&text, path)
+    }
+
+    /// Parses scenario text; `path` names it in errors and anchors the relative URDF path.
+    pub fn from_toml(text: &str, path: &Path) -> Result<Self, ScenarioError> {
+        let file: ScenarioFile = toml::from_str(text).map_err(|source| ScenarioError::Parse {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let base = path.parent().unwrap_or(Path::new("."));
+        let urdf = base.join(&file.model.urdf);
+        let model = load_model(&file, &urdf, path)?;
+        let n = model.dof();
+        let invalid = |key: &str, value: String, expected: String| ScenarioError::Invalid {
+            path: path.to_path_buf(),
+            key: key.to_string(),
+            value,
+            expected,
+        };
+
+        let trajectory = file.trajectory.clone();
+        let dof = trajectory
+            .validate()
+            .map_err(|e| invalid("trajectory", e.to_string(), "a valid trajectory".into()))?;
+        if dof != n {
+            return Err(invalid(
+                "trajectory",
+                format!("{dof} joints"),
+                format!("{n} joints, as the model"),
+            ));
+        }
+        let perturbation = Perturbation {
+            terms: file.perturbation.clone(),
+        };
+        perturbation.validate(n).map_err(|e| {
+            invalid(
+                &format!("perturbation[{}]", e.term),
+                e.message.clone(),
+                "a valid perturbation term".into(),
+            )
+        })?;
+
+        let mut warnings = Vec::new();
+        let sim = &file.simulation;
+        let config = simulation_config(sim, &model, path)?;
+        let plants = plant_settings(&file, config.control_period, path, &mut warnings)?;
+
+        let mut r0 = Reference::zeros(n);
+        trajectory.sample(sim.t0, &mut r0);
+        let (q0, dq0) = initial_state::resolve(&file.initial_state, &r0, path)?;
+
+        warnings.extend(
+            trajectory
+                .check_limits(&model, sim.t0, sim.t0 + sim.duration, sim.strict_limits)
+                .map_err(|e| {
+                    invalid(
+                        "trajectory",
+                        e.to_string(),
+                        "a trajectory inside the URDF's ratings".into(),
+                    )
+                })?
+                .iter()
+                .map(|e| e.to_string()),
+        );
+
+        if file.controllers.is_empty() {
+            return Err(invalid(
+                "controllers",
+                "[]".into(),
+                "at least one controller".into(),
+            ));
+        }
+        let controllers = file
+            .controllers
+            .iter()
+            .enumerate()
+            .map(|(i, spec)| {
+                spec.check(n).map_err(|e| {
+                    invalid(&format!("controllers[{i}].{}", e.gain), e.value, e.expected)
+                })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+
+        Ok(Self {
+            path: path.to_path_buf(),
+            name: file.name,
+            description: file.description,
+            urdf,
+            model,
+            task: TrackingTask {
+                trajectory,
+                perturbation,
+                q0,
+                dq0,
+            },
+            config,
+            plants,
+            controllers,
+            warnings,
+        })
+    }
+
+    /// The scenario's controller of law `law`, if it has one.
+    pub fn controller(&self, law: &str) -> Option<&LawConfig> {
+        self.controllers.iter().find(|c| c.name() == law)
+    }
+
+    /// Changes the duration (s); the steady-state window is cut to fit.
+    pub fn set_duration(&mut self, duration: f64) -> Result<(), SettingError> {
+        let duration = settings::duration(duration)?;
+        settings::control_rate(1.0 / self.config.control_period, duration)?;
+        self.config.duration = duration;
+        self.config.transient_end = self.config.transient_end.min(self.config.t0 + duration);
+        Ok(())
+    }
+
+    /// Changes the control rate (Hz); the plants' steps are cut to the new period when the
+    /// plant is built. Set the recording rate after it.
+    pub fn set_control_rate(&mut self, rate: f64) -> Result<(), SettingError> {
+        self.config.control_period = settings::control_rate(rate, self.config.duration)?;
+        Ok(())
+    }
+
+    /// Changes the recording rate (Hz), at most the control rate.
+    pub fn set_record_rate(&mut self, rate: f64) -> Result<(), SettingError> {
+        self.config.record_every = settings::record_rate(rate, self.config.control_period)?;
+        Ok(())
+    }
+}
+
+/// The URDF, with the scenario's damping and armature.
+fn load_model(file: &ScenarioFile, urdf: &Path, path: &Path) -> Result<Model, ScenarioError> {
+    let model_err = |source| ScenarioError::Model {
+        path: path.to_path_buf(),
+        source,
+    };
+    let mut model = Model::from_urdf_file(urdf).map_err(model_err)?;
+    let n = model.dof();
+    let per_joint = |key: &str, g: &control::Gain| -> Result<Vec<f64>, ScenarioError> {
+        let v = match g {
+            control::Gain::Scalar(x) => vec![*x; n],
+            control::Gain::PerJoint(v) => v.clone(),
+        };
+        if v.len() != n {
+            return Err(ScenarioError::Invalid {
+                path: path.to_path_buf(),
+                key: key.into(),
+                value: format!("{v:?}"),
+                expected: format!("one value or {n} values (one per joint)"),
+            });
+        }
+        for &x in &v {
+            settings::non_negative(x).map_err(at(path, key))?;
+        }
+        Ok(v)
+    };
+    if let Some(d) = &file.model.damping {
+        model
+            .set_damping(&per_joint("model.damping", d)?)
+            .map_err(model_err)?;
+    }
+    if let Some(a) = &file.model.armature {
+        model
+            .set_armature(&per_joint("model.armature", a)?)
+            .map_err(model_err)?;
+    }
+    Ok(model)
+}
+
+/// `[simulation]`, checked.
+fn simulation_config(
+    sim: &SimulationSection,
+    model: &Model,
+    path: &Path,
+) -> Result<SimulationConfig, ScenarioError> {
+    let t0 = settings::time(sim.t0).map_err(at(path, "simulation.t0"))?;
+    let duration = settings::duration(sim.duration).map_err(at(path, "simulation.duration"))?;
+    let control_period = settings::control_rate(sim.control_rate, duration)
+        .map_err(at(path, "simulation.control_rate"))?;
+    let record_every = settings::record_rate(sim.record_rate, control_period)
+        .map_err(at(path, "simulation.record_rate"))?;
+    let max_speed =
+        settings::positive(sim.max_speed, "rad/s").map_err(at(path, "simulation.max_speed"))?;
+    let reach_band =
+        settings::positive(sim.reach_band, "").map_err(at(path, "simulation.reach_band"))?;
+    let transient_end =
+        settings::time(sim.transient_end).map_err(at(path, "simulation.transient_end"))?;
+    let measurement_noise = match &sim.measurement_noise {
+        None => None,
+        Some(nz) => Some(MeasurementNoise {
+            q: settings::non_negative(nz.q).map_err(at(path, "simulation.measurement_noise.q"))?,
+            dq: settings::non_negative(nz.dq)
+                .map_err(at(path, "simulation.measurement_noise.dq"))?,
+            seed: nz.seed,
+        }),
+    };
+    Ok(SimulationConfig {
+        t0,
+        duration,
+        control_period,
+        record_every,
+        saturation: sim
+            .saturation
+            .then(|| model.joints().iter().map(|j| j.limits.effort).collect()),
+        measurement_noise,
+        max_speed,
+        transient_end,
+        reach_band,
+    })
+}
+
+/// `[plant.analytic]`, `[plant.rapier]` and the deprecated `simulation.plant_step`,
+/// `simulation.rapier_step`, checked against the control period.
+fn plant_settings(
+    file: &ScenarioFile,
+    control_period: f64,
+    path: &Path,
+    warnings: &mut Vec<String>,
+) -> Result<PlantSettings, ScenarioError> {
+    let sim = &file.simulation;
+    let mut plants = PlantSettings {
+        analytic: file.plant.analytic.clone().unwrap_or_default(),
+        rapier: file.plant.rapier.clone().unwrap_or_default(),
+    };
+    for (old, new, value, slot) in [
+        (
+            "simulation.plant_step",
+            "plant.analytic.step",
+            sim.plant_step,
+            &mut plants.analytic.step,
+        ),
+        (
+            "simulation.rapier_step",
+            "plant.rapier.step",
+            sim.rapier_step,
+            &mut plants.rapier.step,
+        ),
+    ] {
+        if let Some(v) = value {
+            warnings.push(format!(
+                "{}: `{old}` is deprecated; write `step` in [{}] instead",
+                path.display(),
+                new.trim_end_matches(".step")
+            ));
+            *slot = v;
+        }
+    }
+    // The deprecated `plant_step` was also the rapier step when `rapier_step` was absent.
+    if let (Some(v), None, None) = (sim.plant_step, sim.rapier_step, &file.plant.rapier) {
+        plants.rapier.step = v;
+    }
+    settings::plant_step(plants.analytic.step, control_period)
+        .map_err(at(path, "plant.analytic.step"))?;
+    settings::plant_step(plants.rapier.step, control_period)
+        .map_err(at(path, "plant.rapier.step"))?;
+    Ok(plants)
+}

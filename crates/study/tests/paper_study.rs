@@ -1,0 +1,241 @@
+//! The paper's scenario on the analytic plant: convergence, reaching, Theorem 3.1,
+//! determinism, divergence at a low sampling rate; computed torque against its linear closed
+//! loop.
+// Tests unwrap: a failure is the test failing.
+#![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
+
+use control::{AnalyticPlant, LawConfig, Run, SimulationConfig, SimulationError, simulate};
+use study::{PlantKind, Scenario};
+
+fn paper() -> Scenario {
+    Scenario::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../assets/scenarios/paper.toml"
+    ))
+    .unwrap()
+}
+
+/// Every controller of the scenario on the analytic plant.
+fn run_all(scenario: &Scenario) -> Vec<Run> {
+    study::run_controllers(
+        scenario,
+        &scenario.controllers,
+        PlantKind::Analytic,
+        &scenario.config,
+    )
+    .unwrap()
+}
+
+/// One controller on the analytic plant, complete or stopped.
+fn run_one(scenario: &Scenario, law: &LawConfig, config: &SimulationConfig) -> Run {
+    study::run_controllers(
+        scenario,
+        std::slice::from_ref(law),
+        PlantKind::Analytic,
+        config,
+    )
+    .unwrap()
+    .remove(0)
+}
+
+#[test]
+fn paper_scenario_converges_reaches_and_is_deterministic() {
+    let scenario = paper();
+    let results = run_all(&scenario);
+    assert_eq!(results.len(), 2);
+    for r in &results {
+        assert!(r.is_complete(), "{:?}", r.stop);
+        // The errors converge: max |e| over the last 2 s below 0.25 deg on every joint.
+        for (i, e) in r.metrics.max_abs_e_after_deg.iter().enumerate() {
+            assert!(
+                *e < 0.25,
+                "{}: joint {i} max |e| after 8 s = {e} deg",
+                r.controller
+            );
+        }
+        // The initial 10 deg error decays: RMSE between 0.3 and 2 deg (Table I's order).
+        for e in &r.metrics.rmse_deg {
+            assert!(*e > 0.3 && *e < 2.0, "{}: RMSE {e}", r.controller);
+        }
+        assert!(
+            r.metrics.reach_time_s.is_some(),
+            "{} never settles in its band",
+            r.controller
+        );
+        assert_eq!(r.recording.len(), 10_000);
+    }
+    // Bit-identical on a second run.
+    let again = run_all(&scenario);
+    for (a, b) in results.iter().zip(&again) {
+        assert_eq!(a.recording, b.recording);
+        assert_eq!(a.metrics, b.metrics);
+    }
+}
+
+#[test]
+fn reaching_happens_before_theorem_3_1_bound_when_its_condition_holds() {
+    // With the paper's 10 deg initial error, (12) asks for k_v > 2400 N m and fails for
+    // Kv = diag(700, 200, 200). With a 0.5 deg initial error it holds; then s must reach its
+    // band before T_max.
+    let mut scenario = paper();
+    let bounds = study::model_bounds(&scenario).unwrap();
+    let paper_theorem = study::theorem_report(&scenario, &bounds).unwrap();
+    assert!(!paper_theorem.figures.condition_12);
+    assert!(paper_theorem.figures.t_max.is_none());
+    let mut r0 = control::Reference::zeros(3);
+    scenario.task.trajectory.sample(0.0, &mut r0);
+    scenario.task.q0 = r0.q.iter().map(|q| q - 0.5f64.to_radians()).collect();
+    scenario.config.duration = 2.0;
+    scenario.config.transient_end = 1.0;
+    let th = study::theorem_report(&scenario, &bounds).unwrap();
+    assert!(th.figures.condition_12, "{:?}", th.figures);
+    let t_max = th.figures.t_max.unwrap();
+    let law = scenario.controller("proposed").unwrap();
+    let r = run_one(&scenario, law, &scenario.config)
+        .completed()
+        .unwrap();
+    let reach = r.metrics.reach_time_s.expect("reaches its band");
+    assert!(reach < t_max, "reached at {reach} s, T_max = {t_max} s");
+}
+
+#[test]
+fn paper_gains_diverge_at_1_khz_with_a_clear_error() {
+    let scenario = paper();
+    let mut config = scenario.config.clone();
+    config.control_period = 1e-3;
+    config.duration = 2.0;
+    let law = scenario.controller("proposed").unwrap();
+    let run = run_one(&scenario, law, &config);
+    let source = run.stop.as_ref().expect("the run stops");
+    let t = source.diverged_at().expect("a divergence");
+    assert!(t > 0.0 && t < 2.0);
+    assert!(source.to_string().contains("diverged") || source.to_string().contains("non-finite"));
+    // What was recorded up to the stop is kept, and the stop is the last event.
+    assert!(!run.recording.is_empty());
+    assert!(run.recording.t.iter().all(|&s| s <= t));
+    assert!(run.events.last().is_some_and(|e| e.is_stop()));
+}
+
+#[test]
+fn computed_torque_follows_its_linear_closed_loop() {
+    // With the exact model each joint is a double integrator e'' = u driven by the held
+    // u_k = -Kp e_k - Kd de_k (up to the change of H and the bias within one 0.1 ms period):
+    // e_k+1 = e_k + T de_k + T^2/2 u_k, de_k+1 = de_k + T u_k. In continuous time, Kp = 100,
+    // Kd = 20 is critically damped, e(t) = e0 (1 + 10 t) exp(-10 t).
+    let text = format!(
+        r#"name = "ct"
+[model]
+urdf = "{}/../../assets/crs_a465/crs_a465.urdf"
+[trajectory]
+kind = "constant"
+q = [0.2, 0.3, 0.4]
+[initial_state]
+q_offset_deg = 5.0
+dq_offset = 0.0
+[simulation]
+duration = 1.0
+control_rate = 10000.0
+record_rate = 1000.0
+max_speed = 50.0
+transient_end = 0.5
+reach_band = 0.01
+[[controllers]]
+law = "computed_torque"
+kp = 100.0
+kd = 20.0
+lambda = 10.0
+[plant.analytic]
+step = 1e-4
+"#,
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let scenario = Scenario::from_toml(&text, std::path::Path::new("ct.toml")).unwrap();
+    let r = run_one(&scenario, &scenario.controllers[0], &scenario.config)
+        .completed()
+        .unwrap();
+    let e0 = 5f64.to_radians();
+    let period = 1e-4;
+    let (mut e, mut de) = (e0, 0.0);
+    let mut discrete = Vec::new();
+    for _ in 0..10_000 {
+        discrete.push(e);
+        let u = -100.0 * e - 20.0 * de;
+        e += period * de + 0.5 * period * period * u;
+        de += period * u;
+    }
+    let mut worst = [0.0f64; 3];
+    for (k, &t) in r.recording.t.iter().enumerate() {
+        let expected = discrete[k * 10];
+        let continuous = e0 * (1.0 + 10.0 * t) * (-10.0 * t).exp();
+        assert!((expected - continuous).abs() < 5e-4 * e0);
+        for (i, w) in worst.iter_mut().enumerate() {
+            let got = r.recording.e[3 * k + i];
+            *w = w.max((got - expected).abs() / e0);
+        }
+    }
+    // What remains is the hold of the nonlinear terms: g(q) and H(q) change within a period
+    // while tau is held, an acceleration error of about |dg/dt| (T/2) / H ~ 1e-2 rad/s^2 in the
+    // transient, i.e. ~1e-5 rad (1.5e-4 e0) over its 0.1 s.
+    for (i, w) in worst.iter().enumerate() {
+        assert!(*w < 3e-4, "joint {i}: worst |e - e_linear| = {w} e0");
+    }
+    // And the loop did converge (the test is not passing on a frozen arm).
+    let last = r.recording.e[r.recording.e.len() - 3..].to_vec();
+    assert!(last.iter().all(|e| e.abs() < 1e-3 * e0), "{last:?}");
+}
+
+#[test]
+fn bad_configs_are_errors() {
+    let scenario = paper();
+    let mut plant = AnalyticPlant::new(scenario.model.clone(), 25e-6).unwrap();
+    let mut c = scenario.controllers[0].build(&scenario.model).unwrap();
+    let mut config = scenario.config.clone();
+    config.control_period = 0.0;
+    let e = simulate(&mut plant, c.as_mut(), &scenario.task, &config).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            SimulationError::Config {
+                field: "control_period",
+                ..
+            }
+        ),
+        "{e}"
+    );
+}
+
+/// The README's headline figures, pinned: a change that moves them fails here. SFSSMC's RMSE to
+/// 1e-3 relative; the proposed law's to 1e-2 (its sampled sliding mode moves in the fourth
+/// digit with any change of floating-point rounding); the model bounds to 1 %.
+#[test]
+fn readme_headline_figures_hold() {
+    let scenario = paper();
+    let runs = run_all(&scenario);
+    let readme = [
+        ("proposed", [0.7093, 0.7150, 0.7089], 1e-2),
+        ("sfssmc", [1.0009, 1.0429, 0.9478], 1e-3),
+    ];
+    for (name, rmse, tolerance) in readme {
+        let run = runs.iter().find(|r| r.controller == name).unwrap();
+        for (i, (&got, readme)) in run.metrics.rmse_deg.iter().zip(rmse).enumerate() {
+            let rel = (got - readme).abs() / readme;
+            assert!(
+                rel < tolerance,
+                "{name} e{}: RMSE {got:.5} deg, README {readme}",
+                i + 1
+            );
+        }
+    }
+    let b = study::model_bounds(&scenario).unwrap();
+    for (what, got, readme) in [
+        ("lambda_h", b.lambda_h, 0.03073),
+        ("lambda_H", b.lambda_big_h, 1.1128),
+        ("k_g", b.k_g, 21.51),
+        ("k_c", b.k_c, 0.567),
+    ] {
+        assert!(
+            ((got - readme) / readme).abs() < 0.01,
+            "{what} = {got}, README {readme}"
+        );
+    }
+}

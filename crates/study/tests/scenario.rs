@@ -1,0 +1,170 @@
+//! Scenario files: the bundled paper scenario is the spec's; every error case names its key.
+// Tests unwrap: a failure is the test failing.
+#![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
+
+use std::path::Path;
+
+use control::Reference;
+use study::{Scenario, ScenarioError};
+
+const PAPER: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../assets/scenarios/paper.toml"
+);
+
+#[test]
+fn paper_scenario_is_the_spec() {
+    let s = Scenario::load(PAPER).unwrap();
+    assert_eq!(s.name, "paper");
+    assert_eq!(s.config.duration, 10.0);
+    assert!((s.config.control_period - 50e-6).abs() < 1e-18);
+    assert_eq!(s.plants.analytic.step, 25e-6);
+    assert_eq!(s.plants.rapier.step, 50e-6);
+    assert!(s.config.saturation.is_none());
+    assert_eq!(s.controllers.len(), 2);
+    assert!(s.warnings.is_empty(), "{:?}", s.warnings);
+    // q(0) = q_d(0) - 10 deg, dq(0) = dq_d(0).
+    let mut r = Reference::zeros(3);
+    s.task.trajectory.sample(0.0, &mut r);
+    for i in 0..3 {
+        assert!((s.task.q0[i] - (r.q[i] - 10f64.to_radians())).abs() < 1e-15);
+        assert_eq!(s.task.dq0[i], r.dq[i]);
+    }
+    // The perturbation of the spec, zero before 2 s.
+    let mut p = [0.0; 3];
+    s.task.perturbation.sample(3.0, &mut p);
+    assert!((p[2] - 1.0 * (4.0f64 * 3.0 + 2.0).sin()).abs() < 1e-15);
+    s.task.perturbation.sample(1.0, &mut p);
+    assert_eq!(p, [0.0; 3]);
+}
+
+fn with(replace: &str, by: &str) -> Result<Scenario, ScenarioError> {
+    let text = std::fs::read_to_string(PAPER).unwrap();
+    assert!(text.contains(replace), "fixture: {replace}");
+    Scenario::from_toml(&text.replacen(replace, by, 1), Path::new(PAPER))
+}
+
+fn message(r: Result<Scenario, ScenarioError>, case: &str) -> String {
+    match r {
+        Ok(_) => panic!("expected an error for {case}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn scenario_errors_name_file_key_and_value() {
+    let cases: [(&str, &str, &[&str]); 13] = [
+        (
+            "duration = 10.0",
+            "duration = 10.0\nspeed = 3",
+            &["unknown field", "speed"],
+        ),
+        (
+            "control_rate = 20000.0",
+            "control_rate = -5.0",
+            &["simulation.control_rate", "-5"],
+        ),
+        (
+            "control_rate = 20000.0",
+            "control_rate = \"fast\"",
+            &["control_rate"],
+        ),
+        (
+            "step = 25e-6",
+            "step = 1e-3",
+            &["plant.analytic.step", "control period"],
+        ),
+        (
+            "step = 50e-6",
+            "step = 50e-6\nsubsteps = 2",
+            &["unknown field", "substeps"],
+        ),
+        (
+            "record_rate = 1000.0",
+            "record_rate = 50000.0",
+            &["simulation.record_rate"],
+        ),
+        (
+            "kv = [700.0, 200.0, 200.0]",
+            "kv = [700.0, -200.0, 200.0]",
+            &["controllers[0].kv", "-200"],
+        ),
+        (
+            "kv = [700.0, 200.0, 200.0]",
+            "kv = [700.0, 200.0]",
+            &["controllers[0].kv"],
+        ),
+        ("\nmu_s = 0.1", "\nmu_s = 1.5", &["condition (8)"]),
+        ("law = \"sfssmc\"", "law = \"magic\"", &["magic"]),
+        ("kind = \"sum_of_sines\"", "kind = \"spline\"", &["spline"]),
+        (
+            "urdf = \"../crs_a465/crs_a465.urdf\"",
+            "urdf = \"missing.urdf\"",
+            &["missing.urdf"],
+        ),
+        (
+            "amplitude = [2.0, 1.5, 1.0]",
+            "amplitude = [2.0, 1.5]",
+            &["perturbation[0]", "3"],
+        ),
+    ];
+    for (from, to, needles) in cases {
+        let m = message(with(from, to), to);
+        assert!(m.contains("paper.toml"), "no file named: {m}");
+        for needle in needles {
+            assert!(
+                m.contains(needle),
+                "`{from}` -> `{to}`: `{m}` lacks `{needle}`"
+            );
+        }
+    }
+    let e = Scenario::load("/nonexistent/scenario.toml").unwrap_err();
+    assert!(e.to_string().contains("/nonexistent/scenario.toml"));
+}
+
+/// The keys of earlier versions, `simulation.plant_step` and `simulation.rapier_step`, still
+/// set the plants' steps, with a warning that names the new table.
+#[test]
+fn deprecated_step_keys_still_work_with_a_warning() {
+    let text = std::fs::read_to_string(PAPER).unwrap();
+    let start = text.find("[plant.analytic]").unwrap();
+    let end = text.find("# The proposed law").unwrap();
+    let old = format!("{}{}", &text[..start], &text[end..]).replacen(
+        "record_rate = 1000.0",
+        "record_rate = 1000.0\nplant_step = 20e-6\nrapier_step = 40e-6",
+        1,
+    );
+    let s = Scenario::from_toml(&old, Path::new(PAPER)).unwrap();
+    assert_eq!(s.plants.analytic.step, 20e-6);
+    assert_eq!(s.plants.rapier.step, 40e-6);
+    assert!(
+        s.warnings
+            .iter()
+            .any(|w| w.contains("simulation.plant_step") && w.contains("[plant.analytic]")),
+        "{:?}",
+        s.warnings
+    );
+}
+
+#[test]
+fn out_of_rating_trajectory_warns_or_fails_when_strict() {
+    let s = with("offset = [0.0, 0.3, 0.6]", "offset = [0.0, 1.5, 0.6]").unwrap();
+    assert_eq!(s.warnings.len(), 1, "{:?}", s.warnings);
+    assert!(
+        s.warnings
+            .iter()
+            .any(|w| w.contains("shoulder") && w.contains("position")),
+        "{:?}",
+        s.warnings
+    );
+    let text = std::fs::read_to_string(PAPER)
+        .unwrap()
+        .replacen("offset = [0.0, 0.3, 0.6]", "offset = [0.0, 1.5, 0.6]", 1)
+        .replacen(
+            "saturation = false",
+            "saturation = false\nstrict_limits = true",
+            1,
+        );
+    let e = Scenario::from_toml(&text, Path::new(PAPER)).unwrap_err();
+    assert!(e.to_string().contains("shoulder"), "{e}");
+}
