@@ -2,7 +2,7 @@
 //!
 //! - the [`Controller`] trait and the laws, in one registry ([`LawSpec`], [`LawConfig`],
 //!   [`LAW_NAMES`]): the paper's model-free fixed-time law (6)-(7) with Theorem 3.1 beside it
-//!   ([`laws::proposed::theorem`]), SFSSMC of the paper's reference [3] as this project
+//!   ([`laws::proposed::theorem`]), SFSSMC of the paper's reference \[3\] as this project
 //!   reconstructs it, PD + gravity, computed torque, and Slotine-Li's boundary-layer SMC;
 //! - references: [`Trajectory`] (with analytic derivatives) and [`Perturbation`];
 //! - the [`Plant`] trait and the [`AnalyticPlant`] (the model (1) integrated by RK4);

@@ -18,7 +18,7 @@ pub enum ModelError {
     /// The URDF text is not valid URDF XML.
     #[error("cannot parse URDF {origin}: {source}")]
     Parse {
-        /// Where the model came from (a file path or "<string>").
+        /// Where the model came from (a file path or `"<string>"`).
         origin: String,
         /// The underlying error.
         #[source]
@@ -29,7 +29,7 @@ pub enum ModelError {
     )]
     /// A joint type the model does not support.
     UnsupportedJoint {
-        /// Where the model came from (a file path or "<string>").
+        /// Where the model came from (a file path or `"<string>"`).
         origin: String,
         /// The joint's name.
         joint: String,
@@ -39,7 +39,7 @@ pub enum ModelError {
     /// A joint names a link that does not exist.
     #[error("URDF {origin}: joint `{joint}` names link `{link}`, which is not defined")]
     UnknownLink {
-        /// Where the model came from (a file path or "<string>").
+        /// Where the model came from (a file path or `"<string>"`).
         origin: String,
         /// The joint's name.
         joint: String,
@@ -51,7 +51,7 @@ pub enum ModelError {
     )]
     /// Not exactly one root link.
     Root {
-        /// Where the model came from (a file path or "<string>").
+        /// Where the model came from (a file path or `"<string>"`).
         origin: String,
         /// The root links found.
         roots: Vec<String>,
@@ -59,7 +59,7 @@ pub enum ModelError {
     /// A link is the child of two joints.
     #[error("URDF {origin}: link `{link}` is the child of more than one joint ({joints:?})")]
     MultipleParents {
-        /// Where the model came from (a file path or "<string>").
+        /// Where the model came from (a file path or `"<string>"`).
         origin: String,
         /// The link's name.
         link: String,
@@ -71,7 +71,7 @@ pub enum ModelError {
     )]
     /// The moving joints branch.
     BranchingTree {
-        /// Where the model came from (a file path or "<string>").
+        /// Where the model came from (a file path or `"<string>"`).
         origin: String,
         /// The link's name.
         link: String,
@@ -83,7 +83,7 @@ pub enum ModelError {
     )]
     /// Links that the root does not reach.
     Unreachable {
-        /// Where the model came from (a file path or "<string>").
+        /// Where the model came from (a file path or `"<string>"`).
         origin: String,
         /// The links concerned.
         links: Vec<String>,
@@ -93,7 +93,7 @@ pub enum ModelError {
     )]
     /// A moving body without mass.
     MissingInertial {
-        /// Where the model came from (a file path or "<string>").
+        /// Where the model came from (a file path or `"<string>"`).
         origin: String,
         /// The joint's name.
         joint: String,
@@ -105,7 +105,7 @@ pub enum ModelError {
     /// An inertial that no physical body has.
     #[error("URDF {origin}: link `{link}` has an invalid inertial: {what}")]
     BadInertial {
-        /// Where the model came from (a file path or "<string>").
+        /// Where the model came from (a file path or `"<string>"`).
         origin: String,
         /// The link's name.
         link: String,
@@ -115,7 +115,7 @@ pub enum ModelError {
     /// A joint attribute out of range.
     #[error("URDF {origin}: joint `{joint}` has an invalid {field} = {value}: expected {expected}")]
     BadJointValue {
-        /// Where the model came from (a file path or "<string>").
+        /// Where the model came from (a file path or `"<string>"`).
         origin: String,
         /// The joint's name.
         joint: String,
@@ -129,7 +129,7 @@ pub enum ModelError {
     /// No moving joint.
     #[error("URDF {origin}: the model has no moving joint")]
     NoJoints {
-        /// Where the model came from (a file path or "<string>").
+        /// Where the model came from (a file path or `"<string>"`).
         origin: String,
     },
     /// A vector of the wrong length.

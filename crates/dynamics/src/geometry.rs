@@ -52,7 +52,7 @@ pub enum ShapeRole {
 /// One shape attached to a link.
 #[derive(Clone, Debug)]
 pub struct LinkShape {
-    /// Index into [`Model::links`].
+    /// Index into [`crate::Model::links`].
     pub link: usize,
     /// Visual or collision.
     pub role: ShapeRole,

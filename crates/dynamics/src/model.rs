@@ -134,7 +134,7 @@ pub struct Model {
 
 impl Model {
     /// A model from its parts. `origin` names where it came from in error messages (a file
-    /// path, or "<string>"). The joints form a serial chain in order: joint k's parent body is
+    /// path, or `"<string>"`). The joints form a serial chain in order: joint k's parent body is
     /// joint k - 1's body (the base for k = 0). Every link names its body by joint index.
     ///
     /// Checks: at least one joint; every body has a positive finite mass and a finite
@@ -247,7 +247,7 @@ impl Model {
         &self.name
     }
 
-    /// Where the model came from (a file path or "<string>"), for error messages.
+    /// Where the model came from (a file path or `"<string>"`), for error messages.
     pub fn origin(&self) -> &str {
         &self.origin
     }

@@ -132,7 +132,7 @@ macro_rules! registry {
 registry! {
     /// The paper's model-free fixed-time law (6)-(7).
     Proposed(proposed::Proposed) = "proposed",
-    /// SFSSMC of the paper's reference [3] (this project's reconstruction).
+    /// SFSSMC of the paper's reference \[3\] (this project's reconstruction).
     Sfssmc(sfssmc::Sfssmc) = "sfssmc",
     /// PD with gravity compensation.
     PdGravity(pd_gravity::PdGravity) = "pd_gravity",

@@ -1,7 +1,7 @@
-//! SFSSMC: the singularity-free fixed-time sliding-mode controller of the paper's reference [3],
+//! SFSSMC: the singularity-free fixed-time sliding-mode controller of the paper's reference \[3\],
 //! as this project reconstructs it (`docs/controllers.md`, section 2).
 //!
-//! This is a reconstruction: the paper gives only the parameter values of [3], whose text was
+//! This is a reconstruction: the paper gives only the parameter values of \[3\], whose text was
 //! not available. Every parameter is used in the role a standard fixed-time SMC gives it. Unlike
 //! the proposed law it is model-based: it uses the model's C, D and g exactly and the constant
 //! nominal inertia H0 = 2 / (gamma1 + gamma2) I.
