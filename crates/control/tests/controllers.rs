@@ -2,9 +2,6 @@
 // Tests unwrap: a failure is the test failing.
 #![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
 
-mod common;
-
-use common::crs_a465;
 use control::laws::proposed::{Proposed, ProposedSpec, f_s, tau_s};
 use control::laws::sfssmc::{Phi, Sfssmc, SfssmcSpec};
 use control::{ControlError, Controller, Gain, LAW_NAMES, Law, LawSpec, Reference};
@@ -276,4 +273,9 @@ fn coriolis_product_matches_the_matrix() {
             "{got:?} vs {expected}"
         );
     }
+}
+
+/// The bundled 3-DOF CRS A465.
+fn crs_a465() -> dynamics::Model {
+    dynamics::sample::crs_a465().unwrap()
 }

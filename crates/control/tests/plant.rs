@@ -2,9 +2,6 @@
 // Tests unwrap: a failure is the test failing.
 #![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
 
-mod common;
-
-use common::crs_a465;
 use control::{AnalyticPlant, Plant};
 use dynamics::Data;
 
@@ -71,4 +68,9 @@ fn bad_steps_are_errors() {
     assert!(plant.step(&[0.0; 3], &[0.0; 3], f64::NAN).is_err());
     assert!(plant.step(&[0.0; 2], &[0.0; 3], 1e-3).is_err());
     assert!(plant.set_state(0.0, &[0.0; 4], &[0.0; 3]).is_err());
+}
+
+/// The bundled 3-DOF CRS A465.
+fn crs_a465() -> dynamics::Model {
+    dynamics::sample::crs_a465().unwrap()
 }
