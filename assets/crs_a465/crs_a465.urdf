@@ -1,6 +1,6 @@
 <?xml version="1.0"?>
 <!--
-  CRS A465, simplified 3-DOF model (waist, shoulder, elbow), after shared/spec/crs_a465.md.
+  CRS A465, simplified 3-DOF model (waist, shoulder, elbow), after docs/model.md.
 
   * Frames: all link frames are parallel at the zero pose, z up; the zero pose is the arm
     pointing straight up. Each joint origin is given in its parent link's frame.
