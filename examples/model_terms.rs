@@ -1,27 +1,43 @@
-//! Prints the dynamic terms of a URDF arm at one state, as one JSON object:
-//! `H` (n x n), `C` (n x n), `g` (n), `D` (n) and `bounds` (Properties 2.1-2.4).
+//! Prints the dynamic terms of a URDF robot at one state, as one JSON object: the joints
+//! (name, kind, parent, units), `H` (n x n), `C` (n x n), `g` (n), `D` (n), and with `--bounds`
+//! the model bounds of Properties 2.1-2.4 with how many states they rest on.
 //!
-//! cargo run --release --example model_terms -- --q=0.1,0.2,0.3 --dq=0.4,-0.5,0.6 [--urdf PATH]
+//! cargo run --release --example model_terms -- --urdf PATH [--q=0.1,0.2,...] [--dq=...]
+//!     [--lock NAME=VALUE ...] [--bounds]
+
+use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
 use clap::Parser;
 use dynamics::{BoundsSearch, Data, Model};
 
 #[derive(Parser)]
-#[command(about = "Print H, C, g, D and the model bounds of a URDF arm at (q, dq) as JSON")]
+#[command(
+    about = "Print H, C, g, D (and with --bounds the model bounds) of a URDF robot at (q, dq) as JSON"
+)]
 struct Args {
-    /// Joint positions, rad, comma-separated (one per moving joint).
+    /// Joint positions (rad, or m for a prismatic joint), comma-separated, one per moving
+    /// joint in the model's order; zeros when absent.
     #[arg(long, allow_hyphen_values = true)]
-    q: String,
-    /// Joint velocities, rad/s, comma-separated.
+    q: Option<String>,
+    /// Joint velocities (rad/s or m/s), comma-separated; zeros when absent.
     #[arg(long, allow_hyphen_values = true)]
-    dq: String,
+    dq: Option<String>,
     /// The URDF file.
-    #[arg(long, default_value = "assets/crs_a465/crs_a465.urdf")]
+    #[arg(long, default_value = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/crs_a465/crs_a465.urdf"))]
     urdf: std::path::PathBuf,
+    /// Lock a joint at a position, `NAME=VALUE` (rad or m); repeat for several joints.
+    #[arg(long = "lock", value_name = "NAME=VALUE")]
+    lock: Vec<String>,
+    /// Also estimate the model bounds lambda_h, lambda_H, k_c, k_g over the joint ranges.
+    #[arg(long)]
+    bounds: bool,
 }
 
-fn parse_vector(name: &str, text: &str, n: usize) -> Result<Vec<f64>> {
+fn parse_vector(name: &str, text: Option<&str>, n: usize) -> Result<Vec<f64>> {
+    let Some(text) = text else {
+        return Ok(vec![0.0; n]);
+    };
     let values = text
         .split(',')
         .map(|s| {
@@ -41,6 +57,24 @@ fn parse_vector(name: &str, text: &str, n: usize) -> Result<Vec<f64>> {
     Ok(values)
 }
 
+fn parse_lock(items: &[String]) -> Result<Vec<(String, f64)>> {
+    items
+        .iter()
+        .map(|item| {
+            let (name, value) = item
+                .split_once('=')
+                .with_context(|| format!("--lock `{item}`: expected NAME=VALUE"))?;
+            let value: f64 = value
+                .trim()
+                .parse()
+                .ok()
+                .filter(|v: &f64| v.is_finite())
+                .with_context(|| format!("--lock `{item}`: `{value}` is not a finite number"))?;
+            Ok((name.trim().to_string(), value))
+        })
+        .collect()
+}
+
 fn matrix_rows(m: &nalgebra::DMatrix<f64>) -> Vec<Vec<f64>> {
     (0..m.nrows())
         .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect())
@@ -49,30 +83,61 @@ fn matrix_rows(m: &nalgebra::DMatrix<f64>) -> Vec<Vec<f64>> {
 
 fn main() -> Result<()> {
     let args = Args::parse();
-    let model = Model::from_urdf_file(&args.urdf)?;
+    let mut model = Model::from_urdf_file(&args.urdf)?;
+    let lock = parse_lock(&args.lock)?;
+    if !lock.is_empty() {
+        model = model.locked(&lock)?;
+    }
+    for warning in model.warnings() {
+        eprintln!("warning: {warning}");
+    }
     let n = model.dof();
-    let q = parse_vector("q", &args.q, n)?;
-    let dq = parse_vector("dq", &args.dq, n)?;
+    let q = parse_vector("q", args.q.as_deref(), n)?;
+    let dq = parse_vector("dq", args.dq.as_deref(), n)?;
     let mut data = Data::new(&model);
     let h = matrix_rows(model.crba(&mut data, &q)?);
     let c = matrix_rows(model.coriolis_matrix(&mut data, &q, &dq)?);
     let g = model.gravity(&mut data, &q)?.to_vec();
-    let bounds = model.bounds(&BoundsSearch::default())?;
-    let out = serde_json::json!({
+    let joints: Vec<_> = model
+        .joints()
+        .iter()
+        .map(|j| {
+            serde_json::json!({
+                "name": j.name,
+                "kind": j.kind,
+                "parent": j.parent.map(|p| model.joints()[p].name.clone()),
+                "position_unit": j.kind.position_unit(),
+                "effort_unit": j.kind.effort_unit(),
+                "lower": j.limits.lower,
+                "upper": j.limits.upper,
+            })
+        })
+        .collect();
+    let mut out = serde_json::json!({
         "urdf": args.urdf.display().to_string(),
+        "joints": joints,
         "q": q,
         "dq": dq,
         "H": h,
         "C": c,
         "g": g,
         "D": model.damping(),
-        "bounds": {
+    });
+    if args.bounds {
+        let started = Instant::now();
+        let bounds = model.bounds(&BoundsSearch::default())?;
+        out["bounds"] = serde_json::json!({
             "lambda_h": bounds.lambda_h,
             "lambda_H": bounds.lambda_big_h,
             "k_c": bounds.k_c,
             "k_g": bounds.k_g,
-        },
-    });
+            "states_evaluated": bounds.states,
+            "skipped_joints": bounds.skipped,
+            "held_at_zero": bounds.held,
+            "seconds": started.elapsed().as_secs_f64(),
+            "note": "estimates of the extremes from sampled states inside the joint ranges, not guaranteed bounds",
+        });
+    }
     println!("{}", serde_json::to_string_pretty(&out)?);
     Ok(())
 }

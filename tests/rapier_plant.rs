@@ -1,13 +1,53 @@
 //! The rapier multibody plant against the core's analytic model of the same URDF.
 // Tests unwrap: a failure is the test failing.
-#![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
+#![allow(
+    missing_docs,
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::needless_range_loop
+)]
 
 use control::{AnalyticPlant, Plant};
 use dynamics::{Data, Model};
 use plant::RapierPlant;
 
+#[path = "support/robots.rs"]
+mod robots;
+
 fn crs_a465() -> Model {
     dynamics::sample::crs_a465().unwrap()
+}
+
+/// The bundled arm, the 7-joint arm (continuous and prismatic joints, rotated frames) and the
+/// branching tree (a prismatic lift carrying two arms and a head).
+fn test_models() -> Vec<(&'static str, Model)> {
+    vec![
+        ("crs_a465", crs_a465()),
+        (
+            "seven_joint_arm",
+            Model::from_urdf_str(&robots::seven_joint_arm()).unwrap(),
+        ),
+        (
+            "branching_tree",
+            Model::from_urdf_str(&robots::branching_tree()).unwrap(),
+        ),
+    ]
+}
+
+/// A state inside the joint ranges (continuous joints within a turn).
+fn state_in_range(model: &Model, rng: &mut Rng) -> Vec<f64> {
+    model
+        .joints()
+        .iter()
+        .map(|j| {
+            if j.limits.has_finite_range() {
+                let (lo, hi) = (j.limits.lower, j.limits.upper);
+                lo + (hi - lo) * rng.next()
+            } else {
+                -3.0 + 6.0 * rng.next()
+            }
+        })
+        .collect()
 }
 
 struct Rng(u64);
@@ -26,27 +66,102 @@ impl Rng {
 
 #[test]
 fn mass_matrix_equals_crba() {
-    let model = crs_a465();
-    let mut data = Data::new(&model);
-    let mut plant = RapierPlant::new(&model, 1e-6).unwrap();
-    let mut rng = Rng(11);
-    for _ in 0..20 {
-        let q = rng.vector(3, -2.0, 2.0);
-        let dq = rng.vector(3, -1.0, 1.0);
-        plant.set_state(0.0, &q, &dq).unwrap();
-        plant.step(&[0.0; 3], &[0.0; 3], 1e-6).unwrap();
-        let q_at = plant.q_at_last_step().to_vec();
-        for i in 0..3 {
+    for (name, model) in test_models() {
+        let n = model.dof();
+        let mut data = Data::new(&model);
+        let mut plant = RapierPlant::new(&model, 1e-6).unwrap();
+        let mut rng = Rng(11);
+        for _ in 0..20 {
+            let q = state_in_range(&model, &mut rng);
+            let dq = rng.vector(n, -1.0, 1.0);
+            plant.set_state(0.0, &q, &dq).unwrap();
+            plant.step(&vec![0.0; n], &vec![0.0; n], 1e-6).unwrap();
+            let q_at = plant.q_at_last_step().to_vec();
+            for i in 0..n {
+                assert!(
+                    (q_at[i] - q[i]).abs() < 1e-15,
+                    "{name}: set_state did not take: {q_at:?} vs {q:?}"
+                );
+            }
+            let m = plant.mass_matrix().unwrap();
+            let h = model.crba(&mut data, &q).unwrap();
+            let scale = h.norm();
+            let err = (&m - h).norm() / scale;
             assert!(
-                (q_at[i] - q[i]).abs() < 1e-15,
-                "set_state did not take: {q_at:?} vs {q:?}"
+                err < 1e-9,
+                "{name}: relative error {err:e}\nrapier {m}\ncrba {h}"
             );
         }
-        let m = plant.mass_matrix().unwrap();
-        let h = model.crba(&mut data, &q).unwrap();
-        let scale = h.norm();
-        let err = (&m - h).norm() / scale;
-        assert!(err < 1e-9, "relative error {err:e}\nrapier {m}\ncrba {h}");
+    }
+}
+
+/// One rapier step's velocity change under torques and forces tends to the analytic forward
+/// dynamics as the step shrinks: on the trees and prismatic joints too, so the force pairs of
+/// the prismatic joints and the torque pairs of the tree's joints act where they should.
+#[test]
+fn one_step_acceleration_tends_to_forward_dynamics_on_every_test_robot() {
+    for (name, model) in test_models().into_iter().skip(1) {
+        let n = model.dof();
+        let mut data = Data::new(&model);
+        let mut rng = Rng(5);
+        let q = state_in_range(&model, &mut rng);
+        let dq = rng.vector(n, -0.8, 0.8);
+        let tau = rng.vector(n, -6.0, 6.0);
+        let expected = model
+            .forward_dynamics(&mut data, &q, &dq, &tau)
+            .unwrap()
+            .to_vec();
+        let norm = expected.iter().map(|a| a * a).sum::<f64>().sqrt();
+        let mut errors = Vec::new();
+        for dt in [1e-4, 1e-5, 1e-6] {
+            let mut plant = RapierPlant::new(&model, dt).unwrap();
+            plant.set_state(0.0, &q, &dq).unwrap();
+            plant.step(&tau, &vec![0.0; n], dt).unwrap();
+            let err = (0..n)
+                .map(|i| ((plant.dq()[i] - dq[i]) / dt - expected[i]).powi(2))
+                .sum::<f64>()
+                .sqrt()
+                / norm;
+            errors.push(err);
+        }
+        eprintln!("{name}: relative acceleration errors at dt = 1e-4..1e-6: {errors:?}");
+        assert!(errors[2] < 1e-3, "{name}: {errors:?}");
+        assert!(
+            errors[2] < errors[0] * 0.1,
+            "{name}: not converging: {errors:?}"
+        );
+    }
+}
+
+/// A free swing of the 7-joint arm and of the tree from rest: rapier (first order, 25 us)
+/// against RK4 (25 us), within 1e-3 of the joints' travel over 0.5 s.
+#[test]
+fn free_swing_of_the_test_robots_agrees_with_rk4() {
+    for (name, model) in test_models().into_iter().skip(1) {
+        let n = model.dof();
+        let mut rng = Rng(9);
+        let q0 = state_in_range(&model, &mut rng);
+        let zero = vec![0.0; n];
+        let mut rapier = RapierPlant::new(&model, 25e-6).unwrap();
+        let mut rk4 = AnalyticPlant::new(model.clone(), 25e-6).unwrap();
+        rapier.set_state(0.0, &q0, &zero).unwrap();
+        rk4.set_state(0.0, &q0, &zero).unwrap();
+        let mut worst: f64 = 0.0;
+        let mut travel: f64 = 0.0;
+        for _ in 0..500 {
+            rapier.step(&zero, &zero, 1e-3).unwrap();
+            rk4.step(&zero, &zero, 1e-3).unwrap();
+            for i in 0..n {
+                worst = worst.max((rapier.q()[i] - rk4.q()[i]).abs());
+                travel = travel.max((rk4.q()[i] - q0[i]).abs());
+            }
+        }
+        eprintln!("{name}: free swing 0.5 s: max |q_rapier - q_rk4| = {worst:e}, travel {travel}");
+        assert!(travel > 0.3, "{name}: nothing moved ({travel})");
+        assert!(
+            worst < 1e-3 * travel,
+            "{name}: {worst} over a travel of {travel}"
+        );
     }
 }
 

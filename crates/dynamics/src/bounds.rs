@@ -1,25 +1,35 @@
 //! The model properties of the paper's Section II, evaluated numerically over the joint ranges:
 //! lambda_h, lambda_H (Property 2.1), k_c (Property 2.3) and k_g (Property 2.4).
 //!
-//! H, C and g of a fixed-base arm do not depend on the first joint (rotating the whole arm
-//! about the first axis changes nothing in joint coordinates, and the first axis of a spec arm
-//! is vertical, so neither does g; for a URDF whose first axis is not parallel to gravity g does
-//! depend on q1, and the search then covers q1 as well). The search is a grid over the remaining
-//! joints' ranges (continuous joints: one turn), refined by a pattern search around the best
-//! grid points. A sampled search finds the extremum to the grid's accuracy: the figures are
-//! estimates of the true sup/inf from inside, not guaranteed bounds.
+//! What is searched. H, C and g do not depend on a revolute joint that hangs from the fixed
+//! base with its axis along gravity (turning its whole subtree about that axis changes nothing
+//! in joint coordinates, nor the potential energy), so such joints are left out; every other
+//! joint is searched over its range (a revolute joint without a proper range over one turn,
+//! a prismatic joint without one is held at 0 and named in [`ModelBounds::held`]).
+//!
+//! How. With d searched joints, a full grid of `grid` points per joint when grid^d fits in the
+//! sample budget (the 3-joint arms of the paper: 25^2 states); beyond that the budget is spent
+//! on the 2^d corners of the range box (where the extremes of an arm's inertia often lie, when
+//! they fit in a quarter of it) and a Halton low-discrepancy sequence, so that the cost grows
+//! with the budget, not exponentially with d. Each extremum is then refined by a pattern search
+//! from the best few samples, staying inside the ranges. k_c at one state,
+//! max over unit x of ||C(q, x)||, is the spectral norm of the Christoffel tensor
+//! Gamma_ijk (C(q, x)_ij = sum_k Gamma_ijk x_k), computed by the higher-order power method from
+//! every coordinate direction. A sampled search finds the extremes from inside: the figures
+//! are estimates of the true inf/sup, not guaranteed bounds; [`ModelBounds::states`] says how
+//! many states they rest on.
 
-use nalgebra::DMatrix;
+use nalgebra::{DMatrix, DVector};
 
 use crate::data::Data;
 use crate::error::ModelError;
-use crate::model::Model;
+use crate::model::{JointKind, Model};
 
-/// The bounds the paper's Theorem 3.1 needs.
+/// The bounds the paper's Theorem 3.1 needs, with what they rest on.
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct ModelBounds {
-    /// min over q of the smallest eigenvalue of H(q), kg m^2.
+    /// min over q of the smallest eigenvalue of H(q), kg m^2 (kg for a prismatic joint's row).
     pub lambda_h: f64,
     /// max over q of the largest eigenvalue of H(q), kg m^2.
     pub lambda_big_h: f64,
@@ -27,190 +37,512 @@ pub struct ModelBounds {
     pub k_c: f64,
     /// max over q of ||g(q)||, N m.
     pub k_g: f64,
+    /// How many states (joint positions) were evaluated, samples and refinement.
+    pub states: usize,
+    /// The joints the figures do not depend on, left out of the search.
+    pub skipped: Vec<String>,
+    /// The joints held at q = 0 because their range is unknown (prismatic, no proper range).
+    pub held: Vec<String>,
 }
 
-/// How finely to search.
+/// How much to search.
 #[derive(Clone, Debug)]
 pub struct BoundsSearch {
-    /// Grid points per searched joint.
+    /// Grid points per searched joint when a full grid fits in `samples`.
     pub grid: usize,
-    /// Unit directions x tried for k_c at each q.
-    pub directions: usize,
+    /// The sample budget: states evaluated before the refinement.
+    pub samples: usize,
+    /// Samples each extremum's pattern search starts from.
+    pub refine_starts: usize,
+    /// Pattern-search sweeps per start (each tries +-step on every searched joint).
+    pub refine_sweeps: usize,
 }
 
 impl Default for BoundsSearch {
     fn default() -> Self {
         Self {
             grid: 25,
-            directions: 64,
+            samples: 4096,
+            refine_starts: 2,
+            refine_sweeps: 30,
         }
     }
 }
 
-fn ranges(model: &Model) -> Vec<(f64, f64)> {
-    model
-        .joints()
-        .iter()
-        .map(|j| {
-            if j.limits.lower.is_finite() && j.limits.upper.is_finite() {
-                (j.limits.lower, j.limits.upper)
-            } else {
-                (-std::f64::consts::PI, std::f64::consts::PI)
-            }
-        })
-        .collect()
+/// The searched joints and their ranges.
+struct SearchSpace {
+    joints: Vec<usize>,
+    ranges: Vec<(f64, f64)>,
+    skipped: Vec<String>,
+    held: Vec<String>,
 }
 
-fn eigen_extremes(h: &DMatrix<f64>) -> (f64, f64) {
-    let e = h.clone().symmetric_eigenvalues();
-    (e.min(), e.max())
-}
-
-/// Deterministic, well-spread unit directions in R^n (a Halton sequence mapped to the sphere,
-/// plus the coordinate axes).
-fn unit_directions(n: usize, count: usize) -> Vec<Vec<f64>> {
-    const PRIMES: [u32; 12] = [2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37];
-    let radical = |mut i: u32, base: u32| {
-        let mut f = 1.0;
-        let mut r = 0.0;
-        while i > 0 {
-            f /= base as f64;
-            r += f * (i % base) as f64;
-            i /= base;
-        }
-        r
+fn search_space(model: &Model) -> SearchSpace {
+    let gravity = model.world_gravity();
+    let mut space = SearchSpace {
+        joints: Vec::new(),
+        ranges: Vec::new(),
+        skipped: Vec::new(),
+        held: Vec::new(),
     };
-    let mut out: Vec<Vec<f64>> = (0..n)
-        .map(|k| (0..n).map(|i| if i == k { 1.0 } else { 0.0 }).collect())
-        .collect();
-    for s in 1..=count as u32 {
-        // Box-Muller on Halton points gives a normal sample; normalise it.
-        let mut v = Vec::with_capacity(n);
-        for k in 0..n {
-            let u1 = radical(s, PRIMES[(2 * k) % 12]).max(1e-12);
-            let u2 = radical(s, PRIMES[(2 * k + 1) % 12]);
-            v.push((-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos());
+    for (k, joint) in model.joints().iter().enumerate() {
+        if joint.kind == JointKind::Revolute && joint.parent.is_none() {
+            let axis = joint.parent_from_joint.rotation * joint.axis.into_inner();
+            if axis.cross(&gravity).norm() <= 1e-9 * gravity.norm().max(1.0) {
+                space.skipped.push(joint.name.clone());
+                continue;
+            }
         }
-        let norm = v.iter().map(|x| x * x).sum::<f64>().sqrt();
-        if norm > 1e-9 {
-            out.push(v.iter().map(|x| x / norm).collect());
+        let range = if joint.limits.has_finite_range() {
+            (joint.limits.lower, joint.limits.upper)
+        } else if joint.kind == JointKind::Revolute {
+            (-std::f64::consts::PI, std::f64::consts::PI)
+        } else {
+            space.held.push(joint.name.clone());
+            continue;
+        };
+        space.joints.push(k);
+        space.ranges.push(range);
+    }
+    space
+}
+
+/// The radical inverse of `i` in `base`: the Halton sequence's coordinate.
+fn radical_inverse(mut i: u64, base: u64) -> f64 {
+    let mut f = 1.0;
+    let mut r = 0.0;
+    while i > 0 {
+        f /= base as f64;
+        r += f * (i % base) as f64;
+        i /= base;
+    }
+    r
+}
+
+fn first_primes(count: usize) -> Vec<u64> {
+    let mut primes: Vec<u64> = Vec::with_capacity(count);
+    let mut c = 2;
+    while primes.len() < count {
+        if primes.iter().all(|p| c % p != 0) {
+            primes.push(c);
+        }
+        c += 1;
+    }
+    primes
+}
+
+/// Sample points in the unit cube [0, 1]^d: a full grid, or corners plus a Halton sequence.
+fn unit_samples(d: usize, search: &BoundsSearch) -> Vec<Vec<f64>> {
+    let grid = search.grid.max(2);
+    let budget = search.samples.max(1);
+    if d == 0 {
+        return vec![Vec::new()];
+    }
+    let full = u32::try_from(d)
+        .ok()
+        .and_then(|d| grid.checked_pow(d))
+        .filter(|&total| total <= budget);
+    if let Some(total) = full {
+        return (0..total)
+            .map(|flat| {
+                let mut r = flat;
+                (0..d)
+                    .map(|_| {
+                        let index = r % grid;
+                        r /= grid;
+                        index as f64 / (grid - 1) as f64
+                    })
+                    .collect()
+            })
+            .collect();
+    }
+    let mut points = Vec::with_capacity(budget);
+    if d < 20 && (1usize << d) <= budget / 4 {
+        for corner in 0..1usize << d {
+            points.push((0..d).map(|k| ((corner >> k) & 1) as f64).collect());
         }
     }
-    out
+    let primes = first_primes(d);
+    let mut i = 1u64;
+    while points.len() < budget {
+        points.push(primes.iter().map(|&p| radical_inverse(i, p)).collect());
+        i += 1;
+    }
+    points
+}
+
+/// Work space of the k_c evaluation: the Christoffel tensor and the power method's vectors.
+#[derive(Clone, Debug)]
+pub(crate) struct TensorScratch {
+    n: usize,
+    /// Gamma_ijk at index (k * n + j) * n + i.
+    gamma: Vec<f64>,
+    /// Candidate start directions x (the coordinate axes and well-spread others), flattened.
+    starts: Vec<f64>,
+    u: DVector<f64>,
+    v: DVector<f64>,
+    x: DVector<f64>,
+    next: DVector<f64>,
+    matrix: DMatrix<f64>,
+}
+
+/// How many of the candidate directions the power method is run from.
+const POWER_STARTS: usize = 4;
+
+impl TensorScratch {
+    pub(crate) fn new(n: usize) -> Self {
+        let mut starts = Vec::new();
+        for k in 0..n {
+            starts.extend((0..n).map(|i| if i == k { 1.0 } else { 0.0 }));
+        }
+        // Halton points mapped to normal samples (Box-Muller), normalised: spread directions.
+        let primes = first_primes(2 * n);
+        for s in 1..=(4 * n + 8) as u64 {
+            let v: Vec<f64> = (0..n)
+                .map(|k| {
+                    let u1 = radical_inverse(s, primes[2 * k]).max(1e-12);
+                    let u2 = radical_inverse(s, primes[2 * k + 1]);
+                    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+                })
+                .collect();
+            let norm = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+            if norm > 1e-9 {
+                starts.extend(v.iter().map(|x| x / norm));
+            }
+        }
+        Self {
+            n,
+            gamma: vec![0.0; n * n * n],
+            starts,
+            u: DVector::zeros(n),
+            v: DVector::zeros(n),
+            x: DVector::zeros(n),
+            next: DVector::zeros(n),
+            matrix: DMatrix::zeros(n, n),
+        }
+    }
+
+    fn at(&self, i: usize, j: usize, k: usize) -> usize {
+        (k * self.n + j) * self.n + i
+    }
+
+    /// Gamma_ijk = (dH_ij/dq_k + dH_ik/dq_j - dH_jk/dq_i) / 2.
+    fn fill(&mut self, dh_dq: &[DMatrix<f64>]) {
+        let n = self.n;
+        for k in 0..n {
+            for j in 0..n {
+                for i in 0..n {
+                    let g = 0.5 * (dh_dq[k][(i, j)] + dh_dq[j][(i, k)] - dh_dq[i][(j, k)]);
+                    let idx = self.at(i, j, k);
+                    self.gamma[idx] = g;
+                }
+            }
+        }
+    }
+
+    /// ||C(q, x)||_2 for the current `x` by a few power steps on C^T C; leaves the dominant
+    /// right singular vector estimate in `v`.
+    fn matrix_norm_estimate(&mut self, steps: usize) -> f64 {
+        let n = self.n;
+        self.matrix.fill(0.0);
+        for k in 0..n {
+            let xk = self.x[k];
+            if xk == 0.0 {
+                continue;
+            }
+            for j in 0..n {
+                let base = self.at(0, j, k);
+                for i in 0..n {
+                    self.matrix[(i, j)] += self.gamma[base + i] * xk;
+                }
+            }
+        }
+        self.v.fill(1.0 / (n as f64).sqrt());
+        let mut sigma = 0.0;
+        for _ in 0..steps {
+            let cv = &self.matrix * &self.v;
+            sigma = cv.norm();
+            let mut ctcv = self.matrix.tr_mul(&cv);
+            if Self::normalise(&mut ctcv, &mut self.v) == 0.0 {
+                return 0.0;
+            }
+        }
+        sigma
+    }
+
+    /// max over unit u, v, x of sum Gamma_ijk u_i v_j x_k = max over unit x of ||C(q, x)||_2,
+    /// by the higher-order power method (each step maximises over one vector exactly, so the
+    /// value never decreases), run from the candidate directions x whose C(x) has the largest
+    /// norm (u and v from that C(x)).
+    fn spectral_norm(&mut self) -> f64 {
+        let n = self.n;
+        let mut ranked: Vec<(f64, usize)> = Vec::with_capacity(self.starts.len() / n.max(1));
+        for (index, start) in (0..self.starts.len()).step_by(n).enumerate() {
+            for i in 0..n {
+                self.x[i] = self.starts[start + i];
+            }
+            let estimate = self.matrix_norm_estimate(6);
+            ranked.push((estimate, index));
+        }
+        ranked.sort_by(|a, b| b.0.total_cmp(&a.0));
+        let mut best: f64 = 0.0;
+        for &(_, index) in ranked.iter().take(POWER_STARTS) {
+            for i in 0..n {
+                self.x[i] = self.starts[index * n + i];
+            }
+            self.matrix_norm_estimate(6);
+            let mut value = 0.0;
+            for _ in 0..100 {
+                self.update_u();
+                self.update_v();
+                self.update_x();
+                let new = self.form();
+                if (new - value).abs() <= 1e-13 * new.abs().max(1e-300) {
+                    value = new;
+                    break;
+                }
+                value = new;
+            }
+            best = best.max(value);
+        }
+        best
+    }
+
+    fn normalise(next: &mut DVector<f64>, into: &mut DVector<f64>) -> f64 {
+        let norm = next.norm();
+        if norm > 0.0 {
+            into.copy_from(&(&*next / norm));
+        }
+        norm
+    }
+
+    fn update_u(&mut self) {
+        let n = self.n;
+        self.next.fill(0.0);
+        for k in 0..n {
+            for j in 0..n {
+                let w = self.v[j] * self.x[k];
+                if w == 0.0 {
+                    continue;
+                }
+                let base = self.at(0, j, k);
+                for i in 0..n {
+                    self.next[i] += self.gamma[base + i] * w;
+                }
+            }
+        }
+        Self::normalise(&mut self.next, &mut self.u);
+    }
+
+    fn update_v(&mut self) {
+        let n = self.n;
+        for k in 0..n {
+            for j in 0..n {
+                let base = self.at(0, j, k);
+                let mut s = 0.0;
+                for i in 0..n {
+                    s += self.gamma[base + i] * self.u[i];
+                }
+                if k == 0 {
+                    self.next[j] = 0.0;
+                }
+                self.next[j] += s * self.x[k];
+            }
+        }
+        Self::normalise(&mut self.next, &mut self.v);
+    }
+
+    fn update_x(&mut self) {
+        let n = self.n;
+        for k in 0..n {
+            let mut s = 0.0;
+            for j in 0..n {
+                let base = self.at(0, j, k);
+                let mut t = 0.0;
+                for i in 0..n {
+                    t += self.gamma[base + i] * self.u[i];
+                }
+                s += t * self.v[j];
+            }
+            self.next[k] = s;
+        }
+        Self::normalise(&mut self.next, &mut self.x);
+    }
+
+    fn form(&self) -> f64 {
+        let n = self.n;
+        let mut s = 0.0;
+        for k in 0..n {
+            for j in 0..n {
+                let base = self.at(0, j, k);
+                let w = self.v[j] * self.x[k];
+                for i in 0..n {
+                    s += self.gamma[base + i] * self.u[i] * w;
+                }
+            }
+        }
+        s.abs()
+    }
+}
+
+/// The four objectives: 0 lambda_min (minimised), 1 lambda_max, 2 k_c, 3 |g| (maximised).
+const OBJECTIVES: usize = 4;
+
+struct Evaluator<'m> {
+    model: &'m Model,
+    data: Data,
+    states: usize,
 }
 
 impl Model {
-    /// Estimates the model bounds of Properties 2.1, 2.3 and 2.4 over the joint ranges.
+    /// max over unit x of ||C(q, x)||_2 (spectral norm) at one state: the quantity whose sup
+    /// over the joint ranges is k_c (Property 2.3). Computed as the spectral norm of the
+    /// Christoffel tensor by the higher-order power method started from every coordinate
+    /// direction (a local method: from those starts it finds the global maximum in practice, and
+    /// never reports more than the true value). Uses `data.dh_dq` as its work space.
+    pub fn coriolis_norm(&self, data: &mut Data, q: &[f64]) -> Result<f64, ModelError> {
+        self.inertia_derivatives(data, q)?;
+        data.scratch.tensor.fill(&data.dh_dq);
+        Ok(data.scratch.tensor.spectral_norm())
+    }
+}
+
+impl Evaluator<'_> {
+    /// The objectives at q; `only` restricts the work to one (the others are NaN).
+    fn eval(&mut self, q: &[f64], only: Option<usize>) -> Result<[f64; OBJECTIVES], ModelError> {
+        self.states += 1;
+        let wants = |m: usize| only.is_none_or(|o| o == m);
+        let mut v = [f64::NAN; OBJECTIVES];
+        if wants(0) || wants(1) {
+            let e = self
+                .model
+                .crba(&mut self.data, q)?
+                .clone()
+                .symmetric_eigenvalues();
+            v[0] = e.min();
+            v[1] = e.max();
+        }
+        if wants(2) {
+            v[2] = self.model.coriolis_norm(&mut self.data, q)?;
+        }
+        if wants(3) {
+            v[3] = self
+                .model
+                .gravity(&mut self.data, q)?
+                .iter()
+                .map(|x| x * x)
+                .sum::<f64>()
+                .sqrt();
+        }
+        if let Some(bad) = v.iter().find(|x| !x.is_finite() && !x.is_nan()) {
+            return Err(ModelError::NonFiniteBounds {
+                origin: self.model.origin().to_string(),
+                q: q.to_vec(),
+                value: *bad,
+            });
+        }
+        if v.iter().enumerate().any(|(m, x)| wants(m) && x.is_nan()) {
+            return Err(ModelError::NonFiniteBounds {
+                origin: self.model.origin().to_string(),
+                q: q.to_vec(),
+                value: f64::NAN,
+            });
+        }
+        Ok(v)
+    }
+}
+
+/// Whether `a` is a better value of objective `m` than `b`.
+fn better(m: usize, a: f64, b: f64) -> bool {
+    if m == 0 { a < b } else { a > b }
+}
+
+impl Model {
+    /// Estimates the model bounds of Properties 2.1, 2.3 and 2.4 over the joint ranges (see the
+    /// module documentation for the method and what the figures mean).
     pub fn bounds(&self, search: &BoundsSearch) -> Result<ModelBounds, ModelError> {
         let n = self.dof();
-        let mut data = Data::new(self);
-        let ranges = ranges(self);
-        // q1 matters only for g, and only when the first axis is not parallel to gravity.
-        let first_axis_vertical = {
-            let first = &self.joints()[0];
-            let z = first.parent_from_joint.rotation * first.axis.into_inner();
-            let gravity = self.world_gravity();
-            z.cross(&gravity).norm() < 1e-9 * gravity.norm().max(1.0)
+        let space = search_space(self);
+        let d = space.joints.len();
+        let mut evaluator = Evaluator {
+            model: self,
+            data: Data::new(self),
+            states: 0,
         };
-        let searched: Vec<usize> = (0..n).filter(|&k| k > 0 || !first_axis_vertical).collect();
-        let grid = search.grid.max(2);
-        let directions = unit_directions(n, search.directions);
-        let q_at = |index: &[usize]| -> Vec<f64> {
+        let q_at = |unit: &[f64]| -> Vec<f64> {
             let mut q = vec![0.0; n];
-            for (slot, &k) in searched.iter().enumerate() {
-                let (lo, hi) = ranges[k];
-                q[k] = lo + (hi - lo) * index[slot] as f64 / (grid - 1) as f64;
+            for ((&k, &(lo, hi)), &u) in space.joints.iter().zip(&space.ranges).zip(unit) {
+                q[k] = lo + (hi - lo) * u;
             }
             q
         };
-        // Objective `m` at q: 0 lambda_min, 1 lambda_max (one eigen-decomposition serves both),
-        // 2 k_c, 3 |g|; `only` restricts the work to one objective (the refinement), the
-        // others are then left at NaN.
-        let eval =
-            |q: &[f64], data: &mut Data, only: Option<usize>| -> Result<[f64; 4], ModelError> {
-                let wants = |m: usize| only.is_none_or(|o| o == m);
-                let mut v = [f64::NAN; 4];
-                if wants(0) || wants(1) {
-                    let (lmin, lmax) = eigen_extremes(self.crba(data, q)?);
-                    v[0] = lmin;
-                    v[1] = lmax;
-                }
-                if wants(2) {
-                    let mut kc: f64 = 0.0;
-                    for x in &directions {
-                        let c = self.coriolis_matrix(data, q, x)?;
-                        kc = kc.max(c.clone().singular_values().max());
-                    }
-                    v[2] = kc;
-                }
-                if wants(3) {
-                    v[3] = self
-                        .gravity(data, q)?
-                        .iter()
-                        .map(|x| x * x)
-                        .sum::<f64>()
-                        .sqrt();
-                }
-                Ok(v)
-            };
-        let total = grid.pow(searched.len() as u32);
-        let mut best = [f64::INFINITY, f64::NEG_INFINITY, 0.0, 0.0];
-        let mut best_q: [Vec<f64>; 4] = std::array::from_fn(|_| vec![0.0; n]);
-        let mut index = vec![0usize; searched.len()];
-        for flat in 0..total {
-            let mut r = flat;
-            for slot in index.iter_mut() {
-                *slot = r % grid;
-                r /= grid;
-            }
-            let q = q_at(&index);
-            let v = eval(&q, &mut data, None)?;
-            for m in 0..4 {
-                let better = if m == 0 {
-                    v[m] < best[m]
-                } else {
-                    v[m] > best[m]
-                };
-                if better {
-                    best[m] = v[m];
-                    best_q[m] = q.clone();
+        // The best `refine_starts` samples of every objective, best first.
+        let starts = search.refine_starts.max(1);
+        let mut leaders: [Vec<(f64, Vec<f64>)>; OBJECTIVES] = std::array::from_fn(|_| Vec::new());
+        for unit in unit_samples(d, search) {
+            let q = q_at(&unit);
+            let v = evaluator.eval(&q, None)?;
+            for (m, list) in leaders.iter_mut().enumerate() {
+                let position = list
+                    .iter()
+                    .position(|(best, _)| better(m, v[m], *best))
+                    .unwrap_or(list.len());
+                if position < starts {
+                    list.insert(position, (v[m], q.clone()));
+                    list.truncate(starts);
                 }
             }
         }
-        // Pattern-search refinement of each extremum, staying inside the ranges.
-        for m in 0..4 {
-            let sign = if m == 0 { -1.0 } else { 1.0 };
-            let mut q = best_q[m].clone();
-            let mut value = best[m];
-            let mut step: Vec<f64> = ranges
-                .iter()
-                .map(|(lo, hi)| (hi - lo) / (grid - 1) as f64 / 2.0)
-                .collect();
-            for _ in 0..40 {
-                let mut improved = false;
-                for &k in &searched {
-                    for dir in [-1.0, 1.0] {
-                        let mut trial = q.clone();
-                        trial[k] = (trial[k] + dir * step[k]).clamp(ranges[k].0, ranges[k].1);
-                        let v = eval(&trial, &mut data, Some(m))?[m];
-                        if sign * v > sign * value {
-                            value = v;
-                            q = trial;
-                            improved = true;
+        // Pattern search from each leader, inside the ranges; steps start at half a sample
+        // spacing (of a grid with as many points as the budget gives per joint).
+        let per_joint = (search.samples.max(2) as f64)
+            .powf(1.0 / d.max(1) as f64)
+            .clamp(2.0, search.grid.max(2) as f64);
+        let mut best = [f64::INFINITY, f64::NEG_INFINITY, 0.0, 0.0];
+        for (m, list) in leaders.iter().enumerate() {
+            for (start_value, start_q) in list {
+                let mut q = start_q.clone();
+                let mut value = *start_value;
+                let mut step: Vec<f64> = space
+                    .ranges
+                    .iter()
+                    .map(|(lo, hi)| (hi - lo) / (per_joint - 1.0) / 2.0)
+                    .collect();
+                for _ in 0..search.refine_sweeps {
+                    let mut improved = false;
+                    for (slot, &k) in space.joints.iter().enumerate() {
+                        let (lo, hi) = space.ranges[slot];
+                        for dir in [-1.0, 1.0] {
+                            let mut trial = q.clone();
+                            trial[k] = (trial[k] + dir * step[slot]).clamp(lo, hi);
+                            if trial[k] == q[k] {
+                                continue;
+                            }
+                            let v = evaluator.eval(&trial, Some(m))?[m];
+                            if better(m, v, value) {
+                                value = v;
+                                q = trial;
+                                improved = true;
+                            }
                         }
                     }
+                    if !improved {
+                        step.iter_mut().for_each(|s| *s *= 0.5);
+                    }
                 }
-                if !improved {
-                    step.iter_mut().for_each(|s| *s *= 0.5);
+                if better(m, value, best[m]) {
+                    best[m] = value;
                 }
             }
-            best[m] = value;
         }
         Ok(ModelBounds {
             lambda_h: best[0],
             lambda_big_h: best[1],
             k_c: best[2],
             k_g: best[3],
+            states: evaluator.states,
+            skipped: space.skipped,
+            held: space.held,
         })
     }
 }

@@ -1,9 +1,11 @@
 //! The Coriolis/centrifugal matrix C(q, dq) from the Christoffel symbols of the first kind
 //! (the C of the paper's Property 2.2), and the partial derivatives dH/dq_k it is built from.
 //!
-//! dH/dq_k is exact (no finite differences): H = sum_b m_b Jv_b^T Jv_b + Jw_b^T I_b Jw_b, whose
-//! Jacobian columns move rigidly with the joints distal to k (derivative z_k x .), while the
-//! columns of joints at or distal to k see only the motion of the body's centre of mass.
+//! dH/dq_k is exact (no finite differences): H = sum_b m_b Jv_b^T Jv_b + Jw_b^T I_b Jw_b over the
+//! joints that support body b. A revolute joint's columns are Jv = z x (c_b - o), Jw = z; a
+//! prismatic joint's are Jv = z, Jw = 0. The columns of joints distal to k turn rigidly with a
+//! revolute joint k (derivative z_k x .) and do not change with a prismatic one, while the
+//! columns of joints at or proximal to k see only the motion of the body's centre of mass.
 
 use nalgebra::Matrix3;
 
@@ -60,44 +62,72 @@ fn inertia_derivatives_unchecked(model: &Model, data: &mut Data) {
     let n = data.n;
     let constants = model.constants();
     let dynamics = &mut data.scratch.dynamics;
+    let bodies = &data.bodies;
     for d in data.dh_dq.iter_mut() {
         d.fill(0.0);
     }
-    for b in 0..n {
-        let cb = data.bodies[b].world_com;
-        let i_b = data.bodies[b].world_inertia_com;
-        let m = constants[b].mass;
-        for i in 0..=b {
-            dynamics[i].jac_v = data.bodies[i]
-                .world_axis
-                .cross(&(cb - data.bodies[i].world_from_body_pos));
+    let zero = nalgebra::Vector3::zeros();
+    let jac_w = |i: usize| {
+        if constants[i].prismatic {
+            zero
+        } else {
+            bodies[i].world_axis
         }
-        for k in 0..=b {
-            let zk = data.bodies[k].world_axis;
-            let di_b = skew(&zk) * i_b - i_b * skew(&zk);
+    };
+    for b in 0..n {
+        let support = model.support(b);
+        let cb = bodies[b].world_com;
+        let i_b = bodies[b].world_inertia_com;
+        let m = constants[b].mass;
+        for &i in support {
+            let zi = bodies[i].world_axis;
+            dynamics[i].jac_v = if constants[i].prismatic {
+                zi
+            } else {
+                zi.cross(&(cb - bodies[i].world_from_body_pos))
+            };
+        }
+        for &k in support {
+            let zk = bodies[k].world_axis;
+            let k_prismatic = constants[k].prismatic;
+            let di_b = if k_prismatic {
+                Matrix3::zeros()
+            } else {
+                skew(&zk) * i_b - i_b * skew(&zk)
+            };
             let jac_v_k = dynamics[k].jac_v;
-            for i in 0..=b {
-                let zi = data.bodies[i].world_axis;
+            for &i in support {
                 let d = &mut dynamics[i];
                 if k < i {
-                    d.djac_v = zk.cross(&d.jac_v);
-                    d.djac_w = zk.cross(&zi);
+                    // Joint k is proximal to i: the columns turn with it, or only translate.
+                    if k_prismatic {
+                        d.djac_v = zero;
+                        d.djac_w = zero;
+                    } else {
+                        d.djac_v = zk.cross(&d.jac_v);
+                        d.djac_w = zk.cross(&jac_w(i));
+                    }
                 } else {
-                    d.djac_v = zi.cross(&jac_v_k);
-                    d.djac_w = nalgebra::Vector3::zeros();
+                    // Joint i is at or proximal to k: only the centre of mass moves.
+                    d.djac_v = if constants[i].prismatic {
+                        zero
+                    } else {
+                        bodies[i].world_axis.cross(&jac_v_k)
+                    };
+                    d.djac_w = zero;
                 }
             }
             let dh = &mut data.dh_dq[k];
-            for i in 0..=b {
-                let zi = data.bodies[i].world_axis;
+            for &i in support {
+                let wi = jac_w(i);
                 let di = &dynamics[i];
-                for j in 0..=b {
-                    let zj = data.bodies[j].world_axis;
+                for &j in support {
+                    let wj = jac_w(j);
                     let dj = &dynamics[j];
                     dh[(i, j)] += m * (di.djac_v.dot(&dj.jac_v) + di.jac_v.dot(&dj.djac_v))
-                        + di.djac_w.dot(&(i_b * zj))
-                        + zi.dot(&(i_b * dj.djac_w))
-                        + zi.dot(&(di_b * zj));
+                        + di.djac_w.dot(&(i_b * wj))
+                        + wi.dot(&(i_b * dj.djac_w))
+                        + wi.dot(&(di_b * wj));
                 }
             }
         }

@@ -27,9 +27,17 @@ pub struct BodyKinematics {
 /// Per-body quantities of the recursive algorithms, world frame.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct BodyDynamics {
+    /// Angular velocity, angular acceleration and the origin's linear acceleration (gravity
+    /// included as a base acceleration).
+    pub(crate) w: Vector3<f64>,
+    pub(crate) dw: Vector3<f64>,
+    pub(crate) a: Vector3<f64>,
     /// Net force and moment (about the COM) that the body's motion requires.
     pub(crate) force: Vector3<f64>,
     pub(crate) moment: Vector3<f64>,
+    /// The wrench the subtree from this body on needs, moment about the body's origin.
+    pub(crate) sub_force: Vector3<f64>,
+    pub(crate) sub_moment: Vector3<f64>,
     // Composite of the subtree from this body on: mass, first moment, inertia about the origin.
     pub(crate) comp_mass: f64,
     pub(crate) comp_first: Vector3<f64>,
@@ -50,6 +58,7 @@ pub(crate) struct Scratch {
     pub(crate) sum: DVector<f64>,
     pub(crate) diff: DVector<f64>,
     pub(crate) zeros: DVector<f64>,
+    pub(crate) tensor: crate::bounds::TensorScratch,
 }
 
 /// Results of the last algorithm calls, and scratch space.
@@ -93,6 +102,7 @@ impl Data {
                 sum: DVector::zeros(n),
                 diff: DVector::zeros(n),
                 zeros: DVector::zeros(n),
+                tensor: crate::bounds::TensorScratch::new(n),
             },
         }
     }

@@ -25,7 +25,7 @@ pub enum ModelError {
         source: urdf_rs::UrdfError,
     },
     #[error(
-        "URDF {origin}: joint `{joint}` has type {joint_type}, but only revolute, continuous and fixed joints are supported"
+        "URDF {origin}: joint `{joint}` has type {joint_type}, but only revolute, continuous, prismatic and fixed joints are supported (the root link is fixed to the world: floating and planar bases are out of scope)"
     )]
     /// A joint type the model does not support.
     UnsupportedJoint {
@@ -59,18 +59,6 @@ pub enum ModelError {
     /// A link is the child of two joints.
     #[error("URDF {origin}: link `{link}` is the child of more than one joint ({joints:?})")]
     MultipleParents {
-        /// Where the model came from (a file path or `"<string>"`).
-        origin: String,
-        /// The link's name.
-        link: String,
-        /// The joints concerned.
-        joints: Vec<String>,
-    },
-    #[error(
-        "URDF {origin}: the moving joints do not form a serial chain: link `{link}` carries the moving joints {joints:?} (a branching tree is not supported)"
-    )]
-    /// The moving joints branch.
-    BranchingTree {
         /// Where the model came from (a file path or `"<string>"`).
         origin: String,
         /// The link's name.
@@ -173,6 +161,48 @@ pub enum ModelError {
         data: usize,
         /// The joint count of the model.
         model: usize,
+    },
+    /// A model bound came out infinite or NaN (a model whose numbers overflow).
+    #[error(
+        "{origin}: a model bound is {value} at q = {q:?}: the model's masses, inertias or lengths overflow"
+    )]
+    NonFiniteBounds {
+        /// Where the model came from.
+        origin: String,
+        /// The state at which it happened.
+        q: Vec<f64>,
+        /// The offending value.
+        value: f64,
+    },
+    /// A joint to lock that the model does not have.
+    #[error(
+        "{origin}: cannot lock joint `{joint}`: the model has no moving joint of that name (its joints: {known:?})"
+    )]
+    UnknownJoint {
+        /// Where the model came from.
+        origin: String,
+        /// The name asked for.
+        joint: String,
+        /// The moving joints the model has.
+        known: Vec<String>,
+    },
+    /// A lock position outside the joint's range, or not finite.
+    #[error(
+        "{origin}: cannot lock joint `{joint}` at {value} {unit}: expected a finite position in its range [{lower}, {upper}]"
+    )]
+    BadLockPosition {
+        /// Where the model came from.
+        origin: String,
+        /// The joint's name.
+        joint: String,
+        /// The position asked for.
+        value: f64,
+        /// The joint's range.
+        lower: f64,
+        /// The joint's range.
+        upper: f64,
+        /// "rad" or "m".
+        unit: &'static str,
     },
     /// H(q) is not positive definite (a degenerate model or state).
     #[error("the inertia matrix is not positive definite at q = {q:?} (pivot {pivot} = {value})")]

@@ -134,27 +134,43 @@ pub(crate) fn rotate_symmetric(rot: &Matrix3<f64>, inertia: &Matrix3<f64>) -> Ma
 }
 
 /// The kinematics pass every algorithm starts with: world pose, axis, COM and inertia of
-/// every body.
+/// every body. A revolute body's frame is its parent's frame times the placement and the joint
+/// rotation; a prismatic body's frame is the placement shifted by q along the axis.
 pub(crate) fn forward_kinematics_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
-    let mut rot_prev = Matrix3::identity();
-    let mut pos_prev = Vector3::zeros();
-    for ((c, b), &qi) in model.constants().iter().zip(data.bodies.iter_mut()).zip(q) {
-        let pos = pos_prev + rot_prev * c.placement_pos;
-        let fast = if c.placement_rot_is_identity {
-            post_rotate(&rot_prev, c.axis_kind, qi)
-        } else {
-            None
+    let constants = model.constants();
+    for (i, (c, &qi)) in constants.iter().zip(q).enumerate() {
+        let (rot_parent, pos_parent) = match c.parent {
+            None => (Matrix3::identity(), Vector3::zeros()),
+            Some(p) => {
+                let b = &data.bodies[p];
+                (b.world_from_body_rot, b.world_from_body_pos)
+            }
         };
-        let rot = fast.unwrap_or_else(|| {
-            let joint = joint_rotation(c.axis_kind, &c.axis, qi);
-            rot_prev * (c.placement_rot * joint)
-        });
+        let mut pos = pos_parent + rot_parent * c.placement_pos;
+        let rot = if c.prismatic {
+            let rot = if c.placement_rot_is_identity {
+                rot_parent
+            } else {
+                rot_parent * c.placement_rot
+            };
+            pos += rot * (c.axis * qi);
+            rot
+        } else {
+            let fast = if c.placement_rot_is_identity {
+                post_rotate(&rot_parent, c.axis_kind, qi)
+            } else {
+                None
+            };
+            fast.unwrap_or_else(|| {
+                let joint = joint_rotation(c.axis_kind, &c.axis, qi);
+                rot_parent * (c.placement_rot * joint)
+            })
+        };
+        let b = &mut data.bodies[i];
         b.world_axis = rot * c.axis;
         b.world_com = pos + rot * c.com;
         b.world_inertia_com = rotate_symmetric(&rot, &c.inertia_com);
         b.world_from_body_rot = rot;
         b.world_from_body_pos = pos;
-        rot_prev = rot;
-        pos_prev = pos;
     }
 }

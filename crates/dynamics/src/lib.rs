@@ -1,7 +1,8 @@
 //! `dynamics`: URDF robot models and their rigid-body dynamics.
 //!
-//! A [`Model`] is a fixed-base serial chain of revolute joints built from a URDF (fixed joints
-//! merged into their parent body, as Pinocchio does); a [`Data`] is the memory its algorithms
+//! A [`Model`] is a fixed-base kinematic tree of revolute and prismatic joints built from a
+//! URDF (fixed joints merged into their parent body, as Pinocchio does; named joints can be
+//! locked at given positions with [`Model::locked`]); a [`Data`] is the memory its algorithms
 //! work in, made once so that no call allocates. The algorithms are methods of the model:
 //! forward kinematics, inverse dynamics (RNEA), the joint-space inertia matrix H (CRBA), the
 //! Christoffel C(q, dq) and dH/dq, C(q, x) y by polarisation, forward dynamics of
@@ -39,17 +40,20 @@ mod error;
 mod forward_dynamics;
 mod geometry;
 mod kinematics;
+mod lock;
 mod model;
 mod rigid_body;
 mod rnea;
 pub mod sample;
 mod trig;
 mod urdf_import;
+mod warning;
 
 pub use bounds::{BoundsSearch, ModelBounds};
 pub use data::{BodyKinematics, Data};
 pub use error::ModelError;
 pub use geometry::{Geometry, LinkShape, ShapeRole};
-pub use model::{Joint, JointLimits, LinkFrame, Model, STANDARD_GRAVITY};
+pub use model::{Joint, JointKind, JointLimits, LinkFrame, Model, STANDARD_GRAVITY};
 pub use rigid_body::RigidBodyInertia;
 pub use trig::sin_cos;
+pub use warning::ModelWarning;

@@ -1,5 +1,5 @@
-//! The robot model: a serial chain of revolute joints between rigid bodies, built from a URDF
-//! by [`Model::from_urdf_file`] or by hand with [`Model::new`]. The model is the one source of
+//! The robot model: a fixed-base kinematic tree of revolute and prismatic joints between rigid
+//! bodies, built from a URDF by [`Model::from_urdf_file`] or by hand with [`Model::new`]. The model is the one source of
 //! truth for every constant the algorithms read (placements, axes, inertias, damping, armature,
 //! gravity); the per-call memory lives in [`crate::Data`], which holds no model constant.
 
@@ -9,22 +9,56 @@ use crate::error::ModelError;
 use crate::geometry::LinkShape;
 use crate::kinematics::AxisKind;
 use crate::rigid_body::RigidBodyInertia;
+use crate::warning::ModelWarning;
 
 /// Standard gravity (m/s^2); a URDF model's gravity is `-STANDARD_GRAVITY` along the base's z.
 pub const STANDARD_GRAVITY: f64 = 9.81;
 
-/// The limits of one joint, as the URDF gives them (SI units, radians).
+/// How a joint moves its body: a rotation about its axis or a translation along it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
+pub enum JointKind {
+    /// Rotation by q (rad) about the axis; a URDF `revolute` or `continuous` joint. Its
+    /// velocity is in rad/s and its effort is a torque, N m.
+    Revolute,
+    /// Translation by q (m) along the axis; a URDF `prismatic` joint. Its velocity is in m/s
+    /// and its effort is a force, N.
+    Prismatic,
+}
+
+impl JointKind {
+    /// The SI unit of this joint's position.
+    pub fn position_unit(self) -> &'static str {
+        match self {
+            JointKind::Revolute => "rad",
+            JointKind::Prismatic => "m",
+        }
+    }
+
+    /// The SI unit of this joint's effort.
+    pub fn effort_unit(self) -> &'static str {
+        match self {
+            JointKind::Revolute => "N m",
+            JointKind::Prismatic => "N",
+        }
+    }
+}
+
+/// The limits of one joint, as the URDF gives them (SI units: rad for a revolute joint, m for
+/// a prismatic one, and their rates).
 #[derive(Clone, Debug, PartialEq)]
 pub struct JointLimits {
-    /// Lower end of the range (rad); `-inf` for a continuous joint.
+    /// Lower end of the range (rad or m); `-inf` for a continuous joint.
     pub lower: f64,
-    /// Upper end of the range (rad); `+inf` for a continuous joint.
+    /// Upper end of the range (rad or m); `+inf` for a continuous joint.
     pub upper: f64,
-    /// Rated speed (rad/s); infinite when the URDF gives none.
+    /// Rated speed (rad/s or m/s); infinite when the URDF gives none.
     pub velocity: f64,
-    /// Rated effort (N m); infinite when the URDF gives none.
+    /// Rated effort (N m or N); infinite when the URDF gives none.
     pub effort: f64,
-    /// Rated acceleration (rad/s^2), the ROS 2 `acceleration` attribute; infinite when absent.
+    /// Rated acceleration (rad/s^2 or m/s^2), the ROS 2 `acceleration` attribute; infinite
+    /// when absent.
     pub acceleration: f64,
 }
 
@@ -41,27 +75,42 @@ impl JointLimits {
     }
 }
 
+impl JointLimits {
+    /// Whether the range is a proper interval `lower < upper` of finite numbers (a continuous
+    /// joint's range is not finite; a zero-width range `lower = upper` is degenerate).
+    pub fn has_finite_range(&self) -> bool {
+        self.lower.is_finite() && self.upper.is_finite() && self.lower < self.upper
+    }
+}
+
 /// One moving joint and the rigid body it moves.
 ///
 /// Frames: the body's frame is the URDF child link's frame. At q = 0 it is `parent_from_joint`
 /// in the parent body's frame (the URDF joint origin, composed with any fixed joints merged
-/// between the parent body and this joint); at q it is `parent_from_joint * Rot(axis, q)`.
+/// between the parent body and this joint); at q it is `parent_from_joint * Rot(axis, q)` for a
+/// revolute joint and `parent_from_joint * Trans(axis q)` for a prismatic one.
 #[derive(Clone, Debug)]
 pub struct Joint {
     /// The URDF joint name.
     pub name: String,
     /// The URDF link whose frame is this body's frame.
     pub link: String,
-    /// This joint's frame in its parent body's frame at q = 0 (the parent of the first joint
-    /// is the base).
+    /// Rotation or translation.
+    pub kind: JointKind,
+    /// The body this joint's body hangs from: `None` for the base, `Some(k)` for the body of
+    /// joint k, with k smaller than this joint's index (the joints are in topological order).
+    pub parent: Option<usize>,
+    /// This joint's frame in its parent body's frame at q = 0.
     pub parent_from_joint: Isometry3<f64>,
     /// The joint axis in the joint's (and body's) frame.
     pub axis: Unit<Vector3<f64>>,
     /// The body moved by this joint, with every link fixed to it merged in, in the body frame.
     pub inertia: RigidBodyInertia,
-    /// Viscous friction coefficient (N m s/rad) from the URDF's `<dynamics damping>`.
+    /// Viscous friction coefficient (N m s/rad, or N s/m for a prismatic joint) from the
+    /// URDF's `<dynamics damping>`.
     pub damping: f64,
-    /// Rotor inertia reflected at the joint (kg m^2), added to H's diagonal. Zero from a URDF.
+    /// Rotor inertia reflected at the joint (kg m^2, or kg for a prismatic joint), added to
+    /// H's diagonal. Zero from a URDF.
     pub armature: f64,
     /// Range and ratings.
     pub limits: JointLimits,
@@ -87,6 +136,9 @@ pub(crate) struct JointConstants {
     pub(crate) placement_pos: Vector3<f64>,
     pub(crate) axis: Vector3<f64>,
     pub(crate) axis_kind: AxisKind,
+    pub(crate) prismatic: bool,
+    /// The parent body's index, or `None` for the base.
+    pub(crate) parent: Option<usize>,
     pub(crate) mass: f64,
     pub(crate) com: Vector3<f64>,
     pub(crate) inertia_com: Matrix3<f64>,
@@ -107,6 +159,8 @@ impl JointConstants {
             placement_pos: joint.parent_from_joint.translation.vector,
             axis: joint.axis.into_inner(),
             axis_kind: AxisKind::of(&joint.axis),
+            prismatic: joint.kind == JointKind::Prismatic,
+            parent: joint.parent,
             mass: joint.inertia.mass,
             com: joint.inertia.com,
             inertia_com: joint.inertia.inertia_com,
@@ -116,7 +170,8 @@ impl JointConstants {
     }
 }
 
-/// A serial-chain rigid-body model with a fixed base.
+/// A rigid-body tree with a fixed base: every joint's body hangs from the base or from an
+/// earlier joint's body (a serial chain is the tree whose joint k hangs from joint k - 1).
 ///
 /// Read-only once built, except through the setters, which keep the kernels' constants in step
 /// with the joints.
@@ -130,15 +185,18 @@ pub struct Model {
     shapes: Vec<LinkShape>,
     gravity: Vector3<f64>,
     constants: Vec<JointConstants>,
+    /// For every body, the joints that move it (its ancestors and itself), ascending.
+    supports: Vec<Vec<usize>>,
+    warnings: Vec<ModelWarning>,
 }
 
 impl Model {
     /// A model from its parts. `origin` names where it came from in error messages (a file
-    /// path, or `"<string>"`). The joints form a serial chain in order: joint k's parent body is
-    /// joint k - 1's body (the base for k = 0). Every link names its body by joint index.
+    /// path, or `"<string>"`). The joints are in topological order: a joint's `parent` is the
+    /// base or an earlier joint. Every link names its body by joint index.
     ///
-    /// Checks: at least one joint; every body has a positive finite mass and a finite
-    /// inertia; finite placements and a finite non-zero axis (normalised by `Unit`); damping
+    /// Checks: at least one joint; parents before children; every body has a positive finite
+    /// mass and a finite inertia; finite placements and a finite non-zero axis (normalised by `Unit`); damping
     /// and armature finite and >= 0; links and shapes name existing bodies and links; gravity
     /// finite.
     pub fn new(
@@ -163,7 +221,17 @@ impl Model {
                 expected,
             }
         };
-        for joint in &joints {
+        for (k, joint) in joints.iter().enumerate() {
+            if let Some(parent) = joint.parent
+                && parent >= k
+            {
+                return Err(bad(
+                    joint,
+                    "parent",
+                    parent.to_string(),
+                    "the index of an earlier joint (joints in topological order)",
+                ));
+            }
             let p = &joint.parent_from_joint;
             let finite_pose = p.translation.vector.iter().all(|v| v.is_finite())
                 && p.rotation.coords.iter().all(|v| v.is_finite());
@@ -230,6 +298,23 @@ impl Model {
             });
         }
         let constants = joints.iter().map(JointConstants::of).collect();
+        let mut supports: Vec<Vec<usize>> = Vec::with_capacity(joints.len());
+        for (k, joint) in joints.iter().enumerate() {
+            let mut support = joint.parent.map_or_else(Vec::new, |p| supports[p].clone());
+            support.push(k);
+            supports.push(support);
+        }
+        let warnings = joints
+            .iter()
+            .filter(|j| j.limits.lower.is_finite() && j.limits.lower == j.limits.upper)
+            .map(|j| ModelWarning::EmptyRange {
+                origin: origin.clone(),
+                joint: j.name.clone(),
+                lower: j.limits.lower,
+                upper: j.limits.upper,
+                unit: j.kind.position_unit(),
+            })
+            .collect();
         Ok(Self {
             name: name.into(),
             origin,
@@ -239,6 +324,8 @@ impl Model {
             shapes,
             gravity,
             constants,
+            supports,
+            warnings,
         })
     }
 
@@ -257,7 +344,7 @@ impl Model {
         &self.base_link
     }
 
-    /// The moving joints, base to tip.
+    /// The moving joints, in topological order (every joint after its parent).
     pub fn joints(&self) -> &[Joint] {
         &self.joints
     }
@@ -277,12 +364,32 @@ impl Model {
         self.gravity
     }
 
+    /// What the model accepted but a user should hear about (empty ranges).
+    pub fn warnings(&self) -> &[ModelWarning] {
+        &self.warnings
+    }
+
     /// The number of moving joints.
     pub fn dof(&self) -> usize {
         self.joints.len()
     }
 
-    /// The viscous friction matrix D (diagonal), as its diagonal, N m s/rad.
+    /// Whether every joint hangs from the one before it (a serial chain, the paper's case).
+    pub fn is_chain(&self) -> bool {
+        self.joints
+            .iter()
+            .enumerate()
+            .all(|(k, j)| j.parent == k.checked_sub(1))
+    }
+
+    /// The joints that move body `k`: its ancestors and itself, ascending (a column of the
+    /// body's Jacobian is zero for every other joint).
+    pub fn support(&self, k: usize) -> &[usize] {
+        &self.supports[k]
+    }
+
+    /// The viscous friction matrix D (diagonal), as its diagonal, N m s/rad (N s/m for a
+    /// prismatic joint).
     pub fn damping(&self) -> Vec<f64> {
         self.joints.iter().map(|j| j.damping).collect()
     }

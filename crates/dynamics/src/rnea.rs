@@ -57,7 +57,8 @@ impl Model {
 }
 
 /// RNEA after `forward_kinematics_unchecked(data, q)`, with `ddq = None` meaning zero;
-/// writes `data.tau`.
+/// writes `data.tau`. Over the tree: each body's velocity and acceleration from its parent's
+/// (forward, in index order), each body's wrench passed to its parent (backward).
 pub(crate) fn rnea_unchecked(
     model: &Model,
     data: &mut Data,
@@ -66,52 +67,63 @@ pub(crate) fn rnea_unchecked(
     with_gravity: bool,
 ) {
     let constants = model.constants();
-    let mut w = Vector3::zeros();
-    let mut dw = Vector3::zeros();
     // A fixed base accelerating upward at g is equivalent to gravity acting on every body.
-    let mut a = if with_gravity {
+    let a_base = if with_gravity {
         -model.world_gravity()
     } else {
         Vector3::zeros()
     };
-    let mut o_prev = Vector3::zeros();
-    for (i, (b, d)) in data
-        .bodies
-        .iter()
-        .zip(data.scratch.dynamics.iter_mut())
-        .enumerate()
-    {
-        // Acceleration of this body's origin, a point of the parent body.
-        let lever = b.world_from_body_pos - o_prev;
-        a += dw.cross(&lever) + w.cross(&w.cross(&lever));
-        let wz = b.world_axis * dq[i];
-        dw += w.cross(&wz);
-        if let Some(ddq) = ddq {
-            dw += b.world_axis * ddq[i];
-        }
-        w += wz;
+    let dynamics = &mut data.scratch.dynamics;
+    for (i, (b, c)) in data.bodies.iter().zip(constants).enumerate() {
+        let (w_p, dw_p, a_p, o_p) = match c.parent {
+            None => (Vector3::zeros(), Vector3::zeros(), a_base, Vector3::zeros()),
+            Some(p) => {
+                let d = &dynamics[p];
+                (d.w, d.dw, d.a, data.bodies[p].world_from_body_pos)
+            }
+        };
+        // Acceleration of the parent-body point where this body's origin is.
+        let lever = b.world_from_body_pos - o_p;
+        let mut a = a_p + dw_p.cross(&lever) + w_p.cross(&w_p.cross(&lever));
+        let rate = b.world_axis * dq[i];
+        let acc = ddq.map_or_else(Vector3::zeros, |ddq| b.world_axis * ddq[i]);
+        let (w, dw) = if c.prismatic {
+            // The origin slides along an axis that turns with the parent: Coriolis 2 w x v.
+            a += 2.0 * w_p.cross(&rate) + acc;
+            (w_p, dw_p)
+        } else {
+            (w_p + rate, dw_p + w_p.cross(&rate) + acc)
+        };
         let r = b.world_com - b.world_from_body_pos;
         let a_com = a + dw.cross(&r) + w.cross(&w.cross(&r));
         let iw = &b.world_inertia_com;
-        d.force = a_com * constants[i].mass;
+        let d = &mut dynamics[i];
+        d.w = w;
+        d.dw = dw;
+        d.a = a;
+        d.force = a_com * c.mass;
         d.moment = iw * dw + w.cross(&(iw * w));
-        o_prev = b.world_from_body_pos;
+        // The subtree's wrench about this body's origin, completed by its children below.
+        d.sub_force = d.force;
+        d.sub_moment = d.moment + r.cross(&d.force);
     }
-    // Backward: the wrench each body transmits to its parent, moments about its own origin.
-    let mut f = Vector3::zeros();
-    let mut m = Vector3::zeros();
-    let mut o_child = Vector3::zeros();
+    // Backward: every body's subtree wrench is final once its children (higher indices) have
+    // added theirs; the joint takes its component along the axis.
     for i in (0..data.n).rev() {
         let b = &data.bodies[i];
-        let d = &data.scratch.dynamics[i];
-        let o = b.world_from_body_pos;
-        m = d.moment + (b.world_com - o).cross(&d.force) + m + (o_child - o).cross(&f);
-        f += d.force;
-        let armature = match ddq {
-            Some(ddq) => constants[i].armature * ddq[i],
-            None => 0.0,
-        };
-        data.tau[i] = b.world_axis.dot(&m) + armature;
-        o_child = o;
+        let c = &constants[i];
+        let (f, m) = (dynamics[i].sub_force, dynamics[i].sub_moment);
+        let armature = ddq.map_or(0.0, |ddq| c.armature * ddq[i]);
+        data.tau[i] = if c.prismatic {
+            b.world_axis.dot(&f)
+        } else {
+            b.world_axis.dot(&m)
+        } + armature;
+        if let Some(p) = c.parent {
+            let lever = b.world_from_body_pos - data.bodies[p].world_from_body_pos;
+            let d = &mut dynamics[p];
+            d.sub_force += f;
+            d.sub_moment += m + lever.cross(&f);
+        }
     }
 }

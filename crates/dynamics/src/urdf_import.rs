@@ -1,12 +1,17 @@
 //! Building a [`Model`] from a URDF.
 //!
-//! Supported: a tree of links joined by revolute, continuous and fixed joints whose moving
-//! joints form one serial chain. Fixed joints are merged into their parent body, as Pinocchio
-//! does: the body moved by a joint is its child link plus every link fixed to it, with the
-//! composite mass, centre of mass and inertia (parallel-axis theorem). A continuous joint is a
-//! revolute joint without range limits. The root link is fixed to the world at the identity.
+//! Supported: a tree of links joined by revolute, continuous, prismatic and fixed joints (a
+//! serial chain, or a tree that branches: two arms, a hand, legs on a fixed torso). Fixed
+//! joints are merged into their parent body, as Pinocchio does: the body moved by a joint is its
+//! child link plus every link fixed to it, with the composite mass, centre of mass and inertia
+//! (parallel-axis theorem). A continuous joint is a revolute joint without range limits. The
+//! moving joints are numbered depth first from the root, children in file order, as Pinocchio
+//! numbers them. The root link is fixed to the world at the identity: floating and planar
+//! joints (a mobile or legged base) are out of scope and refused.
 //! Modelling assumptions: URDF `<dynamics friction>` (Coulomb) is not modelled; `damping` is
-//! the viscous coefficient of D; gravity is 9.81 m/s^2 along the root's -z.
+//! the viscous coefficient of D; `<mimic>` is ignored (a mimic joint is an independent joint);
+//! gravity is 9.81 m/s^2 along the root's -z. A joint whose range is empty (`lower = upper`)
+//! loads with a warning ([`crate::ModelWarning`]); its range then counts as unknown.
 
 use std::collections::HashMap;
 use std::path::Path;
@@ -16,7 +21,7 @@ use urdf_rs::JointType;
 
 use crate::error::ModelError;
 use crate::geometry::{Geometry, LinkShape, ShapeRole};
-use crate::model::{Joint, JointLimits, LinkFrame, Model, STANDARD_GRAVITY};
+use crate::model::{Joint, JointKind, JointLimits, LinkFrame, Model, STANDARD_GRAVITY};
 use crate::rigid_body::RigidBodyInertia;
 
 impl Model {
@@ -142,7 +147,10 @@ fn from_robot(robot: &urdf_rs::Robot, origin: &str) -> Result<Model, ModelError>
     let mut children: Vec<Vec<usize>> = vec![Vec::new(); robot.links.len()];
     for (ji, joint) in robot.joints.iter().enumerate() {
         match joint.joint_type {
-            JointType::Revolute | JointType::Continuous | JointType::Fixed => {}
+            JointType::Revolute
+            | JointType::Continuous
+            | JointType::Prismatic
+            | JointType::Fixed => {}
             ref other => {
                 return Err(ModelError::UnsupportedJoint {
                     origin: org(),
@@ -193,39 +201,38 @@ fn from_robot(robot: &urdf_rs::Robot, origin: &str) -> Result<Model, ModelError>
     }
     let root = roots[0];
 
-    // Walk the tree from the root; every link gets its body and pose in that body.
+    // Walk the tree depth first from the root, children in file order; every link gets its
+    // body and its pose in that body, every moving joint its index when it is reached (so a
+    // joint's parent body always has a smaller index). An explicit stack, not recursion, so
+    // that a long chain cannot overflow the call stack.
     // body: None = base, Some(k) = moved by the k-th moving joint.
     let mut link_body: Vec<Option<Option<usize>>> = vec![None; robot.links.len()];
     let mut body_from_link: Vec<Isometry3<f64>> = vec![Isometry3::identity(); robot.links.len()];
     let mut joints: Vec<Joint> = Vec::new();
-    // Moving joints carried by each body (index: None -> 0, Some(k) -> k + 1).
-    let mut moving_children: Vec<Vec<String>> = vec![Vec::new()];
-    let mut stack = vec![root];
     link_body[root] = Some(None);
-    while let Some(link) = stack.pop() {
-        let body = link_body[link].flatten();
-        for &ji in &children[link] {
-            let joint = &robot.joints[ji];
-            let child = link_index[joint.child.link.as_str()];
-            let parent_from_joint = body_from_link[link] * pose_to_isometry(&joint.origin);
-            if joint.joint_type == JointType::Fixed {
-                link_body[child] = Some(body);
-                body_from_link[child] = parent_from_joint;
-            } else {
-                let k = joints.len();
-                moving_children[body.map_or(0, |b| b + 1)].push(joint.name.clone());
-                moving_children.push(Vec::new());
-                joints.push(build_joint(
-                    joint,
-                    &robot.links[child].name,
-                    parent_from_joint,
-                    origin,
-                )?);
-                link_body[child] = Some(Some(k));
-                body_from_link[child] = Isometry3::identity();
-            }
-            stack.push(child);
+    let mut stack: Vec<usize> = children[root].iter().rev().copied().collect();
+    while let Some(ji) = stack.pop() {
+        let joint = &robot.joints[ji];
+        let parent = link_index[joint.parent.link.as_str()];
+        let child = link_index[joint.child.link.as_str()];
+        let body = link_body[parent].flatten();
+        let parent_from_joint = body_from_link[parent] * pose_to_isometry(&joint.origin);
+        if joint.joint_type == JointType::Fixed {
+            link_body[child] = Some(body);
+            body_from_link[child] = parent_from_joint;
+        } else {
+            let k = joints.len();
+            joints.push(build_joint(
+                joint,
+                &robot.links[child].name,
+                body,
+                parent_from_joint,
+                origin,
+            )?);
+            link_body[child] = Some(Some(k));
+            body_from_link[child] = Isometry3::identity();
         }
+        stack.extend(children[child].iter().rev());
     }
     let unreachable: Vec<String> = (0..robot.links.len())
         .filter(|&l| link_body[l].is_none())
@@ -237,25 +244,9 @@ fn from_robot(robot: &urdf_rs::Robot, origin: &str) -> Result<Model, ModelError>
             links: unreachable,
         });
     }
-    for (b, moving) in moving_children.iter().enumerate() {
-        if moving.len() > 1 {
-            let link = if b == 0 {
-                robot.links[root].name.clone()
-            } else {
-                joints[b - 1].link.clone()
-            };
-            return Err(ModelError::BranchingTree {
-                origin: org(),
-                link,
-                joints: moving.clone(),
-            });
-        }
-    }
     if joints.is_empty() {
         return Err(ModelError::NoJoints { origin: org() });
     }
-    // Serial chain: joint k's parent body is joint k - 1's body (the walk found them in order,
-    // since each body carries at most one moving joint).
 
     // Merge the inertia of every link into its body.
     let mut links = Vec::with_capacity(robot.links.len());
@@ -329,6 +320,7 @@ fn bad_joint(
 fn build_joint(
     joint: &urdf_rs::Joint,
     link: &str,
+    parent: Option<usize>,
     parent_from_joint: Isometry3<f64>,
     origin: &str,
 ) -> Result<Joint, ModelError> {
@@ -382,6 +374,12 @@ fn build_joint(
     Ok(Joint {
         name: joint.name.clone(),
         link: link.to_string(),
+        kind: if joint.joint_type == JointType::Prismatic {
+            JointKind::Prismatic
+        } else {
+            JointKind::Revolute
+        },
+        parent,
         parent_from_joint,
         axis: Unit::new_normalize(axis),
         inertia: RigidBodyInertia::zero(),

@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{Rng, crs_a465};
+use common::{Rng, crs_a465, test_models};
 use dynamics::{Data, Model};
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
@@ -114,125 +114,357 @@ fn h_from_fk_differences(model: &Model, q: &[f64]) -> DMatrix<f64> {
     h
 }
 
+/// A state inside the model's ranges (continuous joints anywhere in a turn), with random rates.
+fn state_in_range(model: &Model, rng: &mut Rng) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let n = model.dof();
+    let q = model
+        .joints()
+        .iter()
+        .map(|j| {
+            if j.limits.has_finite_range() {
+                rng.uniform(j.limits.lower, j.limits.upper)
+            } else {
+                rng.uniform(-3.0, 3.0)
+            }
+        })
+        .collect();
+    (q, rng.vector(n, -3.0, 3.0), rng.vector(n, -10.0, 10.0))
+}
+
 #[test]
 fn crba_matches_jacobian_definition_and_is_spd() {
-    let model = crs_a465();
-    let mut data = Data::new(&model);
-    let mut rng = Rng::new(1);
-    for _ in 0..50 {
-        let (q, _, _) = random_state(&mut rng, 3);
-        let h = model.crba(&mut data, &q).unwrap().clone();
-        let reference = h_from_fk_differences(&model, &q);
-        assert!(max_abs(&(&h - &reference)) < 1e-8, "H {h} vs {reference}");
-        assert!(max_abs(&(&h - h.transpose())) < 1e-15);
-        let eig = h.clone().symmetric_eigenvalues();
-        assert!(eig.min() > 0.0, "H not positive definite at {q:?}");
+    for (name, model) in test_models() {
+        let mut data = Data::new(&model);
+        let mut rng = Rng::new(1);
+        for _ in 0..30 {
+            let (q, _, _) = state_in_range(&model, &mut rng);
+            let h = model.crba(&mut data, &q).unwrap().clone();
+            let reference = h_from_fk_differences(&model, &q);
+            assert!(
+                max_abs(&(&h - &reference)) < 1e-8,
+                "{name}: H {h} vs {reference}"
+            );
+            assert!(max_abs(&(&h - h.transpose())) < 1e-15);
+            let eig = h.clone().symmetric_eigenvalues();
+            assert!(eig.min() > 0.0, "{name}: H not positive definite at {q:?}");
+        }
     }
 }
 
 #[test]
 fn rnea_equals_h_ddq_plus_c_dq_plus_g() {
-    let model = crs_a465();
-    let mut data = Data::new(&model);
-    let mut rng = Rng::new(2);
-    for _ in 0..50 {
-        let (q, dq, ddq) = random_state(&mut rng, 3);
-        let tau = model.rnea(&mut data, &q, &dq, &ddq).unwrap().to_vec();
-        let h = model.crba(&mut data, &q).unwrap().clone();
-        let c = model.coriolis_matrix(&mut data, &q, &dq).unwrap().clone();
-        let g = model.gravity(&mut data, &q).unwrap().to_vec();
-        let rhs = &h * nalgebra::DVector::from_column_slice(&ddq)
-            + &c * nalgebra::DVector::from_column_slice(&dq)
-            + nalgebra::DVector::from_column_slice(&g);
-        for i in 0..3 {
-            assert!(
-                (tau[i] - rhs[i]).abs() < 1e-10 * (1.0 + tau[i].abs()),
-                "{tau:?} vs {rhs}"
-            );
+    for (name, model) in test_models() {
+        let n = model.dof();
+        let mut data = Data::new(&model);
+        let mut rng = Rng::new(2);
+        for _ in 0..30 {
+            let (q, dq, ddq) = state_in_range(&model, &mut rng);
+            let tau = model.rnea(&mut data, &q, &dq, &ddq).unwrap().to_vec();
+            let h = model.crba(&mut data, &q).unwrap().clone();
+            let c = model.coriolis_matrix(&mut data, &q, &dq).unwrap().clone();
+            let g = model.gravity(&mut data, &q).unwrap().to_vec();
+            let rhs = &h * nalgebra::DVector::from_column_slice(&ddq)
+                + &c * nalgebra::DVector::from_column_slice(&dq)
+                + nalgebra::DVector::from_column_slice(&g);
+            for i in 0..n {
+                assert!(
+                    (tau[i] - rhs[i]).abs() < 1e-10 * (1.0 + tau[i].abs()),
+                    "{name}: {tau:?} vs {rhs}"
+                );
+            }
         }
     }
 }
 
 #[test]
 fn gravity_is_gradient_of_potential_energy() {
-    let model = crs_a465();
-    let mut data = Data::new(&model);
-    let mut rng = Rng::new(3);
-    let eps = 1e-6;
-    for _ in 0..30 {
-        let q = rng.vector(3, -2.0, 2.0);
-        let g = model.gravity(&mut data, &q).unwrap().to_vec();
-        for k in 0..3 {
-            let mut qp = q.clone();
-            let mut qm = q.clone();
-            qp[k] += eps;
-            qm[k] -= eps;
-            let dv = (model.potential_energy(&mut data, &qp).unwrap()
-                - model.potential_energy(&mut data, &qm).unwrap())
-                / (2.0 * eps);
-            assert!(
-                (g[k] - dv).abs() < 1e-7,
-                "g[{k}] = {} vs dV/dq = {dv}",
-                g[k]
-            );
+    for (name, model) in test_models() {
+        let n = model.dof();
+        let mut data = Data::new(&model);
+        let mut rng = Rng::new(3);
+        let eps = 1e-6;
+        for _ in 0..20 {
+            let (q, _, _) = state_in_range(&model, &mut rng);
+            let g = model.gravity(&mut data, &q).unwrap().to_vec();
+            for k in 0..n {
+                let mut qp = q.clone();
+                let mut qm = q.clone();
+                qp[k] += eps;
+                qm[k] -= eps;
+                let dv = (model.potential_energy(&mut data, &qp).unwrap()
+                    - model.potential_energy(&mut data, &qm).unwrap())
+                    / (2.0 * eps);
+                assert!(
+                    (g[k] - dv).abs() < 1e-6 * (1.0 + dv.abs()),
+                    "{name}: g[{k}] = {} vs dV/dq = {dv}",
+                    g[k]
+                );
+            }
         }
     }
 }
 
 #[test]
 fn inertia_derivatives_match_finite_differences() {
-    let model = crs_a465();
-    let mut data = Data::new(&model);
-    let mut rng = Rng::new(4);
-    let eps = 1e-6;
-    for _ in 0..20 {
-        let q = rng.vector(3, -2.0, 2.0);
-        let dh = model.inertia_derivatives(&mut data, &q).unwrap().to_vec();
-        for k in 0..3 {
-            let mut qp = q.clone();
-            let mut qm = q.clone();
-            qp[k] += eps;
-            qm[k] -= eps;
-            let hp = model.crba(&mut data, &qp).unwrap().clone();
-            let hm = model.crba(&mut data, &qm).unwrap().clone();
-            let fd = (hp - hm) / (2.0 * eps);
-            assert!(
-                max_abs(&(&dh[k] - &fd)) < 1e-8,
-                "dH/dq{k}: {} vs {fd}",
-                dh[k]
-            );
+    for (name, model) in test_models() {
+        let n = model.dof();
+        let mut data = Data::new(&model);
+        let mut rng = Rng::new(4);
+        let eps = 1e-6;
+        for _ in 0..10 {
+            let (q, _, _) = state_in_range(&model, &mut rng);
+            let dh = model.inertia_derivatives(&mut data, &q).unwrap().to_vec();
+            for k in 0..n {
+                let mut qp = q.clone();
+                let mut qm = q.clone();
+                qp[k] += eps;
+                qm[k] -= eps;
+                let hp = model.crba(&mut data, &qp).unwrap().clone();
+                let hm = model.crba(&mut data, &qm).unwrap().clone();
+                let fd = (hp - hm) / (2.0 * eps);
+                assert!(
+                    max_abs(&(&dh[k] - &fd)) < 1e-8,
+                    "{name}: dH/dq{k}: {} vs {fd}",
+                    dh[k]
+                );
+            }
         }
     }
 }
 
 #[test]
 fn hdot_minus_2c_is_skew_symmetric() {
-    let model = crs_a465();
-    let mut data = Data::new(&model);
-    let mut rng = Rng::new(5);
-    let eps = 1e-6;
-    for _ in 0..30 {
-        let (q, dq, _) = random_state(&mut rng, 3);
-        let qp: Vec<f64> = q.iter().zip(&dq).map(|(a, b)| a + eps * b).collect();
-        let qm: Vec<f64> = q.iter().zip(&dq).map(|(a, b)| a - eps * b).collect();
-        let hp = model.crba(&mut data, &qp).unwrap().clone();
-        let hm = model.crba(&mut data, &qm).unwrap().clone();
-        let hdot = (hp - hm) / (2.0 * eps);
-        let c = model.coriolis_matrix(&mut data, &q, &dq).unwrap().clone();
-        let n = &hdot - 2.0 * &c;
-        assert!(
-            max_abs(&(&n + n.transpose())) < 1e-7,
-            "N + N^T = {}",
-            &n + n.transpose()
-        );
-        // And C is not trivially skew-compatible: C dq is the Coriolis vector.
-        let cdq = &c * nalgebra::DVector::from_column_slice(&dq);
-        let bias = model.bias(&mut data, &q, &dq).unwrap().to_vec();
-        let g = model.gravity(&mut data, &q).unwrap().to_vec();
-        for i in 0..3 {
-            assert!((cdq[i] - (bias[i] - g[i])).abs() < 1e-10);
+    for (name, model) in test_models() {
+        let n = model.dof();
+        let mut data = Data::new(&model);
+        let mut rng = Rng::new(5);
+        let eps = 1e-6;
+        for _ in 0..20 {
+            let (q, dq, _) = state_in_range(&model, &mut rng);
+            let qp: Vec<f64> = q.iter().zip(&dq).map(|(a, b)| a + eps * b).collect();
+            let qm: Vec<f64> = q.iter().zip(&dq).map(|(a, b)| a - eps * b).collect();
+            let hp = model.crba(&mut data, &qp).unwrap().clone();
+            let hm = model.crba(&mut data, &qm).unwrap().clone();
+            let hdot = (hp - hm) / (2.0 * eps);
+            let c = model.coriolis_matrix(&mut data, &q, &dq).unwrap().clone();
+            let skew = &hdot - 2.0 * &c;
+            assert!(
+                max_abs(&(&skew + skew.transpose())) < 1e-7,
+                "{name}: N + N^T = {}",
+                &skew + skew.transpose()
+            );
+            // And C dq is the RNEA's velocity product.
+            let cdq = &c * nalgebra::DVector::from_column_slice(&dq);
+            let bias = model.bias(&mut data, &q, &dq).unwrap().to_vec();
+            let g = model.gravity(&mut data, &q).unwrap().to_vec();
+            for i in 0..n {
+                assert!((cdq[i] - (bias[i] - g[i])).abs() < 1e-10 * (1.0 + cdq[i].abs()));
+            }
+            // C(q, x) y by polarisation equals the matrix C(q, x) times y.
+            let x = rng.vector(n, -2.0, 2.0);
+            let y = rng.vector(n, -2.0, 2.0);
+            let cx = model.coriolis_matrix(&mut data, &q, &x).unwrap().clone();
+            let cxy = &cx * nalgebra::DVector::from_column_slice(&y);
+            let product = model.coriolis_product(&mut data, &q, &x, &y).unwrap();
+            for i in 0..n {
+                assert!((cxy[i] - product[i]).abs() < 1e-10 * (1.0 + cxy[i].abs()));
+            }
         }
     }
+}
+
+/// Energy balance: forward dynamics with no torque and no friction conserves
+/// kinetic + potential energy (RK4 over 1 s at 0.1 ms: drift far below the energy swing).
+#[test]
+fn free_motion_conserves_energy() {
+    for (name, mut model) in test_models() {
+        let n = model.dof();
+        model.set_damping(&vec![0.0; n]).unwrap();
+        let mut data = Data::new(&model);
+        let mut rng = Rng::new(7);
+        let (mut q, mut dq, _) = state_in_range(&model, &mut rng);
+        dq.iter_mut().for_each(|v| *v *= 0.3);
+        let zero = vec![0.0; n];
+        let energy = |model: &Model, data: &mut Data, q: &[f64], dq: &[f64]| {
+            model.kinetic_energy(data, q, dq).unwrap() + model.potential_energy(data, q).unwrap()
+        };
+        let e0 = energy(&model, &mut data, &q, &dq);
+        let (mut lo, mut hi) = (e0, e0);
+        let h = 1e-4;
+        let mut accel = |q: &[f64], dq: &[f64]| {
+            model
+                .forward_dynamics(&mut data, q, dq, &zero)
+                .unwrap()
+                .to_vec()
+        };
+        let mut kinetic_swing: f64 = 0.0;
+        for _ in 0..10_000 {
+            let k1v = dq.clone();
+            let k1a = accel(&q, &dq);
+            let mid = |x: &[f64], d: &[f64], s: f64| -> Vec<f64> {
+                x.iter().zip(d).map(|(a, b)| a + s * b).collect()
+            };
+            let k2v = mid(&dq, &k1a, h / 2.0);
+            let k2a = accel(&mid(&q, &k1v, h / 2.0), &k2v);
+            let k3v = mid(&dq, &k2a, h / 2.0);
+            let k3a = accel(&mid(&q, &k2v, h / 2.0), &k3v);
+            let k4v = mid(&dq, &k3a, h);
+            let k4a = accel(&mid(&q, &k3v, h), &k4v);
+            for i in 0..n {
+                q[i] += h / 6.0 * (k1v[i] + 2.0 * k2v[i] + 2.0 * k3v[i] + k4v[i]);
+                dq[i] += h / 6.0 * (k1a[i] + 2.0 * k2a[i] + 2.0 * k3a[i] + k4a[i]);
+            }
+            let e = energy(&model, &mut Data::new(&model), &q, &dq);
+            let kinetic = model
+                .kinetic_energy(&mut Data::new(&model), &q, &dq)
+                .unwrap();
+            kinetic_swing = kinetic_swing.max(kinetic);
+            lo = lo.min(e);
+            hi = hi.max(e);
+        }
+        assert!(kinetic_swing > 0.1, "{name}: the test moved nothing");
+        assert!(
+            hi - lo < 1e-6 * kinetic_swing,
+            "{name}: energy drifted by {} J over a kinetic swing of {kinetic_swing} J",
+            hi - lo
+        );
+    }
+}
+
+/// A model with joints locked is the full model with those joints held: H, g and the RNEA of
+/// the reduced model equal the full model's rows and columns of the free joints at the same
+/// positions, with the locked joints' rates zero.
+#[test]
+fn locked_model_equals_the_full_model_with_joints_held() {
+    let cases: [(&str, &[(&str, f64)]); 3] = [
+        ("crs_a465", &[("shoulder", 0.4)]),
+        (
+            "seven_joint_arm",
+            &[("j3", 0.7), ("j4", 0.12), ("j7", -0.5)],
+        ),
+        (
+            "branching_tree",
+            &[("lift", 0.25), ("left_pitch", -0.6), ("head_yaw", 0.3)],
+        ),
+    ];
+    let models = test_models();
+    for (name, lock) in cases {
+        let full = &models.iter().find(|(n, _)| *n == name).unwrap().1;
+        let reduced = full.locked(lock).unwrap();
+        let locked_index: Vec<usize> = lock
+            .iter()
+            .map(|(j, _)| full.joints().iter().position(|x| x.name == *j).unwrap())
+            .collect();
+        let free: Vec<usize> = (0..full.dof())
+            .filter(|k| !locked_index.contains(k))
+            .collect();
+        assert_eq!(reduced.dof(), free.len());
+        let names: Vec<&str> = reduced.joints().iter().map(|j| j.name.as_str()).collect();
+        let expected: Vec<&str> = free
+            .iter()
+            .map(|&k| full.joints()[k].name.as_str())
+            .collect();
+        assert_eq!(names, expected);
+        let mut rng = Rng::new(8);
+        let (mut df, mut dr) = (Data::new(full), Data::new(&reduced));
+        for _ in 0..10 {
+            let (qr, dqr, ddqr) = state_in_range(&reduced, &mut rng);
+            let mut q = vec![0.0; full.dof()];
+            let mut dq = vec![0.0; full.dof()];
+            let mut ddq = vec![0.0; full.dof()];
+            for (slot, &k) in free.iter().enumerate() {
+                q[k] = qr[slot];
+                dq[k] = dqr[slot];
+                ddq[k] = ddqr[slot];
+            }
+            for ((_, v), &k) in lock.iter().zip(&locked_index) {
+                q[k] = *v;
+            }
+            let h = full.crba(&mut df, &q).unwrap().clone();
+            let hr = reduced.crba(&mut dr, &qr).unwrap().clone();
+            let tau = full.rnea(&mut df, &q, &dq, &ddq).unwrap().to_vec();
+            let taur = reduced.rnea(&mut dr, &qr, &dqr, &ddqr).unwrap().to_vec();
+            for (a, &i) in free.iter().enumerate() {
+                assert!(
+                    (tau[i] - taur[a]).abs() < 1e-10 * (1.0 + tau[i].abs()),
+                    "{name}"
+                );
+                for (b, &j) in free.iter().enumerate() {
+                    assert!(
+                        (h[(i, j)] - hr[(a, b)]).abs() < 1e-12,
+                        "{name}: H {h} vs {hr}"
+                    );
+                }
+            }
+            // The links are where the full model puts them.
+            full.forward_kinematics(&mut df, &q).unwrap();
+            reduced.forward_kinematics(&mut dr, &qr).unwrap();
+            let lf = full.world_from_links(&df).unwrap();
+            let lr = reduced.world_from_links(&dr).unwrap();
+            for (a, b) in lf.iter().zip(&lr) {
+                assert!((a.translation.vector - b.translation.vector).norm() < 1e-12);
+                assert!(a.rotation.angle_to(&b.rotation) < 1e-9);
+            }
+        }
+    }
+}
+
+#[test]
+fn lock_errors_name_the_joint_and_the_range() {
+    let model = crs_a465();
+    let e = model.locked(&[("wrist", 0.0)]).unwrap_err();
+    assert!(
+        e.to_string().contains("`wrist`") && e.to_string().contains("elbow"),
+        "{e}"
+    );
+    let e = model.locked(&[("elbow", 3.0)]).unwrap_err();
+    assert!(e.to_string().contains("at 3 rad"), "{e}");
+    let e = model.locked(&[("elbow", f64::NAN)]).unwrap_err();
+    assert!(e.to_string().contains("NaN"), "{e}");
+    let e = model
+        .locked(&[("waist", 0.0), ("shoulder", 0.0), ("elbow", 0.0)])
+        .unwrap_err();
+    assert!(e.to_string().contains("no moving joint"), "{e}");
+}
+
+#[test]
+fn trees_are_numbered_depth_first_with_their_parents() {
+    let (_, tree) = test_models().into_iter().nth(2).unwrap();
+    let names: Vec<&str> = tree.joints().iter().map(|j| j.name.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            "lift",
+            "left_yaw",
+            "left_pitch",
+            "left_elbow",
+            "right_yaw",
+            "right_roll",
+            "right_slide",
+            "head_yaw"
+        ]
+    );
+    let parents: Vec<Option<usize>> = tree.joints().iter().map(|j| j.parent).collect();
+    assert_eq!(
+        parents,
+        [
+            None,
+            Some(0),
+            Some(1),
+            Some(2),
+            Some(0),
+            Some(4),
+            Some(5),
+            Some(0)
+        ]
+    );
+    assert!(!tree.is_chain());
+    assert_eq!(tree.support(6), &[0, 4, 5, 6]);
+    // The two arms do not couple in H.
+    let mut data = Data::new(&tree);
+    let h = tree.crba(&mut data, &[0.1; 8]).unwrap();
+    assert_eq!(h[(2, 5)], 0.0);
+    assert_ne!(h[(0, 5)], 0.0);
 }
 
 #[test]

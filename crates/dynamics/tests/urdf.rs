@@ -59,6 +59,124 @@ fn bounds_match_the_spec_figures() {
     );
     assert!(rel(b.k_g, 21.5) < 0.01, "k_g = {}", b.k_g);
     assert!(b.k_c > 0.0 && b.k_c.is_finite());
+    // The 3-joint arm is searched on the full 25 x 25 grid (the waist is skipped: its axis is
+    // vertical) plus the refinement.
+    assert_eq!(b.skipped, ["waist"]);
+    assert!(b.held.is_empty());
+    assert!(
+        b.states > 625 && b.states < 625 + 4 * 2 * 30 * 4 + 1,
+        "{}",
+        b.states
+    );
+}
+
+/// max over unit x of ||C(q, x)|| by brute force over a dense Fibonacci sphere of directions.
+fn coriolis_norm_dense(model: &Model, data: &mut dynamics::Data, q: &[f64]) -> f64 {
+    let count = 20_000;
+    let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
+    let mut best: f64 = 0.0;
+    for i in 0..count {
+        let z = 1.0 - 2.0 * (i as f64 + 0.5) / count as f64;
+        let r = (1.0 - z * z).sqrt();
+        let x = [
+            r * (golden * i as f64).cos(),
+            r * (golden * i as f64).sin(),
+            z,
+        ];
+        let c = model.coriolis_matrix(data, q, &x).unwrap();
+        best = best.max(c.clone().singular_values().max());
+    }
+    best
+}
+
+/// k_c's inner maximum (over the direction x) against brute force on the 3-joint arm: never
+/// above the dense maximum, and within the dense sampling's resolution of it.
+#[test]
+fn coriolis_norm_is_the_maximum_over_directions() {
+    let model = crs_a465();
+    let mut data = dynamics::Data::new(&model);
+    for q in [
+        [0.0, 0.3, -0.5],
+        [0.4, -1.2, 1.5],
+        [1.0, 0.7, 0.1],
+        [0.0, 1.9, -1.9],
+    ] {
+        let fast = model.coriolis_norm(&mut data, &q).unwrap();
+        let dense = coriolis_norm_dense(&model, &mut data, &q);
+        assert!(
+            fast >= dense * (1.0 - 1e-9),
+            "q = {q:?}: {fast} < dense {dense}"
+        );
+        assert!(
+            fast <= dense * (1.0 + 1e-3),
+            "q = {q:?}: {fast} > dense {dense}"
+        );
+    }
+}
+
+fn min_max_eig_and_gravity(model: &Model, q: &[f64]) -> (f64, f64, f64) {
+    let mut data = dynamics::Data::new(model);
+    let e = model
+        .crba(&mut data, q)
+        .unwrap()
+        .clone()
+        .symmetric_eigenvalues();
+    let g = model.gravity(&mut data, q).unwrap();
+    (
+        e.min(),
+        e.max(),
+        g.iter().map(|v| v * v).sum::<f64>().sqrt(),
+    )
+}
+
+/// On a 7-joint arm and a branching tree the search stays within its budget, and no random
+/// state inside the ranges beats its estimates by more than a few per cent (they are estimates
+/// from inside; a random state that beat them by much would mean the search missed a region).
+#[test]
+fn bounds_of_large_models_stay_in_budget_and_are_not_beaten() {
+    for (name, model) in common::test_models().into_iter().skip(1) {
+        let search = BoundsSearch::default();
+        let b = model.bounds(&search).unwrap();
+        let refine_cap = 4 * search.refine_starts * search.refine_sweeps * 2 * model.dof();
+        assert!(
+            b.states <= search.samples + refine_cap,
+            "{name}: {} states",
+            b.states
+        );
+        assert!(
+            0.0 < b.lambda_h && b.lambda_h < b.lambda_big_h,
+            "{name}: {b:?}"
+        );
+        let mut rng = common::Rng::new(11);
+        let mut data = dynamics::Data::new(&model);
+        for _ in 0..300 {
+            let q: Vec<f64> = model
+                .joints()
+                .iter()
+                .map(|j| {
+                    if j.limits.has_finite_range() {
+                        rng.uniform(j.limits.lower, j.limits.upper)
+                    } else {
+                        rng.uniform(-std::f64::consts::PI, std::f64::consts::PI)
+                    }
+                })
+                .collect();
+            let (lo, hi, g) = min_max_eig_and_gravity(&model, &q);
+            let kc = model.coriolis_norm(&mut data, &q).unwrap();
+            assert!(
+                lo >= b.lambda_h * 0.97,
+                "{name}: lambda_min {lo} < {}",
+                b.lambda_h
+            );
+            assert!(
+                hi <= b.lambda_big_h * 1.03,
+                "{name}: lambda_max {hi} > {}",
+                b.lambda_big_h
+            );
+            assert!(g <= b.k_g * 1.03, "{name}: |g| {g} > {}", b.k_g);
+            assert!(kc <= b.k_c * 1.03, "{name}: C norm {kc} > {}", b.k_c);
+        }
+    }
 }
 
 const GOOD_LINK: &str = r#"<inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>"#;
@@ -85,39 +203,23 @@ fn load(body: &str) -> Result<Model, ModelError> {
 #[test]
 fn bad_urdfs_give_named_errors() {
     let base = r#"<link name="base"/>"#;
-    // Unsupported joint type.
-    let prismatic = format!(
-        r#"{base}{}<joint name="slider" type="prismatic"><parent link="base"/><child link="a"/><limit lower="0" upper="1" velocity="1" effort="1"/></joint>"#,
-        link("a")
-    );
-    let e = load(&prismatic).unwrap_err();
-    assert!(
-        matches!(&e, ModelError::UnsupportedJoint { joint, joint_type, .. } if joint == "slider" && joint_type == "prismatic"),
-        "{e}"
-    );
+    // Floating and planar joints: a moving base is out of scope, and the error says so.
     for t in ["floating", "planar"] {
         let text = format!(
             r#"{base}{}<joint name="j" type="{t}"><parent link="base"/><child link="a"/></joint>"#,
             link("a")
         );
-        assert!(matches!(
-            load(&text).unwrap_err(),
-            ModelError::UnsupportedJoint { .. }
-        ));
+        let e = load(&text).unwrap_err();
+        assert!(
+            matches!(&e, ModelError::UnsupportedJoint { joint, joint_type, .. } if joint == "j" && joint_type == t),
+            "{e}"
+        );
+        assert!(
+            e.to_string()
+                .contains("floating and planar bases are out of scope"),
+            "{e}"
+        );
     }
-    // Branching tree of moving joints.
-    let branching = format!(
-        "{base}{}{}{}{}",
-        link("a"),
-        link("b"),
-        revolute("ja", "base", "a"),
-        revolute("jb", "base", "b")
-    );
-    let e = load(&branching).unwrap_err();
-    assert!(
-        matches!(&e, ModelError::BranchingTree { link, joints, .. } if link == "base" && joints.len() == 2),
-        "{e}"
-    );
     // Moving link without an inertial.
     let massless = format!(r#"{base}<link name="a"/>{}"#, revolute("ja", "base", "a"));
     let e = load(&massless).unwrap_err();
@@ -171,6 +273,18 @@ fn bad_urdfs_give_named_errors() {
         load(&inverted).unwrap_err(),
         ModelError::BadJointValue { .. }
     ));
+    // An empty range loads, with a warning that names the joint.
+    let empty = format!(
+        r#"{base}{}<joint name="ja" type="revolute"><parent link="base"/><child link="a"/><axis xyz="0 0 1"/><limit lower="0" upper="0" velocity="1" effort="1"/></joint>"#,
+        link("a")
+    );
+    let model = load(&empty).unwrap();
+    assert_eq!(model.warnings().len(), 1);
+    let w = model.warnings()[0].to_string();
+    assert!(
+        w.contains("`ja`") && w.contains("empty range [0, 0] rad"),
+        "{w}"
+    );
     // Not XML; missing file.
     assert!(matches!(
         Model::from_urdf_str("<robot").unwrap_err(),

@@ -5,17 +5,20 @@
 //! merged inertia (the URDF's mass, centre of mass and full inertia tensor of the child link
 //! plus every link fixed to it, never recomputed from shapes); the base is a fixed body;
 //! colliders from the URDF's `<collision>` primitives, with zero density and empty collision and
-//! solver groups, so that they never touch anything; revolute multibody joints at the URDF's
-//! origins and axes, without limits or motors (like the analytic plant); viscous friction
+//! solver groups, so that they never touch anything; revolute and prismatic multibody joints at
+//! the URDF's origins and axes, in the model's tree (one multibody rooted at the fixed base),
+//! without limits or motors (like the analytic plant); viscous friction
 //! through rapier's implicit joint damping, set to the URDF's damping on every joint (rapier's
 //! default is 0.1); rotor inertia through rapier's armature; sleeping off; gravity from the
-//! model (-9.81 m/s^2 along z). The joint torque tau_i acts as a torque pair: +tau_i about the
-//! joint axis on the child body, -tau_i on the parent, set anew every step. rapier integrates
+//! model (-9.81 m/s^2 along z). A revolute joint's torque tau_i acts as a torque pair: +tau_i
+//! about the joint axis on the child body, -tau_i on the parent; a prismatic joint's force acts
+//! as a force pair along the axis at one point (the child body's origin, on the joint's line),
+//! so that it does no work on any other joint; both set anew every step. rapier integrates
 //! to first order (implicit damping, semi-implicit Coriolis), so the plant takes `substeps`
 //! steps of at most `max_step` per call.
 
 use control::{Plant, PlantError, check_state, check_step};
-use dynamics::{Geometry, Model, ShapeRole};
+use dynamics::{Geometry, JointKind, Model, ShapeRole};
 use nalgebra::{DMatrix, Isometry3, UnitQuaternion, Vector3};
 use rapier3d_f64::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -54,6 +57,12 @@ pub struct RapierPlant {
     joints: Vec<MultibodyJointHandle>,
     /// Each joint's axis in its child body's frame.
     axes: Vec<Vector3<f64>>,
+    /// Each joint's kind.
+    kinds: Vec<JointKind>,
+    /// Each joint's parent body (None: the base).
+    parents: Vec<Option<usize>>,
+    /// Each body's centre of mass in its frame.
+    coms: Vec<Vector3<f64>>,
     /// Model links: (body index or base, body_from_link).
     links: Vec<(Option<usize>, Isometry3<f64>)>,
     damping: Vec<f64>,
@@ -157,7 +166,7 @@ impl RapierPlant {
         let mut bodies = Vec::with_capacity(model.dof());
         let mut joints = Vec::with_capacity(model.dof());
         let mut axes = Vec::with_capacity(model.dof());
-        let mut world_from_body = Isometry3::identity();
+        let mut world_from_bodies: Vec<Isometry3<f64>> = Vec::with_capacity(model.dof());
         for joint in model.joints() {
             for (what, value) in [("damping", joint.damping), ("armature", joint.armature)] {
                 if !(value.is_finite() && value >= 0.0) {
@@ -171,7 +180,11 @@ impl RapierPlant {
                 }
             }
             // Bodies start at the zero pose; forward kinematics places them exactly.
-            world_from_body *= joint.parent_from_joint;
+            let world_from_parent = joint
+                .parent
+                .map_or_else(Isometry3::identity, |p| world_from_bodies[p]);
+            let world_from_body = world_from_parent * joint.parent_from_joint;
+            world_from_bodies.push(world_from_body);
             let inertia = &joint.inertia;
             let mprops = MassProperties::with_inertia_matrix(
                 vec3(&inertia.com),
@@ -187,13 +200,19 @@ impl RapierPlant {
                     .linear_damping(0.0)
                     .angular_damping(0.0),
             );
-            let parent = bodies.last().copied().unwrap_or(base);
+            let parent = joint.parent.map_or(base, |p| bodies[p]);
             let axis = joint.axis.into_inner();
             let frame = x_to(&axis);
             let frame1 = joint.parent_from_joint
                 * Isometry3::from_parts(nalgebra::Translation3::identity(), frame);
             let frame2 = Isometry3::from_parts(nalgebra::Translation3::identity(), frame);
-            let data = GenericJointBuilder::new(JointAxesMask::LOCKED_REVOLUTE_AXES)
+            // Both kinds move along or about the joint frame's x axis, which `frame` turns onto
+            // the URDF axis.
+            let mask = match joint.kind {
+                JointKind::Revolute => JointAxesMask::LOCKED_REVOLUTE_AXES,
+                JointKind::Prismatic => JointAxesMask::LOCKED_PRISMATIC_AXES,
+            };
+            let data = GenericJointBuilder::new(mask)
                 .local_frame1(pose(&frame1))
                 .local_frame2(pose(&frame2))
                 .contacts_enabled(false)
@@ -249,6 +268,9 @@ impl RapierPlant {
             bodies,
             joints,
             axes,
+            kinds: model.joints().iter().map(|j| j.kind).collect(),
+            parents: model.joints().iter().map(|j| j.parent).collect(),
+            coms: model.joints().iter().map(|j| j.inertia.com).collect(),
             links: model
                 .links()
                 .iter()
@@ -335,8 +357,12 @@ impl RapierPlant {
             let link = mb
                 .link(self.link_ids[k])
                 .ok_or_else(|| backend("a multibody link is missing"))?;
-            // The revolute dof is the rotation about the joint frame's x axis: coordinate 3.
-            self.q[k] = link.joint().coords()[3];
+            // The dof is the translation along (coordinate 0) or the rotation about
+            // (coordinate 3) the joint frame's x axis.
+            self.q[k] = match self.kinds[k] {
+                JointKind::Prismatic => link.joint().coords()[0],
+                JointKind::Revolute => link.joint().coords()[3],
+            };
             self.dq[k] = velocity[self.dofs[k]];
         }
         Ok(())
@@ -397,15 +423,37 @@ impl RapierPlant {
                 continue;
             };
             let world_axis = na_vec3(rb.position().rotation * vec3(&self.axes[k]));
-            let torque = world_axis * tau[k];
-            rb.add_torque(vec3(&torque), true);
-            let parent = if k == 0 {
-                self.base
-            } else {
-                self.bodies[k - 1]
-            };
-            if let Some(parent) = self.world.bodies.get_mut(parent) {
-                parent.add_torque(vec3(&(-torque)), true);
+            let parent = self.parents[k].map_or(self.base, |p| self.bodies[p]);
+            match self.kinds[k] {
+                JointKind::Revolute => {
+                    let torque = world_axis * tau[k];
+                    rb.add_torque(vec3(&torque), true);
+                    if let Some(parent) = self.world.bodies.get_mut(parent) {
+                        parent.add_torque(vec3(&(-torque)), true);
+                    }
+                }
+                JointKind::Prismatic => {
+                    // rapier's own force-at-point reads a centre of mass that `set_state`
+                    // does not update, so the moment about each body's centre of mass is
+                    // formed here from the model's.
+                    let force = world_axis * tau[k];
+                    let point = na_vec3(rb.position().translation);
+                    let moment_on = |world_from_body: &Isometry3<f64>, com: &Vector3<f64>| {
+                        (point - world_from_body.transform_point(&(*com).into()).coords)
+                            .cross(&force)
+                    };
+                    let child_moment = moment_on(&na_isometry(rb.position()), &self.coms[k]);
+                    rb.add_force(vec3(&force), true);
+                    rb.add_torque(vec3(&child_moment), true);
+                    if let Some(p) = self.parents[k]
+                        && let Some(parent) = self.world.bodies.get_mut(self.bodies[p])
+                    {
+                        let parent_moment =
+                            moment_on(&na_isometry(parent.position()), &self.coms[p]);
+                        parent.add_force(vec3(&(-force)), true);
+                        parent.add_torque(vec3(&(-parent_moment)), true);
+                    }
+                }
             }
         }
     }
@@ -439,6 +487,7 @@ impl RapierPlant {
         for &handle in self.bodies.iter().chain(std::iter::once(&self.base)) {
             if let Some(rb) = self.world.bodies.get_mut(handle) {
                 rb.reset_torques(true);
+                rb.reset_forces(true);
             }
         }
     }

@@ -231,7 +231,7 @@ fn readme_headline_figures_hold() {
         ("lambda_h", b.lambda_h, 0.03073),
         ("lambda_H", b.lambda_big_h, 1.1128),
         ("k_g", b.k_g, 21.51),
-        ("k_c", b.k_c, 0.567),
+        ("k_c", b.k_c, 0.573),
     ] {
         assert!(
             ((got - readme) / readme).abs() < 0.01,

@@ -9,8 +9,27 @@
 
 use dynamics::Model;
 
+#[path = "../../../../tests/support/robots.rs"]
+pub mod robots;
+
 pub fn crs_a465() -> Model {
     dynamics::sample::crs_a465().expect("the bundled URDF loads")
+}
+
+/// The models every identity is checked on: the bundled 3-joint arm, the 7-joint arm
+/// (rotated frames, general axis, continuous and prismatic joints) and the branching tree.
+pub fn test_models() -> Vec<(&'static str, Model)> {
+    vec![
+        ("crs_a465", crs_a465()),
+        (
+            "seven_joint_arm",
+            Model::from_urdf_str(&robots::seven_joint_arm()).expect("7-joint arm loads"),
+        ),
+        (
+            "branching_tree",
+            Model::from_urdf_str(&robots::branching_tree()).expect("tree loads"),
+        ),
+    ]
 }
 
 /// A small deterministic generator (SplitMix64), so that tests need no RNG crate.

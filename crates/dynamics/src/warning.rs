@@ -1,0 +1,25 @@
+//! What a model accepts but a user should hear about.
+
+/// Something about a model that does not stop it from loading but changes what its figures
+/// mean. A model's warnings are [`crate::Model::warnings`].
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ModelWarning {
+    /// A joint range of zero width: the URDF gives `lower = upper`, usually for a joint that
+    /// is meant to be held. The range then counts as unknown.
+    #[error(
+        "{origin}: joint `{joint}` has the empty range [{lower}, {upper}] {unit}; its range counts as unknown (the model bounds search a revolute joint over one turn and hold a prismatic one at 0); lock the joint if it is meant to be fixed"
+    )]
+    EmptyRange {
+        /// Where the model came from.
+        origin: String,
+        /// The joint's name.
+        joint: String,
+        /// The range's lower end (rad or m).
+        lower: f64,
+        /// The range's upper end (rad or m).
+        upper: f64,
+        /// "rad" or "m".
+        unit: &'static str,
+    },
+}
