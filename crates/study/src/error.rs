@@ -82,4 +82,16 @@ pub enum StudyError {
     /// The model bounds could not be computed.
     #[error("model bounds: {0}")]
     Model(#[from] dynamics::ModelError),
+    /// A scenario could not be made or read.
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
+    /// A file could not be written.
+    #[error("cannot write {path}: {source}")]
+    Write {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        #[source]
+        source: std::io::Error,
+    },
 }

@@ -8,6 +8,7 @@
 //! - [`run_controllers`]: the scenario's controllers, each on its own plant and thread;
 //! - [`theorem_report`]: Theorem 3.1's figures for the scenario's proposed law;
 //! - [`sampling_study`]: every controller at several control rates;
+//! - [`starter_scenario`]: a scenario for any URDF, gains chosen from its model;
 //! - [`PAPER_TABLE_I`]: the paper's published Table I.
 //!
 //! ```no_run
@@ -21,12 +22,14 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod atomic_file;
 mod error;
 mod paper;
 mod plant_kind;
 mod runner;
 mod sampling;
 pub mod scenario;
+mod starter;
 mod theorem_report;
 
 pub use error::{ScenarioError, StudyError};
@@ -35,4 +38,5 @@ pub use plant_kind::{PlantKind, PlantSettings};
 pub use runner::run_controllers;
 pub use sampling::{RateResult, sampling_study};
 pub use scenario::Scenario;
+pub use starter::{StarterOptions, starter_scenario, starter_toml, write_starter_scenario};
 pub use theorem_report::{TheoremReport, model_bounds, theorem_report};

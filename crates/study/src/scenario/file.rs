@@ -35,6 +35,9 @@ pub(crate) struct ModelSection {
     pub(crate) damping: Option<Gain>,
     /// Rotor inertia per joint, kg m^2.
     pub(crate) armature: Option<Gain>,
+    /// Joints turned into fixed joints at the given positions (rad or m), by name.
+    #[serde(default)]
+    pub(crate) lock: std::collections::BTreeMap<String, f64>,
 }
 
 /// `[initial_state]`: q(t0) = q_d(t0) + q_offset_deg (degrees) and dq(t0) = dq_d(t0) +

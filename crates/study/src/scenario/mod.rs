@@ -29,7 +29,7 @@ pub struct Scenario {
     pub description: String,
     /// The URDF file, resolved against the scenario's folder.
     pub urdf: PathBuf,
-    /// The model, with the scenario's damping and armature.
+    /// The model, with the scenario's locked joints, damping and armature.
     pub model: Model,
     /// The trajectory, the perturbation and the initial state.
     pub task: TrackingTask,
@@ -103,7 +103,7 @@ impl Scenario {
             )
         })?;
 
-        let mut warnings = Vec::new();
+        let mut warnings: Vec<String> = model.warnings().iter().map(|w| w.to_string()).collect();
         let sim = &file.simulation;
         let config = simulation_config(sim, &model, path)?;
         let plants = plant_settings(&file, config.control_period, path, &mut warnings)?;
@@ -198,6 +198,15 @@ fn load_model(file: &ScenarioFile, urdf: &Path, path: &Path) -> Result<Model, Sc
         source,
     };
     let mut model = Model::from_urdf_file(urdf).map_err(model_err)?;
+    if !file.model.lock.is_empty() {
+        let lock: Vec<(&str, f64)> = file
+            .model
+            .lock
+            .iter()
+            .map(|(name, &value)| (name.as_str(), value))
+            .collect();
+        model = model.locked(&lock).map_err(model_err)?;
+    }
     let n = model.dof();
     let per_joint = |key: &str, g: &control::Gain| -> Result<Vec<f64>, ScenarioError> {
         let v = match g {

@@ -1,0 +1,471 @@
+//! A starter scenario for any URDF: a trajectory inside the joint ranges and the rated speeds
+//! and accelerations, a small perturbation, and every registered controller with gains chosen
+//! from the model, written as a commented TOML file that loads like any other scenario.
+//!
+//! How the gains are chosen (the file repeats it beside each value). Along the reference
+//! q_d(t), sampled at 200 instants, the generator evaluates H(q_d), H^-1(q_d) and the inverse
+//! dynamics tau_ref(t) = RNEA(q_d, dq_d, ddq_d) + D dq_d; from them:
+//! - M_i = max_t H_ii, the largest inertia joint i sees, and
+//!   kappa = max_t lambda_max(H^-1 diag(M)) >= 1, how much lighter the lightest motion is;
+//! - a closed-loop bandwidth w = min(10 rad/s, 0.1 / (T kappa)) at the control period T, so
+//!   that a law whose joint-space gain is 2 w diag(M) moves the fastest closed-loop mode by at
+//!   most 0.2 per period (a sampled loop is unstable near 2);
+//! - tau_i = max_t |tau_ref,i|, the torque tracking needs, and p_i the perturbation's amplitude.
+//!
+//! Per law: PD + gravity Kp = w^2 M, Kd = 2 w M; computed torque Kp = w^2, Kd = 2 w; the
+//! boundary-layer SMC Lambda = w, K = 1.5 p + 0.05 tau + 0.05 w^2 M, phi = K / (2 w M) (its
+//! linear gain inside the layer is 2 w M); the proposed law Lambda = w,
+//! K_v = 1.5 (tau + p) + 0.05 w^2 M (the sign term must cover every torque the model-free law
+//! does not compute), K_p = K_v / 100, lambda_s = 2, mu_s = 0.1 (the paper's, condition (8)
+//! holds); the SFSSMC with H0 = 2 / (gamma1 + gamma2) the harmonic mean of the extreme
+//! eigenvalues of H along the reference (gamma1 = 1 / lambda_max, gamma2 = 1 / lambda_min),
+//! C1 = C2 = 0.3 w, K1 = K2 = 0.5 w (the paper's 3 and 5 at w = 10), rho = a0 with
+//! a0 = 1.5 max_t max_i (|((H - H0 I) ddq_d)_i| + p_i) / H0 (the acceleration its constant H0
+//! cannot supply), a1 = 0 (C is the model's), and the paper's exponents.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use control::{Reference, Trajectory};
+use dynamics::{Data, JointKind, Model};
+use nalgebra::{DMatrix, DVector};
+
+use crate::error::{ScenarioError, StudyError};
+use crate::scenario::Scenario;
+
+/// The starter's run settings.
+#[derive(Clone, Debug)]
+pub struct StarterOptions {
+    /// Control rate, Hz.
+    pub control_rate: f64,
+    /// Duration, s.
+    pub duration: f64,
+}
+
+impl Default for StarterOptions {
+    /// 2 kHz for 6 s.
+    fn default() -> Self {
+        Self {
+            control_rate: 2000.0,
+            duration: 6.0,
+        }
+    }
+}
+
+/// Frequencies (rad/s) and relative amplitudes of every joint's sum of sines.
+const OMEGA: [f64; 3] = [0.4, 0.7, 1.1];
+const SHARE: [f64; 3] = [0.5, 0.3, 0.2];
+/// Samples of the reference the gains are computed from.
+const SAMPLES: usize = 200;
+
+fn vector(v: &[f64]) -> String {
+    let items: Vec<String> = v.iter().map(|x| format!("{}", round(*x))).collect();
+    format!("[{}]", items.join(", "))
+}
+
+/// Six significant digits: the file is for people to read and edit.
+fn round(x: f64) -> f64 {
+    if x == 0.0 || !x.is_finite() {
+        return x;
+    }
+    let digits = 6 - 1 - x.abs().log10().floor() as i32;
+    let scale = 10f64.powi(digits);
+    (x * scale).round() / scale
+}
+
+/// Per-joint centre and total amplitude of the reference: inside the range (30 % of its
+/// half-width, at most 0.3 rad or 0.05 m), within half the rated speed and acceleration.
+fn reference_shape(model: &Model) -> (Vec<f64>, Vec<f64>) {
+    let speed_factor: f64 = SHARE.iter().zip(OMEGA).map(|(a, w)| a * w).sum();
+    let accel_factor: f64 = SHARE.iter().zip(OMEGA).map(|(a, w)| a * w * w).sum();
+    model
+        .joints()
+        .iter()
+        .map(|j| {
+            let l = &j.limits;
+            let cap = match j.kind {
+                JointKind::Revolute => 0.3,
+                JointKind::Prismatic => 0.05,
+            };
+            let (centre, mut amplitude) = if l.has_finite_range() {
+                (
+                    0.5 * (l.lower + l.upper),
+                    (0.3 * 0.5 * (l.upper - l.lower)).min(cap),
+                )
+            } else if l.lower.is_finite() {
+                // An empty range: hold the joint where the URDF puts it.
+                (l.lower, 0.0)
+            } else if j.kind == JointKind::Revolute {
+                (0.0, cap)
+            } else {
+                (0.0, 0.0)
+            };
+            if l.velocity.is_finite() {
+                amplitude = amplitude.min(0.5 * l.velocity / speed_factor);
+            }
+            if l.acceleration.is_finite() {
+                amplitude = amplitude.min(0.5 * l.acceleration / accel_factor);
+            }
+            (centre, amplitude)
+        })
+        .unzip()
+}
+
+/// What the gains are computed from.
+struct ModelStats {
+    /// M_i = max_t H_ii.
+    m: Vec<f64>,
+    /// max_t lambda_max(H^-1 diag(M)).
+    kappa: f64,
+    /// max_t |tau_ref,i|.
+    tau: Vec<f64>,
+    lambda_min: f64,
+    lambda_max: f64,
+    /// max_t max_i |((H - h0 I) ddq_d)_i| for the h0 of the SFSSMC, filled later.
+    samples: Vec<(DMatrix<f64>, Vec<f64>)>,
+}
+
+fn model_stats(
+    model: &Model,
+    trajectory: &Trajectory,
+    duration: f64,
+) -> Result<ModelStats, StudyError> {
+    let n = model.dof();
+    let mut data = Data::new(model);
+    let mut r = Reference::zeros(n);
+    let mut stats = ModelStats {
+        m: vec![0.0; n],
+        kappa: 1.0,
+        tau: vec![0.0; n],
+        lambda_min: f64::INFINITY,
+        lambda_max: 0.0,
+        samples: Vec::with_capacity(SAMPLES + 1),
+    };
+    let damping = model.damping();
+    let mut hs = Vec::with_capacity(SAMPLES + 1);
+    for k in 0..=SAMPLES {
+        let t = duration * k as f64 / SAMPLES as f64;
+        trajectory.sample(t, &mut r);
+        let tau = model.rnea(&mut data, &r.q, &r.dq, &r.ddq)?;
+        for i in 0..n {
+            stats.tau[i] = stats.tau[i].max((tau[i] + damping[i] * r.dq[i]).abs());
+        }
+        let h = model.crba(&mut data, &r.q)?.clone();
+        for i in 0..n {
+            stats.m[i] = stats.m[i].max(h[(i, i)]);
+        }
+        let e = h.clone().symmetric_eigenvalues();
+        stats.lambda_min = stats.lambda_min.min(e.min());
+        stats.lambda_max = stats.lambda_max.max(e.max());
+        stats.samples.push((h.clone(), r.ddq.clone()));
+        hs.push(h);
+    }
+    // kappa = max_t lambda_max(H^-1 M) = max_t lambda_max(M^1/2 H^-1 M^1/2), symmetric.
+    let root = DVector::from_iterator(n, stats.m.iter().map(|m| m.sqrt()));
+    for h in hs {
+        let Some(inverse) = h.clone().try_inverse() else {
+            continue;
+        };
+        let scaled = DMatrix::from_fn(n, n, |i, j| root[i] * inverse[(i, j)] * root[j]);
+        stats.kappa = stats.kappa.max(scaled.symmetric_eigenvalues().max());
+    }
+    Ok(stats)
+}
+
+/// The starter scenario of `model` as TOML text; `urdf` is written as the file's `urdf` key.
+pub fn starter_toml(
+    model: &Model,
+    urdf: &Path,
+    options: &StarterOptions,
+) -> Result<String, StudyError> {
+    let n = model.dof();
+    let (offset, amplitude) = reference_shape(model);
+    let amplitude_rows: Vec<Vec<f64>> = amplitude
+        .iter()
+        .map(|a| SHARE.iter().map(|s| s * a).collect())
+        .collect();
+    let phase_rows: Vec<Vec<f64>> = (0..n)
+        .map(|i| {
+            (0..OMEGA.len())
+                .map(|k| 0.4 * i as f64 + 1.1 * k as f64)
+                .collect()
+        })
+        .collect();
+    let trajectory = Trajectory::SumOfSines {
+        offset: offset.clone(),
+        omega: OMEGA.to_vec(),
+        amplitude: amplitude_rows.clone(),
+        phase: phase_rows.clone(),
+    };
+    let duration = options.duration;
+    let period = 1.0 / options.control_rate;
+    let stats = model_stats(model, &trajectory, duration)?;
+    let w = (0.1 / (period * stats.kappa)).min(10.0);
+    let m = &stats.m;
+    let w2m: Vec<f64> = m.iter().map(|mi| w * w * mi).collect();
+    let perturbation: Vec<f64> = (0..n)
+        .map(|i| 0.05 * stats.tau[i].max(0.05 * w2m[i]))
+        .collect();
+
+    // Initial state: 0.02 rad (0.005 m) behind the reference, at its velocity.
+    let mut r0 = Reference::zeros(n);
+    trajectory.sample(0.0, &mut r0);
+    let q0: Vec<f64> = model
+        .joints()
+        .iter()
+        .zip(&r0.q)
+        .map(|(j, q)| {
+            let shift = match j.kind {
+                JointKind::Revolute => 0.02,
+                JointKind::Prismatic => 0.005,
+            };
+            let lower = if j.limits.lower.is_finite() {
+                j.limits.lower
+            } else {
+                f64::NEG_INFINITY
+            };
+            (q - shift).max(lower)
+        })
+        .collect();
+    let s0: f64 = q0
+        .iter()
+        .zip(&r0.q)
+        .map(|(a, b)| (w * (a - b)).powi(2))
+        .sum::<f64>()
+        .sqrt();
+
+    let pd_kp = w2m.clone();
+    let pd_kd: Vec<f64> = m.iter().map(|mi| 2.0 * w * mi).collect();
+    let sl_k: Vec<f64> = (0..n)
+        .map(|i| 1.5 * perturbation[i] + 0.05 * stats.tau[i] + 0.05 * w2m[i])
+        .collect();
+    let sl_phi: Vec<f64> = (0..n).map(|i| sl_k[i] / (2.0 * w * m[i])).collect();
+    let kv: Vec<f64> = (0..n)
+        .map(|i| 1.5 * (stats.tau[i] + perturbation[i]) + 0.05 * w2m[i])
+        .collect();
+    let kp: Vec<f64> = kv.iter().map(|k| k / 100.0).collect();
+    let gamma1 = 1.0 / stats.lambda_max;
+    let gamma2 = 1.0 / stats.lambda_min;
+    let h0 = 2.0 / (gamma1 + gamma2);
+    let mut missing: f64 = 0.0;
+    for (h, ddq) in &stats.samples {
+        let a = DVector::from_column_slice(ddq);
+        let rest = (h - DMatrix::identity(n, n) * h0) * a;
+        for i in 0..n {
+            missing = missing.max((rest[i].abs() + perturbation[i]) / h0);
+        }
+    }
+    let a0 = (1.5 * missing).max(0.5 * w * w);
+
+    let max_speed = model
+        .joints()
+        .iter()
+        .map(|j| j.limits.velocity)
+        .filter(|v| v.is_finite())
+        .fold(5.0, f64::max)
+        * 10.0;
+    let units = model
+        .joints()
+        .iter()
+        .map(|j| format!("{} ({})", j.name, j.kind.position_unit()))
+        .collect::<Vec<_>>()
+        .join(", ");
+
+    let mut s = String::new();
+    let name = format!("{}_starter", model.name());
+    let urdf_text = urdf.display().to_string().replace('\\', "/");
+    // `write!` into a String cannot fail.
+    let _ = writeln!(
+        s,
+        "# A starter scenario for the URDF robot `{}` ({n} joints), generated from its model: edit\n\
+         # anything. Joints in order: {units}.\n\
+         # Every gain below is chosen from the model along the reference (see each comment);\n\
+         # the inputs: control period T = {period} s, closed-loop bandwidth w = {w} rad/s\n\
+         # (= min(10, 0.1 / (T kappa)), kappa = max_t lambda_max(H^-1 diag(M)) = {kappa}),\n\
+         # M = max_t diag H(q_d) = {m},\n\
+         # tau = max_t |RNEA(q_d, dq_d, ddq_d) + D dq_d| = {tau}.\n",
+        model.name(),
+        period = round(period),
+        w = round(w),
+        kappa = round(stats.kappa),
+        m = vector(m),
+        tau = vector(&stats.tau),
+    );
+    let _ = writeln!(s, "name = \"{name}\"");
+    let _ = writeln!(
+        s,
+        "description = \"{} ({n} joints): sum of three sines per joint inside the ranges, perturbation from t = {} s, {} kHz control\"\n",
+        model.name(),
+        duration / 2.0,
+        options.control_rate / 1e3
+    );
+    let _ = writeln!(s, "[model]\nurdf = \"{urdf_text}\"\n");
+    let _ = writeln!(
+        s,
+        "# q_d,i(t) = offset_i + sum_k amplitude_ik sin(omega_k t + phase_ik): centred in each range,\n\
+         # amplitude at most 30 % of the half-range (0.3 rad, 0.05 m), half the rated speed and\n\
+         # acceleration.\n[trajectory]\nkind = \"sum_of_sines\"\noffset = {}\nomega = {}\namplitude = [\n{}]\nphase = [\n{}]\n",
+        vector(&offset),
+        vector(&OMEGA),
+        amplitude_rows
+            .iter()
+            .map(|r| format!("  {},\n", vector(r)))
+            .collect::<String>(),
+        phase_rows
+            .iter()
+            .map(|r| format!("  {},\n", vector(r)))
+            .collect::<String>(),
+    );
+    let _ = writeln!(
+        s,
+        "# tau_p,i = p_i sin(2 t + i) from t = {}, p = 5 % of the tracking torque (at least\n\
+         # 5 % of 0.05 w^2 M_i).\n[[perturbation]]\nkind = \"sinusoid\"\nstart = {}\namplitude = {}\nomega = {}\nphase = {}\n",
+        duration / 2.0,
+        duration / 2.0,
+        vector(&perturbation),
+        vector(&vec![2.0; n]),
+        vector(&(0..n).map(|i| i as f64).collect::<Vec<_>>()),
+    );
+    let _ = writeln!(
+        s,
+        "# 0.02 rad (0.005 m) behind the reference, at its velocity.\n[initial_state]\nq = {}\ndq = {}\n",
+        vector(&q0),
+        vector(&r0.dq)
+    );
+    let _ = writeln!(
+        s,
+        "[simulation]\nt0 = 0.0\nduration = {duration}\ncontrol_rate = {}\nsaturation = false\nrecord_rate = 500.0\n\
+         max_speed = {}          # beyond this joint speed the run counts as diverged\n\
+         transient_end = {}\nreach_band = {}         # 10 % of ||s(0)|| = ||w e(0)||\n",
+        options.control_rate,
+        round(max_speed),
+        (duration - 2.0).max(0.0),
+        round(0.1 * s0),
+    );
+    let _ = writeln!(
+        s,
+        "[plant.analytic]\nstep = {}              # RK4, a quarter of the control period\n\n[plant.rapier]\nstep = {}              # first order: at most 50 us\n",
+        round(period / 4.0),
+        round(period.min(50e-6)),
+    );
+    let _ = writeln!(
+        s,
+        "# The paper's model-free law: Lambda = w; K_v = 1.5 (tau + p) + 0.05 w^2 M, since its sign\n\
+         # term must supply every torque it does not compute; K_p = K_v / 100; the paper's\n\
+         # lambda_s and mu_s (condition (8): 2 / 1.1 > 1).\n[[controllers]]\nlaw = \"proposed\"\nlambda = {}\nkv = {}\nkp = {}\nlambda_s = 2.0\nmu_s = 0.1\n",
+        round(w),
+        vector(&kv),
+        vector(&kp),
+    );
+    let _ = writeln!(
+        s,
+        "# SFSSMC: H0 = 2 / (gamma1 + gamma2) = {} kg m^2, the harmonic mean of the extreme eigenvalues\n\
+         # of H along the reference ({} .. {}); C1 = C2 = 0.3 w, K1 = K2 = 0.5 w; rho = a0 with\n\
+         # a0 = 1.5 max |(H - H0 I) ddq_d + p| / H0 (floor 0.5 w^2), a1 = 0 (C is the model's);\n\
+         # the paper's exponents.\n[[controllers]]\nlaw = \"sfssmc\"\ndelta = 0.3\ngamma1 = {}\ngamma2 = {}\nalpha = 0.7\nr = 1.7\nbeta = 1.9\n\
+         c1 = {}\nc2 = {}\nk1 = {}\nk2 = {}\nnu1 = 2.5\nnu2 = 0.5\na0 = {}\na1 = 0.0\n",
+        round(h0),
+        round(stats.lambda_min),
+        round(stats.lambda_max),
+        round(gamma1),
+        round(gamma2),
+        round(0.3 * w),
+        round(0.3 * w),
+        round(0.5 * w),
+        round(0.5 * w),
+        round(a0),
+    );
+    let _ = writeln!(
+        s,
+        "# PD + gravity: Kp = w^2 M, Kd = 2 w M (critically damped at w on the heaviest inertia).\n\
+         [[controllers]]\nlaw = \"pd_gravity\"\nkp = {}\nkd = {}\nlambda = {}\n",
+        vector(&pd_kp),
+        vector(&pd_kd),
+        round(w),
+    );
+    let _ = writeln!(
+        s,
+        "# Computed torque: Kp = w^2, Kd = 2 w (the model linearises the loop exactly).\n\
+         [[controllers]]\nlaw = \"computed_torque\"\nkp = {}\nkd = {}\nlambda = {}\n",
+        round(w * w),
+        round(2.0 * w),
+        round(w),
+    );
+    let _ = writeln!(
+        s,
+        "# Boundary-layer SMC: Lambda = w; K = 1.5 p + 0.05 tau + 0.05 w^2 M; phi = K / (2 w M), so\n\
+         # that its gain inside the layer is 2 w M.\n[[controllers]]\nlaw = \"slotine_li\"\nlambda = {}\nk = {}\nphi = {}",
+        round(w),
+        vector(&sl_k),
+        vector(&sl_phi),
+    );
+    Ok(s)
+}
+
+/// The starter scenario of the URDF at `urdf`, loaded as a scenario file next to it would be.
+/// `lock` joints are held at the given positions first (see [`Model::locked`]).
+pub fn starter_scenario(
+    urdf: &Path,
+    lock: &[(String, f64)],
+    options: &StarterOptions,
+) -> Result<(Scenario, String), StudyError> {
+    let text = starter_text(urdf, lock, options, None)?;
+    let virtual_path = urdf.with_extension("starter.toml");
+    let scenario = Scenario::from_toml(&text, &virtual_path)?;
+    Ok((scenario, text))
+}
+
+/// Writes the starter scenario of `urdf` to `out` (which must not exist yet), with the URDF
+/// named by its absolute path; returns the text written.
+pub fn write_starter_scenario(
+    urdf: &Path,
+    lock: &[(String, f64)],
+    options: &StarterOptions,
+    out: &Path,
+) -> Result<String, StudyError> {
+    let absolute = std::path::absolute(urdf).map_err(|source| ScenarioError::Read {
+        path: urdf.to_path_buf(),
+        source,
+    })?;
+    let text = starter_text(urdf, lock, options, Some(&absolute))?;
+    // Check that it loads before writing it.
+    Scenario::from_toml(&text, out)?;
+    crate::atomic_file::write_new(out, text.as_bytes()).map_err(|source| StudyError::Write {
+        path: out.to_path_buf(),
+        source,
+    })?;
+    Ok(text)
+}
+
+fn starter_text(
+    urdf: &Path,
+    lock: &[(String, f64)],
+    options: &StarterOptions,
+    urdf_key: Option<&Path>,
+) -> Result<String, StudyError> {
+    let scenario_err = |source| ScenarioError::Model {
+        path: urdf.to_path_buf(),
+        source,
+    };
+    let mut model = Model::from_urdf_file(urdf).map_err(scenario_err)?;
+    if !lock.is_empty() {
+        model = model.locked(lock).map_err(scenario_err)?;
+    }
+    let key: PathBuf = match urdf_key {
+        Some(k) => k.to_path_buf(),
+        None => PathBuf::from(urdf.file_name().unwrap_or(urdf.as_os_str())),
+    };
+    let mut text = starter_toml(&model, &key, options)?;
+    if !lock.is_empty() {
+        let entries: Vec<String> = lock
+            .iter()
+            .map(|(name, value)| format!("\"{name}\" = {value}"))
+            .collect();
+        text = text.replacen(
+            "[model]\n",
+            &format!("[model]\nlock = {{ {} }}\n", entries.join(", ")),
+            1,
+        );
+    }
+    Ok(text)
+}
