@@ -57,24 +57,6 @@ fn parse_vector(name: &str, text: Option<&str>, n: usize) -> Result<Vec<f64>> {
     Ok(values)
 }
 
-fn parse_lock(items: &[String]) -> Result<Vec<(String, f64)>> {
-    items
-        .iter()
-        .map(|item| {
-            let (name, value) = item
-                .split_once('=')
-                .with_context(|| format!("--lock `{item}`: expected NAME=VALUE"))?;
-            let value: f64 = value
-                .trim()
-                .parse()
-                .ok()
-                .filter(|v: &f64| v.is_finite())
-                .with_context(|| format!("--lock `{item}`: `{value}` is not a finite number"))?;
-            Ok((name.trim().to_string(), value))
-        })
-        .collect()
-}
-
 fn matrix_rows(m: &nalgebra::DMatrix<f64>) -> Vec<Vec<f64>> {
     (0..m.nrows())
         .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect())
@@ -84,7 +66,13 @@ fn matrix_rows(m: &nalgebra::DMatrix<f64>) -> Vec<Vec<f64>> {
 fn main() -> Result<()> {
     let args = Args::parse();
     let mut model = Model::from_urdf_file(&args.urdf)?;
-    let lock = parse_lock(&args.lock)?;
+    let lock = args
+        .lock
+        .iter()
+        .map(|l| {
+            study::scenario::settings::joint_lock(l).map_err(|e| anyhow::anyhow!("--lock {e}"))
+        })
+        .collect::<Result<Vec<_>>>()?;
     if !lock.is_empty() {
         model = model.locked(&lock)?;
     }

@@ -1,8 +1,12 @@
 //! The paper's simulation study: Table I beside the paper's values, the other metrics, and
-//! Theorem 3.1's figures, for every controller of a scenario.
+//! Theorem 3.1's figures, for every controller of a scenario, or of the starter scenario of any
+//! URDF (`--urdf`). A controller that diverges is reported as diverged (when, which joint, why)
+//! and the others are still reported; the exit code is non-zero only when no run completed, or
+//! with `--strict` when any diverged.
 //!
-//! cargo run --release --example paper_table -- [--scenario PATH] [--plant analytic|rapier]
-//!     [--json] [--csv DIR] [--sampling-study]
+//! cargo run --release --example paper_table -- [--scenario PATH | --urdf PATH [--lock J=V]...]
+//!     [--plant analytic|rapier] [--json] [--csv DIR] [--sampling-study] [--strict]
+//!     [--write-scenario OUT.toml]
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -10,14 +14,30 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result};
 use clap::Parser;
 use control::Run;
-use study::{PAPER_TABLE_I, PlantKind, RateResult, Scenario, TheoremReport};
+use study::{
+    PAPER_TABLE_I, PlantKind, RateResult, RunReport, Scenario, StarterOptions, TheoremReport,
+};
 
 #[derive(Parser)]
 #[command(about = "Run the paper's study (Table I, Theorem 3.1) on a scenario")]
 struct Args {
     /// The scenario file.
-    #[arg(long, default_value = "assets/scenarios/paper.toml")]
+    #[arg(long, default_value = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenarios/paper.toml"))]
     scenario: PathBuf,
+    /// Run the starter scenario of this URDF instead (a trajectory inside its ranges, every
+    /// controller with gains chosen from its model).
+    #[arg(long, value_name = "PATH.urdf", conflicts_with = "scenario")]
+    urdf: Option<PathBuf>,
+    /// With --urdf: lock a joint at a position, NAME=VALUE (rad or m); repeatable.
+    #[arg(long = "lock", value_name = "NAME=VALUE", requires = "urdf",
+          value_parser = |s: &str| study::scenario::settings::joint_lock(s).map_err(|e| e.to_string()))]
+    lock: Vec<(String, f64)>,
+    /// With --urdf: write the starter scenario to this file (which must not exist) and exit.
+    #[arg(long, value_name = "OUT.toml", requires = "urdf")]
+    write_scenario: Option<PathBuf>,
+    /// Exit with an error when any controller diverges (by default only when none completes).
+    #[arg(long)]
+    strict: bool,
     /// The plant: the analytic model (RK4) or the rapier multibody.
     #[arg(long, value_enum, default_value_t = PlantKind::Analytic)]
     plant: PlantKind,
@@ -39,7 +59,22 @@ const RATES_HZ: [f64; 6] = [1e3, 2e3, 5e3, 10e3, 20e3, 50e3];
 
 fn main() -> Result<()> {
     let args = Args::parse();
-    let mut scenario = Scenario::load(&args.scenario)?;
+    let mut scenario = match &args.urdf {
+        Some(urdf) => {
+            if let Some(out) = &args.write_scenario {
+                study::write_starter_scenario(urdf, &args.lock, &StarterOptions::default(), out)?;
+                println!(
+                    "wrote {}: the starter scenario of {}; run it with --scenario {}",
+                    out.display(),
+                    urdf.display(),
+                    out.display()
+                );
+                return Ok(());
+            }
+            study::starter_scenario(urdf, &args.lock, &StarterOptions::default())?.0
+        }
+        None => Scenario::load(&args.scenario)?,
+    };
     if let Some(step) = args.plant_step {
         let step = study::scenario::settings::plant_step(step, scenario.config.control_period)
             .map_err(|e| anyhow::anyhow!("--plant-step {e}"))?;
@@ -53,16 +88,21 @@ fn main() -> Result<()> {
         &scenario.config,
     )?;
     let study_wall_s = study_start.elapsed().as_secs_f64();
-    let results = runs
-        .into_iter()
-        .map(|run| {
-            let name = run.controller.clone();
-            run.completed()
-                .with_context(|| format!("controller `{name}` on the {} plant", args.plant))
-        })
-        .collect::<Result<Vec<Run>>>()?;
-    let bounds = study::model_bounds(&scenario)?;
-    let theorem = study::theorem_report(&scenario, &bounds);
+    let reports: Vec<RunReport> = runs
+        .iter()
+        .map(|run| RunReport::of(run, &scenario.model))
+        .collect();
+    let results: Vec<Run> = runs.into_iter().filter(Run::is_complete).collect();
+    // The model bounds only serve Theorem 3.1, which needs the proposed law.
+    let theorem = match scenario.controller("proposed") {
+        Some(_) => {
+            let started = std::time::Instant::now();
+            let bounds = study::model_bounds(&scenario)?;
+            let seconds = started.elapsed().as_secs_f64();
+            study::theorem_report(&scenario, &bounds).map(|t| (t, seconds))
+        }
+        None => None,
+    };
     let rates = if args.sampling_study {
         Some(study::sampling_study(&scenario, &RATES_HZ, args.plant)?)
     } else {
@@ -78,21 +118,10 @@ fn main() -> Result<()> {
             "scenario": scenario.name,
             "scenario_file": scenario.path.display().to_string(),
             "plant": args.plant.name(),
-            "controllers": results.iter().map(|r| serde_json::json!({
-                "name": r.controller,
-                "sliding_variable": r.sliding_symbol,
-                "rmse_deg": r.metrics.rmse_deg,
-                "max_abs_e_after_deg": r.metrics.max_abs_e_after_deg,
-                "transient_end_s": r.metrics.transient_end,
-                "max_abs_tau": r.metrics.max_abs_tau,
-                "rms_tau": r.metrics.rms_tau,
-                "torque_tv_per_s": r.metrics.torque_tv_per_s,
-                "reach_time_s": r.metrics.reach_time_s,
-                "reach_band": r.metrics.reach_band,
-                "wall_s": r.wall_s,
-            })).collect::<Vec<_>>(),
+            "controllers": reports,
             "study_wall_s": study_wall_s,
-            "theorem": theorem,
+            "theorem": theorem.as_ref().map(|(t, _)| t),
+            "bounds_wall_s": theorem.as_ref().map(|(_, s)| s),
             "paper_table_i": PAPER_TABLE_I.iter().map(|(name, v)| serde_json::json!({"name": name, "rmse_deg": v})).collect::<Vec<_>>(),
             "sampling_study": rates,
             "warnings": scenario.warnings,
@@ -103,9 +132,21 @@ fn main() -> Result<()> {
             &scenario,
             args.plant,
             &results,
+            &reports,
             theorem.as_ref(),
             rates.as_deref(),
         );
+    }
+    let diverged: Vec<&str> = reports
+        .iter()
+        .filter(|r| !r.is_complete())
+        .map(|r| r.controller.as_str())
+        .collect();
+    if results.is_empty() {
+        anyhow::bail!("no controller completed the run (diverged: {diverged:?})");
+    }
+    if args.strict && !diverged.is_empty() {
+        anyhow::bail!("--strict: diverged: {diverged:?}");
     }
     Ok(())
 }
@@ -114,7 +155,8 @@ fn print_report(
     scenario: &Scenario,
     plant: PlantKind,
     results: &[Run],
-    theorem: Option<&TheoremReport>,
+    reports: &[RunReport],
+    theorem: Option<&(TheoremReport, f64)>,
     rates: Option<&[RateResult]>,
 ) {
     println!(
@@ -136,7 +178,16 @@ fn print_report(
     for w in &scenario.warnings {
         println!("  warning: {w}");
     }
-    println!("\nTable I: position-tracking RMSE, degrees (this model | the paper)");
+    for r in reports.iter().filter(|r| !r.is_complete()) {
+        println!("  {}", r.summary());
+    }
+    // The paper's figures are for its 3-joint CRS A465 only.
+    let paper_arm = scenario.model.name() == "crs_a465" && scenario.model.dof() == 3;
+    if paper_arm {
+        println!("\nTable I: position-tracking RMSE, degrees (this model | the paper)");
+    } else {
+        println!("\nPosition-tracking RMSE, degrees (mm for a prismatic joint, marked p)");
+    }
     print!("{:<6}", "joint");
     for r in results {
         print!(" | {:>20}", r.controller);
@@ -144,15 +195,26 @@ fn print_report(
     println!();
     let n = scenario.model.dof();
     for i in 0..n {
-        print!("{:<6}", format!("e{}", i + 1));
+        // The metrics convert every error with 180/pi; a prismatic joint's error is in m.
+        let prismatic = scenario.model.joints()[i].kind == dynamics::JointKind::Prismatic;
+        let unit = if prismatic {
+            1e3 * std::f64::consts::PI / 180.0
+        } else {
+            1.0
+        };
+        print!(
+            "{:<6}",
+            format!("e{}{}", i + 1, if prismatic { " p" } else { "" })
+        );
         for r in results {
             let paper = PAPER_TABLE_I
                 .iter()
+                .filter(|_| paper_arm)
                 .find(|(name, _)| *name == r.controller)
                 .and_then(|(_, v)| v.get(i));
             match paper {
-                Some(p) => print!(" | {:>9.4} | {:>8.4}", r.metrics.rmse_deg[i], p),
-                None => print!(" | {:>9.4} | {:>8}", r.metrics.rmse_deg[i], "-"),
+                Some(p) => print!(" | {:>9.4} | {:>8.4}", unit * r.metrics.rmse_deg[i], p),
+                None => print!(" | {:>9.4} | {:>8}", unit * r.metrics.rmse_deg[i], "-"),
             }
         }
         println!();
@@ -196,13 +258,17 @@ fn print_report(
         }
         println!("    wall time                : {:.3} s", r.wall_s);
     }
-    if let Some(th) = theorem {
+    if let Some((th, bounds_s)) = theorem {
         let f = &th.figures;
         let b = &th.inputs.bounds;
         println!("\nTheorem 3.1 (proposed law):");
         println!(
             "  model bounds: lambda_h = {:.4} kg m^2, lambda_H = {:.4} kg m^2, k_c = {:.4}, k_g = {:.3} N m, lambda_max(D) = {}",
             b.lambda_h, b.lambda_big_h, b.k_c, b.k_g, th.inputs.d_max
+        );
+        println!(
+            "  (estimates from {} states sampled inside the joint ranges, {bounds_s:.2} s; not guaranteed bounds)",
+            b.states
         );
         println!(
             "  trajectory: v_max = {:.4} rad/s, a_max = {:.4} rad/s^2; ||s(t0)|| = {:.4} rad/s; p_max = {:.3} N m",

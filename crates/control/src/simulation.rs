@@ -107,7 +107,33 @@ pub enum SimulationError {
     Plant(#[from] PlantError),
 }
 
+/// The index of the entry of largest magnitude (a non-finite one first).
+fn worst_entry(values: &[f64]) -> Option<usize> {
+    values.iter().position(|v| !v.is_finite()).or_else(|| {
+        values
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+            .map(|(i, _)| i)
+    })
+}
+
 impl SimulationError {
+    /// The joint that went first, for a run that diverged: the one with a non-finite position
+    /// or velocity, else the fastest (for an overflowing controller, the one whose sliding
+    /// variable is largest).
+    pub fn joint(&self) -> Option<usize> {
+        match self {
+            SimulationError::Diverged { q, dq, .. }
+            | SimulationError::Plant(PlantError::NonFinite { q, dq, .. }) => q
+                .iter()
+                .position(|v| !v.is_finite())
+                .or_else(|| worst_entry(dq)),
+            SimulationError::Control(ControlError::Overflow { s, .. }) => worst_entry(s),
+            _ => None,
+        }
+    }
+
     /// The time of divergence, if the run diverged.
     pub fn diverged_at(&self) -> Option<f64> {
         match self {

@@ -336,11 +336,11 @@ pub fn starter_toml(
         s,
         "[simulation]\nt0 = 0.0\nduration = {duration}\ncontrol_rate = {}\nsaturation = false\nrecord_rate = 500.0\n\
          max_speed = {}          # beyond this joint speed the run counts as diverged\n\
-         transient_end = {}\nreach_band = {}         # 10 % of ||s(0)|| = ||w e(0)||\n",
+         transient_end = {}\nreach_band = {}         # 25 % of ||s(0)|| = ||w e(0)||\n",
         options.control_rate,
         round(max_speed),
         (duration - 2.0).max(0.0),
-        round(0.1 * s0),
+        round(0.25 * s0),
     );
     let _ = writeln!(
         s,

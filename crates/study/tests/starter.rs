@@ -10,8 +10,10 @@ use std::path::PathBuf;
 
 use study::{PlantKind, StarterOptions, starter_scenario};
 
-fn test_urdfs() -> Vec<(&'static str, PathBuf)> {
-    let dir = std::env::temp_dir().join(format!("smc_arm_starter_{}", std::process::id()));
+/// The test robots' URDFs, written to a folder of the test's own (`tag`): tests run in
+/// parallel.
+fn test_urdfs(tag: &str) -> Vec<(&'static str, PathBuf)> {
+    let dir = std::env::temp_dir().join(format!("smc_arm_starter_{tag}_{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let mut out = vec![(
         "crs_a465",
@@ -33,7 +35,7 @@ fn test_urdfs() -> Vec<(&'static str, PathBuf)> {
 
 #[test]
 fn starter_scenarios_run_every_controller_without_divergence() {
-    for (name, urdf) in test_urdfs() {
+    for (name, urdf) in test_urdfs("run") {
         let (scenario, text) = starter_scenario(&urdf, &[], &StarterOptions::default()).unwrap();
         assert!(
             scenario.warnings.is_empty(),
@@ -71,7 +73,7 @@ fn starter_scenarios_run_every_controller_without_divergence() {
 
 #[test]
 fn starter_scenario_is_written_whole_loads_and_is_never_overwritten() {
-    let (_, urdf) = test_urdfs().into_iter().nth(1).unwrap();
+    let (_, urdf) = test_urdfs("write").into_iter().nth(1).unwrap();
     let out = urdf.with_file_name("written_starter.toml");
     let _ = std::fs::remove_file(&out);
     let lock = vec![("j4".to_string(), 0.1)];

@@ -18,6 +18,18 @@ pub(crate) struct Args {
     /// The scenario file (TOML).
     #[arg(long, default_value = "assets/scenarios/paper.toml")]
     pub(crate) scenario: PathBuf,
+    /// Run the starter scenario of this URDF instead: a trajectory inside its joint ranges and
+    /// every controller with gains chosen from its model.
+    #[arg(long, value_name = "PATH.urdf", conflicts_with = "scenario")]
+    pub(crate) urdf: Option<PathBuf>,
+    /// With --urdf: lock a joint at a position, NAME=VALUE (rad or m); repeatable.
+    #[arg(long = "lock", value_name = "NAME=VALUE", requires = "urdf",
+          value_parser = |s: &str| study::scenario::settings::joint_lock(s).map_err(|e| e.to_string()))]
+    pub(crate) lock: Vec<(String, f64)>,
+    /// With --urdf: write the starter scenario to this file (which must not exist), to edit
+    /// and run with --scenario, and exit.
+    #[arg(long, value_name = "OUT.toml", requires = "urdf")]
+    pub(crate) write_scenario: Option<PathBuf>,
     /// A controller to run (repeatable). The scenario's gains are used where it has them,
     /// defaults otherwise. Default: every controller of the scenario.
     #[arg(long = "controller", value_name = "NAME",

@@ -47,7 +47,7 @@ pub(crate) fn joint_path(quantity: &str, joint: usize, series: &str) -> String {
 pub(crate) fn log_controller(
     rec: &RecordingStream,
     model: &Model,
-    lambda_h: f64,
+    lambda_h: Option<f64>,
     run: &Run,
     index: usize,
 ) -> Result<()> {
@@ -82,7 +82,11 @@ pub(crate) fn log_controller(
         r.s.chunks_exact(n)
             .map(|s| s.iter().map(|x| x * x).sum::<f64>().sqrt()),
     )?;
-    // V_s = s^T H(q) s / lambda_h of (15), with H of the model at the logged q.
+    // V_s = s^T H(q) s / lambda_h of (15), with H of the model at the logged q; only when the
+    // bounds were computed (the proposed law runs).
+    let Some(lambda_h) = lambda_h else {
+        return Ok(());
+    };
     let mut data = Data::new(model);
     let mut v_s = Vec::with_capacity(r.len());
     for (q, s) in r.q.chunks_exact(n).zip(r.s.chunks_exact(n)) {

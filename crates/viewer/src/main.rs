@@ -21,7 +21,23 @@ use crate::output::Target;
 
 fn main() -> Result<()> {
     let args = Args::parse();
-    let mut scenario = Scenario::load(&args.scenario)?;
+    let mut scenario = match &args.urdf {
+        Some(urdf) => {
+            let options = study::StarterOptions::default();
+            if let Some(out) = &args.write_scenario {
+                study::write_starter_scenario(urdf, &args.lock, &options, out)?;
+                println!(
+                    "wrote {}: the starter scenario of {}; run it with --scenario {}",
+                    out.display(),
+                    urdf.display(),
+                    out.display()
+                );
+                return Ok(());
+            }
+            study::starter_scenario(urdf, &args.lock, &options)?.0
+        }
+        None => Scenario::load(&args.scenario)?,
+    };
     apply_overrides(&mut scenario, &args)?;
     let sections = simulate::choose_controllers(&scenario, &args.controllers)?;
     for w in &scenario.warnings {
@@ -31,21 +47,7 @@ fn main() -> Result<()> {
     let runs = study::run_controllers(&scenario, &sections, args.plant, &scenario.config)?;
     let sim_wall = start.elapsed().as_secs_f64();
     for run in &runs {
-        match &run.stop {
-            None => eprintln!(
-                "{} on {}: RMSE [{}] deg, {:.3} s wall",
-                run.controller,
-                run.plant,
-                run.metrics
-                    .rmse_deg
-                    .iter()
-                    .map(|x| format!("{x:.4}"))
-                    .collect::<Vec<_>>()
-                    .join(", "),
-                run.wall_s
-            ),
-            Some(e) => eprintln!("{} on {}: {e}", run.controller, run.plant),
-        }
+        eprintln!("{}", study::RunReport::of(run, &scenario.model).summary());
     }
 
     let log_start = Instant::now();
@@ -106,10 +108,24 @@ fn log_all(rec: &rerun::RecordingStream, scenario: &Scenario, runs: &[Run]) -> R
     let model = &scenario.model;
     let mut warnings = Vec::new();
     rec.log_static("world", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP())?;
-    let bounds = study::model_bounds(scenario).context("model bounds")?;
+    // The model bounds serve only V_s of (15) (the proposed law's Lyapunov function, drawn for
+    // every controller beside it) and Theorem 3.1: computed only when that law runs.
+    let bounds = if runs.iter().any(|r| r.controller == "proposed") {
+        let started = Instant::now();
+        let bounds = study::model_bounds(scenario).context("model bounds")?;
+        eprintln!(
+            "model bounds (Theorem 3.1): {} states, {:.2} s",
+            bounds.states,
+            started.elapsed().as_secs_f64()
+        );
+        Some(bounds)
+    } else {
+        None
+    };
     for (k, run) in runs.iter().enumerate() {
         log_scene::log_arm(rec, model, run, k, runs.len(), &mut warnings)?;
-        log_series::log_controller(rec, model, bounds.lambda_h, run, k)?;
+        let lambda_h = bounds.as_ref().map(|b| b.lambda_h);
+        log_series::log_controller(rec, model, lambda_h, run, k)?;
     }
     if let Some(longest) = runs.iter().max_by_key(|r| r.recording.len()) {
         log_series::log_shared(rec, longest)?;
@@ -126,7 +142,10 @@ fn log_all(rec: &rerun::RecordingStream, scenario: &Scenario, runs: &[Run]) -> R
         }
     }
     let t0 = scenario.config.t0;
-    if let Some(th) = study::theorem_report(scenario, &bounds) {
+    if let Some(th) = bounds
+        .as_ref()
+        .and_then(|b| study::theorem_report(scenario, b))
+    {
         match th.figures.t_max {
             Some(t_max) => events.push((
                 t0 + t_max,

@@ -87,3 +87,21 @@ pub fn plant_step(step: f64, control_period: f64) -> Result<f64, SettingError> {
     }
     Ok(step)
 }
+
+/// A joint lock as the command lines write it, `NAME=VALUE` (VALUE in rad or m, finite).
+pub fn joint_lock(text: &str) -> Result<(String, f64), SettingError> {
+    let (name, value) = text
+        .split_once('=')
+        .ok_or_else(|| err(text, "NAME=VALUE (a joint name and its position, rad or m)"))?;
+    let name = name.trim();
+    if name.is_empty() {
+        return Err(err(text, "NAME=VALUE with a joint name before `=`"));
+    }
+    let value: f64 = value
+        .trim()
+        .parse()
+        .ok()
+        .filter(|v: &f64| v.is_finite())
+        .ok_or_else(|| err(text, "NAME=VALUE with a finite number after `=`"))?;
+    Ok((name.to_string(), value))
+}

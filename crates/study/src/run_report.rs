@@ -1,0 +1,95 @@
+//! One run as a study reports it: complete, or diverged (when, which joint, why), with the
+//! metrics over the samples it ran, for text and JSON output alike.
+
+use control::{Metrics, Run};
+use dynamics::Model;
+
+/// How a run ended.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[serde(tag = "status", rename_all = "snake_case")]
+pub enum RunStatus {
+    /// It ran to its end.
+    Complete,
+    /// It stopped early.
+    Diverged {
+        /// When, s (simulated time).
+        t: Option<f64>,
+        /// The joint that went first, when there is one.
+        joint: Option<String>,
+        /// Why, in words.
+        reason: String,
+    },
+}
+
+/// A run's outcome and figures.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct RunReport {
+    /// The controller's name.
+    pub controller: String,
+    /// The plant's name.
+    pub plant: String,
+    /// How it ended.
+    #[serde(flatten)]
+    pub status: RunStatus,
+    /// The metrics over the control samples run (all of them for a complete run).
+    pub metrics: Metrics,
+    /// Wall-clock time of the run, s.
+    pub wall_s: f64,
+}
+
+impl RunReport {
+    /// The report of `run` on `model` (for the joint names).
+    pub fn of(run: &Run, model: &Model) -> Self {
+        let status = match &run.stop {
+            None => RunStatus::Complete,
+            Some(stop) => RunStatus::Diverged {
+                t: stop.diverged_at(),
+                joint: stop
+                    .joint()
+                    .and_then(|i| model.joints().get(i))
+                    .map(|j| j.name.clone()),
+                reason: stop.to_string(),
+            },
+        };
+        Self {
+            controller: run.controller.clone(),
+            plant: run.plant.clone(),
+            status,
+            metrics: run.metrics.clone(),
+            wall_s: run.wall_s,
+        }
+    }
+
+    /// Whether the run went to its end.
+    pub fn is_complete(&self) -> bool {
+        self.status == RunStatus::Complete
+    }
+
+    /// One line: `name on plant: diverged at t = .. s (joint `j`): why`, or the RMSE.
+    pub fn summary(&self) -> String {
+        match &self.status {
+            RunStatus::Complete => format!(
+                "{} on {}: complete, RMSE [{}] deg, {:.3} s wall",
+                self.controller,
+                self.plant,
+                self.metrics
+                    .rmse_deg
+                    .iter()
+                    .map(|x| format!("{x:.4}"))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                self.wall_s
+            ),
+            RunStatus::Diverged { t, joint, reason } => format!(
+                "{} on {}: DIVERGED{}{}: {reason}",
+                self.controller,
+                self.plant,
+                t.map(|t| format!(" at t = {t:.4} s")).unwrap_or_default(),
+                joint
+                    .as_ref()
+                    .map(|j| format!(" (joint `{j}` first)"))
+                    .unwrap_or_default(),
+            ),
+        }
+    }
+}
