@@ -67,13 +67,6 @@ fn inertia_derivatives_unchecked(model: &Model, data: &mut Data) {
         d.fill(0.0);
     }
     let zero = nalgebra::Vector3::zeros();
-    let jac_w = |i: usize| {
-        if constants[i].prismatic {
-            zero
-        } else {
-            bodies[i].world_axis
-        }
-    };
     for b in 0..n {
         let support = model.support(b);
         let cb = bodies[b].world_com;
@@ -81,11 +74,14 @@ fn inertia_derivatives_unchecked(model: &Model, data: &mut Data) {
         let m = constants[b].mass;
         for &i in support {
             let zi = bodies[i].world_axis;
-            dynamics[i].jac_v = if constants[i].prismatic {
-                zi
+            let d = &mut dynamics[i];
+            if constants[i].prismatic {
+                d.jac_v = zi;
+                d.jac_w = zero;
             } else {
-                zi.cross(&(cb - bodies[i].world_from_body_pos))
-            };
+                d.jac_v = zi.cross(&(cb - bodies[i].world_from_body_pos));
+                d.jac_w = zi;
+            }
         }
         for &k in support {
             let zk = bodies[k].world_axis;
@@ -105,29 +101,27 @@ fn inertia_derivatives_unchecked(model: &Model, data: &mut Data) {
                         d.djac_w = zero;
                     } else {
                         d.djac_v = zk.cross(&d.jac_v);
-                        d.djac_w = zk.cross(&jac_w(i));
+                        d.djac_w = zk.cross(&d.jac_w);
                     }
                 } else {
                     // Joint i is at or proximal to k: only the centre of mass moves.
-                    d.djac_v = if constants[i].prismatic {
-                        zero
-                    } else {
-                        bodies[i].world_axis.cross(&jac_v_k)
-                    };
+                    d.djac_v = d.jac_w.cross(&jac_v_k);
                     d.djac_w = zero;
                 }
             }
             let dh = &mut data.dh_dq[k];
             for &i in support {
-                let wi = jac_w(i);
                 let di = &dynamics[i];
+                // Row i of the products with I_b, shared by every j.
+                let ib_djw = i_b * di.djac_w;
+                let ib_w = i_b * di.jac_w;
+                let dib_w = di_b.transpose() * di.jac_w;
                 for &j in support {
-                    let wj = jac_w(j);
                     let dj = &dynamics[j];
                     dh[(i, j)] += m * (di.djac_v.dot(&dj.jac_v) + di.jac_v.dot(&dj.djac_v))
-                        + di.djac_w.dot(&(i_b * wj))
-                        + wi.dot(&(i_b * dj.djac_w))
-                        + wi.dot(&(di_b * wj));
+                        + ib_djw.dot(&dj.jac_w)
+                        + ib_w.dot(&dj.djac_w)
+                        + dib_w.dot(&dj.jac_w);
                 }
             }
         }

@@ -7,7 +7,7 @@
 //! For every joint j that supports body i, H_ji is the generalised momentum of joint j:
 //! z_j . (K - o_j x L) for a revolute j, z_j . L for a prismatic j. H_ji = 0 for every other j.
 
-use nalgebra::Matrix3;
+use nalgebra::{Matrix3, Vector3};
 
 use crate::data::Data;
 use crate::error::ModelError;
@@ -31,31 +31,59 @@ impl Model {
 
 /// CRBA after `forward_kinematics_unchecked`; writes `data.h`.
 pub(crate) fn crba_unchecked(model: &Model, data: &mut Data) {
+    if model.is_chain() {
+        crba_tree::<true>(model, data);
+    } else {
+        crba_tree::<false>(model, data);
+    }
+}
+
+/// The CRBA over the tree; with `CHAIN` the composites are running sums from the tip and every
+/// entry of H is written (no zeros to clear).
+fn crba_tree<const CHAIN: bool>(model: &Model, data: &mut Data) {
     let n = data.n;
     let constants = model.constants();
     let dynamics = &mut data.scratch.dynamics;
-    for (d, (b, c)) in dynamics.iter_mut().zip(data.bodies.iter().zip(constants)) {
-        let com = b.world_com;
-        d.comp_mass = c.mass;
-        d.comp_first = com * c.mass;
-        // Parallel-axis shift to the world origin: m (|c|^2 I - c c^T).
-        d.comp_inertia = b.world_inertia_com
-            + (Matrix3::identity() * com.norm_squared() - com * com.transpose()) * c.mass;
-    }
-    // Composites, children (higher indices) into parents.
-    for i in (0..n).rev() {
-        if let Some(p) = constants[i].parent {
-            let (m, h, j) = {
-                let d = &dynamics[i];
-                (d.comp_mass, d.comp_first, d.comp_inertia)
-            };
-            let d = &mut dynamics[p];
-            d.comp_mass += m;
-            d.comp_first += h;
-            d.comp_inertia += j;
+    let (mut mass, mut first, mut inertia) = (0.0, Vector3::zeros(), Matrix3::zeros());
+    if !CHAIN {
+        // Children add into these records before their parent is reached.
+        for d in dynamics.iter_mut() {
+            d.comp_mass = 0.0;
+            d.comp_first = Vector3::zeros();
+            d.comp_inertia = Matrix3::zeros();
         }
     }
-    data.h.fill(0.0);
+    for i in (0..n).rev() {
+        let (b, c) = (&data.bodies[i], &constants[i]);
+        let com = b.world_com;
+        // Parallel-axis shift to the world origin: m (|c|^2 I - c c^T).
+        let own = b.world_inertia_com
+            + (Matrix3::identity() * com.norm_squared() - com * com.transpose()) * c.mass;
+        if CHAIN {
+            mass += c.mass;
+            first += com * c.mass;
+            inertia += own;
+        } else {
+            // The children (higher indices) have added theirs already.
+            let d = &dynamics[i];
+            mass = d.comp_mass + c.mass;
+            first = d.comp_first + com * c.mass;
+            inertia = d.comp_inertia + own;
+        }
+        let d = &mut dynamics[i];
+        d.comp_mass = mass;
+        d.comp_first = first;
+        d.comp_inertia = inertia;
+        if !CHAIN && let Some(p) = c.parent {
+            let d = &mut dynamics[p];
+            d.comp_mass += mass;
+            d.comp_first += first;
+            d.comp_inertia += inertia;
+        }
+    }
+    if !CHAIN {
+        data.h.fill(0.0);
+    }
     for i in 0..n {
         let z = data.bodies[i].world_axis;
         let o = data.bodies[i].world_from_body_pos;
@@ -66,16 +94,27 @@ pub(crate) fn crba_unchecked(model: &Model, data: &mut Data) {
         } else {
             (z.cross(&(h - o * m)), j * z - h.cross(&z.cross(&o)))
         };
-        for &jj in model.support(i) {
+        let entry = |jj: usize| {
             let bj = &data.bodies[jj];
-            let v = if constants[jj].prismatic {
+            if constants[jj].prismatic {
                 bj.world_axis.dot(&lin)
             } else {
                 bj.world_axis
                     .dot(&(ang - bj.world_from_body_pos.cross(&lin)))
-            };
-            data.h[(jj, i)] = v;
-            data.h[(i, jj)] = v;
+            }
+        };
+        if CHAIN {
+            for jj in 0..=i {
+                let v = entry(jj);
+                data.h[(jj, i)] = v;
+                data.h[(i, jj)] = v;
+            }
+        } else {
+            for &jj in model.support(i) {
+                let v = entry(jj);
+                data.h[(jj, i)] = v;
+                data.h[(i, jj)] = v;
+            }
         }
         data.h[(i, i)] += constants[i].armature;
     }

@@ -44,6 +44,7 @@ pub(crate) struct BodyDynamics {
     pub(crate) comp_inertia: Matrix3<f64>,
     // Body-Jacobian scratch for dH/dq.
     pub(crate) jac_v: Vector3<f64>,
+    pub(crate) jac_w: Vector3<f64>,
     pub(crate) djac_v: Vector3<f64>,
     pub(crate) djac_w: Vector3<f64>,
 }

@@ -2,9 +2,9 @@
 
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
-use crate::data::Data;
+use crate::data::{BodyKinematics, Data};
 use crate::error::ModelError;
-use crate::model::Model;
+use crate::model::{JointConstants, Model};
 use crate::trig::sin_cos;
 
 /// A joint axis, with the coordinate axes singled out so that their rotations cost less.
@@ -104,7 +104,7 @@ impl Model {
 
 /// `rot * Rot(axis, angle)` for a coordinate axis, as a rotation of two columns of `rot`
 /// (12 flops instead of a full product); `None` for a general axis.
-#[inline]
+#[inline(always)]
 fn post_rotate(rot: &Matrix3<f64>, kind: AxisKind, angle: f64) -> Option<Matrix3<f64>> {
     // Rot about x mixes columns (1, 2), about y (2, 0), about z (0, 1): for the plane (a, b),
     // the new columns are a' = c a + s b and b' = -s a + c b.
@@ -138,39 +138,63 @@ pub(crate) fn rotate_symmetric(rot: &Matrix3<f64>, inertia: &Matrix3<f64>) -> Ma
 /// rotation; a prismatic body's frame is the placement shifted by q along the axis.
 pub(crate) fn forward_kinematics_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
     let constants = model.constants();
-    for (i, (c, &qi)) in constants.iter().zip(q).enumerate() {
-        let (rot_parent, pos_parent) = match c.parent {
-            None => (Matrix3::identity(), Vector3::zeros()),
-            Some(p) => {
-                let b = &data.bodies[p];
-                (b.world_from_body_rot, b.world_from_body_pos)
-            }
-        };
-        let mut pos = pos_parent + rot_parent * c.placement_pos;
-        let rot = if c.prismatic {
-            let rot = if c.placement_rot_is_identity {
-                rot_parent
-            } else {
-                rot_parent * c.placement_rot
+    if model.is_chain() {
+        // Every body's parent is the one before: its pose stays in registers.
+        let mut parent = (Matrix3::identity(), Vector3::zeros());
+        for ((c, b), &qi) in constants.iter().zip(data.bodies.iter_mut()).zip(q) {
+            parent = body_pose(c, &parent.0, &parent.1, qi);
+            write_body(b, c, parent.0, parent.1);
+        }
+    } else {
+        for (i, (c, &qi)) in constants.iter().zip(q).enumerate() {
+            let (rot, pos) = match c.parent {
+                None => body_pose(c, &Matrix3::identity(), &Vector3::zeros(), qi),
+                Some(p) => {
+                    let b = &data.bodies[p];
+                    body_pose(c, &b.world_from_body_rot, &b.world_from_body_pos, qi)
+                }
             };
-            pos += rot * (c.axis * qi);
-            rot
-        } else {
-            let fast = if c.placement_rot_is_identity {
-                post_rotate(&rot_parent, c.axis_kind, qi)
-            } else {
-                None
-            };
-            fast.unwrap_or_else(|| {
-                let joint = joint_rotation(c.axis_kind, &c.axis, qi);
-                rot_parent * (c.placement_rot * joint)
-            })
-        };
-        let b = &mut data.bodies[i];
-        b.world_axis = rot * c.axis;
-        b.world_com = pos + rot * c.com;
-        b.world_inertia_com = rotate_symmetric(&rot, &c.inertia_com);
-        b.world_from_body_rot = rot;
-        b.world_from_body_pos = pos;
+            write_body(&mut data.bodies[i], c, rot, pos);
+        }
     }
+}
+
+/// A body's world rotation and origin from its parent's and its joint position.
+#[inline(always)]
+fn body_pose(
+    c: &JointConstants,
+    rot_parent: &Matrix3<f64>,
+    pos_parent: &Vector3<f64>,
+    qi: f64,
+) -> (Matrix3<f64>, Vector3<f64>) {
+    let pos = pos_parent + rot_parent * c.placement_pos;
+    if c.prismatic {
+        let rot = if c.placement_rot_is_identity {
+            *rot_parent
+        } else {
+            rot_parent * c.placement_rot
+        };
+        let pos = pos + rot * (c.axis * qi);
+        (rot, pos)
+    } else {
+        let fast = if c.placement_rot_is_identity {
+            post_rotate(rot_parent, c.axis_kind, qi)
+        } else {
+            None
+        };
+        let rot = fast.unwrap_or_else(|| {
+            let joint = joint_rotation(c.axis_kind, &c.axis, qi);
+            rot_parent * (c.placement_rot * joint)
+        });
+        (rot, pos)
+    }
+}
+
+#[inline(always)]
+fn write_body(b: &mut BodyKinematics, c: &JointConstants, rot: Matrix3<f64>, pos: Vector3<f64>) {
+    b.world_axis = rot * c.axis;
+    b.world_com = pos + rot * c.com;
+    b.world_inertia_com = rotate_symmetric(&rot, &c.inertia_com);
+    b.world_from_body_rot = rot;
+    b.world_from_body_pos = pos;
 }

@@ -187,6 +187,8 @@ pub struct Model {
     constants: Vec<JointConstants>,
     /// For every body, the joints that move it (its ancestors and itself), ascending.
     supports: Vec<Vec<usize>>,
+    /// Whether every joint hangs from the one before.
+    chain: bool,
     warnings: Vec<ModelWarning>,
 }
 
@@ -304,6 +306,10 @@ impl Model {
             support.push(k);
             supports.push(support);
         }
+        let chain = joints
+            .iter()
+            .enumerate()
+            .all(|(k, j)| j.parent == k.checked_sub(1));
         let warnings = joints
             .iter()
             .filter(|j| j.limits.lower.is_finite() && j.limits.lower == j.limits.upper)
@@ -325,6 +331,7 @@ impl Model {
             gravity,
             constants,
             supports,
+            chain,
             warnings,
         })
     }
@@ -376,10 +383,7 @@ impl Model {
 
     /// Whether every joint hangs from the one before it (a serial chain, the paper's case).
     pub fn is_chain(&self) -> bool {
-        self.joints
-            .iter()
-            .enumerate()
-            .all(|(k, j)| j.parent == k.checked_sub(1))
+        self.chain
     }
 
     /// The joints that move body `k`: its ancestors and itself, ascending (a column of the

@@ -66,6 +66,22 @@ pub(crate) fn rnea_unchecked(
     ddq: Option<&[f64]>,
     with_gravity: bool,
 ) {
+    if model.is_chain() {
+        rnea_tree::<true>(model, data, dq, ddq, with_gravity);
+    } else {
+        rnea_tree::<false>(model, data, dq, ddq, with_gravity);
+    }
+}
+
+/// The RNEA over the tree; with `CHAIN` (every joint hangs from the one before) the parent's
+/// motion and the child's wrench stay in registers instead of the per-body records.
+fn rnea_tree<const CHAIN: bool>(
+    model: &Model,
+    data: &mut Data,
+    dq: &[f64],
+    ddq: Option<&[f64]>,
+    with_gravity: bool,
+) {
     let constants = model.constants();
     // A fixed base accelerating upward at g is equivalent to gravity acting on every body.
     let a_base = if with_gravity {
@@ -74,8 +90,11 @@ pub(crate) fn rnea_unchecked(
         Vector3::zeros()
     };
     let dynamics = &mut data.scratch.dynamics;
+    // The previous body's motion: in a chain, every body's parent.
+    let mut previous = (Vector3::zeros(), Vector3::zeros(), a_base, Vector3::zeros());
     for (i, (b, c)) in data.bodies.iter().zip(constants).enumerate() {
         let (w_p, dw_p, a_p, o_p) = match c.parent {
+            _ if CHAIN => previous,
             None => (Vector3::zeros(), Vector3::zeros(), a_base, Vector3::zeros()),
             Some(p) => {
                 let d = &dynamics[p];
@@ -86,41 +105,67 @@ pub(crate) fn rnea_unchecked(
         let lever = b.world_from_body_pos - o_p;
         let mut a = a_p + dw_p.cross(&lever) + w_p.cross(&w_p.cross(&lever));
         let rate = b.world_axis * dq[i];
-        let acc = ddq.map_or_else(Vector3::zeros, |ddq| b.world_axis * ddq[i]);
-        let (w, dw) = if c.prismatic {
+        let (w, mut dw) = if c.prismatic {
             // The origin slides along an axis that turns with the parent: Coriolis 2 w x v.
-            a += 2.0 * w_p.cross(&rate) + acc;
+            a += 2.0 * w_p.cross(&rate);
             (w_p, dw_p)
         } else {
-            (w_p + rate, dw_p + w_p.cross(&rate) + acc)
+            (w_p + rate, dw_p + w_p.cross(&rate))
         };
+        if let Some(ddq) = ddq {
+            if c.prismatic {
+                a += b.world_axis * ddq[i];
+            } else {
+                dw += b.world_axis * ddq[i];
+            }
+        }
         let r = b.world_com - b.world_from_body_pos;
         let a_com = a + dw.cross(&r) + w.cross(&w.cross(&r));
         let iw = &b.world_inertia_com;
         let d = &mut dynamics[i];
-        d.w = w;
-        d.dw = dw;
-        d.a = a;
         d.force = a_com * c.mass;
         d.moment = iw * dw + w.cross(&(iw * w));
-        // The subtree's wrench about this body's origin, completed by its children below.
-        d.sub_force = d.force;
-        d.sub_moment = d.moment + r.cross(&d.force);
+        if CHAIN {
+            previous = (w, dw, a, b.world_from_body_pos);
+        } else {
+            d.w = w;
+            d.dw = dw;
+            d.a = a;
+            // The subtree's wrench about this body's origin, completed by its children below.
+            d.sub_force = d.force;
+            d.sub_moment = d.moment + r.cross(&d.force);
+        }
     }
     // Backward: every body's subtree wrench is final once its children (higher indices) have
     // added theirs; the joint takes its component along the axis.
+    let (mut f_child, mut m_child, mut o_child) =
+        (Vector3::zeros(), Vector3::zeros(), Vector3::zeros());
     for i in (0..data.n).rev() {
         let b = &data.bodies[i];
         let c = &constants[i];
-        let (f, m) = (dynamics[i].sub_force, dynamics[i].sub_moment);
+        let d = &dynamics[i];
+        let o = b.world_from_body_pos;
+        let (f, m) = if CHAIN {
+            (
+                d.force + f_child,
+                d.moment
+                    + (b.world_com - o).cross(&d.force)
+                    + m_child
+                    + (o_child - o).cross(&f_child),
+            )
+        } else {
+            (d.sub_force, d.sub_moment)
+        };
         let armature = ddq.map_or(0.0, |ddq| c.armature * ddq[i]);
         data.tau[i] = if c.prismatic {
             b.world_axis.dot(&f)
         } else {
             b.world_axis.dot(&m)
         } + armature;
-        if let Some(p) = c.parent {
-            let lever = b.world_from_body_pos - data.bodies[p].world_from_body_pos;
+        if CHAIN {
+            (f_child, m_child, o_child) = (f, m, o);
+        } else if let Some(p) = c.parent {
+            let lever = o - data.bodies[p].world_from_body_pos;
             let d = &mut dynamics[p];
             d.sub_force += f;
             d.sub_moment += m + lever.cross(&f);
