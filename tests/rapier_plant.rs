@@ -269,22 +269,40 @@ fn paper_scenario_rmse_agrees_with_the_analytic_plant() {
 }
 
 #[test]
-fn unrepresentable_urdfs_are_clear_errors() {
-    let urdf = r#"<robot name="m"><link name="base"/>
-      <joint name="j" type="revolute"><parent link="base"/><child link="a"/><axis xyz="0 0 1"/>
-        <limit lower="-1" upper="1" velocity="1" effort="1"/></joint>
-      <link name="a"><inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>
-        <collision><geometry><mesh filename="package://arm/a.stl"/></geometry></collision></link></robot>"#;
-    let model = Model::from_urdf_str(urdf).unwrap();
-    let e = RapierPlant::new(&model, 1e-4)
-        .err()
-        .expect("a mesh collider is refused");
-    let msg = e.to_string();
-    assert!(msg.contains("`a`") && msg.contains("mesh"), "{msg}");
-    let e = RapierPlant::new(&crs_a465(), 0.0)
-        .err()
-        .expect("a zero step is refused");
-    assert!(e.to_string().contains("step"));
+fn bad_steps_are_clear_errors() {
+    for step in [-1.0, 0.0, f64::NAN, f64::INFINITY] {
+        let e = RapierPlant::new(&crs_a465(), step)
+            .err()
+            .expect("a step that is not finite and > 0 is refused");
+        assert!(e.to_string().contains("step"), "{e}");
+    }
+}
+
+/// Mesh collision shapes never stop the plant: an arm described by meshes (package://, files
+/// that do not even exist) moves exactly as the same arm with primitive shapes, since every
+/// collider is disabled and massless.
+#[test]
+fn mesh_collision_shapes_do_not_change_the_motion() {
+    let primitive = robots::seven_joint_arm();
+    let meshes = primitive.replace(
+        r#"<collision><geometry><box size="0.05 0.05 0.1"/></geometry></collision>"#,
+        r#"<collision><geometry><mesh filename="package://nowhere/link.stl" scale="0.001 0.001 0.001"/></geometry></collision>"#,
+    );
+    assert_ne!(primitive, meshes);
+    let a = Model::from_urdf_str(&primitive).unwrap();
+    let b = Model::from_urdf_str(&meshes).unwrap();
+    let n = a.dof();
+    let mut pa = RapierPlant::new(&a, 50e-6).unwrap();
+    let mut pb = RapierPlant::new(&b, 50e-6).unwrap();
+    let q0 = vec![0.3; n];
+    pa.set_state(0.0, &q0, &vec![0.0; n]).unwrap();
+    pb.set_state(0.0, &q0, &vec![0.0; n]).unwrap();
+    for _ in 0..100 {
+        pa.step(&vec![0.5; n], &vec![0.0; n], 1e-3).unwrap();
+        pb.step(&vec![0.5; n], &vec![0.0; n], 1e-3).unwrap();
+    }
+    assert_eq!(pa.q(), pb.q());
+    assert!((pa.q()[1] - q0[1]).abs() > 1e-3, "nothing moved");
 }
 
 /// A chain with rotated joint frames (rpy), general axes and off-diagonal inertias: rapier and

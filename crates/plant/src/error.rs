@@ -4,16 +4,6 @@
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum RapierBuildError {
-    #[error(
-        "link `{link}`: {geometry} geometry is not supported by the rapier plant (use box, cylinder, capsule or sphere collision shapes)"
-    )]
-    /// A collision geometry rapier cannot take.
-    UnsupportedGeometry {
-        /// The link's name.
-        link: String,
-        /// The geometry found.
-        geometry: String,
-    },
     /// A shape dimension that is not a finite value > 0.
     #[error("link `{link}`: {what} = {value}, expected a finite value > 0")]
     BadShape {

@@ -5,7 +5,8 @@
 //! merged inertia (the URDF's mass, centre of mass and full inertia tensor of the child link
 //! plus every link fixed to it, never recomputed from shapes); the base is a fixed body;
 //! colliders from the URDF's `<collision>` primitives, with zero density and empty collision and
-//! solver groups, so that they never touch anything; revolute and prismatic multibody joints at
+//! solver groups, so that they never touch anything (mesh collision shapes get none: a disabled,
+//! massless collider cannot change the motion, so a mesh never stops a simulation); revolute and prismatic multibody joints at
 //! the URDF's origins and axes, in the model's tree (one multibody rooted at the fixed base),
 //! without limits or motors (like the analytic plant); viscous friction
 //! through rapier's implicit joint damping, set to the URDF's damping on every joint (rapier's
@@ -89,10 +90,11 @@ fn x_to(axis: &Vector3<f64>) -> UnitQuaternion<f64> {
     })
 }
 
+/// The collider of a collision shape and its frame in the shape's frame; `None` for a mesh.
 fn collider_for(
     link: &str,
     geometry: &Geometry,
-) -> Result<(ColliderBuilder, Isometry3<f64>), RapierBuildError> {
+) -> Result<Option<(ColliderBuilder, Isometry3<f64>)>, RapierBuildError> {
     let positive = |what: &'static str, value: f64| {
         if value.is_finite() && value > 0.0 {
             Ok(value)
@@ -109,7 +111,7 @@ fn collider_for(
         nalgebra::Translation3::identity(),
         UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2),
     );
-    Ok(match geometry {
+    Ok(Some(match geometry {
         Geometry::Box { size } => (
             ColliderBuilder::cuboid(
                 positive("box size x", size.x)? / 2.0,
@@ -136,13 +138,11 @@ fn collider_for(
             ColliderBuilder::ball(positive("sphere radius", *radius)?),
             Isometry3::identity(),
         ),
-        Geometry::Mesh { filename, .. } => {
-            return Err(RapierBuildError::UnsupportedGeometry {
-                link: link.to_string(),
-                geometry: format!("mesh ({filename})"),
-            });
-        }
-    })
+        // Mesh collision shapes get no collider: every collider here is disabled and weighs
+        // nothing, so it could never change the motion, and decoding meshes would only cost
+        // time (the viewer draws the visual meshes itself).
+        Geometry::Mesh { .. } => return Ok(None),
+    }))
 }
 
 impl RapierPlant {
@@ -234,7 +234,10 @@ impl RapierPlant {
             .filter(|s| s.role == ShapeRole::Collision)
         {
             let link = &model.links()[shape.link];
-            let (builder, shape_from_parry) = collider_for(&link.name, &shape.geometry)?;
+            let Some((builder, shape_from_parry)) = collider_for(&link.name, &shape.geometry)?
+            else {
+                continue;
+            };
             let parent = match link.body {
                 None => base,
                 Some(k) => bodies[k],

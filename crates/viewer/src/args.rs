@@ -35,6 +35,10 @@ pub(crate) struct Args {
     #[arg(long = "controller", value_name = "NAME",
           value_parser = clap::builder::PossibleValuesParser::new(control::LAW_NAMES))]
     pub(crate) controllers: Vec<String>,
+    /// Where a `package://NAME/...` mesh's package is, NAME=DIR (before ROS_PACKAGE_PATH,
+    /// AMENT_PREFIX_PATH and the folders above the URDF); repeatable.
+    #[arg(long = "package-path", value_name = "NAME=DIR", value_parser = package_path)]
+    pub(crate) package_paths: Vec<(String, PathBuf)>,
     /// Override the scenario's duration, s.
     #[arg(long, value_name = "SECONDS")]
     pub(crate) duration: Option<f64>,
@@ -60,4 +64,16 @@ pub(crate) struct Args {
     /// Seconds to wait for a viewer to accept the data before saving it instead.
     #[arg(long, value_name = "SECONDS", default_value_t = 10.0)]
     pub(crate) viewer_timeout: f64,
+}
+
+/// `NAME=DIR` of `--package-path`.
+fn package_path(text: &str) -> Result<(String, PathBuf), String> {
+    match text.split_once('=') {
+        Some((name, dir)) if !name.trim().is_empty() && !dir.trim().is_empty() => {
+            Ok((name.trim().to_string(), PathBuf::from(dir.trim())))
+        }
+        _ => Err(format!(
+            "`{text}`: expected NAME=DIR (a package name and its folder)"
+        )),
+    }
 }

@@ -9,8 +9,49 @@ use dynamics::{Data, Geometry, Model, ShapeRole};
 use nalgebra::Isometry3;
 use rerun::{RecordingStream, TimeColumn};
 
-/// Spacing of the arms along the world y axis, m.
-pub(crate) const ARM_SPACING: f64 = 0.9;
+use crate::mesh_assets::MeshAssets;
+
+/// How big the robot is where it moves: the largest horizontal distance of a link from the
+/// base and the highest link, over the reference of the run (every 10th sample) and q = 0.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct RobotExtent {
+    /// m.
+    pub(crate) reach: f64,
+    /// m.
+    pub(crate) height: f64,
+}
+
+impl RobotExtent {
+    pub(crate) fn of(model: &Model, run: &Run) -> Result<Self> {
+        let n = model.dof();
+        let mut data = Data::new(model);
+        let mut extent = Self {
+            reach: 0.0,
+            height: 0.0,
+        };
+        let zero = vec![0.0; n];
+        let samples = run
+            .recording
+            .q_d
+            .chunks_exact(n)
+            .step_by(10)
+            .chain(std::iter::once(zero.as_slice()));
+        for q in samples {
+            model.forward_kinematics(&mut data, q)?;
+            for link in model.world_from_links(&data)? {
+                let p = link.translation.vector;
+                extent.reach = extent.reach.max(p.x.hypot(p.y));
+                extent.height = extent.height.max(p.z);
+            }
+        }
+        Ok(extent)
+    }
+
+    /// Spacing of the arms along the world y axis: two reaches and a margin, m.
+    pub(crate) fn spacing(&self) -> f64 {
+        (2.2 * self.reach + 0.1 * self.height).max(0.3)
+    }
+}
 
 fn f32x3(v: &nalgebra::Vector3<f64>) -> [f32; 3] {
     [v.x as f32, v.y as f32, v.z as f32]
@@ -36,7 +77,7 @@ fn log_geometry(
     model: &Model,
     root: &str,
     alpha: f32,
-    warnings: &mut Vec<String>,
+    meshes: &mut MeshAssets,
 ) -> Result<()> {
     for (k, shape) in model
         .shapes()
@@ -86,11 +127,29 @@ fn log_geometry(
                     .with_colors([color])
                     .with_fill_mode(fill),
             )?,
-            Geometry::Mesh { filename, .. } => {
-                warnings.push(format!(
-                    "link `{link}`: mesh {filename} is not shown (meshes are not loaded)"
-                ));
-            }
+            Geometry::Mesh { filename, scale } => match meshes.get(filename, link) {
+                Some(file) => {
+                    rec.log_static(
+                        path.as_str(),
+                        &static_transform(&shape.link_from_shape).with_scale(f32x3(scale)),
+                    )?;
+                    let mut asset = rerun::Asset3D::from_file_contents(
+                        file.bytes.as_ref().clone(),
+                        Some(rerun::components::MediaType::from(file.media_type)),
+                    );
+                    if shape.rgba.is_some() || alpha < 1.0 {
+                        asset = asset.with_albedo_factor(color.0);
+                    }
+                    rec.log_static(path.as_str(), &asset)?;
+                }
+                // A placeholder: a small sphere at the mesh's origin.
+                None => rec.log_static(
+                    path.as_str(),
+                    &rerun::Ellipsoids3D::from_radii([0.02f32])
+                        .with_colors([color])
+                        .with_fill_mode(fill),
+                )?,
+            },
         }
     }
     Ok(())
@@ -137,30 +196,33 @@ fn log_poses(
 }
 
 /// Logs one controller's arm, ghost and paths under `world/<name>`.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn log_arm(
     rec: &RecordingStream,
     model: &Model,
     run: &Run,
     index: usize,
     count: usize,
-    warnings: &mut Vec<String>,
+    extent: RobotExtent,
+    meshes: &mut MeshAssets,
 ) -> Result<()> {
     let name = &run.controller;
     let root = format!("world/{name}");
-    let offset = (index as f64 - (count as f64 - 1.0) / 2.0) * ARM_SPACING;
+    let offset = (index as f64 - (count as f64 - 1.0) / 2.0) * extent.spacing();
+    let label_height = (1.15 * extent.height + 0.05).max(0.1) as f32;
     rec.log_static(
         root.as_str(),
         &rerun::Transform3D::from_translation([0.0, offset as f32, 0.0]),
     )?;
     rec.log_static(
         format!("{root}/label").as_str(),
-        &rerun::Points3D::new([[0.0f32, 0.0, 1.25]])
+        &rerun::Points3D::new([[0.0f32, 0.0, label_height]])
             .with_labels([format!("{name} ({})", run.plant)])
             .with_colors([crate::palette::controller(index)])
             .with_radii([0.01f32]),
     )?;
-    log_geometry(rec, model, &format!("{root}/arm"), 1.0, warnings)?;
-    log_geometry(rec, model, &format!("{root}/ghost"), 0.22, warnings)?;
+    log_geometry(rec, model, &format!("{root}/arm"), 1.0, meshes)?;
+    log_geometry(rec, model, &format!("{root}/ghost"), 0.22, meshes)?;
     let rec_data = &run.recording;
     let actual = log_poses(rec, model, &format!("{root}/arm"), &rec_data.t, &rec_data.q)?;
     let desired = log_poses(

@@ -4,6 +4,7 @@ mod args;
 mod blueprint;
 mod log_scene;
 mod log_series;
+mod mesh_assets;
 mod output;
 mod palette;
 mod simulate;
@@ -52,7 +53,7 @@ fn main() -> Result<()> {
 
     let log_start = Instant::now();
     let (rec, storage) = rerun::RecordingStreamBuilder::new("smc_arm").memory()?;
-    let warnings = log_all(&rec, &scenario, &runs)?;
+    let warnings = log_all(&rec, &scenario, &runs, &args)?;
     blueprint::blueprint(scenario.model.dof())
         .send(&rec, rerun::blueprint::BlueprintActivation::default())?;
     rec.flush_blocking()?;
@@ -104,7 +105,12 @@ fn apply_overrides(scenario: &mut Scenario, args: &Args) -> Result<()> {
 }
 
 /// Logs the scene, the series and the events; returns warnings for the user.
-fn log_all(rec: &rerun::RecordingStream, scenario: &Scenario, runs: &[Run]) -> Result<Vec<String>> {
+fn log_all(
+    rec: &rerun::RecordingStream,
+    scenario: &Scenario,
+    runs: &[Run],
+    args: &Args,
+) -> Result<Vec<String>> {
     let model = &scenario.model;
     let mut warnings = Vec::new();
     rec.log_static("world", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP())?;
@@ -122,11 +128,28 @@ fn log_all(rec: &rerun::RecordingStream, scenario: &Scenario, runs: &[Run]) -> R
     } else {
         None
     };
+    let mut packages = dynamics::PackagePaths::from_env();
+    for (name, dir) in &args.package_paths {
+        packages = packages.with_package(name.clone(), dir.clone());
+    }
+    let urdf_dir = scenario
+        .urdf
+        .parent()
+        .map_or_else(|| std::path::PathBuf::from("."), |p| p.to_path_buf());
+    let mut meshes = mesh_assets::MeshAssets::new(packages, &urdf_dir);
+    let extent = match runs.first() {
+        Some(run) => log_scene::RobotExtent::of(model, run)?,
+        None => log_scene::RobotExtent {
+            reach: 0.4,
+            height: 1.0,
+        },
+    };
     for (k, run) in runs.iter().enumerate() {
-        log_scene::log_arm(rec, model, run, k, runs.len(), &mut warnings)?;
+        log_scene::log_arm(rec, model, run, k, runs.len(), extent, &mut meshes)?;
         let lambda_h = bounds.as_ref().map(|b| b.lambda_h);
         log_series::log_controller(rec, model, lambda_h, run, k)?;
     }
+    warnings.extend(meshes.take_warnings());
     if let Some(longest) = runs.iter().max_by_key(|r| r.recording.len()) {
         log_series::log_shared(rec, longest)?;
     }

@@ -308,3 +308,131 @@ fn bad_flags_and_scenarios_are_clear_errors() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("bad.toml"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A binary STL box (12 triangles) of half-size `h`.
+fn stl_box(h: f32) -> Vec<u8> {
+    let corner = |i: usize| -> [f32; 3] {
+        [
+            if i & 1 == 0 { -h } else { h },
+            if i & 2 == 0 { -h } else { h },
+            if i & 4 == 0 { -h } else { h },
+        ]
+    };
+    let faces = [
+        [0, 1, 3],
+        [0, 3, 2],
+        [4, 6, 7],
+        [4, 7, 5],
+        [0, 4, 5],
+        [0, 5, 1],
+        [2, 3, 7],
+        [2, 7, 6],
+        [0, 2, 6],
+        [0, 6, 4],
+        [1, 5, 7],
+        [1, 7, 3],
+    ];
+    let mut out = vec![0u8; 80];
+    out.extend((faces.len() as u32).to_le_bytes());
+    for f in faces {
+        out.extend([0u8; 12]);
+        for v in f {
+            for c in corner(v) {
+                out.extend(c.to_le_bytes());
+            }
+        }
+        out.extend([0u8; 2]);
+    }
+    out
+}
+
+/// Every entity path that holds the given component (by the end of its identifier).
+fn entities_with_component(path: &Path, component_suffix: &str) -> Vec<String> {
+    let file = std::fs::File::open(path).unwrap();
+    let mut found = Vec::new();
+    for msg in DecoderApp::decode_eager(std::io::BufReader::new(file)).unwrap() {
+        let msg = msg.unwrap();
+        let re_log_types::LogMsg::ArrowMsg(store, arrow) = &msg else {
+            continue;
+        };
+        if !store.is_recording() {
+            continue;
+        }
+        let chunk = Chunk::from_arrow_msg(arrow).unwrap();
+        if chunk
+            .components_identifiers()
+            .any(|c| c.as_str().ends_with(component_suffix))
+        {
+            found.push(chunk.entity_path().to_string());
+        }
+    }
+    found
+}
+
+/// A robot described by meshes under package:// (found through its package.xml above the
+/// URDF), file:// and a relative path, one of them missing: the viewer draws the meshes it
+/// finds as Asset3D, warns once about the missing file, and still writes the recording.
+#[test]
+fn mesh_robots_are_drawn_and_a_missing_mesh_is_one_warning() {
+    let dir = temp_dir("meshes");
+    let pkg = dir.join("two_link_description");
+    std::fs::create_dir_all(pkg.join("meshes")).unwrap();
+    std::fs::create_dir_all(pkg.join("urdf")).unwrap();
+    std::fs::write(
+        pkg.join("package.xml"),
+        "<package><name>two_link_description</name></package>",
+    )
+    .unwrap();
+    std::fs::write(pkg.join("meshes/box.stl"), stl_box(0.05)).unwrap();
+    let inertial = r#"<inertial><origin xyz="0 0 0.15"/><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.002"/></inertial>"#;
+    let file_uri = format!("file://{}", pkg.join("meshes/box.stl").display());
+    let urdf = format!(
+        r#"<robot name="two_link"><link name="base"><visual><geometry><mesh filename="../meshes/box.stl"/></geometry></visual></link>
+        <link name="a">{inertial}<visual><geometry><mesh filename="package://two_link_description/meshes/box.stl" scale="1 1 3"/></geometry></visual>
+          <collision><geometry><mesh filename="package://two_link_description/meshes/box.stl"/></geometry></collision></link>
+        <link name="b">{inertial}<visual><geometry><mesh filename="{file_uri}"/></geometry></visual>
+          <visual><geometry><mesh filename="package://two_link_description/meshes/missing.stl"/></geometry></visual></link>
+        <joint name="j1" type="revolute"><parent link="base"/><child link="a"/><origin xyz="0 0 0.1"/><axis xyz="0 0 1"/><limit lower="-2" upper="2" velocity="2" effort="20"/></joint>
+        <joint name="j2" type="revolute"><parent link="a"/><child link="b"/><origin xyz="0 0 0.3"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" velocity="2" effort="20"/></joint>
+        </robot>"#
+    );
+    let urdf_path = pkg.join("urdf/two_link.urdf");
+    std::fs::write(&urdf_path, urdf).unwrap();
+    let rrd = dir.join("meshes.rrd");
+    let (out, _) = run(
+        &[
+            "--urdf",
+            urdf_path.to_str().unwrap(),
+            "--controller",
+            "pd_gravity",
+            "--duration",
+            "0.2",
+            "--save",
+            rrd.to_str().unwrap(),
+        ],
+        &dir,
+        None,
+    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert_eq!(
+        stderr.lines().filter(|l| l.contains("missing.stl")).count(),
+        1,
+        "one warning for the missing file (arm and ghost share it): {stderr}"
+    );
+    let assets = entities_with_component(&rrd, "Asset3D:blob");
+    for link in ["base", "a", "b"] {
+        for role in ["arm", "ghost"] {
+            assert!(
+                assets
+                    .iter()
+                    .any(|e| e.starts_with(&format!("/world/pd_gravity/{role}/{link}/visual_"))),
+                "no mesh for {role}/{link}: {assets:?}"
+            );
+        }
+    }
+    // base, a, b: three found meshes on the arm and three on the ghost; the missing one is not
+    // an asset.
+    assert_eq!(assets.len(), 6, "{assets:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
