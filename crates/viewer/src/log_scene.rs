@@ -9,7 +9,7 @@ use dynamics::{Data, Geometry, Model, ShapeRole};
 use nalgebra::Isometry3;
 use rerun::{RecordingStream, TimeColumn};
 
-use crate::mesh_assets::MeshAssets;
+use crate::mesh_assets::{MeshAssets, MeshFile};
 
 /// How big the robot is where it moves: the largest horizontal distance of a link from the
 /// base and the highest link, over the reference of the run (every 10th sample) and q = 0.
@@ -133,14 +133,36 @@ fn log_geometry(
                         path.as_str(),
                         &static_transform(&shape.link_from_shape).with_scale(f32x3(scale)),
                     )?;
-                    let mut asset = rerun::Asset3D::from_file_contents(
-                        file.bytes.as_ref().clone(),
-                        Some(rerun::components::MediaType::from(file.media_type)),
-                    );
-                    if shape.rgba.is_some() || alpha < 1.0 {
-                        asset = asset.with_albedo_factor(color.0);
+                    match file {
+                        MeshFile::Asset { bytes, media_type } => {
+                            let mut asset = rerun::Asset3D::from_file_contents(
+                                bytes.as_ref().clone(),
+                                Some(rerun::components::MediaType::from(media_type)),
+                            );
+                            if shape.rgba.is_some() || alpha < 1.0 {
+                                asset = asset.with_albedo_factor(color.0);
+                            }
+                            rec.log_static(path.as_str(), &asset)?;
+                        }
+                        MeshFile::Triangles(mesh) => {
+                            let color = match (shape.rgba, mesh.color) {
+                                (None, Some(c)) => rerun::Color::from_unmultiplied_rgba(
+                                    (c[0] * 255.0) as u8,
+                                    (c[1] * 255.0) as u8,
+                                    (c[2] * 255.0) as u8,
+                                    (c[3] * alpha * 255.0) as u8,
+                                ),
+                                _ => color,
+                            };
+                            let mut mesh3d = rerun::Mesh3D::new(mesh.positions.iter().copied())
+                                .with_triangle_indices(mesh.indices.iter().copied())
+                                .with_albedo_factor(color.0);
+                            if let Some(normals) = &mesh.normals {
+                                mesh3d = mesh3d.with_vertex_normals(normals.iter().copied());
+                            }
+                            rec.log_static(path.as_str(), &mesh3d)?;
+                        }
                     }
-                    rec.log_static(path.as_str(), &asset)?;
                 }
                 // A placeholder: a small sphere at the mesh's origin.
                 None => rec.log_static(

@@ -1,7 +1,9 @@
 //! The URDF's visual meshes for Rerun: each file resolved (`package://`, `file://`, relative)
-//! and read once, however many arms and ghosts draw it, and logged as an `Asset3D` that Rerun
-//! decodes (STL, OBJ, glTF/GLB). A file that cannot be found, read or decoded is one warning,
-//! and its link is drawn as a placeholder instead.
+//! and read once, however many arms and ghosts draw it. STL, OBJ and glTF/GLB go to Rerun as
+//! they are (an `Asset3D`, which Rerun decodes); Collada (`.dae`), which Rerun does not read, is
+//! decoded here with `mesh-loader` into one triangle mesh with normals (a `Mesh3D`), in the
+//! file's own units and axes as mesh-loader gives them. A file that cannot be found, read or
+//! decoded is one warning, and its link is drawn as a placeholder instead.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -9,11 +11,25 @@ use std::sync::Arc;
 
 use dynamics::PackagePaths;
 
-/// A mesh file's bytes and Rerun media type, shared by every entity that draws it.
+/// A mesh file as Rerun takes it, shared by every entity that draws it.
 #[derive(Clone)]
-pub(crate) struct MeshFile {
-    pub(crate) bytes: Arc<Vec<u8>>,
-    pub(crate) media_type: &'static str,
+pub(crate) enum MeshFile {
+    /// The file's bytes, which Rerun decodes, and their media type.
+    Asset {
+        bytes: Arc<Vec<u8>>,
+        media_type: &'static str,
+    },
+    /// A decoded triangle mesh.
+    Triangles(Arc<Triangles>),
+}
+
+/// One triangle mesh: vertices, faces, normals (per vertex, when the file has them) and the
+/// file's diffuse colour.
+pub(crate) struct Triangles {
+    pub(crate) positions: Vec<[f32; 3]>,
+    pub(crate) indices: Vec<[u32; 3]>,
+    pub(crate) normals: Option<Vec<[f32; 3]>>,
+    pub(crate) color: Option<[f32; 4]>,
 }
 
 /// Resolves and reads mesh files once each.
@@ -71,18 +87,47 @@ impl MeshAssets {
             .packages
             .resolve(uri, &self.urdf_dir)
             .map_err(|e| e.to_string())?;
-        let media_type = media_type(&path).ok_or_else(|| {
-            format!(
-                "{} is not a format Rerun draws (STL, OBJ, glTF, GLB)",
+        let bytes = std::fs::read(&path)
+            .map_err(|e| format!("mesh `{uri}`: cannot read {}: {e}", path.display()))?;
+        if let Some(media_type) = media_type(&path) {
+            return Ok(MeshFile::Asset {
+                bytes: Arc::new(bytes),
+                media_type,
+            });
+        }
+        let is_collada = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .is_some_and(|e| e.eq_ignore_ascii_case("dae"));
+        if !is_collada {
+            return Err(format!(
+                "mesh `{uri}`: {} is not a format the viewer draws (STL, OBJ, glTF, GLB, Collada)",
                 path.display()
-            )
-        })?;
-        let bytes =
-            std::fs::read(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-        Ok(MeshFile {
-            bytes: Arc::new(bytes),
-            media_type,
-        })
+            ));
+        }
+        let scene = mesh_loader::Loader::default()
+            .merge_meshes(true)
+            .load_collada_from_slice(&bytes, &path)
+            .map_err(|e| format!("mesh `{uri}`: cannot decode {}: {e}", path.display()))?;
+        let color = scene.materials.first().and_then(|m| m.color.diffuse);
+        let mesh = scene
+            .meshes
+            .into_iter()
+            .next()
+            .ok_or_else(|| format!("mesh `{uri}`: {} holds no triangles", path.display()))?;
+        if mesh.faces.is_empty() {
+            return Err(format!(
+                "mesh `{uri}`: {} holds no triangles",
+                path.display()
+            ));
+        }
+        let normals = (mesh.normals.len() == mesh.vertices.len()).then_some(mesh.normals);
+        Ok(MeshFile::Triangles(Arc::new(Triangles {
+            positions: mesh.vertices,
+            indices: mesh.faces,
+            normals,
+            color,
+        })))
     }
 
     /// The warnings so far, one per file.

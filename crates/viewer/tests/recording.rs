@@ -346,6 +346,61 @@ fn stl_box(h: f32) -> Vec<u8> {
     out
 }
 
+/// A Collada box of half-size `h`: 8 vertices, 12 triangles.
+fn collada_box(h: f32) -> String {
+    let mut positions = Vec::new();
+    for i in 0..8 {
+        for bit in [1, 2, 4] {
+            positions.push(if i & bit == 0 { -h } else { h });
+        }
+    }
+    let positions: Vec<String> = positions.iter().map(|v| v.to_string()).collect();
+    let faces = "0 1 3 0 3 2 4 6 7 4 7 5 0 4 5 0 5 1 2 3 7 2 7 6 0 2 6 0 6 4 1 5 7 1 7 3";
+    format!(
+        r##"<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <asset><unit name="meter" meter="1"/><up_axis>Z_UP</up_axis></asset>
+  <library_geometries><geometry id="box" name="box"><mesh>
+    <source id="box-pos"><float_array id="box-pos-array" count="24">{}</float_array>
+      <technique_common><accessor source="#box-pos-array" count="8" stride="3">
+        <param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/>
+      </accessor></technique_common></source>
+    <vertices id="box-vtx"><input semantic="POSITION" source="#box-pos"/></vertices>
+    <triangles count="12"><input semantic="VERTEX" source="#box-vtx" offset="0"/><p>{faces}</p></triangles>
+  </mesh></geometry></library_geometries>
+  <library_visual_scenes><visual_scene id="scene"><node id="n"><instance_geometry url="#box"/></node></visual_scene></library_visual_scenes>
+  <scene><instance_visual_scene url="#scene"/></scene>
+</COLLADA>"##,
+        positions.join(" ")
+    )
+}
+
+/// The vertex positions logged as Mesh3D under each entity.
+fn mesh3d_vertices(path: &Path) -> BTreeMap<String, Vec<[f32; 3]>> {
+    let file = std::fs::File::open(path).unwrap();
+    let mut found = BTreeMap::new();
+    for msg in DecoderApp::decode_eager(std::io::BufReader::new(file)).unwrap() {
+        let msg = msg.unwrap();
+        let re_log_types::LogMsg::ArrowMsg(store, arrow) = &msg else {
+            continue;
+        };
+        if !store.is_recording() {
+            continue;
+        }
+        let chunk = Chunk::from_arrow_msg(arrow).unwrap();
+        for component in chunk.components_identifiers() {
+            if component.as_str().ends_with("Mesh3D:vertex_positions") {
+                let values: Vec<[f32; 3]> = chunk
+                    .iter_slices::<[f32; 3]>(component)
+                    .flat_map(|s| s.to_vec())
+                    .collect();
+                found.insert(chunk.entity_path().to_string(), values);
+            }
+        }
+    }
+    found
+}
+
 /// Every entity path that holds the given component (by the end of its identifier).
 fn entities_with_component(path: &Path, component_suffix: &str) -> Vec<String> {
     let file = std::fs::File::open(path).unwrap();
@@ -384,6 +439,7 @@ fn mesh_robots_are_drawn_and_a_missing_mesh_is_one_warning() {
     )
     .unwrap();
     std::fs::write(pkg.join("meshes/box.stl"), stl_box(0.05)).unwrap();
+    std::fs::write(pkg.join("meshes/box.dae"), collada_box(0.04)).unwrap();
     let inertial = r#"<inertial><origin xyz="0 0 0.15"/><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.002"/></inertial>"#;
     let file_uri = format!("file://{}", pkg.join("meshes/box.stl").display());
     let urdf = format!(
@@ -391,7 +447,8 @@ fn mesh_robots_are_drawn_and_a_missing_mesh_is_one_warning() {
         <link name="a">{inertial}<visual><geometry><mesh filename="package://two_link_description/meshes/box.stl" scale="1 1 3"/></geometry></visual>
           <collision><geometry><mesh filename="package://two_link_description/meshes/box.stl"/></geometry></collision></link>
         <link name="b">{inertial}<visual><geometry><mesh filename="{file_uri}"/></geometry></visual>
-          <visual><geometry><mesh filename="package://two_link_description/meshes/missing.stl"/></geometry></visual></link>
+          <visual><geometry><mesh filename="package://two_link_description/meshes/missing.stl"/></geometry></visual>
+          <visual><geometry><mesh filename="package://two_link_description/meshes/box.dae"/></geometry></visual></link>
         <joint name="j1" type="revolute"><parent link="base"/><child link="a"/><origin xyz="0 0 0.1"/><axis xyz="0 0 1"/><limit lower="-2" upper="2" velocity="2" effort="20"/></joint>
         <joint name="j2" type="revolute"><parent link="a"/><child link="b"/><origin xyz="0 0 0.3"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" velocity="2" effort="20"/></joint>
         </robot>"#
@@ -434,5 +491,21 @@ fn mesh_robots_are_drawn_and_a_missing_mesh_is_one_warning() {
     // base, a, b: three found meshes on the arm and three on the ghost; the missing one is not
     // an asset.
     assert_eq!(assets.len(), 6, "{assets:?}");
+    // The Collada box, decoded here, on the arm and the ghost: its 12 triangles (mesh-loader
+    // gives every triangle its own three vertices) over the 8 corners at +-0.04 m.
+    let meshes = mesh3d_vertices(&rrd);
+    assert_eq!(meshes.len(), 2, "{meshes:?}");
+    for (entity, vertices) in &meshes {
+        assert!(entity.contains("/b/visual_"), "{entity}");
+        assert_eq!(vertices.len(), 36, "{entity}: {vertices:?}");
+        for v in vertices {
+            assert!(v.iter().all(|c| (c.abs() - 0.04).abs() < 1e-6), "{v:?}");
+        }
+        let corners: std::collections::BTreeSet<[i32; 3]> = vertices
+            .iter()
+            .map(|v| v.map(|c| c.signum() as i32))
+            .collect();
+        assert_eq!(corners.len(), 8, "{corners:?}");
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }
