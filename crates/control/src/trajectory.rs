@@ -297,9 +297,15 @@ impl Trajectory {
         let mut found = Vec::new();
         for (i, joint) in model.joints().iter().enumerate().take(self.dof()) {
             let l = &joint.limits;
+            // An empty range (lower = upper) counts as unknown: the model warns about it.
+            let (lower, upper) = if l.lower < l.upper {
+                (l.lower, l.upper)
+            } else {
+                (f64::NEG_INFINITY, f64::INFINITY)
+            };
             let checks = [
-                ("position (min)", -b.q_min[i], -l.lower, b.t_at[i][0]),
-                ("position (max)", b.q_max[i], l.upper, b.t_at[i][1]),
+                ("position (min)", -b.q_min[i], -lower, b.t_at[i][0]),
+                ("position (max)", b.q_max[i], upper, b.t_at[i][1]),
                 ("speed", b.dq_abs_max[i], l.velocity, b.t_at[i][2]),
                 (
                     "acceleration",

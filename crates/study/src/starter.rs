@@ -92,13 +92,12 @@ fn reference_shape(model: &Model) -> (Vec<f64>, Vec<f64>) {
                     0.5 * (l.lower + l.upper),
                     (0.3 * 0.5 * (l.upper - l.lower)).min(cap),
                 )
-            } else if l.lower.is_finite() {
-                // An empty range: hold the joint where the URDF puts it.
-                (l.lower, 0.0)
             } else if j.kind == JointKind::Revolute {
-                (0.0, cap)
+                // Continuous, or an empty range (unknown): swing about the URDF's position.
+                (if l.lower.is_finite() { l.lower } else { 0.0 }, cap)
             } else {
-                (0.0, 0.0)
+                // A prismatic joint without a range: hold it where the URDF puts it.
+                (if l.lower.is_finite() { l.lower } else { 0.0 }, 0.0)
             };
             if l.velocity.is_finite() {
                 amplitude = amplitude.min(0.5 * l.velocity / speed_factor);
@@ -172,12 +171,47 @@ fn model_stats(
     Ok(stats)
 }
 
+/// Control rates tried, from `StarterOptions::control_rate` up, Hz.
+const FASTER_RATES: [f64; 3] = [5e3, 10e3, 20e3];
+/// The largest velocity change a switching term may make in one control period, rad/s: well
+/// below |s| = 1, past which the proposed law's gain grows like |s|^(lambda_s / mu_s).
+const SWITCH_STEP: f64 = 0.1;
+
 /// The starter scenario of `model` as TOML text; `urdf` is written as the file's `urdf` key.
+/// The control rate is `options.control_rate`, or the first of 5, 10 and 20 kHz at which the
+/// switching terms of the sliding-mode laws change the velocity of any joint by at most
+/// 0.1 rad/s per period (a light joint coupled to heavy ones needs a faster loop).
 pub fn starter_toml(
     model: &Model,
     urdf: &Path,
     options: &StarterOptions,
 ) -> Result<String, StudyError> {
+    let rates: Vec<f64> = std::iter::once(options.control_rate)
+        .chain(
+            FASTER_RATES
+                .into_iter()
+                .filter(|r| *r > options.control_rate),
+        )
+        .collect();
+    let mut text = String::new();
+    for rate in rates {
+        let (rendered, switch_step) = render(model, urdf, options, rate)?;
+        text = rendered;
+        if switch_step <= SWITCH_STEP {
+            break;
+        }
+    }
+    Ok(text)
+}
+
+/// The scenario at control rate `rate`, and the largest velocity change per period of the
+/// switching terms, rad/s.
+fn render(
+    model: &Model,
+    urdf: &Path,
+    options: &StarterOptions,
+    rate: f64,
+) -> Result<(String, f64), StudyError> {
     let n = model.dof();
     let (offset, amplitude) = reference_shape(model);
     let amplitude_rows: Vec<Vec<f64>> = amplitude
@@ -198,7 +232,7 @@ pub fn starter_toml(
         phase: phase_rows.clone(),
     };
     let duration = options.duration;
-    let period = 1.0 / options.control_rate;
+    let period = 1.0 / rate;
     let stats = model_stats(model, &trajectory, duration)?;
     let w = (0.1 / (period * stats.kappa)).min(10.0);
     let m = &stats.m;
@@ -219,12 +253,11 @@ pub fn starter_toml(
                 JointKind::Revolute => 0.02,
                 JointKind::Prismatic => 0.005,
             };
-            let lower = if j.limits.lower.is_finite() {
-                j.limits.lower
+            if j.limits.has_finite_range() {
+                (q - shift).max(j.limits.lower)
             } else {
-                f64::NEG_INFINITY
-            };
-            (q - shift).max(lower)
+                q - shift
+            }
         })
         .collect();
     let s0: f64 = q0
@@ -256,6 +289,22 @@ pub fn starter_toml(
         }
     }
     let a0 = (1.5 * missing).max(0.5 * w * w);
+    // The switching terms' velocity change per period: T max_i sum_j |H^-1_ij| K_j, with
+    // K = K_v (proposed) or H0 a0 (SFSSMC).
+    let mut switch_step: f64 = 0.0;
+    for (h, _) in &stats.samples {
+        let Some(inverse) = h.clone().try_inverse() else {
+            continue;
+        };
+        for i in 0..n {
+            let (mut proposed, mut sfssmc) = (0.0, 0.0);
+            for j in 0..n {
+                proposed += inverse[(i, j)].abs() * kv[j];
+                sfssmc += inverse[(i, j)].abs() * h0 * a0;
+            }
+            switch_step = switch_step.max(period * f64::max(proposed, sfssmc));
+        }
+    }
 
     let max_speed = model
         .joints()
@@ -282,12 +331,15 @@ pub fn starter_toml(
          # Every gain below is chosen from the model along the reference (see each comment);\n\
          # the inputs: control period T = {period} s, closed-loop bandwidth w = {w} rad/s\n\
          # (= min(10, 0.1 / (T kappa)), kappa = max_t lambda_max(H^-1 diag(M)) = {kappa}),\n\
+         # switching terms' velocity change per period T max |H^-1| K = {switch} rad/s (the rate is\n\
+         # raised from 2 kHz until it is at most 0.1, up to 20 kHz),\n\
          # M = max_t diag H(q_d) = {m},\n\
          # tau = max_t |RNEA(q_d, dq_d, ddq_d) + D dq_d| = {tau}.\n",
         model.name(),
         period = round(period),
         w = round(w),
         kappa = round(stats.kappa),
+        switch = round(switch_step),
         m = vector(m),
         tau = vector(&stats.tau),
     );
@@ -297,7 +349,7 @@ pub fn starter_toml(
         "description = \"{} ({n} joints): sum of three sines per joint inside the ranges, perturbation from t = {} s, {} kHz control\"\n",
         model.name(),
         duration / 2.0,
-        options.control_rate / 1e3
+        rate / 1e3
     );
     let _ = writeln!(s, "[model]\nurdf = \"{urdf_text}\"\n");
     let _ = writeln!(
@@ -337,10 +389,10 @@ pub fn starter_toml(
         "[simulation]\nt0 = 0.0\nduration = {duration}\ncontrol_rate = {}\nsaturation = false\nrecord_rate = 500.0\n\
          max_speed = {}          # beyond this joint speed the run counts as diverged\n\
          transient_end = {}\nreach_band = {}         # 25 % of ||s(0)|| = ||w e(0)||\n",
-        options.control_rate,
+        rate,
         round(max_speed),
         (duration - 2.0).max(0.0),
-        round(0.25 * s0),
+        round((0.25 * s0).max(1e-3)),
     );
     let _ = writeln!(
         s,
@@ -399,7 +451,7 @@ pub fn starter_toml(
         vector(&sl_k),
         vector(&sl_phi),
     );
-    Ok(s)
+    Ok((s, switch_step))
 }
 
 /// The starter scenario of the URDF at `urdf`, loaded as a scenario file next to it would be.
