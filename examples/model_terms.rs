@@ -5,6 +5,7 @@
 //! cargo run --release --example model_terms -- --urdf PATH [--q=0.1,0.2,...] [--dq=...]
 //!     [--lock NAME=VALUE ...] [--bounds]
 
+use std::io::Write;
 use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
@@ -126,6 +127,10 @@ fn main() -> Result<()> {
             "note": "estimates of the extremes from sampled states inside the joint ranges, not guaranteed bounds",
         });
     }
-    println!("{}", serde_json::to_string_pretty(&out)?);
+    // A closed or full stdout is an error (the output is lost), never a panic.
+    let mut stdout = std::io::stdout().lock();
+    writeln!(stdout, "{}", serde_json::to_string_pretty(&out)?)
+        .and_then(|()| stdout.flush())
+        .context("the output could not be written to stdout")?;
     Ok(())
 }

@@ -8,6 +8,7 @@
 //!     [--plant analytic|rapier] [--json] [--csv DIR] [--sampling-study] [--strict]
 //!     [--write-scenario OUT.toml]
 
+use std::fmt::Write as _;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -63,12 +64,12 @@ fn main() -> Result<()> {
         Some(urdf) => {
             if let Some(out) = &args.write_scenario {
                 study::write_starter_scenario(urdf, &args.lock, &StarterOptions::default(), out)?;
-                println!(
-                    "wrote {}: the starter scenario of {}; run it with --scenario {}",
+                emit(&format!(
+                    "wrote {}: the starter scenario of {}; run it with --scenario {}\n",
                     out.display(),
                     urdf.display(),
                     out.display()
-                );
+                ))?;
                 return Ok(());
             }
             study::starter_scenario(urdf, &args.lock, &StarterOptions::default())?.0
@@ -126,16 +127,17 @@ fn main() -> Result<()> {
             "sampling_study": rates,
             "warnings": scenario.warnings,
         });
-        println!("{}", serde_json::to_string_pretty(&json)?);
+        emit(&format!("{}\n", serde_json::to_string_pretty(&json)?))?;
     } else {
-        print_report(
+        let report = print_report(
             &scenario,
             args.plant,
             &results,
             &reports,
             theorem.as_ref(),
             rates.as_deref(),
-        );
+        )?;
+        emit(&report)?;
     }
     let diverged: Vec<&str> = reports
         .iter()
@@ -151,6 +153,16 @@ fn main() -> Result<()> {
     Ok(())
 }
 
+/// Writes the report to stdout. A closed or full stdout is an error that says the report was
+/// not delivered (the exit code is then non-zero), never a panic.
+fn emit(text: &str) -> Result<()> {
+    let mut stdout = std::io::stdout().lock();
+    stdout
+        .write_all(text.as_bytes())
+        .and_then(|()| stdout.flush())
+        .context("the report could not be written to stdout")
+}
+
 fn print_report(
     scenario: &Scenario,
     plant: PlantKind,
@@ -158,13 +170,16 @@ fn print_report(
     reports: &[RunReport],
     theorem: Option<&(TheoremReport, f64)>,
     rates: Option<&[RateResult]>,
-) {
-    println!(
+) -> Result<String, std::fmt::Error> {
+    let mut out = String::new();
+    writeln!(
+        out,
         "Scenario `{}` ({}), plant: {plant}",
         scenario.name,
         scenario.path.display()
-    );
-    println!(
+    )?;
+    writeln!(
+        out,
         "  {} s, control {} kHz, plant step {} us, saturation {}",
         scenario.config.duration,
         1e-3 / scenario.config.control_period,
@@ -174,25 +189,31 @@ fn print_report(
         } else {
             "off"
         }
-    );
+    )?;
     for w in &scenario.warnings {
-        println!("  warning: {w}");
+        writeln!(out, "  warning: {w}")?;
     }
     for r in reports.iter().filter(|r| !r.is_complete()) {
-        println!("  {}", r.summary());
+        writeln!(out, "  {}", r.summary())?;
     }
     // The paper's figures are for its 3-joint CRS A465 only.
     let paper_arm = scenario.model.name() == "crs_a465" && scenario.model.dof() == 3;
     if paper_arm {
-        println!("\nTable I: position-tracking RMSE, degrees (this model | the paper)");
+        writeln!(
+            out,
+            "\nTable I: position-tracking RMSE, degrees (this model | the paper)"
+        )?;
     } else {
-        println!("\nPosition-tracking RMSE, degrees (mm for a prismatic joint, marked p)");
+        writeln!(
+            out,
+            "\nPosition-tracking RMSE, degrees (mm for a prismatic joint, marked p)"
+        )?;
     }
-    print!("{:<6}", "joint");
+    write!(out, "{:<6}", "joint")?;
     for r in results {
-        print!(" | {:>20}", r.controller);
+        write!(out, " | {:>20}", r.controller)?;
     }
-    println!();
+    writeln!(out)?;
     let n = scenario.model.dof();
     for i in 0..n {
         // The metrics convert every error with 180/pi; a prismatic joint's error is in m.
@@ -202,10 +223,11 @@ fn print_report(
         } else {
             1.0
         };
-        print!(
+        write!(
+            out,
             "{:<6}",
             format!("e{}{}", i + 1, if prismatic { " p" } else { "" })
-        );
+        )?;
         for r in results {
             let paper = PAPER_TABLE_I
                 .iter()
@@ -213,13 +235,13 @@ fn print_report(
                 .find(|(name, _)| *name == r.controller)
                 .and_then(|(_, v)| v.get(i));
             match paper {
-                Some(p) => print!(" | {:>9.4} | {:>8.4}", unit * r.metrics.rmse_deg[i], p),
-                None => print!(" | {:>9.4} | {:>8}", unit * r.metrics.rmse_deg[i], "-"),
+                Some(p) => write!(out, " | {:>9.4} | {:>8.4}", unit * r.metrics.rmse_deg[i], p)?,
+                None => write!(out, " | {:>9.4} | {:>8}", unit * r.metrics.rmse_deg[i], "-")?,
             }
         }
-        println!();
+        writeln!(out)?;
     }
-    println!("\nPer joint, every controller:");
+    writeln!(out, "\nPer joint, every controller:")?;
     for r in results {
         let m = &r.metrics;
         let fmt = |v: &[f64], p: usize| {
@@ -228,95 +250,115 @@ fn print_report(
                 .collect::<Vec<_>>()
                 .join(", ")
         };
-        println!(
+        writeln!(
+            out,
             "  {} (sliding variable {}):",
             r.controller, r.sliding_symbol
-        );
-        println!(
+        )?;
+        writeln!(
+            out,
             "    max |e| after {} s, deg  : [{}]",
             m.transient_end,
             fmt(&m.max_abs_e_after_deg, 4)
-        );
-        println!("    RMS torque, N m          : [{}]", fmt(&m.rms_tau, 3));
-        println!(
+        )?;
+        writeln!(
+            out,
+            "    RMS torque, N m          : [{}]",
+            fmt(&m.rms_tau, 3)
+        )?;
+        writeln!(
+            out,
             "    peak |torque|, N m       : [{}]",
             fmt(&m.max_abs_tau, 3)
-        );
-        println!(
+        )?;
+        writeln!(
+            out,
             "    torque TV per s, N m/s   : [{}]",
             fmt(&m.torque_tv_per_s, 1)
-        );
+        )?;
         match m.reach_time_s {
-            Some(t) => println!(
+            Some(t) => writeln!(
+                out,
                 "    reaching time, ||{}|| <= {}: {t:.4} s",
                 r.sliding_symbol, m.reach_band
-            ),
-            None => println!(
+            )?,
+            None => writeln!(
+                out,
                 "    reaching time, ||{}|| <= {}: not reached",
                 r.sliding_symbol, m.reach_band
-            ),
+            )?,
         }
-        println!("    wall time                : {:.3} s", r.wall_s);
+        writeln!(out, "    wall time                : {:.3} s", r.wall_s)?;
     }
     if let Some((th, bounds_s)) = theorem {
         let f = &th.figures;
         let b = &th.inputs.bounds;
-        println!("\nTheorem 3.1 (proposed law):");
-        println!(
+        writeln!(out, "\nTheorem 3.1 (proposed law):")?;
+        writeln!(
+            out,
             "  model bounds: lambda_h = {:.4} kg m^2, lambda_H = {:.4} kg m^2, k_c = {:.4}, k_g = {:.3} N m, lambda_max(D) = {}",
             b.lambda_h, b.lambda_big_h, b.k_c, b.k_g, th.inputs.d_max
-        );
-        println!(
+        )?;
+        writeln!(
+            out,
             "  (estimates from {} states sampled inside the joint ranges, {bounds_s:.2} s; not guaranteed bounds)",
             b.states
-        );
-        println!(
+        )?;
+        writeln!(
+            out,
             "  trajectory: v_max = {:.4} rad/s, a_max = {:.4} rad/s^2; ||s(t0)|| = {:.4} rad/s; p_max = {:.3} N m",
             th.inputs.v_max,
             th.inputs.a_max,
             th.inputs.s0.iter().map(|x| x * x).sum::<f64>().sqrt(),
             th.inputs.p_max
-        );
-        println!(
+        )?;
+        writeln!(
+            out,
             "  (18) s_max = {:.4}, (20) e_max = {:.4}, (21) de_max = {:.4}",
             f.s_max, f.e_max, f.de_max
-        );
-        println!(
+        )?;
+        writeln!(
+            out,
             "  (22) tau_a,max = {:.2} N m, (23) alpha_max = {:.2} N m",
             f.tau_a_max, f.alpha_max
-        );
-        println!(
+        )?;
+        writeln!(
+            out,
             "  (12) k_v = {} {} alpha_max e^(lambda_s/2e) = {:.2}: condition {}",
             f.k_v,
             if f.condition_12 { ">" } else { "<=" },
             f.k_v_required,
             if f.condition_12 { "holds" } else { "FAILS" }
-        );
+        )?;
         match (f.t_s2, f.t_max) {
-            (Some(t2), Some(tm)) => println!(
+            (Some(t2), Some(tm)) => writeln!(
+                out,
                 "  (35) T_s1 = {:.3} s, (41) T_s2 = {:.4} s, (13) T_max = {:.3} s",
                 f.t_s1, t2, tm
-            ),
-            _ => println!(
+            )?,
+            _ => writeln!(
+                out,
                 "  (35) T_s1 = {:.3} s; T_s2 and T_max do not exist since (12) fails",
                 f.t_s1
-            ),
+            )?,
         }
         if let Some(r) = results.iter().find(|r| r.controller == "proposed") {
             match r.metrics.reach_time_s {
-                Some(t) => println!(
+                Some(t) => writeln!(
+                    out,
                     "  measured reaching time (||s|| <= {}): {t:.4} s",
                     r.metrics.reach_band
-                ),
-                None => println!("  measured: ||s|| did not settle in the band"),
+                )?,
+                None => writeln!(out, "  measured: ||s|| did not settle in the band")?,
             }
         }
     }
     if let Some(rates) = rates {
-        println!("\nSampling-rate study (RMSE per joint, degrees):");
+        writeln!(out, "\nSampling-rate study (RMSE per joint, degrees):")?;
         for r in rates {
             match (&r.rmse_deg, r.diverged_at_s) {
-                (Some(v), _) => println!(
+                (Some(v), _) => writeln!(
+                    out,
                     "  {:<16} {:>5} kHz: stable,   RMSE [{}]",
                     r.controller,
                     r.control_rate_hz / 1e3,
@@ -324,20 +366,23 @@ fn print_report(
                         .map(|x| format!("{x:.4}"))
                         .collect::<Vec<_>>()
                         .join(", ")
-                ),
-                (None, Some(t)) => println!(
+                )?,
+                (None, Some(t)) => writeln!(
+                    out,
                     "  {:<16} {:>5} kHz: DIVERGED at t = {t:.4} s",
                     r.controller,
                     r.control_rate_hz / 1e3
-                ),
-                (None, None) => println!(
+                )?,
+                (None, None) => writeln!(
+                    out,
                     "  {:<16} {:>5} kHz: failed",
                     r.controller,
                     r.control_rate_hz / 1e3
-                ),
+                )?,
             }
         }
     }
+    Ok(out)
 }
 
 /// Writes one controller's recording as CSV, through a temporary file renamed into place.

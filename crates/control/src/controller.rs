@@ -121,6 +121,26 @@ pub fn check_inputs(
     Ok(())
 }
 
+/// The check every law ends with: a torque that overflowed (or came out NaN from extreme
+/// inputs) is an error that says when and with which sliding variable, never `Ok`.
+pub fn check_torque(
+    controller: &'static str,
+    t: f64,
+    tau: &[f64],
+    s: &[f64],
+) -> Result<(), ControlError> {
+    if tau.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(ControlError::Overflow {
+            controller,
+            what: "tau",
+            t,
+            s: s.to_vec(),
+        })
+    }
+}
+
 /// sig^a(x) = sign(x) |x|^a.
 #[inline]
 pub fn sig(x: f64, a: f64) -> f64 {

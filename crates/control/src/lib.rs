@@ -56,7 +56,7 @@ mod simulation;
 mod trajectory;
 
 pub use analytic_plant::{AnalyticPlant, AnalyticSettings};
-pub use controller::{ControlError, Controller, check_inputs, sig};
+pub use controller::{ControlError, Controller, check_inputs, check_torque, sig};
 pub use event::{Event, EventKind};
 pub use gain::{Gain, GainError};
 pub use laws::{LAW_NAMES, Law, LawConfig, LawSpec};

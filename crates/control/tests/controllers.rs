@@ -182,6 +182,29 @@ fn every_law_rejects_inputs_of_the_wrong_length() {
     }
 }
 
+/// Every law answers extreme but finite inputs (q = 1e308, a huge error rate) with an overflow
+/// error that names it, never `Ok` with a NaN or infinite torque.
+#[test]
+fn every_law_reports_a_non_finite_torque_as_an_error() {
+    let model = crs_a465();
+    for &name in LAW_NAMES {
+        let config = LawSpec::default_for(name).unwrap().check(3).unwrap();
+        let mut c = config.build(&model).unwrap();
+        let mut r = Reference::zeros(3);
+        r.ddq = vec![1e308, -1e308, 1e308];
+        let mut tau = [0.0; 3];
+        let result = c.compute(0.5, &[1e308, -1e308, 1e308], &[1e308; 3], &r, &mut tau);
+        match result {
+            Err(ControlError::Overflow { controller, t, .. }) => {
+                assert_eq!(controller, name);
+                assert_eq!(t, 0.5);
+            }
+            Err(other) => eprintln!("{name}: {other}"),
+            Ok(()) => panic!("{name}: Ok with tau = {tau:?}"),
+        }
+    }
+}
+
 fn pendulum() -> Model {
     Model::from_urdf_str(
         r#"<robot name="p"><link name="base"/>

@@ -309,3 +309,16 @@ fn fixed_joints_merge_and_continuous_joints_load() {
     assert!((model.joints()[0].inertia.com.z - 0.5).abs() < 1e-15);
     assert!(model.joints()[0].limits.upper.is_infinite());
 }
+
+/// Model terms that overflow (accepted values whose products do not fit in f64) make the
+/// bounds an error naming the model, never a hang in the eigen-solver or a panic.
+#[test]
+fn bounds_of_an_overflowing_model_are_an_error() {
+    let text = robot(
+        r#"<link name="base"/><link name="a"><inertial><origin xyz="1e100 0 0"/><mass value="1e150"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
+           <joint name="j" type="revolute"><parent link="base"/><child link="a"/><axis xyz="0 1 0"/><limit lower="-1" upper="1" velocity="1" effort="1"/></joint>"#,
+    );
+    let model = Model::from_urdf_str(&text).unwrap();
+    let e = model.bounds(&BoundsSearch::default()).unwrap_err();
+    assert!(matches!(e, ModelError::NonFiniteBounds { .. }), "{e}");
+}

@@ -150,6 +150,15 @@ fn model_stats(
             stats.tau[i] = stats.tau[i].max((tau[i] + damping[i] * r.dq[i]).abs());
         }
         let h = model.crba(&mut data, &r.q)?.clone();
+        // nalgebra's eigen-solver has no iteration cap: never hand it a non-finite matrix.
+        if let Some(&bad) = h.iter().find(|v| !v.is_finite()) {
+            return Err(dynamics::ModelError::NonFiniteBounds {
+                origin: model.origin().to_string(),
+                q: r.q.clone(),
+                value: bad,
+            }
+            .into());
+        }
         for i in 0..n {
             stats.m[i] = stats.m[i].max(h[(i, i)]);
         }

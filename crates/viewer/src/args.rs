@@ -15,8 +15,9 @@ use study::PlantKind;
 #[derive(Debug, Parser)]
 #[command(name = "viewer", version, allow_negative_numbers = true)]
 pub(crate) struct Args {
-    /// The scenario file (TOML).
-    #[arg(long, default_value = "assets/scenarios/paper.toml")]
+    /// The scenario file (TOML). Default: the paper's study in this repository's `assets/`
+    /// (found from any folder).
+    #[arg(long, default_value = concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/scenarios/paper.toml"))]
     pub(crate) scenario: PathBuf,
     /// Run the starter scenario of this URDF instead: a trajectory inside its joint ranges and
     /// every controller with gains chosen from its model.

@@ -9,6 +9,7 @@ mod output;
 mod palette;
 mod simulate;
 
+use std::io::Write;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
@@ -22,12 +23,24 @@ use crate::output::Target;
 
 fn main() -> Result<()> {
     let args = Args::parse();
+    // Checked before the run, so that a typo does not cost it.
+    if !(args.viewer_timeout.is_finite()
+        && args.viewer_timeout > 0.0
+        && args.viewer_timeout <= 86_400.0)
+    {
+        bail!(
+            "--viewer-timeout {:e}: expected a value > 0 s and at most one day (86400 s)",
+            args.viewer_timeout
+        );
+    }
     let mut scenario = match &args.urdf {
         Some(urdf) => {
             let options = study::StarterOptions::default();
             if let Some(out) = &args.write_scenario {
                 study::write_starter_scenario(urdf, &args.lock, &options, out)?;
-                println!(
+                // The file is written: a closed stdout loses only this notice.
+                let _ = writeln!(
+                    std::io::stdout(),
                     "wrote {}: the starter scenario of {}; run it with --scenario {}",
                     out.display(),
                     urdf.display(),
@@ -70,19 +83,14 @@ fn main() -> Result<()> {
         (None, false, Some(url)) => Target::Connect(url.clone()),
         (None, false, None) => Target::Auto(fallback.clone()),
     };
-    if !(args.viewer_timeout.is_finite() && args.viewer_timeout > 0.0) {
-        bail!(
-            "--viewer-timeout {}: expected a value > 0 s",
-            args.viewer_timeout
-        );
-    }
     let message = output::deliver(
         &storage,
         &target,
         &fallback,
         Duration::from_secs_f64(args.viewer_timeout),
     )?;
-    println!("{message}");
+    // The recording is delivered: a closed or full stdout loses only this notice.
+    let _ = writeln!(std::io::stdout(), "{message}");
     Ok(())
 }
 

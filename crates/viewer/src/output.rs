@@ -49,7 +49,10 @@ pub(crate) fn write_atomic(bytes: &[u8], path: &Path) -> Result<()> {
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_else(|| "recording.rrd".into());
-    let tmp = dir.join(format!(".{name}.partial"));
+    // A name of this process's own, so that two viewers saving to one path never share it.
+    static COUNTER: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let unique = COUNTER.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let tmp = dir.join(format!(".{name}.{}.{unique}.partial", std::process::id()));
     let write = || -> std::io::Result<()> {
         std::fs::write(&tmp, bytes)?;
         std::fs::File::open(&tmp)?.sync_all()?;

@@ -279,7 +279,7 @@ fn bad_flags_and_scenarios_are_clear_errors() {
     let dir = temp_dir("bad");
     let scenario_path = paper();
     let s = scenario_path.to_str().unwrap();
-    let cases: [(&[&str], &[&str]); 5] = [
+    let cases: [(&[&str], &[&str]); 7] = [
         (
             &["--scenario", s, "--controller", "magic"],
             &["magic", "proposed", "sfssmc", "slotine_li"],
@@ -291,6 +291,15 @@ fn bad_flags_and_scenarios_are_clear_errors() {
         (&["--scenario", s, "--log-rate", "0"], &["--log-rate"]),
         (&["--scenario", s, "--duration", "-1"], &["--duration"]),
         (&["--scenario", s, "--plant", "mujoco"], &["mujoco"]),
+        // Huge and non-finite timeouts are refused before the run, never a panic.
+        (
+            &["--scenario", s, "--viewer-timeout", "1e300"],
+            &["--viewer-timeout", "one day"],
+        ),
+        (
+            &["--scenario", s, "--viewer-timeout", "NaN"],
+            &["--viewer-timeout"],
+        ),
     ];
     for (args, needles) in cases {
         let (out, _) = run(args, &dir, None);
@@ -507,5 +516,36 @@ fn mesh_robots_are_drawn_and_a_missing_mesh_is_one_warning() {
             .collect();
         assert_eq!(corners.len(), 8, "{corners:?}");
     }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A full stdout (`> /dev/full`) loses only the closing notice: the recording is saved, the
+/// exit code is 0, nothing panics. The default scenario is found from any folder.
+#[test]
+fn a_full_stdout_is_not_a_panic() {
+    let full = Path::new("/dev/full");
+    if !full.exists() {
+        eprintln!("no /dev/full here: skipped");
+        return;
+    }
+    let dir = temp_dir("fullstdout");
+    let rrd = dir.join("x.rrd");
+    let out = Command::new(VIEWER)
+        .args([
+            "--duration",
+            "0.05",
+            "--plant",
+            "analytic",
+            "--save",
+            rrd.to_str().unwrap(),
+        ])
+        .current_dir(&dir)
+        .stdout(std::fs::File::create(full).unwrap())
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert!(rrd.is_file());
     let _ = std::fs::remove_dir_all(&dir);
 }

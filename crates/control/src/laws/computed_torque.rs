@@ -3,7 +3,7 @@
 
 use dynamics::Model;
 
-use crate::controller::{ControlError, Controller, check_inputs, errors};
+use crate::controller::{ControlError, Controller, check_inputs, check_torque, errors};
 use crate::gain::GainError;
 use crate::laws::pd_gravity::{PdGains, PdSpec};
 use crate::laws::{Law, Nominal, check_dof};
@@ -56,7 +56,7 @@ impl Controller for ComputedTorque {
 
     fn compute(
         &mut self,
-        _t: f64,
+        t: f64,
         q: &[f64],
         dq: &[f64],
         reference: &Reference,
@@ -78,7 +78,7 @@ impl Controller for ComputedTorque {
         for i in 0..n {
             tau[i] = id[i] + nominal.model.joints()[i].damping * dq[i];
         }
-        Ok(())
+        check_torque(Self::NAME, t, tau, &self.s)
     }
 
     fn sliding(&self) -> &[f64] {

@@ -4,7 +4,7 @@
 use dynamics::Model;
 use serde::{Deserialize, Serialize};
 
-use crate::controller::{ControlError, Controller, check_inputs, errors};
+use crate::controller::{ControlError, Controller, check_inputs, check_torque, errors};
 use crate::gain::{Gain, GainError, Range};
 use crate::laws::{Law, Nominal, check_dof};
 use crate::trajectory::Reference;
@@ -93,7 +93,7 @@ impl Controller for PdGravity {
 
     fn compute(
         &mut self,
-        _t: f64,
+        t: f64,
         q: &[f64],
         dq: &[f64],
         reference: &Reference,
@@ -111,7 +111,7 @@ impl Controller for PdGravity {
             self.s[i] = de + k.lambda[i] * e;
             tau[i] = -k.kp[i] * e - k.kd[i] * de + g[i];
         }
-        Ok(())
+        check_torque(Self::NAME, t, tau, &self.s)
     }
 
     fn sliding(&self) -> &[f64] {

@@ -9,7 +9,7 @@
 use dynamics::Model;
 use serde::{Deserialize, Serialize};
 
-use crate::controller::{ControlError, Controller, check_inputs, errors, sig};
+use crate::controller::{ControlError, Controller, check_inputs, check_torque, errors, sig};
 use crate::gain::{Gain, GainError, Range};
 use crate::laws::{Law, Nominal, check_dof};
 use crate::trajectory::Reference;
@@ -249,16 +249,8 @@ impl Controller for Sfssmc {
         let h0 = g.h0();
         for i in 0..n {
             tau[i] = h0 * self.v[i] + bias[i] + nominal.model.joints()[i].damping * dq[i];
-            if !tau[i].is_finite() {
-                return Err(ControlError::Overflow {
-                    controller: Self::NAME,
-                    what: "tau",
-                    t,
-                    s: self.sigma.clone(),
-                });
-            }
         }
-        Ok(())
+        check_torque(Self::NAME, t, tau, &self.sigma)
     }
 
     fn sliding(&self) -> &[f64] {

@@ -6,7 +6,7 @@
 use dynamics::Model;
 use serde::{Deserialize, Serialize};
 
-use crate::controller::{ControlError, Controller, check_inputs, errors};
+use crate::controller::{ControlError, Controller, check_inputs, check_torque, errors};
 use crate::gain::{Gain, GainError, Range};
 use crate::laws::{Law, Nominal, check_dof};
 use crate::trajectory::Reference;
@@ -92,7 +92,7 @@ impl Controller for SlotineLi {
 
     fn compute(
         &mut self,
-        _t: f64,
+        t: f64,
         q: &[f64],
         dq: &[f64],
         reference: &Reference,
@@ -124,7 +124,7 @@ impl Controller for SlotineLi {
             let friction = nominal.model.joints()[i].damping * self.dq_r[i];
             tau[i] = self.tau_model[i] + c_dq_r[i] + friction - g.k[i] * sat;
         }
-        Ok(())
+        check_torque(Self::NAME, t, tau, &self.s)
     }
 
     fn sliding(&self) -> &[f64] {

@@ -3,7 +3,7 @@
 use dynamics::Model;
 use serde::{Deserialize, Serialize};
 
-use crate::controller::{ControlError, Controller, check_inputs, errors};
+use crate::controller::{ControlError, Controller, check_inputs, check_torque, errors};
 use crate::gain::{Gain, GainError, Range};
 use crate::laws::{Law, check_dof};
 use crate::trajectory::Reference;
@@ -179,16 +179,8 @@ impl Controller for Proposed {
         for i in 0..n {
             let ts = tau_s(self.s[i], g.lambda_s[i], g.mu_s[i]);
             tau[i] = -g.kv[i] * ts - g.kp[i] * norm * self.s[i];
-            if !tau[i].is_finite() {
-                return Err(ControlError::Overflow {
-                    controller: Self::NAME,
-                    what: "tau",
-                    t,
-                    s: self.s.clone(),
-                });
-            }
         }
-        Ok(())
+        check_torque(Self::NAME, t, tau, &self.s)
     }
 
     fn sliding(&self) -> &[f64] {
