@@ -76,7 +76,7 @@ fn main() -> Result<()> {
     }
     eprintln!("simulation {sim_wall:.3} s, logging {log_wall:.3} s");
 
-    let fallback = PathBuf::from(format!("{}.rrd", scenario.name));
+    let fallback = unused_path(&scenario.name);
     let target = match (&args.save, args.spawn, &args.connect) {
         (Some(path), _, _) => Target::Save(path.clone()),
         (None, true, _) => Target::Spawn,
@@ -92,6 +92,34 @@ fn main() -> Result<()> {
     // The recording is delivered: a closed or full stdout loses only this notice.
     let _ = writeln!(std::io::stdout(), "{message}");
     Ok(())
+}
+
+/// `<name>.rrd` in the current folder, or `<name>_2.rrd`, `<name>_3.rrd`, ... when it exists:
+/// a recording the user did not name never replaces an earlier one.
+fn unused_path(name: &str) -> PathBuf {
+    let stem: String = name
+        .chars()
+        .map(|c| {
+            if c.is_alphanumeric() || "-_.".contains(c) {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    let stem = if stem.trim_matches('.').is_empty() {
+        "recording".to_string()
+    } else {
+        stem
+    };
+    let first = PathBuf::from(format!("{stem}.rrd"));
+    if !first.exists() {
+        return first;
+    }
+    (2..)
+        .map(|k| PathBuf::from(format!("{stem}_{k}.rrd")))
+        .find(|p| !p.exists())
+        .unwrap_or(first)
 }
 
 /// The command line's overrides, with the scenario loader's own range checks.

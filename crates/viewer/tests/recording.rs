@@ -549,3 +549,24 @@ fn a_full_stdout_is_not_a_panic() {
     assert!(rrd.is_file());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Without --save, a second run never replaces the first one's recording: it is saved under
+/// the next free name, and the message names it.
+#[test]
+fn default_recordings_are_never_overwritten() {
+    let dir = temp_dir("nooverwrite");
+    let args = ["--duration", "0.02", "--plant", "analytic"];
+    let (first, _) = run(&args, &dir, Some(""));
+    assert!(
+        first.status.success(),
+        "{}",
+        String::from_utf8_lossy(&first.stderr)
+    );
+    let before = std::fs::read(dir.join("paper.rrd")).unwrap();
+    let (second, _) = run(&args, &dir, Some(""));
+    assert!(second.status.success());
+    assert!(String::from_utf8_lossy(&second.stdout).contains("paper_2.rrd"));
+    assert_eq!(std::fs::read(dir.join("paper.rrd")).unwrap(), before);
+    assert!(dir.join("paper_2.rrd").is_file());
+    let _ = std::fs::remove_dir_all(&dir);
+}
