@@ -8,7 +8,7 @@ use crate::metrics::{Metrics, MetricsAccumulator};
 use crate::perturbation::Perturbation;
 use crate::plant::{Plant, PlantError};
 use crate::random::uniform_pm1;
-use crate::recording::Recording;
+use crate::recording::{Recording, SampleRef, Tail};
 use crate::trajectory::{Reference, Trajectory};
 
 /// Bounded measurement noise: q and dq are read with uniform noise in [-q, q] and [-dq, dq],
@@ -292,6 +292,8 @@ pub fn simulate(
     let mut dq_meas = vec![0.0; n];
     let mut e = vec![0.0; n];
     let mut saturated_once = vec![false; n];
+    // The samples between recorded ones, up to 200, shown if the run stops early.
+    let mut tail = Tail::new(n, (config.record_every - 1).min(200));
     let mut run_loop = || -> Result<(), SimulationError> {
         for k in 0..steps {
             let t = config.t0 + k as f64 * config.control_period;
@@ -302,8 +304,10 @@ pub fn simulate(
                 return Err(SimulationError::Diverged {
                     t,
                     reason: format!(
-                        "joint {i} speed {:.3e} rad/s exceeds the bound {} rad/s",
-                        dq[i], config.max_speed
+                        "joint {} speed {:.3e} rad/s exceeds the bound {} rad/s",
+                        i + 1,
+                        dq[i],
+                        config.max_speed
                     ),
                     q: q.to_vec(),
                     dq: dq.to_vec(),
@@ -344,19 +348,22 @@ pub fn simulate(
             }
             let s = controller.sliding();
             metrics.add(t, &e, s, &tau);
+            let sample = SampleRef {
+                t,
+                q,
+                dq,
+                q_d: &reference.q,
+                dq_d: &reference.dq,
+                e: &e,
+                s,
+                tau: &tau,
+                tau_p: &tau_p,
+            };
             if k % config.record_every == 0 {
-                recording.t.push(t);
-                recording.q.extend_from_slice(q);
-                recording.dq.extend_from_slice(dq);
-                recording.q_d.extend_from_slice(&reference.q);
-                recording.dq_d.extend_from_slice(&reference.dq);
-                recording.e.extend_from_slice(&e);
-                recording
-                    .de
-                    .extend(dq.iter().zip(&reference.dq).map(|(a, b)| a - b));
-                recording.s.extend_from_slice(s);
-                recording.tau.extend_from_slice(&tau);
-                recording.tau_p.extend_from_slice(&tau_p);
+                recording.push(sample);
+                tail.clear();
+            } else {
+                tail.push(sample);
             }
             plant.step(&tau, &tau_p, config.control_period)?;
         }
@@ -364,6 +371,29 @@ pub fn simulate(
     };
     let stopped = run_loop().err();
     let metrics = metrics.finish(config.duration);
+    if stopped.is_some() {
+        // A run that stops early shows its last control samples, and the state it stopped in.
+        tail.drain_into(&mut recording);
+        let t_stop = plant.time();
+        if recording.t.last().is_none_or(|&t| t < t_stop) {
+            trajectory.sample(t_stop, &mut reference);
+            let (q, dq) = (plant.q(), plant.dq());
+            for i in 0..n {
+                e[i] = q[i] - reference.q[i];
+            }
+            recording.push(SampleRef {
+                t: t_stop,
+                q,
+                dq,
+                q_d: &reference.q,
+                dq_d: &reference.dq,
+                e: &e,
+                s: controller.sliding(),
+                tau: &tau,
+                tau_p: &tau_p,
+            });
+        }
+    }
     if let Some(stop) = &stopped {
         events.push(Event {
             t: stop.diverged_at().unwrap_or(plant.time()),

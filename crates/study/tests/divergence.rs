@@ -51,3 +51,52 @@ fn a_diverging_controller_is_reported_and_the_others_still_run() {
     assert_eq!(json["status"], "diverged");
     assert!(json["joint"].is_string() && json["t"].is_number());
 }
+
+/// A run that stops between two recorded samples still shows how it ended: the control samples
+/// after the last recorded one, one per period, and the state it stopped in, at the stop time.
+#[test]
+fn a_stopped_run_records_its_last_control_samples_and_the_stop_state() {
+    let mut scenario = Scenario::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../assets/scenarios/paper.toml"
+    ))
+    .unwrap();
+    scenario.set_duration(1.0).unwrap();
+    // At 10 kHz the paper's proposed law stops after two control periods; with one recorded
+    // sample in 500, only the tail shows them.
+    scenario.set_control_rate(10_000.0).unwrap();
+    scenario.set_record_rate(20.0).unwrap();
+    let proposed = scenario.controller("proposed").unwrap().clone();
+    let run = study::run_controllers(
+        &scenario,
+        std::slice::from_ref(&proposed),
+        PlantKind::Analytic,
+        &scenario.config,
+    )
+    .unwrap()
+    .remove(0);
+    let stop = run
+        .stop
+        .as_ref()
+        .expect("the proposed law diverges at 1 kHz");
+    let t_stop = stop.diverged_at().unwrap();
+    let t = &run.recording.t;
+    assert!(t.len() >= 3, "the tail was not recorded: {t:?}");
+    assert!(
+        (t.last().unwrap() - t_stop).abs() < 1e-12,
+        "{t:?} vs {t_stop}"
+    );
+    // Every control sample from the first on, one period apart, then the stop (which may fall
+    // inside a period, where the plant failed).
+    let gaps: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
+    let (last, periods) = gaps.split_last().unwrap();
+    for g in periods {
+        assert!((g - 1e-4).abs() < 1e-9, "{t:?}");
+    }
+    assert!(*last > 0.0 && *last <= 1e-4 + 1e-12, "{t:?}");
+    let n = run.recording.n;
+    assert_eq!(run.recording.q.len(), t.len() * n);
+    assert_eq!(run.recording.tau.len(), t.len() * n);
+    // The stop names the joint that went first.
+    assert!(stop.joint().is_some_and(|j| j < n), "{stop}");
+}
