@@ -89,9 +89,11 @@ fn main() -> Result<()> {
         &scenario.config,
     )?;
     let study_wall_s = study_start.elapsed().as_secs_f64();
+    // The runs come in the order of the controllers given.
     let reports: Vec<RunReport> = runs
         .iter()
-        .map(|run| RunReport::of(run, &scenario.model))
+        .zip(&scenario.controllers)
+        .map(|(run, gains)| RunReport::of(run, &scenario.model).with_gains(gains))
         .collect();
     let results: Vec<Run> = runs.into_iter().filter(Run::is_complete).collect();
     // The model bounds only serve Theorem 3.1, which needs the proposed law.
@@ -255,6 +257,17 @@ fn print_report(
             "  {} (sliding variable {}):",
             r.controller, r.sliding_symbol
         )?;
+        if let Some(gains) = reports
+            .iter()
+            .find(|x| x.controller == r.controller)
+            .and_then(|x| x.gains.as_ref())
+        {
+            writeln!(
+                out,
+                "    gains                    : {}",
+                study::gains_text(gains)
+            )?;
+        }
         writeln!(
             out,
             "    max |e| after {} s, deg  : [{}]",

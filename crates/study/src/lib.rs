@@ -36,7 +36,7 @@ mod theorem_report;
 pub use error::{ScenarioError, StudyError};
 pub use paper::PAPER_TABLE_I;
 pub use plant_kind::{PlantKind, PlantSettings};
-pub use run_report::{RunReport, RunStatus};
+pub use run_report::{RunReport, RunStatus, gains_text};
 pub use runner::run_controllers;
 pub use sampling::{RateResult, sampling_study};
 pub use scenario::Scenario;

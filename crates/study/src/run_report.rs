@@ -1,7 +1,7 @@
 //! One run as a study reports it: complete, or diverged (when, which joint, why), with the
 //! metrics over the samples it ran, for text and JSON output alike.
 
-use control::{Metrics, Run};
+use control::{LawConfig, Metrics, Run};
 use dynamics::Model;
 
 /// How a run ended.
@@ -35,6 +35,22 @@ pub struct RunReport {
     pub metrics: Metrics,
     /// Wall-clock time of the run, s.
     pub wall_s: f64,
+    /// The gains the controller ran with, when known.
+    pub gains: Option<LawConfig>,
+}
+
+/// A law's gains on one line, `name = value` as a scenario file writes them (without the
+/// `law` key).
+pub fn gains_text(config: &LawConfig) -> String {
+    match toml::to_string(config) {
+        Ok(text) => text
+            .lines()
+            .filter(|l| !l.starts_with("law ="))
+            .map(str::trim)
+            .collect::<Vec<_>>()
+            .join(", "),
+        Err(e) => format!("(gains not printable: {e})"),
+    }
 }
 
 impl RunReport {
@@ -57,7 +73,14 @@ impl RunReport {
             status,
             metrics: run.metrics.clone(),
             wall_s: run.wall_s,
+            gains: None,
         }
+    }
+
+    /// The same report, saying which gains the controller ran with.
+    pub fn with_gains(mut self, gains: &LawConfig) -> Self {
+        self.gains = Some(gains.clone());
+        self
     }
 
     /// Whether the run went to its end.

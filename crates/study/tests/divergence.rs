@@ -100,3 +100,30 @@ fn a_stopped_run_records_its_last_control_samples_and_the_stop_state() {
     // The stop names the joint that went first.
     assert!(stop.joint().is_some_and(|j| j < n), "{stop}");
 }
+
+/// Reports carry the gains each controller ran with, in JSON and on one line of text.
+#[test]
+fn reports_say_which_gains_ran() {
+    let scenario = Scenario::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../assets/scenarios/paper.toml"
+    ))
+    .unwrap();
+    let law = scenario.controller("proposed").unwrap();
+    let text = study::gains_text(law);
+    assert!(text.contains("kv = [700.0, 200.0, 200.0]"), "{text}");
+    assert!(!text.contains("law ="), "{text}");
+    let mut short = scenario.clone();
+    short.set_duration(0.01).unwrap();
+    let run = study::run_controllers(
+        &short,
+        std::slice::from_ref(law),
+        PlantKind::Analytic,
+        &short.config,
+    )
+    .unwrap()
+    .remove(0);
+    let json = serde_json::to_value(RunReport::of(&run, &short.model).with_gains(law)).unwrap();
+    assert_eq!(json["gains"]["law"], "proposed");
+    assert_eq!(json["gains"]["kv"][0], 700.0);
+}

@@ -212,7 +212,7 @@ fn readme_headline_figures_hold() {
     let scenario = paper();
     let runs = run_all(&scenario);
     let readme = [
-        ("proposed", [0.7093, 0.7148, 0.7085], 1e-2),
+        ("proposed", [0.7093, 0.7149, 0.7087], 1e-2),
         ("sfssmc", [1.0009, 1.0429, 0.9478], 1e-3),
     ];
     for (name, rmse, tolerance) in readme {

@@ -60,13 +60,14 @@ fn main() -> Result<()> {
     let start = Instant::now();
     let runs = study::run_controllers(&scenario, &sections, args.plant, &scenario.config)?;
     let sim_wall = start.elapsed().as_secs_f64();
-    for run in &runs {
+    for (run, law) in runs.iter().zip(&sections) {
         eprintln!("{}", study::RunReport::of(run, &scenario.model).summary());
+        eprintln!("  gains: {}", study::gains_text(law));
     }
 
     let log_start = Instant::now();
     let (rec, storage) = rerun::RecordingStreamBuilder::new("smc_arm").memory()?;
-    let warnings = log_all(&rec, &scenario, &runs, &args)?;
+    let warnings = log_all(&rec, &scenario, &runs, &sections, &args)?;
     blueprint::blueprint(scenario.model.dof())
         .send(&rec, rerun::blueprint::BlueprintActivation::default())?;
     rec.flush_blocking()?;
@@ -145,6 +146,7 @@ fn log_all(
     rec: &rerun::RecordingStream,
     scenario: &Scenario,
     runs: &[Run],
+    laws: &[control::LawConfig],
     args: &Args,
 ) -> Result<Vec<String>> {
     let model = &scenario.model;
@@ -191,6 +193,14 @@ fn log_all(
     }
     // Events: the runs' own (perturbation on, saturation, reaching, a stop), and Theorem 3.1.
     let mut events: Vec<(f64, String, &str)> = Vec::new();
+    // The gains each controller ran with, at the start (runs come in the order of the laws).
+    for (run, law) in runs.iter().zip(laws) {
+        events.push((
+            scenario.config.t0,
+            format!("{}: gains {}", run.controller, study::gains_text(law)),
+            "INFO",
+        ));
+    }
     for run in runs {
         for e in &run.events {
             let level = match e.kind {
