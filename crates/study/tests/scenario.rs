@@ -53,7 +53,7 @@ fn message(r: Result<Scenario, ScenarioError>, case: &str) -> String {
 
 #[test]
 fn scenario_errors_name_file_key_and_value() {
-    let cases: [(&str, &str, &[&str]); 13] = [
+    let cases: [(&str, &str, &[&str]); 15] = [
         (
             "duration = 10.0",
             "duration = 10.0\nspeed = 3",
@@ -106,6 +106,22 @@ fn scenario_errors_name_file_key_and_value() {
             "amplitude = [2.0, 1.5, 1.0]",
             "amplitude = [2.0, 1.5]",
             &["perturbation[0]", "3"],
+        ),
+        // A steady-state window after the end of the run would report max |e| = 0.
+        (
+            "transient_end = 8.0",
+            "transient_end = 12.0",
+            &[
+                "simulation.transient_end",
+                "12",
+                "before the end of the run",
+            ],
+        ),
+        // A lock of a joint the model does not have names it and the joints there are.
+        (
+            "urdf = \"../crs_a465/crs_a465.urdf\"",
+            "urdf = \"../crs_a465/crs_a465.urdf\"\nlock = { wrist = 0.0 }",
+            &["`wrist`", "waist", "shoulder", "elbow"],
         ),
     ];
     for (from, to, needles) in cases {

@@ -168,12 +168,18 @@ impl Scenario {
         self.controllers.iter().find(|c| c.name() == law)
     }
 
-    /// Changes the duration (s); the steady-state window is cut to fit.
+    /// Changes the duration (s). When the run would end before the steady-state window starts,
+    /// the window becomes the run's last fifth.
     pub fn set_duration(&mut self, duration: f64) -> Result<(), SettingError> {
         let duration = settings::duration(duration)?;
         settings::control_rate(1.0 / self.config.control_period, duration)?;
         self.config.duration = duration;
-        self.config.transient_end = self.config.transient_end.min(self.config.t0 + duration);
+        // The steady-state window must hold samples: when the new run ends before the old
+        // window starts, the window becomes the run's last fifth.
+        let end = self.config.t0 + duration;
+        if self.config.transient_end >= end {
+            self.config.transient_end = self.config.t0 + 0.8 * duration;
+        }
         Ok(())
     }
 
@@ -257,6 +263,17 @@ fn simulation_config(
         settings::positive(sim.reach_band, "").map_err(at(path, "simulation.reach_band"))?;
     let transient_end =
         settings::time(sim.transient_end).map_err(at(path, "simulation.transient_end"))?;
+    if transient_end >= t0 + duration {
+        return Err(ScenarioError::Invalid {
+            path: path.to_path_buf(),
+            key: "simulation.transient_end".into(),
+            value: transient_end.to_string(),
+            expected: format!(
+                "a time before the end of the run (t0 + duration = {} s), so that the steady-state window holds samples",
+                t0 + duration
+            ),
+        });
+    }
     let measurement_noise = match &sim.measurement_noise {
         None => None,
         Some(nz) => Some(MeasurementNoise {
