@@ -76,6 +76,11 @@ fn main() -> Result<()> {
         }
         None => Scenario::load(&args.scenario)?,
     };
+    // Output folders are checked before the run, so that a typo does not cost it.
+    if let Some(dir) = &args.csv {
+        std::fs::create_dir_all(dir)
+            .with_context(|| format!("--csv: cannot create the folder {}", dir.display()))?;
+    }
     if let Some(step) = args.plant_step {
         let step = study::scenario::settings::plant_step(step, scenario.config.control_period)
             .map_err(|e| anyhow::anyhow!("--plant-step {e}"))?;
@@ -113,7 +118,8 @@ fn main() -> Result<()> {
     };
     if let Some(dir) = &args.csv {
         for r in &results {
-            write_csv(dir, r)?;
+            let path = write_csv(dir, r, &scenario.model)?;
+            eprintln!("wrote {}", path.display());
         }
     }
     if args.json {
@@ -398,19 +404,36 @@ fn print_report(
     Ok(out)
 }
 
-/// Writes one controller's recording as CSV, through a temporary file renamed into place.
-fn write_csv(dir: &Path, r: &Run) -> Result<()> {
-    std::fs::create_dir_all(dir)
-        .with_context(|| format!("cannot create the CSV folder {}", dir.display()))?;
+/// Writes one controller's recording as `DIR/<controller>.csv`, through a temporary file of
+/// this process's own renamed into place (removed if anything fails), and returns its path.
+/// Columns: `t_s`, then per joint `q`, `q_d`, `e`, the sliding variable, `tau`, `tau_p`, each
+/// with its unit in the name (`q1_rad`, `s1_rad_per_s`, `tau1_Nm`; `m`, `m_per_s` and `N` for a
+/// prismatic joint), in SI units, radians (not degrees).
+fn write_csv(dir: &Path, r: &Run, model: &dynamics::Model) -> Result<PathBuf> {
     let path = dir.join(format!("{}.csv", r.controller));
-    let tmp = dir.join(format!(".{}.csv.tmp", r.controller));
+    let tmp = dir.join(format!(".{}.csv.{}.tmp", r.controller, std::process::id()));
     let rec = &r.recording;
     let n = rec.n;
+    let units = |i: usize| match model.joints().get(i).map(|j| j.kind) {
+        Some(dynamics::JointKind::Prismatic) => ("m", "m_per_s", "N"),
+        _ => ("rad", "rad_per_s", "Nm"),
+    };
     let write = || -> std::io::Result<()> {
         let mut f = std::io::BufWriter::new(std::fs::File::create(&tmp)?);
-        let mut header = vec!["t".to_string()];
-        for name in ["q", "q_d", "e", r.sliding_symbol, "tau", "tau_p"] {
-            header.extend((1..=n).map(|i| format!("{name}{i}")));
+        let mut header = vec!["t_s".to_string()];
+        for (name, unit) in [
+            ("q", 0),
+            ("q_d", 0),
+            ("e", 0),
+            (r.sliding_symbol, 1),
+            ("tau", 2),
+            ("tau_p", 2),
+        ] {
+            header.extend((0..n).map(|i| {
+                let (position, rate, effort) = units(i);
+                let u = [position, rate, effort][unit];
+                format!("{name}{}_{u}", i + 1)
+            }));
         }
         writeln!(f, "{}", header.join(","))?;
         for k in 0..rec.len() {
@@ -425,5 +448,9 @@ fn write_csv(dir: &Path, r: &Run) -> Result<()> {
         f.into_inner().map_err(|e| e.into_error())?.sync_all()?;
         std::fs::rename(&tmp, &path)
     };
-    write().with_context(|| format!("cannot write {}", path.display()))
+    if let Err(e) = write() {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(e).with_context(|| format!("cannot write {}", path.display()));
+    }
+    Ok(path)
 }
