@@ -37,7 +37,7 @@ pub use error::{ScenarioError, StudyError};
 pub use paper::PAPER_TABLE_I;
 pub use plant_kind::{PlantKind, PlantSettings};
 pub use run_report::{RunReport, RunStatus, gains_text};
-pub use runner::run_controllers;
+pub use runner::{controller_labels, run_controllers};
 pub use sampling::{RateResult, sampling_study};
 pub use scenario::Scenario;
 pub use starter::{StarterOptions, starter_scenario, starter_toml, write_starter_scenario};

@@ -6,9 +6,29 @@ use crate::error::StudyError;
 use crate::plant_kind::PlantKind;
 use crate::scenario::Scenario;
 
+/// The label of each controller of a list: its law's name, and for a second, third, ...
+/// controller of the same law `<name>_2`, `<name>_3`, ..., so that runs, files and plots of two
+/// gain sets of one law never merge.
+pub fn controller_labels(controllers: &[LawConfig]) -> Vec<String> {
+    let mut seen: Vec<&str> = Vec::new();
+    controllers
+        .iter()
+        .map(|c| {
+            let name = c.name();
+            let count = seen.iter().filter(|&&n| n == name).count();
+            seen.push(name);
+            if count == 0 {
+                name.to_string()
+            } else {
+                format!("{name}_{}", count + 1)
+            }
+        })
+        .collect()
+}
+
 /// Runs each of `controllers` on a new plant of `plant`, with `config`, one thread each (the
 /// runs are independent, and each is deterministic whatever the scheduling). Results in the
-/// order given; a run that stops early is a [`Run`] with its [`Run::stop`], holding what it
+/// order given, each run named by [`controller_labels`]; a run that stops early is a [`Run`] with its [`Run::stop`], holding what it
 /// recorded up to the stop. Errors are only for runs that cannot start (a plant or controller
 /// that cannot be built, bad settings).
 pub fn run_controllers(
@@ -17,6 +37,7 @@ pub fn run_controllers(
     plant: PlantKind,
     config: &SimulationConfig,
 ) -> Result<Vec<Run>, StudyError> {
+    let labels = controller_labels(controllers);
     std::thread::scope(|scope| {
         let handles: Vec<_> = controllers
             .iter()
@@ -24,8 +45,12 @@ pub fn run_controllers(
             .collect();
         handles
             .into_iter()
-            .map(|h| match h.join() {
-                Ok(result) => result,
+            .zip(labels)
+            .map(|(h, label)| match h.join() {
+                Ok(result) => result.map(|mut run| {
+                    run.controller = label;
+                    run
+                }),
                 Err(panic) => std::panic::resume_unwind(panic),
             })
             .collect()

@@ -127,3 +127,31 @@ fn reports_say_which_gains_ran() {
     assert_eq!(json["gains"]["law"], "proposed");
     assert_eq!(json["gains"]["kv"][0], 700.0);
 }
+
+/// Two controllers of one law (two gain sets) keep distinct names in runs, reports and files.
+#[test]
+fn two_gain_sets_of_one_law_get_distinct_labels() {
+    let path = std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../assets/scenarios/paper.toml"
+    ));
+    let text = std::fs::read_to_string(path).unwrap()
+        + "\n[[controllers]]\nlaw = \"proposed\"\nlambda = 10.0\nkv = 900.0\nkp = 1.0\nlambda_s = 2.0\nmu_s = 0.1\n";
+    let mut scenario = Scenario::from_toml(&text, path).unwrap();
+    scenario.set_duration(0.01).unwrap();
+    assert_eq!(
+        study::controller_labels(&scenario.controllers),
+        ["proposed", "sfssmc", "proposed_2"]
+    );
+    let runs = study::run_controllers(
+        &scenario,
+        &scenario.controllers,
+        PlantKind::Analytic,
+        &scenario.config,
+    )
+    .unwrap();
+    let names: Vec<&str> = runs.iter().map(|r| r.controller.as_str()).collect();
+    assert_eq!(names, ["proposed", "sfssmc", "proposed_2"]);
+    // And they really ran different gains.
+    assert_ne!(runs[0].recording.tau, runs[2].recording.tau);
+}
