@@ -53,7 +53,7 @@ fn message(r: Result<Scenario, ScenarioError>, case: &str) -> String {
 
 #[test]
 fn scenario_errors_name_file_key_and_value() {
-    let cases: [(&str, &str, &[&str]); 15] = [
+    let cases: [(&str, &str, &[&str]); 16] = [
         (
             "duration = 10.0",
             "duration = 10.0\nspeed = 3",
@@ -116,6 +116,12 @@ fn scenario_errors_name_file_key_and_value() {
                 "12",
                 "before the end of the run",
             ],
+        ),
+        // A package folder that does not exist.
+        (
+            "urdf = \"../crs_a465/crs_a465.urdf\"",
+            "urdf = \"../crs_a465/crs_a465.urdf\"\npackage_paths = { arm = \"no/such/dir\" }",
+            &["model.package_paths.arm", "no/such/dir", "existing folder"],
         ),
         // A lock of a joint the model does not have names it and the joints there are.
         (

@@ -166,8 +166,9 @@ fn log_all(
     } else {
         None
     };
+    // The command line's package folders first, then the scenario's, then the environment.
     let mut packages = dynamics::PackagePaths::from_env();
-    for (name, dir) in &args.package_paths {
+    for (name, dir) in args.package_paths.iter().chain(&scenario.package_paths) {
         packages = packages.with_package(name.clone(), dir.clone());
     }
     let urdf_dir = scenario

@@ -38,6 +38,9 @@ pub(crate) struct ModelSection {
     /// Joints turned into fixed joints at the given positions (rad or m), by name.
     #[serde(default)]
     pub(crate) lock: std::collections::BTreeMap<String, f64>,
+    /// Where `package://NAME` meshes are: NAME = folder, relative to the scenario file.
+    #[serde(default)]
+    pub(crate) package_paths: std::collections::BTreeMap<String, PathBuf>,
 }
 
 /// `[initial_state]`: q(t0) = q_d(t0) + q_offset_deg (degrees) and dq(t0) = dq_d(t0) +

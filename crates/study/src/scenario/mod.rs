@@ -41,6 +41,9 @@ pub struct Scenario {
     pub controllers: Vec<LawConfig>,
     /// Where the trajectory leaves the URDF's ratings (when not strict), and deprecated keys.
     pub warnings: Vec<String>,
+    /// `[model] package_paths`: where `package://NAME` meshes are, folders resolved against
+    /// the scenario's folder (checked to exist).
+    pub package_paths: Vec<(String, PathBuf)>,
 }
 
 /// Names the file and the key of a setting error.
@@ -72,6 +75,19 @@ impl Scenario {
         })?;
         let base = path.parent().unwrap_or(Path::new("."));
         let urdf = base.join(&file.model.urdf);
+        let mut package_paths = Vec::new();
+        for (name, dir) in &file.model.package_paths {
+            let dir = base.join(dir);
+            if !dir.is_dir() {
+                return Err(ScenarioError::Invalid {
+                    path: path.to_path_buf(),
+                    key: format!("model.package_paths.{name}"),
+                    value: dir.display().to_string(),
+                    expected: "an existing folder (relative to the scenario file)".into(),
+                });
+            }
+            package_paths.push((name.clone(), dir));
+        }
         let model = load_model(&file, &urdf, path)?;
         let n = model.dof();
         let invalid = |key: &str, value: String, expected: String| ScenarioError::Invalid {
@@ -160,6 +176,7 @@ impl Scenario {
             plants,
             controllers,
             warnings,
+            package_paths,
         })
     }
 
