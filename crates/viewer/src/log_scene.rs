@@ -234,7 +234,7 @@ pub(crate) fn log_arm(
     let label_height = (1.15 * extent.height + 0.05).max(0.1) as f32;
     rec.log_static(
         root.as_str(),
-        &rerun::Transform3D::from_translation([0.0, offset as f32, 0.0]),
+        &rerun::Transform3D::from_translation([offset as f32, 0.0, 0.0]),
     )?;
     rec.log_static(
         format!("{root}/label").as_str(),
