@@ -64,7 +64,18 @@ fn matrix_rows(m: &nalgebra::DMatrix<f64>) -> Vec<Vec<f64>> {
         .collect()
 }
 
-fn main() -> Result<()> {
+fn main() -> std::process::ExitCode {
+    match run() {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            // Each cause once, and no backtrace: these are input errors, not bugs.
+            eprintln!("Error: {}", study::error_report(e.as_ref()));
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
+fn run() -> Result<()> {
     let args = Args::parse();
     let mut model = Model::from_urdf_file(&args.urdf)?;
     let lock = args

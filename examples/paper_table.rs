@@ -58,7 +58,18 @@ struct Args {
 
 const RATES_HZ: [f64; 6] = [1e3, 2e3, 5e3, 10e3, 20e3, 50e3];
 
-fn main() -> Result<()> {
+fn main() -> std::process::ExitCode {
+    match run() {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            // Each cause once, and no backtrace: these are input errors, not bugs.
+            eprintln!("Error: {}", study::error_report(e.as_ref()));
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
+fn run() -> Result<()> {
     let args = Args::parse();
     let mut scenario = match &args.urdf {
         Some(urdf) => {

@@ -24,6 +24,7 @@
 
 mod atomic_file;
 mod error;
+mod error_report;
 mod paper;
 mod plant_kind;
 mod run_report;
@@ -34,6 +35,7 @@ mod starter;
 mod theorem_report;
 
 pub use error::{ScenarioError, StudyError};
+pub use error_report::error_report;
 pub use paper::PAPER_TABLE_I;
 pub use plant_kind::{PlantKind, PlantSettings};
 pub use run_report::{RunReport, RunStatus, gains_text};

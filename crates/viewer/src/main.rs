@@ -21,7 +21,18 @@ use study::Scenario;
 use crate::args::Args;
 use crate::output::Target;
 
-fn main() -> Result<()> {
+fn main() -> std::process::ExitCode {
+    match run() {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            // Each cause once, and no backtrace: these are input errors, not bugs.
+            eprintln!("Error: {}", study::error_report(e.as_ref()));
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
+fn run() -> Result<()> {
     let args = Args::parse();
     // Checked before the run, so that a typo does not cost it.
     if !(args.viewer_timeout.is_finite()

@@ -570,3 +570,25 @@ fn default_recordings_are_never_overwritten() {
     assert!(dir.join("paper_2.rrd").is_file());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// An input error is printed once: the message with the file, each cause that adds something,
+/// no repeated cause and no backtrace (even with RUST_BACKTRACE set).
+#[test]
+fn errors_print_each_cause_once() {
+    let dir = temp_dir("errors_once");
+    let out = Command::new(VIEWER)
+        .args(["--scenario", "/nonexistent/x.toml"])
+        .current_dir(&dir)
+        .env("RUST_BACKTRACE", "1")
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(stderr.matches("/nonexistent/x.toml").count(), 1, "{stderr}");
+    assert_eq!(stderr.matches("No such file").count(), 1, "{stderr}");
+    assert!(
+        !stderr.contains("backtrace") && !stderr.contains("Caused by"),
+        "{stderr}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
