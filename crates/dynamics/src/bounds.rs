@@ -15,7 +15,7 @@
 //! from the best few samples, staying inside the ranges. k_c at one state,
 //! max over unit x of ||C(q, x)||, is the spectral norm of the Christoffel tensor
 //! Gamma_ijk (C(q, x)_ij = sum_k Gamma_ijk x_k), computed by the higher-order power method from
-//! every coordinate direction. A sampled search finds the extremes from inside: the figures
+//! the best of the coordinate directions and some spread ones. A sampled search finds the extremes from inside: the figures
 //! are estimates of the true inf/sup, not guaranteed bounds; [`ModelBounds::states`] says how
 //! many states they rest on.
 
@@ -56,6 +56,9 @@ pub struct BoundsSearch {
     pub refine_starts: usize,
     /// Pattern-search sweeps per start (each tries +-step on every searched joint).
     pub refine_sweeps: usize,
+    /// The most states the refinement evaluates, over all extremes and starts (a long tree
+    /// would otherwise spend 2 x joints evaluations per sweep).
+    pub refine_states: usize,
 }
 
 impl Default for BoundsSearch {
@@ -65,6 +68,7 @@ impl Default for BoundsSearch {
             samples: 4096,
             refine_starts: 2,
             refine_sweeps: 30,
+            refine_states: 2048,
         }
     }
 }
@@ -197,7 +201,8 @@ impl TensorScratch {
         }
         // Halton points mapped to normal samples (Box-Muller), normalised: spread directions.
         let primes = first_primes(2 * n);
-        for s in 1..=(4 * n + 8) as u64 {
+        // At most 24 spread directions: enough to seed the power method, cheap for long trees.
+        for s in 1..=(4 * n + 8).min(24) as u64 {
             let v: Vec<f64> = (0..n)
                 .map(|k| {
                     let u1 = radical_inverse(s, primes[2 * k]).max(1e-12);
@@ -292,12 +297,12 @@ impl TensorScratch {
             }
             self.matrix_norm_estimate(6);
             let mut value = 0.0;
-            for _ in 0..100 {
+            for _ in 0..50 {
                 self.update_u();
                 self.update_v();
                 self.update_x();
                 let new = self.form();
-                if (new - value).abs() <= 1e-13 * new.abs().max(1e-300) {
+                if (new - value).abs() <= 1e-11 * new.abs().max(1e-300) {
                     value = new;
                     break;
                 }
@@ -513,11 +518,18 @@ impl Model {
                     .iter()
                     .map(|(lo, hi)| (hi - lo) / (per_joint - 1.0) / 2.0)
                     .collect();
-                for _ in 0..search.refine_sweeps {
+                // Each extreme's each start gets an equal share of the refinement's states.
+                let budget = (search.refine_states / (OBJECTIVES * starts)).max(1);
+                let mut spent = 0;
+                'sweeps: for _ in 0..search.refine_sweeps {
                     let mut improved = false;
                     for (slot, &k) in space.joints.iter().enumerate() {
                         let (lo, hi) = space.ranges[slot];
                         for dir in [-1.0, 1.0] {
+                            if spent >= budget {
+                                break 'sweeps;
+                            }
+                            spent += 1;
                             let mut trial = q.clone();
                             trial[k] = (trial[k] + dir * step[slot]).clamp(lo, hi);
                             if trial[k] == q[k] {

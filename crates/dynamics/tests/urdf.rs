@@ -137,7 +137,7 @@ fn bounds_of_large_models_stay_in_budget_and_are_not_beaten() {
     for (name, model) in common::test_models().into_iter().skip(1) {
         let search = BoundsSearch::default();
         let b = model.bounds(&search).unwrap();
-        let refine_cap = 4 * search.refine_starts * search.refine_sweeps * 2 * model.dof();
+        let refine_cap = search.refine_states;
         assert!(
             b.states <= search.samples + refine_cap,
             "{name}: {} states",
