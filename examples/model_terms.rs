@@ -65,14 +65,7 @@ fn matrix_rows(m: &nalgebra::DMatrix<f64>) -> Vec<Vec<f64>> {
 }
 
 fn main() -> std::process::ExitCode {
-    match run() {
-        Ok(()) => std::process::ExitCode::SUCCESS,
-        Err(e) => {
-            // Each cause once, and no backtrace: these are input errors, not bugs.
-            eprintln!("Error: {}", study::error_report(e.as_ref()));
-            std::process::ExitCode::FAILURE
-        }
-    }
+    study::exit_code(run())
 }
 
 fn run() -> Result<()> {

@@ -59,14 +59,7 @@ struct Args {
 const RATES_HZ: [f64; 6] = [1e3, 2e3, 5e3, 10e3, 20e3, 50e3];
 
 fn main() -> std::process::ExitCode {
-    match run() {
-        Ok(()) => std::process::ExitCode::SUCCESS,
-        Err(e) => {
-            // Each cause once, and no backtrace: these are input errors, not bugs.
-            eprintln!("Error: {}", study::error_report(e.as_ref()));
-            std::process::ExitCode::FAILURE
-        }
-    }
+    study::exit_code(run())
 }
 
 fn run() -> Result<()> {

@@ -16,3 +16,19 @@ pub fn error_report(error: &(dyn std::error::Error + 'static)) -> String {
     }
     lines.join("\n  caused by: ")
 }
+
+/// The exit of a command-line program that ran `result`: success, or the error printed by
+/// [`error_report`] on stderr (each cause once, no backtrace: these are input errors, not bugs)
+/// and failure. `E` is any boxed error, `anyhow::Error` included.
+pub fn exit_code<E>(result: Result<(), E>) -> std::process::ExitCode
+where
+    E: std::ops::Deref<Target = dyn std::error::Error + Send + Sync + 'static>,
+{
+    match result {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("Error: {}", error_report(&*e));
+            std::process::ExitCode::FAILURE
+        }
+    }
+}

@@ -35,7 +35,7 @@ mod starter;
 mod theorem_report;
 
 pub use error::{ScenarioError, StudyError};
-pub use error_report::error_report;
+pub use error_report::{error_report, exit_code};
 pub use paper::PAPER_TABLE_I;
 pub use plant_kind::{PlantKind, PlantSettings};
 pub use run_report::{RunReport, RunStatus, gains_text};

@@ -22,14 +22,7 @@ use crate::args::Args;
 use crate::output::Target;
 
 fn main() -> std::process::ExitCode {
-    match run() {
-        Ok(()) => std::process::ExitCode::SUCCESS,
-        Err(e) => {
-            // Each cause once, and no backtrace: these are input errors, not bugs.
-            eprintln!("Error: {}", study::error_report(e.as_ref()));
-            std::process::ExitCode::FAILURE
-        }
-    }
+    study::exit_code(run())
 }
 
 fn run() -> Result<()> {
