@@ -419,16 +419,7 @@ impl Evaluator<'_> {
         let wants = |m: usize| only.is_none_or(|o| o == m);
         let mut v = [f64::NAN; OBJECTIVES];
         if wants(0) || wants(1) {
-            let h = self.model.crba(&mut self.data, q)?;
-            // nalgebra's eigen-solver has no iteration cap: never hand it a non-finite matrix.
-            if let Some(bad) = h.iter().find(|v| !v.is_finite()) {
-                return Err(ModelError::NonFiniteBounds {
-                    origin: self.model.origin().to_string(),
-                    q: q.to_vec(),
-                    value: *bad,
-                });
-            }
-            let e = h.clone().symmetric_eigenvalues();
+            let e = self.model.inertia_eigenvalues(&mut self.data, q)?;
             v[0] = e.min();
             v[1] = e.max();
         }

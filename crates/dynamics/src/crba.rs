@@ -27,6 +27,24 @@ impl Model {
         crba_unchecked(self, data);
         Ok(&data.h)
     }
+
+    /// The eigenvalues of H(q) (H itself is left in `data.h`), or an error when H is not
+    /// finite: nalgebra's eigen-solver has no iteration cap, so it never sees such a matrix.
+    pub fn inertia_eigenvalues(
+        &self,
+        data: &mut Data,
+        q: &[f64],
+    ) -> Result<nalgebra::DVector<f64>, ModelError> {
+        let h = self.crba(data, q)?;
+        if let Some(&value) = h.iter().find(|v| !v.is_finite()) {
+            return Err(ModelError::NonFiniteBounds {
+                origin: self.origin().to_string(),
+                q: q.to_vec(),
+                value,
+            });
+        }
+        Ok(h.clone().symmetric_eigenvalues())
+    }
 }
 
 /// CRBA after `forward_kinematics_unchecked`; writes `data.h`.

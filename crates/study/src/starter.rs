@@ -120,8 +120,15 @@ struct ModelStats {
     tau: Vec<f64>,
     lambda_min: f64,
     lambda_max: f64,
-    /// max_t max_i |((H - h0 I) ddq_d)_i| for the h0 of the SFSSMC, filled later.
-    samples: Vec<(DMatrix<f64>, Vec<f64>)>,
+    /// H, H^-1 (when H is invertible) and ddq_d at every sample of the reference, for the
+    /// SFSSMC's missing acceleration and the switching terms' step.
+    samples: Vec<ReferenceSample>,
+}
+
+struct ReferenceSample {
+    h: DMatrix<f64>,
+    h_inverse: Option<DMatrix<f64>>,
+    ddq: Vec<f64>,
 }
 
 fn model_stats(
@@ -141,7 +148,6 @@ fn model_stats(
         samples: Vec::with_capacity(SAMPLES + 1),
     };
     let damping = model.damping();
-    let mut hs = Vec::with_capacity(SAMPLES + 1);
     for k in 0..=SAMPLES {
         let t = duration * k as f64 / SAMPLES as f64;
         trajectory.sample(t, &mut r);
@@ -149,35 +155,68 @@ fn model_stats(
         for i in 0..n {
             stats.tau[i] = stats.tau[i].max((tau[i] + damping[i] * r.dq[i]).abs());
         }
-        let h = model.crba(&mut data, &r.q)?.clone();
-        // nalgebra's eigen-solver has no iteration cap: never hand it a non-finite matrix.
-        if let Some(&bad) = h.iter().find(|v| !v.is_finite()) {
-            return Err(dynamics::ModelError::NonFiniteBounds {
-                origin: model.origin().to_string(),
-                q: r.q.clone(),
-                value: bad,
-            }
-            .into());
-        }
+        let e = model.inertia_eigenvalues(&mut data, &r.q)?;
+        let h = data.h().clone();
         for i in 0..n {
             stats.m[i] = stats.m[i].max(h[(i, i)]);
         }
-        let e = h.clone().symmetric_eigenvalues();
         stats.lambda_min = stats.lambda_min.min(e.min());
         stats.lambda_max = stats.lambda_max.max(e.max());
-        stats.samples.push((h.clone(), r.ddq.clone()));
-        hs.push(h);
+        stats.samples.push(ReferenceSample {
+            h_inverse: h.clone().try_inverse(),
+            h,
+            ddq: r.ddq.clone(),
+        });
     }
     // kappa = max_t lambda_max(H^-1 M) = max_t lambda_max(M^1/2 H^-1 M^1/2), symmetric.
     let root = DVector::from_iterator(n, stats.m.iter().map(|m| m.sqrt()));
-    for h in hs {
-        let Some(inverse) = h.clone().try_inverse() else {
-            continue;
-        };
+    for inverse in stats.samples.iter().filter_map(|s| s.h_inverse.as_ref()) {
         let scaled = DMatrix::from_fn(n, n, |i, j| root[i] * inverse[(i, j)] * root[j]);
         stats.kappa = stats.kappa.max(scaled.symmetric_eigenvalues().max());
     }
     Ok(stats)
+}
+
+/// The reference of the starter and what the model does along it: the same at every
+/// control rate tried.
+struct Basis {
+    offset: Vec<f64>,
+    amplitude_rows: Vec<Vec<f64>>,
+    phase_rows: Vec<Vec<f64>>,
+    trajectory: Trajectory,
+    stats: ModelStats,
+}
+
+impl Basis {
+    fn new(model: &Model, duration: f64) -> Result<Self, StudyError> {
+        let n = model.dof();
+        let (offset, amplitude) = reference_shape(model);
+        let amplitude_rows: Vec<Vec<f64>> = amplitude
+            .iter()
+            .map(|a| SHARE.iter().map(|s| s * a).collect())
+            .collect();
+        let phase_rows: Vec<Vec<f64>> = (0..n)
+            .map(|i| {
+                (0..OMEGA.len())
+                    .map(|k| 0.4 * i as f64 + 1.1 * k as f64)
+                    .collect()
+            })
+            .collect();
+        let trajectory = Trajectory::SumOfSines {
+            offset: offset.clone(),
+            omega: OMEGA.to_vec(),
+            amplitude: amplitude_rows.clone(),
+            phase: phase_rows.clone(),
+        };
+        let stats = model_stats(model, &trajectory, duration)?;
+        Ok(Self {
+            offset,
+            amplitude_rows,
+            phase_rows,
+            trajectory,
+            stats,
+        })
+    }
 }
 
 /// Control rates tried, from `StarterOptions::control_rate` up, Hz.
@@ -202,9 +241,10 @@ pub fn starter_toml(
                 .filter(|r| *r > options.control_rate),
         )
         .collect();
+    let basis = Basis::new(model, options.duration)?;
     let mut text = String::new();
     for rate in rates {
-        let (rendered, switch_step) = render(model, urdf, options, rate)?;
+        let (rendered, switch_step) = render(model, urdf, options, &basis, rate)?;
         text = rendered;
         if switch_step <= SWITCH_STEP {
             break;
@@ -219,30 +259,19 @@ fn render(
     model: &Model,
     urdf: &Path,
     options: &StarterOptions,
+    basis: &Basis,
     rate: f64,
 ) -> Result<(String, f64), StudyError> {
     let n = model.dof();
-    let (offset, amplitude) = reference_shape(model);
-    let amplitude_rows: Vec<Vec<f64>> = amplitude
-        .iter()
-        .map(|a| SHARE.iter().map(|s| s * a).collect())
-        .collect();
-    let phase_rows: Vec<Vec<f64>> = (0..n)
-        .map(|i| {
-            (0..OMEGA.len())
-                .map(|k| 0.4 * i as f64 + 1.1 * k as f64)
-                .collect()
-        })
-        .collect();
-    let trajectory = Trajectory::SumOfSines {
-        offset: offset.clone(),
-        omega: OMEGA.to_vec(),
-        amplitude: amplitude_rows.clone(),
-        phase: phase_rows.clone(),
-    };
+    let Basis {
+        offset,
+        amplitude_rows,
+        phase_rows,
+        trajectory,
+        stats,
+    } = basis;
     let duration = options.duration;
     let period = 1.0 / rate;
-    let stats = model_stats(model, &trajectory, duration)?;
     let w = (0.1 / (period * stats.kappa)).min(10.0);
     let m = &stats.m;
     let w2m: Vec<f64> = m.iter().map(|mi| w * w * mi).collect();
@@ -290,9 +319,9 @@ fn render(
     let gamma2 = 1.0 / stats.lambda_min;
     let h0 = 2.0 / (gamma1 + gamma2);
     let mut missing: f64 = 0.0;
-    for (h, ddq) in &stats.samples {
-        let a = DVector::from_column_slice(ddq);
-        let rest = (h - DMatrix::identity(n, n) * h0) * a;
+    for sample in &stats.samples {
+        let a = DVector::from_column_slice(&sample.ddq);
+        let rest = (&sample.h - DMatrix::identity(n, n) * h0) * a;
         for i in 0..n {
             missing = missing.max((rest[i].abs() + perturbation[i]) / h0);
         }
@@ -301,10 +330,7 @@ fn render(
     // The switching terms' velocity change per period: T max_i sum_j |H^-1_ij| K_j, with
     // K = K_v (proposed) or H0 a0 (SFSSMC).
     let mut switch_step: f64 = 0.0;
-    for (h, _) in &stats.samples {
-        let Some(inverse) = h.clone().try_inverse() else {
-            continue;
-        };
+    for inverse in stats.samples.iter().filter_map(|s| s.h_inverse.as_ref()) {
         for i in 0..n {
             let (mut proposed, mut sfssmc) = (0.0, 0.0);
             for j in 0..n {
@@ -366,7 +392,7 @@ fn render(
         "# q_d,i(t) = offset_i + sum_k amplitude_ik sin(omega_k t + phase_ik): centred in each range,\n\
          # amplitude at most 30 % of the half-range (0.3 rad, 0.05 m), half the rated speed and\n\
          # acceleration.\n[trajectory]\nkind = \"sum_of_sines\"\noffset = {}\nomega = {}\namplitude = [\n{}]\nphase = [\n{}]\n",
-        vector(&offset),
+        vector(offset),
         vector(&OMEGA),
         amplitude_rows
             .iter()
