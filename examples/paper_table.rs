@@ -408,53 +408,46 @@ fn print_report(
     Ok(out)
 }
 
-/// Writes one controller's recording as `DIR/<controller>.csv`, through a temporary file of
-/// this process's own renamed into place (removed if anything fails), and returns its path.
-/// Columns: `t_s`, then per joint `q`, `q_d`, `e`, the sliding variable, `tau`, `tau_p`, each
-/// with its unit in the name (`q1_rad`, `s1_rad_per_s`, `tau1_Nm`; `m`, `m_per_s` and `N` for a
-/// prismatic joint), in SI units, radians (not degrees).
+/// Writes one controller's recording as `DIR/<controller>.csv`, whole or not at all (see
+/// `study::atomic_file`), and returns its path. Columns: `t_s`, then per joint `q`, `q_d`,
+/// `e`, the sliding variable, `tau`, `tau_p`, each with its unit in the name (`q1_rad`,
+/// `s1_rad_per_s`, `tau1_Nm`; `m`, `m_per_s` and `N` for a prismatic joint), in SI units,
+/// radians (not degrees).
 fn write_csv(dir: &Path, r: &Run, model: &dynamics::Model) -> Result<PathBuf> {
     let path = dir.join(format!("{}.csv", r.controller));
-    let tmp = dir.join(format!(".{}.csv.{}.tmp", r.controller, std::process::id()));
     let rec = &r.recording;
     let n = rec.n;
     let units = |i: usize| match model.joints().get(i).map(|j| j.kind) {
         Some(dynamics::JointKind::Prismatic) => ("m", "m_per_s", "N"),
         _ => ("rad", "rad_per_s", "Nm"),
     };
-    let write = || -> std::io::Result<()> {
-        let mut f = std::io::BufWriter::new(std::fs::File::create(&tmp)?);
-        let mut header = vec!["t_s".to_string()];
-        for (name, unit) in [
-            ("q", 0),
-            ("q_d", 0),
-            ("e", 0),
-            (r.sliding_symbol, 1),
-            ("tau", 2),
-            ("tau_p", 2),
-        ] {
-            header.extend((0..n).map(|i| {
-                let (position, rate, effort) = units(i);
-                let u = [position, rate, effort][unit];
-                format!("{name}{}_{u}", i + 1)
-            }));
-        }
-        writeln!(f, "{}", header.join(","))?;
-        for k in 0..rec.len() {
-            write!(f, "{}", rec.t[k])?;
-            for series in [&rec.q, &rec.q_d, &rec.e, &rec.s, &rec.tau, &rec.tau_p] {
-                for v in &series[k * n..(k + 1) * n] {
-                    write!(f, ",{v}")?;
-                }
-            }
-            writeln!(f)?;
-        }
-        f.into_inner().map_err(|e| e.into_error())?.sync_all()?;
-        std::fs::rename(&tmp, &path)
-    };
-    if let Err(e) = write() {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(e).with_context(|| format!("cannot write {}", path.display()));
+    let mut text = String::new();
+    let mut header = vec!["t_s".to_string()];
+    for (name, unit) in [
+        ("q", 0),
+        ("q_d", 0),
+        ("e", 0),
+        (r.sliding_symbol, 1),
+        ("tau", 2),
+        ("tau_p", 2),
+    ] {
+        header.extend((0..n).map(|i| {
+            let (position, rate, effort) = units(i);
+            let u = [position, rate, effort][unit];
+            format!("{name}{}_{u}", i + 1)
+        }));
     }
+    writeln!(text, "{}", header.join(","))?;
+    for k in 0..rec.len() {
+        write!(text, "{}", rec.t[k])?;
+        for series in [&rec.q, &rec.q_d, &rec.e, &rec.s, &rec.tau, &rec.tau_p] {
+            for v in &series[k * n..(k + 1) * n] {
+                write!(text, ",{v}")?;
+            }
+        }
+        writeln!(text)?;
+    }
+    study::atomic_file::write_replacing(&path, text.as_bytes())
+        .with_context(|| format!("cannot write {}", path.display()))?;
     Ok(path)
 }

@@ -22,7 +22,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
-mod atomic_file;
+pub mod atomic_file;
 mod error;
 mod error_report;
 mod paper;

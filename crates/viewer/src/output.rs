@@ -36,8 +36,8 @@ pub(crate) fn encode(msgs: &[LogMsg]) -> Result<Vec<u8>> {
         .context("cannot encode the recording")
 }
 
-/// Writes `bytes` to `path` atomically: a temporary file beside it, synced, then renamed, so
-/// that `path` is either absent or complete.
+/// Writes `bytes` to `path` whole or not at all (see [`study::atomic_file`]), creating its
+/// folder, so that `path` is either absent or complete.
 pub(crate) fn write_atomic(bytes: &[u8], path: &Path) -> Result<()> {
     let dir = path
         .parent()
@@ -45,24 +45,8 @@ pub(crate) fn write_atomic(bytes: &[u8], path: &Path) -> Result<()> {
         .unwrap_or(Path::new("."));
     std::fs::create_dir_all(dir)
         .with_context(|| format!("cannot create the folder {}", dir.display()))?;
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "recording.rrd".into());
-    // A name of this process's own, so that two viewers saving to one path never share it.
-    static COUNTER: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
-    let unique = COUNTER.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    let tmp = dir.join(format!(".{name}.{}.{unique}.partial", std::process::id()));
-    let write = || -> std::io::Result<()> {
-        std::fs::write(&tmp, bytes)?;
-        std::fs::File::open(&tmp)?.sync_all()?;
-        std::fs::rename(&tmp, path)
-    };
-    if let Err(e) = write() {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(e).with_context(|| format!("cannot write the recording to {}", path.display()));
-    }
-    Ok(())
+    study::atomic_file::write_replacing(path, bytes)
+        .with_context(|| format!("cannot write the recording to {}", path.display()))
 }
 
 /// The host:port of a `rerun+http://host:port/proxy` URL.
