@@ -114,20 +114,11 @@ fn h_from_fk_differences(model: &Model, q: &[f64]) -> DMatrix<f64> {
     h
 }
 
-/// A state inside the model's ranges (continuous joints anywhere in a turn), with random rates.
+/// A state inside the model's ranges (continuous joints anywhere in -3..3 rad), with random
+/// rates.
 fn state_in_range(model: &Model, rng: &mut Rng) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let n = model.dof();
-    let q = model
-        .joints()
-        .iter()
-        .map(|j| {
-            if j.limits.has_finite_range() {
-                rng.uniform(j.limits.lower, j.limits.upper)
-            } else {
-                rng.uniform(-3.0, 3.0)
-            }
-        })
-        .collect();
+    let q = common::q_in_range(model, rng, (-3.0, 3.0));
     (q, rng.vector(n, -3.0, 3.0), rng.vector(n, -10.0, 10.0))
 }
 

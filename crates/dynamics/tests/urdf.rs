@@ -150,17 +150,8 @@ fn bounds_of_large_models_stay_in_budget_and_are_not_beaten() {
         let mut rng = common::Rng::new(11);
         let mut data = dynamics::Data::new(&model);
         for _ in 0..300 {
-            let q: Vec<f64> = model
-                .joints()
-                .iter()
-                .map(|j| {
-                    if j.limits.has_finite_range() {
-                        rng.uniform(j.limits.lower, j.limits.upper)
-                    } else {
-                        rng.uniform(-std::f64::consts::PI, std::f64::consts::PI)
-                    }
-                })
-                .collect();
+            let pi = std::f64::consts::PI;
+            let q = common::q_in_range(&model, &mut rng, (-pi, pi));
             let (lo, hi, g) = min_max_eig_and_gravity(&model, &q);
             let kc = model.coriolis_norm(&mut data, &q).unwrap();
             assert!(

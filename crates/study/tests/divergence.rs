@@ -4,13 +4,18 @@
 
 use study::{PlantKind, RunReport, RunStatus, Scenario};
 
+const PAPER: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../assets/scenarios/paper.toml"
+);
+
+fn paper() -> Scenario {
+    Scenario::load(PAPER).unwrap()
+}
+
 #[test]
 fn a_diverging_controller_is_reported_and_the_others_still_run() {
-    let mut scenario = Scenario::load(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../assets/scenarios/paper.toml"
-    ))
-    .unwrap();
+    let mut scenario = paper();
     // The paper's gains make the sampled loop of the proposed law unstable at 1 kHz.
     scenario.set_duration(1.0).unwrap();
     scenario.set_control_rate(1000.0).unwrap();
@@ -56,11 +61,7 @@ fn a_diverging_controller_is_reported_and_the_others_still_run() {
 /// after the last recorded one, one per period, and the state it stopped in, at the stop time.
 #[test]
 fn a_stopped_run_records_its_last_control_samples_and_the_stop_state() {
-    let mut scenario = Scenario::load(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../assets/scenarios/paper.toml"
-    ))
-    .unwrap();
+    let mut scenario = paper();
     scenario.set_duration(1.0).unwrap();
     // At 10 kHz the paper's proposed law stops after two control periods; with one recorded
     // sample in 500, only the tail shows them.
@@ -104,11 +105,7 @@ fn a_stopped_run_records_its_last_control_samples_and_the_stop_state() {
 /// Reports carry the gains each controller ran with, in JSON and on one line of text.
 #[test]
 fn reports_say_which_gains_ran() {
-    let scenario = Scenario::load(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../assets/scenarios/paper.toml"
-    ))
-    .unwrap();
+    let scenario = paper();
     let law = scenario.controller("proposed").unwrap();
     let text = study::gains_text(law);
     assert!(text.contains("kv = [700.0, 200.0, 200.0]"), "{text}");
@@ -131,10 +128,7 @@ fn reports_say_which_gains_ran() {
 /// Two controllers of one law (two gain sets) keep distinct names in runs, reports and files.
 #[test]
 fn two_gain_sets_of_one_law_get_distinct_labels() {
-    let path = std::path::Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../assets/scenarios/paper.toml"
-    ));
+    let path = std::path::Path::new(PAPER);
     let text = std::fs::read_to_string(path).unwrap()
         + "\n[[controllers]]\nlaw = \"proposed\"\nlambda = 10.0\nkv = 900.0\nkp = 1.0\nlambda_s = 2.0\nmu_s = 0.1\n";
     let mut scenario = Scenario::from_toml(&text, path).unwrap();

@@ -39,23 +39,31 @@ fn run(args: &[&str], dir: &Path, path_env: Option<&str>) -> (Output, Duration) 
     (out, start.elapsed())
 }
 
-/// Entity path -> (times in s, values).
-type ScalarSeries = BTreeMap<String, (Vec<f64>, Vec<f64>)>;
-
-/// Every temporal scalar column in the recording, and every entity path.
-fn decode_scalars(path: &Path) -> (ScalarSeries, Vec<String>) {
+/// Every chunk of the recording's data store (not the blueprint's), decoded with rerun's own
+/// decoder.
+fn recording_chunks(path: &Path) -> Vec<Chunk> {
     let file = std::fs::File::open(path).unwrap();
-    let mut scalars = ScalarSeries::new();
-    let mut entities = Vec::new();
+    let mut chunks = Vec::new();
     for msg in DecoderApp::decode_eager(std::io::BufReader::new(file)).unwrap() {
         let msg = msg.unwrap();
         let re_log_types::LogMsg::ArrowMsg(store, arrow) = &msg else {
             continue;
         };
-        if !store.is_recording() {
-            continue;
+        if store.is_recording() {
+            chunks.push(Chunk::from_arrow_msg(arrow).unwrap());
         }
-        let chunk = Chunk::from_arrow_msg(arrow).unwrap();
+    }
+    chunks
+}
+
+/// Entity path -> (times in s, values).
+type ScalarSeries = BTreeMap<String, (Vec<f64>, Vec<f64>)>;
+
+/// Every temporal scalar column in the recording, and every entity path.
+fn decode_scalars(path: &Path) -> (ScalarSeries, Vec<String>) {
+    let mut scalars = ScalarSeries::new();
+    let mut entities = Vec::new();
+    for chunk in recording_chunks(path) {
         let entity = chunk.entity_path().to_string();
         entities.push(entity.clone());
         let Some(time) = chunk
@@ -386,17 +394,8 @@ fn collada_box(h: f32) -> String {
 
 /// The vertex positions logged as Mesh3D under each entity.
 fn mesh3d_vertices(path: &Path) -> BTreeMap<String, Vec<[f32; 3]>> {
-    let file = std::fs::File::open(path).unwrap();
     let mut found = BTreeMap::new();
-    for msg in DecoderApp::decode_eager(std::io::BufReader::new(file)).unwrap() {
-        let msg = msg.unwrap();
-        let re_log_types::LogMsg::ArrowMsg(store, arrow) = &msg else {
-            continue;
-        };
-        if !store.is_recording() {
-            continue;
-        }
-        let chunk = Chunk::from_arrow_msg(arrow).unwrap();
+    for chunk in recording_chunks(path) {
         for component in chunk.components_identifiers() {
             if component.as_str().ends_with("Mesh3D:vertex_positions") {
                 let values: Vec<[f32; 3]> = chunk
@@ -412,17 +411,8 @@ fn mesh3d_vertices(path: &Path) -> BTreeMap<String, Vec<[f32; 3]>> {
 
 /// Every entity path that holds the given component (by the end of its identifier).
 fn entities_with_component(path: &Path, component_suffix: &str) -> Vec<String> {
-    let file = std::fs::File::open(path).unwrap();
     let mut found = Vec::new();
-    for msg in DecoderApp::decode_eager(std::io::BufReader::new(file)).unwrap() {
-        let msg = msg.unwrap();
-        let re_log_types::LogMsg::ArrowMsg(store, arrow) = &msg else {
-            continue;
-        };
-        if !store.is_recording() {
-            continue;
-        }
-        let chunk = Chunk::from_arrow_msg(arrow).unwrap();
+    for chunk in recording_chunks(path) {
         if chunk
             .components_identifiers()
             .any(|c| c.as_str().ends_with(component_suffix))

@@ -54,3 +54,19 @@ impl Rng {
         (0..n).map(|_| self.uniform(lo, hi)).collect()
     }
 }
+
+/// Joint positions drawn inside the model's ranges; a joint without a proper range (continuous,
+/// or empty) is drawn from `unbounded`.
+pub fn q_in_range(model: &Model, rng: &mut Rng, unbounded: (f64, f64)) -> Vec<f64> {
+    model
+        .joints()
+        .iter()
+        .map(|j| {
+            if j.limits.has_finite_range() {
+                rng.uniform(j.limits.lower, j.limits.upper)
+            } else {
+                rng.uniform(unbounded.0, unbounded.1)
+            }
+        })
+        .collect()
+}
