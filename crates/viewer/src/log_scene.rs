@@ -71,6 +71,16 @@ pub(crate) fn end_effector(model: &Model) -> usize {
     model.link_index("tcp").unwrap_or(model.links().len() - 1)
 }
 
+/// An RGBA colour in 0..1, its opacity scaled by `alpha`.
+fn rgba_color(rgba: [f64; 4], alpha: f32) -> rerun::Color {
+    rerun::Color::from_unmultiplied_rgba(
+        (rgba[0] * 255.0) as u8,
+        (rgba[1] * 255.0) as u8,
+        (rgba[2] * 255.0) as u8,
+        (rgba[3] as f32 * alpha * 255.0) as u8,
+    )
+}
+
 /// Logs the static geometry of every link under `root/<link>`, with `alpha` opacity.
 fn log_geometry(
     rec: &RecordingStream,
@@ -87,14 +97,19 @@ fn log_geometry(
     {
         let link = &model.links()[shape.link].name;
         let path = format!("{root}/{link}/visual_{k}");
-        let rgba = shape.rgba.unwrap_or([0.8, 0.8, 0.8, 1.0]);
-        let color = rerun::Color::from_unmultiplied_rgba(
-            (rgba[0] * 255.0) as u8,
-            (rgba[1] * 255.0) as u8,
-            (rgba[2] * 255.0) as u8,
-            (rgba[3] as f32 * alpha * 255.0) as u8,
-        );
-        rec.log_static(path.as_str(), &static_transform(&shape.link_from_shape))?;
+        let color = rgba_color(shape.rgba.unwrap_or([0.8, 0.8, 0.8, 1.0]), alpha);
+        let mesh_file = match &shape.geometry {
+            Geometry::Mesh { filename, .. } => meshes.get(filename, link),
+            _ => None,
+        };
+        // A found mesh is drawn at the URDF's scale; a placeholder keeps its own size.
+        let transform = match (&shape.geometry, &mesh_file) {
+            (Geometry::Mesh { scale, .. }, Some(_)) => {
+                static_transform(&shape.link_from_shape).with_scale(f32x3(scale))
+            }
+            _ => static_transform(&shape.link_from_shape),
+        };
+        rec.log_static(path.as_str(), &transform)?;
         let fill = rerun::components::FillMode::Solid;
         match &shape.geometry {
             Geometry::Box { size } => rec.log_static(
@@ -127,43 +142,32 @@ fn log_geometry(
                     .with_colors([color])
                     .with_fill_mode(fill),
             )?,
-            Geometry::Mesh { filename, scale } => match meshes.get(filename, link) {
-                Some(file) => {
-                    rec.log_static(
-                        path.as_str(),
-                        &static_transform(&shape.link_from_shape).with_scale(f32x3(scale)),
-                    )?;
-                    match file {
-                        MeshFile::Asset { bytes, media_type } => {
-                            let mut asset = rerun::Asset3D::from_file_contents(
-                                bytes.as_ref().clone(),
-                                Some(rerun::components::MediaType::from(media_type)),
-                            );
-                            if shape.rgba.is_some() || alpha < 1.0 {
-                                asset = asset.with_albedo_factor(color.0);
-                            }
-                            rec.log_static(path.as_str(), &asset)?;
+            Geometry::Mesh { .. } => match mesh_file {
+                Some(file) => match file {
+                    MeshFile::Asset { bytes, media_type } => {
+                        let mut asset = rerun::Asset3D::from_file_contents(
+                            bytes.as_ref().clone(),
+                            Some(rerun::components::MediaType::from(media_type)),
+                        );
+                        if shape.rgba.is_some() || alpha < 1.0 {
+                            asset = asset.with_albedo_factor(color.0);
                         }
-                        MeshFile::Triangles(mesh) => {
-                            let color = match (shape.rgba, mesh.color) {
-                                (None, Some(c)) => rerun::Color::from_unmultiplied_rgba(
-                                    (c[0] * 255.0) as u8,
-                                    (c[1] * 255.0) as u8,
-                                    (c[2] * 255.0) as u8,
-                                    (c[3] * alpha * 255.0) as u8,
-                                ),
-                                _ => color,
-                            };
-                            let mut mesh3d = rerun::Mesh3D::new(mesh.positions.iter().copied())
-                                .with_triangle_indices(mesh.indices.iter().copied())
-                                .with_albedo_factor(color.0);
-                            if let Some(normals) = &mesh.normals {
-                                mesh3d = mesh3d.with_vertex_normals(normals.iter().copied());
-                            }
-                            rec.log_static(path.as_str(), &mesh3d)?;
-                        }
+                        rec.log_static(path.as_str(), &asset)?;
                     }
-                }
+                    MeshFile::Triangles(mesh) => {
+                        let color = match (shape.rgba, mesh.color) {
+                            (None, Some(c)) => rgba_color(c.map(f64::from), alpha),
+                            _ => color,
+                        };
+                        let mut mesh3d = rerun::Mesh3D::new(mesh.positions.iter().copied())
+                            .with_triangle_indices(mesh.indices.iter().copied())
+                            .with_albedo_factor(color.0);
+                        if let Some(normals) = &mesh.normals {
+                            mesh3d = mesh3d.with_vertex_normals(normals.iter().copied());
+                        }
+                        rec.log_static(path.as_str(), &mesh3d)?;
+                    }
+                },
                 // A placeholder: a small sphere at the mesh's origin.
                 None => rec.log_static(
                     path.as_str(),
