@@ -18,21 +18,7 @@ fn crs_a465() -> Model {
     dynamics::sample::crs_a465().unwrap()
 }
 
-/// The bundled arm, the 7-joint arm (continuous and prismatic joints, rotated frames) and the
-/// branching tree (a prismatic lift carrying two arms and a head).
-fn test_models() -> Vec<(&'static str, Model)> {
-    vec![
-        ("crs_a465", crs_a465()),
-        (
-            "seven_joint_arm",
-            Model::from_urdf_str(&robots::seven_joint_arm()).unwrap(),
-        ),
-        (
-            "branching_tree",
-            Model::from_urdf_str(&robots::branching_tree()).unwrap(),
-        ),
-    ]
-}
+use robots::test_models;
 
 /// A state inside the joint ranges (continuous joints within a turn).
 fn state_in_range(model: &Model, rng: &mut Rng) -> Vec<f64> {

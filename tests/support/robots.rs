@@ -5,6 +5,20 @@
 //! inertia, so that no term of the dynamics can vanish by symmetry.
 #![allow(dead_code, unreachable_pub)]
 
+/// The models the cross-checks run on: the bundled 3-joint arm, the 7-joint arm and the
+/// branching tree.
+pub fn test_models() -> Vec<(&'static str, dynamics::Model)> {
+    let load = |text: String| dynamics::Model::from_urdf_str(&text).expect("a test robot loads");
+    vec![
+        (
+            "crs_a465",
+            dynamics::sample::crs_a465().expect("the bundled URDF loads"),
+        ),
+        ("seven_joint_arm", load(seven_joint_arm())),
+        ("branching_tree", load(branching_tree())),
+    ]
+}
+
 /// A link whose inertial is offset by `com`, rotated by `rpy`, with principal-ish moments
 /// `moments` and small products of inertia.
 fn link(name: &str, mass: f64, com: [f64; 3], rpy: [f64; 3], moments: [f64; 3]) -> String {

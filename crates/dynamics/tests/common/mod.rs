@@ -18,19 +18,7 @@ pub fn crs_a465() -> Model {
 
 /// The models every identity is checked on: the bundled 3-joint arm, the 7-joint arm
 /// (rotated frames, general axis, continuous and prismatic joints) and the branching tree.
-pub fn test_models() -> Vec<(&'static str, Model)> {
-    vec![
-        ("crs_a465", crs_a465()),
-        (
-            "seven_joint_arm",
-            Model::from_urdf_str(&robots::seven_joint_arm()).expect("7-joint arm loads"),
-        ),
-        (
-            "branching_tree",
-            Model::from_urdf_str(&robots::branching_tree()).expect("tree loads"),
-        ),
-    ]
-}
+pub use robots::test_models;
 
 /// A small deterministic generator (SplitMix64), so that tests need no RNG crate.
 pub struct Rng(u64);
