@@ -298,176 +298,265 @@ pub fn simulate_interruptible(
     config: &SimulationConfig,
     interrupt: &AtomicBool,
 ) -> Result<Run, SimulationError> {
-    config.validate()?;
-    let n = plant.dof();
-    let TrackingTask {
-        trajectory,
-        perturbation,
-        q0,
-        dq0,
-    } = task;
-    if controller.dof() != n || trajectory.dof() != n || q0.len() != n || dq0.len() != n {
-        return Err(SimulationError::Dimension {
-            controller: controller.dof(),
-            plant: n,
-            trajectory: trajectory.dof(),
-            initial: q0.len().max(dq0.len()),
-        });
-    }
-    let start = Instant::now();
-    controller.reset();
-    plant.set_state(config.t0, q0, dq0)?;
-    let steps = (config.duration / config.control_period).round() as usize;
-    let mut recording = Recording::new(n, (steps / config.record_every + 1).min(RESERVED_SAMPLES));
-    let mut metrics = MetricsAccumulator::new(n, config.transient_end, config.reach_band);
-    let mut events = Vec::new();
-    if let Some(t_on) = perturbation.first_start()
-        && t_on > config.t0
-        && t_on < config.t0 + config.duration
-    {
-        events.push(Event {
-            t: t_on,
-            kind: EventKind::PerturbationOn,
-        });
-    }
-    let mut reference = Reference::zeros(n);
-    let mut tau = vec![0.0; n];
-    let mut tau_p = vec![0.0; n];
-    let mut q_meas = vec![0.0; n];
-    let mut dq_meas = vec![0.0; n];
-    let mut e = vec![0.0; n];
-    let mut saturated_once = vec![false; n];
-    // The samples between recorded ones, up to 200, shown if the run stops early.
-    let mut tail = Tail::new(n, (config.record_every - 1).min(200));
+    let mut run = RunState::new(plant.dof(), controller, task, config)?;
+    plant.set_state(config.t0, &task.q0, &task.dq0)?;
     let mut run_loop = || -> Result<(), SimulationError> {
-        for k in 0..steps {
-            let t = config.t0 + k as f64 * config.control_period;
-            if interrupt.load(Ordering::Relaxed) {
-                return Err(SimulationError::Interrupted { t });
-            }
-            let (q, dq) = (plant.q(), plant.dq());
-            if let Some(i) =
-                (0..n).find(|&i| !(dq[i].abs() <= config.max_speed) || !q[i].is_finite())
-            {
-                return Err(SimulationError::Diverged {
-                    t,
-                    reason: format!(
-                        "joint {} speed {:.3e} rad/s exceeds the bound {} rad/s",
-                        i + 1,
-                        dq[i],
-                        config.max_speed
-                    ),
-                    q: q.to_vec(),
-                    dq: dq.to_vec(),
-                });
-            }
-            trajectory.sample(t, &mut reference);
-            q_meas.copy_from_slice(q);
-            dq_meas.copy_from_slice(dq);
-            if let Some(noise_cfg) = &config.measurement_noise {
-                for i in 0..n {
-                    q_meas[i] += noise_cfg.q * uniform_pm1(noise_cfg.seed, k as u64, 2 * i as u64);
-                    dq_meas[i] +=
-                        noise_cfg.dq * uniform_pm1(noise_cfg.seed, k as u64, 2 * i as u64 + 1);
-                }
-            }
-            controller.compute(t, &q_meas, &dq_meas, &reference, &mut tau)?;
-            if let Some(limit) = &config.saturation {
-                for i in 0..n {
-                    if tau[i].abs() > limit[i] {
-                        tau[i] = tau[i].clamp(-limit[i], limit[i]);
-                        if !saturated_once[i] {
-                            saturated_once[i] = true;
-                            events.push(Event {
-                                t,
-                                kind: EventKind::Saturated {
-                                    joint: i,
-                                    limit: limit[i],
-                                },
-                            });
-                        }
-                    }
-                }
-            }
-            perturbation.sample(t, &mut tau_p);
-            let (q, dq) = (plant.q(), plant.dq());
-            for i in 0..n {
-                e[i] = q[i] - reference.q[i];
-            }
-            let s = controller.sliding();
-            metrics.add(t, &e, s, &tau);
-            let sample = SampleRef {
-                t,
-                q,
-                dq,
-                q_d: &reference.q,
-                dq_d: &reference.dq,
-                e: &e,
-                s,
-                tau: &tau,
-                tau_p: &tau_p,
-            };
-            if k % config.record_every == 0 {
-                recording.push(sample);
-                tail.clear();
-            } else {
-                tail.push(sample);
-            }
-            plant.step(&tau, &tau_p, config.control_period)?;
+        for k in 0..run.steps {
+            run.control(k, controller, plant.q(), plant.dq(), interrupt)?;
+            plant.step(&run.tau, &run.tau_p, config.control_period)?;
         }
         Ok(())
     };
     let stopped = run_loop().err();
-    let metrics = metrics.finish(config.duration);
-    if stopped.is_some() {
-        // A run that stops early shows its last control samples, and the state it stopped in.
-        tail.drain_into(&mut recording);
-        let t_stop = plant.time();
-        if recording.t.last().is_none_or(|&t| t < t_stop) {
-            trajectory.sample(t_stop, &mut reference);
-            let (q, dq) = (plant.q(), plant.dq());
-            for i in 0..n {
-                e[i] = q[i] - reference.q[i];
-            }
-            recording.push(SampleRef {
-                t: t_stop,
-                q,
-                dq,
-                q_d: &reference.q,
-                dq_d: &reference.dq,
-                e: &e,
-                s: controller.sliding(),
-                tau: &tau,
-                tau_p: &tau_p,
+    Ok(run.finish(
+        stopped,
+        controller,
+        plant.name(),
+        plant.time(),
+        plant.q(),
+        plant.dq(),
+    ))
+}
+
+/// One run between its start and its end, apart from its plant: what [`simulate`] does at each
+/// control sample before the plant integrates the period, and what it makes of a run that ends.
+/// The batched loop ([`crate::simulate_batch`]) drives one of these per lane, so that a run in a
+/// batch computes exactly what it computes alone.
+pub(crate) struct RunState<'a> {
+    task: &'a TrackingTask,
+    config: &'a SimulationConfig,
+    n: usize,
+    /// Control samples of the complete run.
+    pub(crate) steps: usize,
+    start: Instant,
+    recording: Recording,
+    metrics: MetricsAccumulator,
+    events: Vec<Event>,
+    reference: Reference,
+    /// The torque computed at the last sample, held over its period, N m.
+    pub(crate) tau: Vec<f64>,
+    /// The perturbation at the last sample, N m.
+    pub(crate) tau_p: Vec<f64>,
+    q_meas: Vec<f64>,
+    dq_meas: Vec<f64>,
+    e: Vec<f64>,
+    saturated_once: Vec<bool>,
+    tail: Tail,
+}
+
+impl<'a> RunState<'a> {
+    /// Checks the settings and dimensions (a plant of `n` joints) and resets the controller:
+    /// the run's state before its first sample. The caller sets the plant's initial state.
+    pub(crate) fn new(
+        n: usize,
+        controller: &mut dyn Controller,
+        task: &'a TrackingTask,
+        config: &'a SimulationConfig,
+    ) -> Result<Self, SimulationError> {
+        config.validate()?;
+        let TrackingTask {
+            trajectory,
+            perturbation,
+            q0,
+            dq0,
+        } = task;
+        if controller.dof() != n || trajectory.dof() != n || q0.len() != n || dq0.len() != n {
+            return Err(SimulationError::Dimension {
+                controller: controller.dof(),
+                plant: n,
+                trajectory: trajectory.dof(),
+                initial: q0.len().max(dq0.len()),
             });
         }
+        let start = Instant::now();
+        controller.reset();
+        let steps = (config.duration / config.control_period).round() as usize;
+        let recording = Recording::new(n, (steps / config.record_every + 1).min(RESERVED_SAMPLES));
+        let metrics = MetricsAccumulator::new(n, config.transient_end, config.reach_band);
+        let mut events = Vec::new();
+        if let Some(t_on) = perturbation.first_start()
+            && t_on > config.t0
+            && t_on < config.t0 + config.duration
+        {
+            events.push(Event {
+                t: t_on,
+                kind: EventKind::PerturbationOn,
+            });
+        }
+        Ok(Self {
+            task,
+            config,
+            n,
+            steps,
+            start,
+            recording,
+            metrics,
+            events,
+            reference: Reference::zeros(n),
+            tau: vec![0.0; n],
+            tau_p: vec![0.0; n],
+            q_meas: vec![0.0; n],
+            dq_meas: vec![0.0; n],
+            e: vec![0.0; n],
+            saturated_once: vec![false; n],
+            // The samples between recorded ones, up to 200, shown if the run stops early.
+            tail: Tail::new(n, (config.record_every - 1).min(200)),
+        })
     }
-    if let Some(stop) = &stopped {
-        events.push(Event {
-            t: stop.diverged_at().unwrap_or(plant.time()),
-            kind: EventKind::Stopped {
-                reason: stop.to_string(),
-            },
-        });
-    }
-    if let (None, Some(t)) = (&stopped, metrics.reach_time_s) {
-        events.push(Event {
+
+    /// Control sample `k` with the plant in state (q, dq): sample the reference, measure
+    /// (with optional noise), compute and saturate the torque into `self.tau`, sample the
+    /// perturbation into `self.tau_p`, take the metrics and record. The caller then integrates
+    /// the period.
+    pub(crate) fn control(
+        &mut self,
+        k: usize,
+        controller: &mut dyn Controller,
+        q: &[f64],
+        dq: &[f64],
+        interrupt: &AtomicBool,
+    ) -> Result<(), SimulationError> {
+        let (n, config) = (self.n, self.config);
+        let t = config.t0 + k as f64 * config.control_period;
+        if interrupt.load(Ordering::Relaxed) {
+            return Err(SimulationError::Interrupted { t });
+        }
+        if let Some(i) = (0..n).find(|&i| !(dq[i].abs() <= config.max_speed) || !q[i].is_finite()) {
+            return Err(SimulationError::Diverged {
+                t,
+                reason: format!(
+                    "joint {} speed {:.3e} rad/s exceeds the bound {} rad/s",
+                    i + 1,
+                    dq[i],
+                    config.max_speed
+                ),
+                q: q.to_vec(),
+                dq: dq.to_vec(),
+            });
+        }
+        self.task.trajectory.sample(t, &mut self.reference);
+        self.q_meas.copy_from_slice(q);
+        self.dq_meas.copy_from_slice(dq);
+        if let Some(noise_cfg) = &config.measurement_noise {
+            for i in 0..n {
+                self.q_meas[i] += noise_cfg.q * uniform_pm1(noise_cfg.seed, k as u64, 2 * i as u64);
+                self.dq_meas[i] +=
+                    noise_cfg.dq * uniform_pm1(noise_cfg.seed, k as u64, 2 * i as u64 + 1);
+            }
+        }
+        controller.compute(
             t,
-            kind: EventKind::Reached {
-                symbol: controller.sliding_symbol(),
-                band: config.reach_band,
-            },
-        });
+            &self.q_meas,
+            &self.dq_meas,
+            &self.reference,
+            &mut self.tau,
+        )?;
+        if let Some(limit) = &config.saturation {
+            for i in 0..n {
+                if self.tau[i].abs() > limit[i] {
+                    self.tau[i] = self.tau[i].clamp(-limit[i], limit[i]);
+                    if !self.saturated_once[i] {
+                        self.saturated_once[i] = true;
+                        self.events.push(Event {
+                            t,
+                            kind: EventKind::Saturated {
+                                joint: i,
+                                limit: limit[i],
+                            },
+                        });
+                    }
+                }
+            }
+        }
+        self.task.perturbation.sample(t, &mut self.tau_p);
+        for i in 0..n {
+            self.e[i] = q[i] - self.reference.q[i];
+        }
+        let s = controller.sliding();
+        self.metrics.add(t, &self.e, s, &self.tau);
+        let sample = SampleRef {
+            t,
+            q,
+            dq,
+            q_d: &self.reference.q,
+            dq_d: &self.reference.dq,
+            e: &self.e,
+            s,
+            tau: &self.tau,
+            tau_p: &self.tau_p,
+        };
+        if k % config.record_every == 0 {
+            self.recording.push(sample);
+            self.tail.clear();
+        } else {
+            self.tail.push(sample);
+        }
+        Ok(())
     }
-    events.sort_by(|a, b| a.t.total_cmp(&b.t));
-    Ok(Run {
-        controller: controller.name().to_string(),
-        sliding_symbol: controller.sliding_symbol(),
-        plant: plant.name().to_string(),
-        recording,
-        events,
-        metrics,
-        stop: stopped,
-        wall_s: start.elapsed().as_secs_f64(),
-    })
+
+    /// The run, ended at plant time `t_stop` in state (q, dq), complete when `stopped` is
+    /// `None`.
+    pub(crate) fn finish(
+        mut self,
+        stopped: Option<SimulationError>,
+        controller: &dyn Controller,
+        plant: &str,
+        t_stop: f64,
+        q: &[f64],
+        dq: &[f64],
+    ) -> Run {
+        let (n, config) = (self.n, self.config);
+        let metrics = self.metrics.finish(config.duration);
+        let mut recording = self.recording;
+        if stopped.is_some() {
+            // A run that stops early shows its last control samples, and the state it stopped in.
+            self.tail.drain_into(&mut recording);
+            if recording.t.last().is_none_or(|&t| t < t_stop) {
+                self.task.trajectory.sample(t_stop, &mut self.reference);
+                for i in 0..n {
+                    self.e[i] = q[i] - self.reference.q[i];
+                }
+                recording.push(SampleRef {
+                    t: t_stop,
+                    q,
+                    dq,
+                    q_d: &self.reference.q,
+                    dq_d: &self.reference.dq,
+                    e: &self.e,
+                    s: controller.sliding(),
+                    tau: &self.tau,
+                    tau_p: &self.tau_p,
+                });
+            }
+        }
+        let mut events = self.events;
+        if let Some(stop) = &stopped {
+            events.push(Event {
+                t: stop.diverged_at().unwrap_or(t_stop),
+                kind: EventKind::Stopped {
+                    reason: stop.to_string(),
+                },
+            });
+        }
+        if let (None, Some(t)) = (&stopped, metrics.reach_time_s) {
+            events.push(Event {
+                t,
+                kind: EventKind::Reached {
+                    symbol: controller.sliding_symbol(),
+                    band: config.reach_band,
+                },
+            });
+        }
+        events.sort_by(|a, b| a.t.total_cmp(&b.t));
+        Run {
+            controller: controller.name().to_string(),
+            sliding_symbol: controller.sliding_symbol(),
+            plant: plant.to_string(),
+            recording,
+            events,
+            metrics,
+            stop: stopped,
+            wall_s: self.start.elapsed().as_secs_f64(),
+        }
+    }
 }

@@ -41,6 +41,16 @@ fn bench(c: &mut Criterion) {
                 .map(|a| a[0])
         })
     });
+    // The trigonometry a 3-joint kinematics pass needs, alone.
+    c.bench_function("sin_cos_3", |b| {
+        b.iter(|| {
+            let q = black_box(&q);
+            let (s0, c0) = dynamics::sin_cos(q[0]);
+            let (s1, c1) = dynamics::sin_cos(q[1]);
+            let (s2, c2) = dynamics::sin_cos(q[2]);
+            s0 + c0 + s1 + c1 + s2 + c2
+        })
+    });
     let kernel = dynamics::ChainKernel::<3>::new(&model).unwrap();
     c.bench_function("forward_dynamics_chain_kernel", |b| {
         b.iter(|| {

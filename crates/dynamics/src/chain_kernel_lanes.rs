@@ -173,7 +173,7 @@ fn shift<const W: usize>(m: f64, h: &V<W>, p: &V<W>) -> M<W> {
     for i in 0..3 {
         for j in 0..3 {
             let diag = if i == j { d } else { z };
-            s.0[i][j] = diag - (p.0[i] * p.0[j] * m + h.0[i] * p.0[j] + p.0[i] * h.0[j]);
+            s.0[i][j] = diag - (p.0[i] * m * p.0[j] + h.0[i] * p.0[j] + p.0[i] * h.0[j]);
         }
     }
     s
@@ -185,8 +185,40 @@ impl<const N: usize> ChainKernel<N> {
     /// [`ChainKernel::forward_dynamics`] gives for run k (the same operations in the same
     /// order; the loops over lanes are what the compiler vectorises).
     /// `Err((lane, pivot, value))` when a run's H is not positive definite.
+    ///
+    /// On x86-64 CPUs with AVX2 (checked at run time) the same code is compiled for 256-bit
+    /// registers, four lanes per instruction: only the instructions change, not the operations
+    /// (no fused multiply-add is enabled), so the results are the same bits.
     #[inline]
     pub fn forward_dynamics_lanes<const W: usize>(
+        &self,
+        q: &[[f64; W]; N],
+        dq: &[[f64; W]; N],
+        tau: &[[f64; W]; N],
+    ) -> Result<[[f64; W]; N], (usize, usize, f64)> {
+        #[cfg(target_arch = "x86_64")]
+        if crate::simd::has_avx2() {
+            // SAFETY: the CPU supports AVX2, checked just above.
+            return unsafe { self.forward_dynamics_lanes_avx2(q, dq, tau) };
+        }
+        self.lanes_body(q, dq, tau)
+    }
+
+    /// [`Self::forward_dynamics_lanes`] compiled for AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    pub(crate) fn forward_dynamics_lanes_avx2<const W: usize>(
+        &self,
+        q: &[[f64; W]; N],
+        dq: &[[f64; W]; N],
+        tau: &[[f64; W]; N],
+    ) -> Result<[[f64; W]; N], (usize, usize, f64)> {
+        self.lanes_body(q, dq, tau)
+    }
+
+    /// The recursions, inlined into each compiled variant.
+    #[inline(always)]
+    pub(crate) fn lanes_body<const W: usize>(
         &self,
         q: &[[f64; W]; N],
         dq: &[[f64; W]; N],
@@ -370,5 +402,44 @@ impl<const N: usize> ChainKernel<N> {
             rhs[r] = s / l[r][r];
         }
         Ok(rhs.map(|x| x.0))
+    }
+}
+
+#[cfg(all(test, target_arch = "x86_64"))]
+mod tests {
+    use crate::ChainKernel;
+
+    /// The AVX2 build of both kernels gives the portable build's bits (when this CPU has AVX2).
+    #[test]
+    fn avx2_and_portable_builds_agree_bit_for_bit() {
+        if !crate::simd::has_avx2() {
+            return;
+        }
+        let model = crate::sample::crs_a465().unwrap();
+        let kernel = ChainKernel::<3>::new(&model).unwrap();
+        let mut x = 0.123_f64;
+        let mut next = || {
+            // A fixed sequence over [-3, 3) (a Weyl sequence), no random source needed.
+            x = (x + 0.618_033_988_749_895) % 1.0;
+            6.0 * x - 3.0
+        };
+        for _ in 0..200 {
+            let q: [[f64; 4]; 3] = std::array::from_fn(|_| std::array::from_fn(|_| next()));
+            let dq: [[f64; 4]; 3] = std::array::from_fn(|_| std::array::from_fn(|_| next()));
+            let tau: [[f64; 4]; 3] =
+                std::array::from_fn(|_| std::array::from_fn(|_| 10.0 * next()));
+            let portable = kernel.lanes_body(&q, &dq, &tau).unwrap();
+            // SAFETY: AVX2 checked above.
+            let avx2 = unsafe { kernel.forward_dynamics_lanes_avx2(&q, &dq, &tau) }.unwrap();
+            assert_eq!(
+                portable.map(|r| r.map(f64::to_bits)),
+                avx2.map(|r| r.map(f64::to_bits))
+            );
+            let (q0, dq0, tau0) = (q.map(|r| r[0]), dq.map(|r| r[0]), tau.map(|r| r[0]));
+            let portable = kernel.scalar_body(&q0, &dq0, &tau0).unwrap();
+            // SAFETY: AVX2 checked above.
+            let avx2 = unsafe { kernel.forward_dynamics_avx2(&q0, &dq0, &tau0) }.unwrap();
+            assert_eq!(portable.map(f64::to_bits), avx2.map(f64::to_bits));
+        }
     }
 }

@@ -51,6 +51,7 @@ pub mod physical_range;
 mod rigid_body;
 mod rnea;
 pub mod sample;
+mod simd;
 mod trig;
 mod urdf_import;
 mod warning;

@@ -85,7 +85,9 @@ fn the_kernel_is_only_for_chains_of_its_size() {
 }
 
 /// Four states at once in the lanes give, lane by lane, the scalar kernel's accelerations: on
-/// the A465 and on the 7-joint arm (general rotations and a prismatic joint), to the last bits.
+/// the A465 and on the 7-joint arm (general rotations and a prismatic joint), bit for bit (the
+/// same IEEE operations in the same order), which is what makes a batched sweep's rows equal
+/// its runs made one by one.
 #[test]
 fn lanes_give_each_state_the_scalar_kernels_accelerations() {
     fn check<const N: usize>(model: &Model, seed: u64) {
@@ -119,7 +121,7 @@ fn lanes_give_each_state_the_scalar_kernels_accelerations() {
                 }
             }
         }
-        assert!(worst < 1e-14, "{}: lanes differ by {worst:e}", model.name());
+        assert!(worst == 0.0, "{}: lanes differ by {worst:e}", model.name());
     }
     check::<3>(&dynamics::sample::crs_a465().unwrap(), 7);
     check::<7>(
