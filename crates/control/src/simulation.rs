@@ -485,7 +485,7 @@ impl<'a> RunState<'a> {
             tau: &self.tau,
             tau_p: &self.tau_p,
         };
-        if k % config.record_every == 0 {
+        if k.is_multiple_of(config.record_every) {
             self.recording.push(sample);
             self.tail.clear();
         } else {
