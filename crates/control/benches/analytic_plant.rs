@@ -3,11 +3,19 @@
 //! forward-dynamics evaluations, by the fixed-size chain kernel
 //! (`rk4_step_25us`) and by the general path (`rk4_step_25us_general`); one control period of
 //! the paper's loop per law (`control_period_50us_<law>`: the law, then two RK4 steps).
+//! Batched: one RK4 step of four lanes (`rk4_step_25us_batch4`, four states per call), and four
+//! 0.2 s runs (two per law, 4 000 control periods each) one after another
+//! (`four_runs_0p2s_alone`) against the same four in one batch (`four_runs_0p2s_batch`).
 #![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
 
 use std::hint::black_box;
 
-use control::{AnalyticPlant, LawSpec, Plant, Reference};
+use std::sync::atomic::AtomicBool;
+
+use control::{
+    AnalyticBatch, AnalyticPlant, BatchRun, LawSpec, Plant, Reference, SimulationConfig,
+    TrackingTask, Trajectory, simulate, simulate_batch,
+};
 use criterion::{Criterion, criterion_group, criterion_main};
 
 fn bench(c: &mut Criterion) {
@@ -46,6 +54,71 @@ fn bench(c: &mut Criterion) {
             })
         });
     }
+    let mut batch = AnalyticBatch::new(&model, 25e-6, 4).expect("batch");
+    for lane in 0..4 {
+        let offset = lane as f64 * 0.01;
+        batch
+            .set_state(lane, 0.0, &q.map(|x| x + offset), &dq)
+            .expect("state");
+        batch.set_torque(lane, &tau, &[0.0; 3]).expect("torque");
+    }
+    let mut failed = Default::default();
+    c.bench_function("rk4_step_25us_batch4", |b| {
+        b.iter(|| batch.step(black_box(25e-6), &mut failed))
+    });
+    // Four short runs of the paper's loop, alone and batched.
+    let task = |offset: f64| TrackingTask {
+        trajectory: Trajectory::SumOfSines {
+            offset: vec![0.0, 0.4, 0.9],
+            omega: vec![1.0, 2.3, 3.1],
+            amplitude: vec![vec![0.3, 0.1, 0.05]; 3],
+            phase: vec![vec![0.0, 1.0, 2.0]; 3],
+        },
+        perturbation: Default::default(),
+        q0: vec![offset, 0.4 + offset, 0.9 + offset],
+        dq0: vec![0.0; 3],
+    };
+    let tasks = [task(0.01), task(0.02), task(-0.01), task(-0.02)];
+    let config = SimulationConfig {
+        duration: 0.2,
+        control_period: 50e-6,
+        record_every: 1_000_000,
+        ..Default::default()
+    };
+    let mut laws: Vec<_> = ["proposed", "sfssmc", "proposed", "sfssmc"]
+        .iter()
+        .map(|law| {
+            LawSpec::default_for(law)
+                .expect("a law")
+                .check(3)
+                .expect("gains")
+                .build(&model)
+                .expect("controller")
+        })
+        .collect();
+    c.bench_function("four_runs_0p2s_alone", |b| {
+        b.iter(|| {
+            for (law, task) in laws.iter_mut().zip(&tasks) {
+                let mut plant = AnalyticPlant::new(model.clone(), 25e-6).expect("plant");
+                black_box(simulate(&mut plant, law.as_mut(), task, &config).expect("run"));
+            }
+        })
+    });
+    c.bench_function("four_runs_0p2s_batch", |b| {
+        b.iter(|| {
+            let mut batch = AnalyticBatch::new(&model, 25e-6, 4).expect("batch");
+            let mut runs: Vec<BatchRun> = laws
+                .iter_mut()
+                .zip(&tasks)
+                .map(|(law, task)| BatchRun {
+                    controller: law.as_mut(),
+                    task,
+                    config: &config,
+                })
+                .collect();
+            black_box(simulate_batch(&mut batch, &mut runs, &AtomicBool::new(false)).expect("runs"))
+        })
+    });
     let mut general = AnalyticPlant::new_general(model, 25e-6).expect("plant");
     general.set_state(0.0, &q, &dq).expect("state");
     c.bench_function("rk4_step_25us_general", |b| {

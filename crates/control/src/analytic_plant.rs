@@ -42,9 +42,9 @@ pub struct AnalyticPlant {
 
 /// A chain kernel of the model's size. Built once per plant and held boxed, so that the
 /// variants' different sizes cost nothing.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 #[allow(clippy::large_enum_variant)]
-enum Kernel {
+pub(crate) enum Kernel {
     C1(ChainKernel<1>),
     C2(ChainKernel<2>),
     C3(ChainKernel<3>),
@@ -57,7 +57,7 @@ enum Kernel {
 
 impl Kernel {
     /// The kernel of an axis-aligned chain of at most 8 joints, where it is the faster path.
-    fn of(model: &Model) -> Option<Self> {
+    pub(crate) fn of(model: &Model) -> Option<Self> {
         fn aligned<const N: usize>(model: &Model) -> Option<ChainKernel<N>> {
             ChainKernel::new(model).filter(ChainKernel::is_axis_aligned)
         }

@@ -42,7 +42,9 @@
 // check that also rejects NaN: both are deliberate here.
 #![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
 
+mod analytic_batch;
 mod analytic_plant;
+mod batch_simulation;
 mod controller;
 mod event;
 mod gain;
@@ -55,7 +57,9 @@ mod recording;
 mod simulation;
 mod trajectory;
 
+pub use analytic_batch::{AnalyticBatch, BATCH_LANES};
 pub use analytic_plant::{AnalyticPlant, AnalyticSettings};
+pub use batch_simulation::{BatchRun, simulate_batch};
 pub use controller::{ControlError, Controller, check_inputs, check_torque, sig};
 pub use event::{Event, EventKind};
 pub use gain::{Gain, GainError};

@@ -49,6 +49,14 @@ pub enum PlantError {
     /// The model refused a call.
     #[error(transparent)]
     Model(#[from] dynamics::ModelError),
+    /// A batch of runs that cannot advance in lock step (see `AnalyticBatch`).
+    #[error("model {model}: cannot be batched: {reason}")]
+    NotBatchable {
+        /// The model's name.
+        model: String,
+        /// Why not.
+        reason: String,
+    },
     /// A plant implementation's own error (for example a physics engine's).
     #[error("{plant} plant: {source}")]
     Backend {

@@ -26,7 +26,7 @@ use crate::model::Model;
 /// A joint axis: a signed coordinate axis (most robots' joints), whose products cost a few
 /// sign changes, or a general unit vector. The coordinate is a type-level index in the helpers
 /// below, so that no vector is indexed at run time.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum Axis {
     X(f64),
     Y(f64),
@@ -198,7 +198,7 @@ pub const MAX_CHAIN_KERNEL: usize = 8;
 
 /// One joint and its body, in the kernel's layout: the body's inertia about its own origin, in
 /// its own frame.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct KernelJoint {
     pub(crate) placement_rot: Matrix3<f64>,
     pub(crate) placement_rot_is_identity: bool,
@@ -217,8 +217,9 @@ pub(crate) struct KernelJoint {
     pub(crate) damping: f64,
 }
 
-/// The fixed-size forward dynamics of a serial chain of `N` joints.
-#[derive(Clone, Debug)]
+/// The fixed-size forward dynamics of a serial chain of `N` joints. Two kernels are equal when
+/// they hold the same constants, that is, compute the same dynamics.
+#[derive(Clone, Debug, PartialEq)]
 pub struct ChainKernel<const N: usize> {
     pub(crate) joints: [KernelJoint; N],
     /// The base's linear acceleration that stands for gravity: -g, world frame.

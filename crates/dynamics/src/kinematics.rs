@@ -8,7 +8,7 @@ use crate::model::{JointConstants, Model};
 use crate::trig::sin_cos;
 
 /// A joint axis, with the coordinate axes singled out so that their rotations cost less.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum AxisKind {
     X(f64),
     Y(f64),

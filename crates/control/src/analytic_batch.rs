@@ -1,0 +1,389 @@
+//! The analytic plant over lanes: up to [`BATCH_LANES`] runs of one model advanced in lock
+//! step, each lane bit for bit the [`AnalyticPlant`](crate::AnalyticPlant) it stands for.
+//!
+//! The RK4 stages of all lanes are computed together by the chain kernel's batched forward
+//! dynamics ([`dynamics::ChainKernel::forward_dynamics_lanes`]), which the compiler vectorises
+//! across lanes. Every lane takes the same operations in the same order as the single plant
+//! (same stage weights, same checks, same kernel arithmetic), so a run gives the same bits in a
+//! batch as alone, whatever the other lanes hold. A lane that fails (a non-finite state, an
+//! inertia matrix that is not positive definite) stops with the error the single plant would
+//! give, and from then on computes a copy of a live lane's inputs, which nobody reads: a
+//! diverging run can neither stop nor change the others.
+
+use dynamics::{ChainKernel, Model};
+
+use crate::analytic_plant::Kernel;
+use crate::plant::{PlantError, check_state, substeps};
+
+/// The lanes of a batch: four f64 lanes fill the 256-bit registers of AVX2.
+pub const BATCH_LANES: usize = 4;
+
+/// Up to [`BATCH_LANES`] analytic plants of one model, integrated together by RK4 at a fixed
+/// substep no larger than `max_step` (the same substeps as [`crate::AnalyticPlant::new`]).
+#[derive(Clone, Debug)]
+pub struct AnalyticBatch {
+    kernel: Box<Kernel>,
+    model_name: String,
+    dof: usize,
+    max_step: f64,
+    s: Lanes,
+}
+
+/// The lanes' states, joint-major (`q[i][lane]`): the layout the batched kernel reads.
+#[derive(Clone, Debug)]
+struct Lanes {
+    lanes: usize,
+    t: [f64; BATCH_LANES],
+    q: Vec<[f64; BATCH_LANES]>,
+    dq: Vec<[f64; BATCH_LANES]>,
+    tau_total: Vec<[f64; BATCH_LANES]>,
+    /// One lane's q and dq, as slices for the callers.
+    q_out: [Vec<f64>; BATCH_LANES],
+    dq_out: [Vec<f64>; BATCH_LANES],
+    /// Lanes still running: set by `set_state`, cleared by a failure.
+    alive: [bool; BATCH_LANES],
+}
+
+impl AnalyticBatch {
+    /// `lanes` plants of `model` (1 to [`BATCH_LANES`]), at rest at q = 0 and not yet
+    /// running: [`AnalyticBatch::set_state`] starts a lane. Only models on which
+    /// [`crate::AnalyticPlant::new`] takes the fixed-size chain kernel can be batched (serial
+    /// chains of at most 8 joints about coordinate axes); others are
+    /// [`PlantError::NotBatchable`].
+    pub fn new(model: &Model, max_step: f64, lanes: usize) -> Result<Self, PlantError> {
+        if !(max_step.is_finite() && max_step > 0.0) {
+            return Err(PlantError::BadStep {
+                what: "RK4 step",
+                value: max_step,
+            });
+        }
+        let not = |reason: String| PlantError::NotBatchable {
+            model: model.name().to_string(),
+            reason,
+        };
+        if !(1..=BATCH_LANES).contains(&lanes) {
+            return Err(not(format!(
+                "{lanes} lanes asked for, expected 1 to {BATCH_LANES}"
+            )));
+        }
+        let kernel = Kernel::of(model).ok_or_else(|| {
+            not("only serial chains of at most 8 joints about coordinate axes are".to_string())
+        })?;
+        let n = model.dof();
+        Ok(Self {
+            kernel: Box::new(kernel),
+            model_name: model.name().to_string(),
+            dof: n,
+            max_step,
+            s: Lanes {
+                lanes,
+                t: [0.0; BATCH_LANES],
+                q: vec![[0.0; BATCH_LANES]; n],
+                dq: vec![[0.0; BATCH_LANES]; n],
+                tau_total: vec![[0.0; BATCH_LANES]; n],
+                q_out: std::array::from_fn(|_| vec![0.0; n]),
+                dq_out: std::array::from_fn(|_| vec![0.0; n]),
+                alive: [false; BATCH_LANES],
+            },
+        })
+    }
+
+    /// Whether a plant of `model` integrates exactly as this batch's lanes do (the same
+    /// dynamics; the step is the caller's to match), so that it can join the batch.
+    pub fn accepts(&self, model: &Model) -> bool {
+        Kernel::of(model).is_some_and(|k| k == *self.kernel)
+    }
+
+    /// Whether `model` can be batched at all.
+    pub fn supports(model: &Model) -> bool {
+        Kernel::of(model).is_some()
+    }
+
+    /// The lanes of this batch.
+    pub fn lanes(&self) -> usize {
+        self.s.lanes
+    }
+
+    /// The joint count.
+    pub fn dof(&self) -> usize {
+        self.dof
+    }
+
+    /// The largest RK4 substep, s.
+    pub fn max_step(&self) -> f64 {
+        self.max_step
+    }
+
+    /// Lane `lane`'s time, s.
+    pub fn time(&self, lane: usize) -> f64 {
+        self.s.t[lane]
+    }
+
+    /// Lane `lane`'s joint positions.
+    pub fn q(&self, lane: usize) -> &[f64] {
+        &self.s.q_out[lane]
+    }
+
+    /// Lane `lane`'s joint velocities.
+    pub fn dq(&self, lane: usize) -> &[f64] {
+        &self.s.dq_out[lane]
+    }
+
+    /// Whether lane `lane` is running (started and not failed or stopped).
+    pub fn is_running(&self, lane: usize) -> bool {
+        lane < self.s.lanes && self.s.alive[lane]
+    }
+
+    /// Sets lane `lane`'s state and starts it.
+    pub fn set_state(
+        &mut self,
+        lane: usize,
+        t: f64,
+        q: &[f64],
+        dq: &[f64],
+    ) -> Result<(), PlantError> {
+        check_state(self.dof, q, dq)?;
+        self.check_lane(lane)?;
+        self.s.t[lane] = t;
+        for i in 0..self.dof {
+            self.s.q[i][lane] = q[i];
+            self.s.dq[i][lane] = dq[i];
+        }
+        self.s.publish(lane);
+        self.s.alive[lane] = true;
+        Ok(())
+    }
+
+    /// Stops lane `lane` (its run ended): the other lanes go on without it.
+    pub fn stop(&mut self, lane: usize) {
+        if lane < BATCH_LANES {
+            self.s.alive[lane] = false;
+        }
+    }
+
+    /// Sets lane `lane`'s efforts for the next [`AnalyticBatch::step`]: the input `tau` plus
+    /// the perturbation `tau_p` (N m or N), held over the step.
+    pub fn set_torque(
+        &mut self,
+        lane: usize,
+        tau: &[f64],
+        tau_p: &[f64],
+    ) -> Result<(), PlantError> {
+        self.check_lane(lane)?;
+        crate::plant::check_step(self.dof, tau, tau_p, 1.0)?;
+        for i in 0..self.dof {
+            self.s.tau_total[i][lane] = tau[i] + tau_p[i];
+        }
+        Ok(())
+    }
+
+    fn check_lane(&self, lane: usize) -> Result<(), PlantError> {
+        if lane < self.s.lanes {
+            Ok(())
+        } else {
+            Err(PlantError::NotBatchable {
+                model: self.model_name.clone(),
+                reason: format!("lane {lane} asked for, the batch has {}", self.s.lanes),
+            })
+        }
+    }
+
+    /// Advances every running lane by `duration` (the substeps of
+    /// [`crate::AnalyticPlant::step`]). A lane that fails stops, and its error is put in
+    /// `failed[lane]` (with its time and state left where the single plant leaves them); the
+    /// others go on. A bad duration, or one that takes too many substeps, fails every running
+    /// lane.
+    pub fn step(&mut self, duration: f64, failed: &mut [Option<PlantError>; BATCH_LANES]) {
+        let call = || -> Result<usize, PlantError> {
+            if !(duration.is_finite() && duration > 0.0) {
+                return Err(PlantError::BadStep {
+                    what: "step duration",
+                    value: duration,
+                });
+            }
+            substeps(duration, self.max_step)
+        };
+        let substeps = match call() {
+            Ok(count) => count,
+            Err(_) => {
+                for lane in 0..self.s.lanes {
+                    if self.s.alive[lane] {
+                        failed[lane] = call().err();
+                        self.s.alive[lane] = false;
+                    }
+                }
+                return;
+            }
+        };
+        let h = duration / substeps as f64;
+        let t_start = self.s.t;
+        let was_running = self.s.alive;
+        for k in 0..substeps {
+            for lane in 0..self.s.lanes {
+                if self.s.alive[lane] {
+                    self.s.t[lane] = t_start[lane] + k as f64 * h;
+                }
+            }
+            match &*self.kernel {
+                Kernel::C1(kernel) => self.s.rk4(kernel, h, failed),
+                Kernel::C2(kernel) => self.s.rk4(kernel, h, failed),
+                Kernel::C3(kernel) => self.s.rk4(kernel, h, failed),
+                Kernel::C4(kernel) => self.s.rk4(kernel, h, failed),
+                Kernel::C5(kernel) => self.s.rk4(kernel, h, failed),
+                Kernel::C6(kernel) => self.s.rk4(kernel, h, failed),
+                Kernel::C7(kernel) => self.s.rk4(kernel, h, failed),
+                Kernel::C8(kernel) => self.s.rk4(kernel, h, failed),
+            }
+            for lane in 0..self.s.lanes {
+                if self.s.alive[lane]
+                    && (0..self.dof)
+                        .any(|i| !(self.s.q[i][lane].is_finite() && self.s.dq[i][lane].is_finite()))
+                {
+                    self.s.alive[lane] = false;
+                    self.s.publish(lane);
+                    failed[lane] = Some(PlantError::NonFinite {
+                        t: self.s.t[lane] + h,
+                        q: self.s.q_out[lane].clone(),
+                        dq: self.s.dq_out[lane].clone(),
+                    });
+                }
+            }
+        }
+        for lane in 0..self.s.lanes {
+            if self.s.alive[lane] {
+                self.s.t[lane] = t_start[lane] + duration;
+            }
+            if was_running[lane] {
+                self.s.publish(lane);
+            }
+        }
+    }
+}
+
+impl Lanes {
+    /// Copies lane `lane`'s state into its output slices.
+    fn publish(&mut self, lane: usize) {
+        for i in 0..self.q.len() {
+            self.q_out[lane][i] = self.q[i][lane];
+            self.dq_out[lane][i] = self.dq[i][lane];
+        }
+    }
+
+    /// One RK4 step of `h` for every running lane: the stages of `rk4_fixed` of the single
+    /// plant, lane by lane.
+    fn rk4<const N: usize>(
+        &mut self,
+        kernel: &ChainKernel<N>,
+        h: f64,
+        failed: &mut [Option<PlantError>; BATCH_LANES],
+    ) {
+        const W: usize = BATCH_LANES;
+        // The first running lane, whose inputs the other lanes copy; none: nothing to do.
+        let Some(source) = (0..self.lanes).find(|&l| self.alive[l]) else {
+            return;
+        };
+        let (Ok(q0), Ok(dq0), Ok(tau)) = (
+            <&[[f64; W]; N]>::try_from(&self.q[..]),
+            <&[[f64; W]; N]>::try_from(&self.dq[..]),
+            <&[[f64; W]; N]>::try_from(&self.tau_total[..]),
+        ) else {
+            return;
+        };
+        let (mut q0, mut dq0, mut tau) = (*q0, *dq0, *tau);
+        let mut alive = [false; W];
+        for lane in 0..W {
+            alive[lane] = lane < self.lanes && self.alive[lane];
+            if !alive[lane] {
+                for i in 0..N {
+                    (q0[i][lane], dq0[i][lane], tau[i][lane]) =
+                        (q0[i][source], dq0[i][source], tau[i][source]);
+                }
+            }
+        }
+        let mut k_q = [[[0.0; W]; N]; 4];
+        let mut k_dq = [[[0.0; W]; N]; 4];
+        let stages = [0.0, 0.5, 0.5, 1.0];
+        for s in 0..4 {
+            let (mut qs, mut dqs) = (q0, dq0);
+            if s > 0 {
+                let a = stages[s] * h;
+                for i in 0..N {
+                    for lane in 0..W {
+                        qs[i][lane] = q0[i][lane] + a * k_q[s - 1][i][lane];
+                        dqs[i][lane] = dq0[i][lane] + a * k_dq[s - 1][i][lane];
+                    }
+                }
+            }
+            for lane in 0..W {
+                if alive[lane]
+                    && (0..N).any(|i| !(qs[i][lane].is_finite() && dqs[i][lane].is_finite()))
+                {
+                    failed[lane] = Some(PlantError::NonFinite {
+                        t: self.t[lane],
+                        q: (0..N).map(|i| qs[i][lane]).collect(),
+                        dq: (0..N).map(|i| dqs[i][lane]).collect(),
+                    });
+                    alive[lane] = false;
+                }
+            }
+            let ddq = loop {
+                let Some(source) = (0..W).find(|&l| alive[l]) else {
+                    // Every lane failed in this step.
+                    self.alive = [false; W];
+                    return;
+                };
+                for lane in 0..W {
+                    if !alive[lane] {
+                        for i in 0..N {
+                            (qs[i][lane], dqs[i][lane], tau[i][lane]) =
+                                (qs[i][source], dqs[i][source], tau[i][source]);
+                        }
+                    }
+                }
+                match kernel.forward_dynamics_lanes::<W>(&qs, &dqs, &tau) {
+                    Ok(ddq) => break ddq,
+                    Err((lane, pivot, value)) => {
+                        // A copied lane fails as its source does.
+                        let lane = if alive[lane] { lane } else { source };
+                        failed[lane] = Some(PlantError::Model(
+                            dynamics::ModelError::NotPositiveDefinite {
+                                q: (0..N).map(|i| qs[i][lane]).collect(),
+                                pivot,
+                                value,
+                            },
+                        ));
+                        alive[lane] = false;
+                    }
+                }
+            };
+            k_dq[s] = ddq;
+            k_q[s] = dqs;
+        }
+        let h6 = h / 6.0;
+        for i in 0..N {
+            for lane in 0..W {
+                // Dead lanes compute too (their values are never read), so that the loop over
+                // lanes has no branch and vectorises.
+                q0[i][lane] += h6
+                    * (k_q[0][i][lane]
+                        + 2.0 * k_q[1][i][lane]
+                        + 2.0 * k_q[2][i][lane]
+                        + k_q[3][i][lane]);
+                dq0[i][lane] += h6
+                    * (k_dq[0][i][lane]
+                        + 2.0 * k_dq[1][i][lane]
+                        + 2.0 * k_dq[2][i][lane]
+                        + k_dq[3][i][lane]);
+            }
+        }
+        for i in 0..N {
+            for lane in 0..W {
+                if alive[lane] {
+                    self.q[i][lane] = q0[i][lane];
+                    self.dq[i][lane] = dq0[i][lane];
+                }
+            }
+        }
+        self.alive = alive;
+    }
+}

@@ -1,0 +1,166 @@
+//! A batch of runs in lock step gives each run the bits it gets alone: the batched plant and
+//! loop against `simulate` on an `AnalyticPlant`, run by run, including a run that diverges
+//! in the middle of the batch, runs of different lengths and a batch with an empty lane.
+#![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
+
+use std::sync::atomic::AtomicBool;
+
+use control::{
+    AnalyticBatch, AnalyticPlant, BatchRun, LawSpec, Run, SimulationConfig, TrackingTask,
+    Trajectory, simulate, simulate_batch,
+};
+
+fn trajectory() -> Trajectory {
+    Trajectory::SumOfSines {
+        offset: vec![0.0, 0.4, 0.9],
+        omega: vec![1.0, 2.3, 3.1],
+        amplitude: vec![
+            vec![0.3, 0.1, 0.05],
+            vec![0.2, 0.1, 0.02],
+            vec![0.25, 0.05, 0.1],
+        ],
+        phase: vec![
+            vec![0.0, 1.0, 2.0],
+            vec![0.5, 1.5, 2.5],
+            vec![1.0, 0.2, 0.3],
+        ],
+    }
+}
+
+/// What must agree: everything a run reports except its wall time.
+fn fingerprint(run: &Run) -> String {
+    format!(
+        "{:?} {:?} {:?} {:?} {}",
+        run.recording,
+        run.metrics,
+        run.events,
+        run.stop.as_ref().map(ToString::to_string),
+        run.controller
+    )
+}
+
+#[test]
+fn each_run_of_a_batch_equals_the_run_alone() {
+    let model = dynamics::sample::crs_a465().unwrap();
+    let law = |name: &str| LawSpec::default_for(name).unwrap().check(3).unwrap();
+    // (law, initial offset from q_d(0) in rad, duration in s)
+    let cases = [
+        ("proposed", 0.05, 0.4),
+        ("sfssmc", -0.1, 0.4),
+        // Far outside the proposed law's basin: it diverges within a few samples.
+        ("proposed", -0.6, 0.4),
+        ("sfssmc", 0.02, 0.25),
+    ];
+    let q_d0 = {
+        let mut r = control::Reference::zeros(3);
+        trajectory().sample(0.0, &mut r);
+        r.q
+    };
+    let tasks: Vec<TrackingTask> = cases
+        .iter()
+        .map(|&(_, offset, _)| TrackingTask {
+            trajectory: trajectory(),
+            perturbation: Default::default(),
+            q0: q_d0.iter().map(|q| q + offset).collect(),
+            dq0: vec![0.0; 3],
+        })
+        .collect();
+    let configs: Vec<SimulationConfig> = cases
+        .iter()
+        .map(|&(_, _, duration)| SimulationConfig {
+            duration,
+            control_period: 50e-6,
+            record_every: 7,
+            transient_end: 0.1,
+            ..Default::default()
+        })
+        .collect();
+    let alone: Vec<String> = cases
+        .iter()
+        .zip(tasks.iter().zip(&configs))
+        .map(|(&(name, _, _), (task, config))| {
+            let mut plant = AnalyticPlant::new(model.clone(), 25e-6).unwrap();
+            let mut controller = law(name).build(&model).unwrap();
+            fingerprint(&simulate(&mut plant, controller.as_mut(), task, config).unwrap())
+        })
+        .collect();
+    assert!(
+        alone[2].contains("Stopped"),
+        "the third run was meant to stop early: {}",
+        &alone[2][alone[2].len().saturating_sub(300)..]
+    );
+    assert!(!alone[0].contains("Stopped") && !alone[1].contains("Stopped"));
+
+    // All four together, then the first three in a batch of four lanes (one lane empty).
+    for count in [4, 3] {
+        let mut controllers: Vec<_> = cases[..count]
+            .iter()
+            .map(|&(name, _, _)| law(name).build(&model).unwrap())
+            .collect();
+        let mut runs: Vec<BatchRun> = controllers
+            .iter_mut()
+            .zip(tasks.iter().zip(&configs))
+            .map(|(c, (task, config))| BatchRun {
+                controller: c.as_mut(),
+                task,
+                config,
+            })
+            .collect();
+        let mut batch = AnalyticBatch::new(&model, 25e-6, 4).unwrap();
+        let results = simulate_batch(&mut batch, &mut runs, &AtomicBool::new(false)).unwrap();
+        assert_eq!(results.len(), count);
+        for (k, result) in results.into_iter().enumerate() {
+            let run = result.unwrap();
+            assert!(
+                fingerprint(&run) == alone[k],
+                "run {k} of a batch of {count} differs from the run alone"
+            );
+        }
+    }
+}
+
+#[test]
+fn batches_refuse_what_they_cannot_run() {
+    let model = dynamics::sample::crs_a465().unwrap();
+    assert!(AnalyticBatch::supports(&model));
+    assert!(AnalyticBatch::new(&model, 25e-6, 5).is_err());
+    assert!(AnalyticBatch::new(&model, 0.0, 4).is_err());
+    let batch = AnalyticBatch::new(&model, 25e-6, 2).unwrap();
+    assert!(batch.accepts(&model));
+    let heavier = model.with_scaled_inertia(1.5).unwrap();
+    assert!(!batch.accepts(&heavier));
+    // Runs of two control periods cannot share a batch.
+    let task = TrackingTask {
+        trajectory: Trajectory::Constant { q: vec![0.0; 3] },
+        perturbation: Default::default(),
+        q0: vec![0.0; 3],
+        dq0: vec![0.0; 3],
+    };
+    let (a, b) = (
+        SimulationConfig::default(),
+        SimulationConfig {
+            control_period: 5e-4,
+            ..Default::default()
+        },
+    );
+    let spec = LawSpec::default_for("pd_gravity")
+        .unwrap()
+        .check(3)
+        .unwrap();
+    let (mut c1, mut c2) = (spec.build(&model).unwrap(), spec.build(&model).unwrap());
+    let mut runs = [
+        BatchRun {
+            controller: c1.as_mut(),
+            task: &task,
+            config: &a,
+        },
+        BatchRun {
+            controller: c2.as_mut(),
+            task: &task,
+            config: &b,
+        },
+    ];
+    let mut batch = AnalyticBatch::new(&model, 25e-6, 2).unwrap();
+    let err = simulate_batch(&mut batch, &mut runs, &AtomicBool::new(false)).unwrap_err();
+    assert!(err.to_string().contains("control_period"), "{err}");
+}
