@@ -3,7 +3,7 @@
 //! figures.
 //!
 //! cargo run --release --bin sweep -- assets/sweeps/rate_and_gain.toml [--out DIR]
-//!     [--figures DIR] [--threads N] [--shard K/N] [--resume] [--allow-long]
+//!     [--figures DIR] [--threads N] [--lanes N] [--shard K/N] [--resume] [--allow-long]
 //! cargo run --release --bin sweep -- SWEEP.toml --merge part1.csv part2.csv ... [--out DIR]
 //!     [--figures DIR]
 //!
@@ -35,6 +35,10 @@ struct Args {
     /// Worker threads (default: every core).
     #[arg(long)]
     threads: Option<usize>,
+    /// Runs advanced together in lock step on the analytic plant, 1 to 4 (1: each run alone).
+    /// The rows are the same bits either way; only the speed changes.
+    #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u8).range(1..=4))]
+    lanes: u8,
     /// Run only shard K of N (1-based): the cases c with c mod N = K - 1.
     #[arg(long, value_name = "K/N", value_parser = shard)]
     shard: Option<(usize, usize)>,
@@ -190,6 +194,7 @@ fn run() -> Result<()> {
             .map(|r| (r.case, r.controller.clone()))
             .collect(),
         allow_long: args.allow_long,
+        lanes: args.lanes.into(),
         ..SweepOptions::default()
     };
     if let Some(t) = args.threads {

@@ -94,6 +94,11 @@ impl AnalyticBatch {
         Kernel::of(model).is_some_and(|k| k == *self.kernel)
     }
 
+    /// Whether `other` integrates the same dynamics as this batch.
+    pub fn same_dynamics(&self, other: &AnalyticBatch) -> bool {
+        self.kernel == other.kernel
+    }
+
     /// Whether `model` can be batched at all.
     pub fn supports(model: &Model) -> bool {
         Kernel::of(model).is_some()

@@ -51,6 +51,25 @@ fn bench(c: &mut Criterion) {
             s0 + c0 + s1 + c1 + s2 + c2
         })
     });
+    // Four arguments beyond pi/4 (the reference's sines late in a run), one by one and in lanes.
+    let late = [12.3, 25.7, 31.1, 7.9];
+    c.bench_function("sin_cos_4_reduced", |b| {
+        b.iter(|| {
+            let x = black_box(&late);
+            let mut acc = 0.0;
+            for v in x {
+                let (s, c) = dynamics::sin_cos(*v);
+                acc += s + c;
+            }
+            acc
+        })
+    });
+    c.bench_function("sin_cos_lanes4_reduced", |b| {
+        b.iter(|| {
+            let (s, c) = dynamics::sin_cos4(black_box(&late));
+            s[0] + c[0] + s[1] + c[1] + s[2] + c[2] + s[3] + c[3]
+        })
+    });
     let kernel = dynamics::ChainKernel::<3>::new(&model).unwrap();
     c.bench_function("forward_dynamics_chain_kernel", |b| {
         b.iter(|| {

@@ -77,6 +77,29 @@ impl Axis {
     }
 }
 
+/// (sin, cos) of `sign * q` in every lane: four lanes at once by `sin_cos4`, the same bits.
+#[inline(always)]
+fn lanes_sin_cos<const W: usize>(sign: f64, q: &[f64; W]) -> (S<W>, S<W>) {
+    let (mut sn, mut cs) = (S::splat(0.0), S::splat(0.0));
+    let mut k = 0;
+    while k + 4 <= W {
+        let x = [
+            sign * q[k],
+            sign * q[k + 1],
+            sign * q[k + 2],
+            sign * q[k + 3],
+        ];
+        let (s4, c4) = crate::trig::sin_cos4(&x);
+        sn.0[k..k + 4].copy_from_slice(&s4);
+        cs.0[k..k + 4].copy_from_slice(&c4);
+        k += 4;
+    }
+    for k in k..W {
+        (sn.0[k], cs.0[k]) = crate::trig::sin_cos(sign * q[k]);
+    }
+    (sn, cs)
+}
+
 /// A body's rotation in its parent, per lane: the identity, a rotation about a coordinate axis
 /// (a joint about that axis with no placement rotation) by the angle with sine and cosine
 /// (s, c), or a general matrix. The variant is the same in every lane (it depends on the model).
@@ -238,13 +261,7 @@ impl<const N: usize> ChainKernel<N> {
                 pos[i] = V::splat(&j.placement_pos)
                     + M::const_mul_v(&j.placement_rot, j.s.scaled_lanes(qi));
             } else {
-                let sc = |sign: f64| {
-                    let (mut sn, mut cs) = (S::splat(0.0), S::splat(0.0));
-                    for k in 0..W {
-                        (sn.0[k], cs.0[k]) = crate::trig::sin_cos(sign * q[i][k]);
-                    }
-                    (sn, cs)
-                };
+                let sc = |sign: f64| lanes_sin_cos(sign, &q[i]);
                 rot[i] = match (j.placement_rot_is_identity, j.s) {
                     (true, Axis::X(sign)) => {
                         let (sn, cs) = sc(sign);

@@ -65,5 +65,5 @@ pub use geometry::{Geometry, LinkShape, ShapeRole};
 pub use mesh_path::{MeshPathError, PackagePaths};
 pub use model::{Joint, JointKind, JointLimits, LinkFrame, Model, STANDARD_GRAVITY};
 pub use rigid_body::RigidBodyInertia;
-pub use trig::sin_cos;
+pub use trig::{sin_cos, sin_cos4};
 pub use warning::ModelWarning;

@@ -77,6 +77,18 @@ fn rows_do_not_depend_on_threads_or_shards_and_read_back() {
     let two = run(2, (0, 1));
     let csv = rows_csv(&s, &one);
     assert_eq!(no_wall(&csv), no_wall(&rows_csv(&s, &two)));
+    // Every run alone (no lock-step batches): the same rows.
+    let alone = run_sweep(
+        &s,
+        &SweepOptions {
+            lanes: 1,
+            ..SweepOptions::default()
+        },
+        &stop,
+        &|_, _| {},
+    )
+    .unwrap();
+    assert_eq!(no_wall(&csv), no_wall(&rows_csv(&s, &alone)));
     // Two shards merged: the unsharded file.
     let merged = merge_rows(&s, vec![run(2, (1, 2)), run(1, (0, 2))]).unwrap();
     assert_eq!(no_wall(&csv), no_wall(&rows_csv(&s, &merged)));
@@ -121,6 +133,67 @@ fn rows_do_not_depend_on_threads_or_shards_and_read_back() {
         s.case(0).values[3],
         s.case(1).values[3],
         "two draws per grid point"
+    );
+}
+
+/// Cases that share the plant model run four to a batch, across cases; a batch's rows are the
+/// rows of its runs alone, bit for bit, whatever the lanes, threads or shards, including runs
+/// that diverge beside runs that complete (initial offsets beyond the proposed law's basin).
+#[test]
+fn batched_rows_equal_the_runs_alone() {
+    let s = sweep(
+        "batched",
+        r#"
+seed = 5
+samples = 7
+[[grid]]
+key = "simulation.duration"
+values = [0.15]
+[[random]]
+key = "initial_state.q_offset_deg"
+uniform = [-16.0, 16.0]
+[[random]]
+key = "measurement_noise.q"
+uniform = [0.0, 2e-3]
+"#,
+    );
+    let stop = AtomicBool::new(false);
+    let run = |lanes: usize, threads: usize, shard: (usize, usize)| {
+        let options = SweepOptions {
+            lanes,
+            threads,
+            shard,
+            ..SweepOptions::default()
+        };
+        run_sweep(&s, &options, &stop, &|_, _| {}).unwrap()
+    };
+    let alone = rows_csv(&s, &run(1, 1, (0, 1)));
+    let statuses: Vec<&str> = alone
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(3).unwrap_or(""))
+        .collect();
+    assert!(
+        alone.contains("diverged") && alone.contains("complete"),
+        "the draws were meant to mix divergence and completion:\n{alone}"
+    );
+    for (lanes, threads) in [(4, 1), (4, 2), (3, 2), (2, 1)] {
+        let batched = rows_csv(&s, &run(lanes, threads, (0, 1)));
+        assert_eq!(
+            no_wall(&alone),
+            no_wall(&batched),
+            "{lanes} lanes, {threads} threads"
+        );
+    }
+    let merged = merge_rows(
+        &s,
+        vec![run(4, 2, (0, 3)), run(4, 1, (1, 3)), run(4, 2, (2, 3))],
+    )
+    .unwrap();
+    assert_eq!(
+        no_wall(&alone),
+        no_wall(&rows_csv(&s, &merged)),
+        "{statuses:?}"
     );
 }
 

@@ -17,7 +17,9 @@ use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::Instant;
 
-use control::{LawConfig, simulate_interruptible};
+use control::{
+    AnalyticBatch, BATCH_LANES, BatchRun, LawConfig, simulate_batch, simulate_interruptible,
+};
 
 use crate::error::{ScenarioError, StudyError};
 use crate::plant_kind::PlantKind;
@@ -345,6 +347,12 @@ pub struct SweepOptions {
     pub done: Vec<(usize, String)>,
     /// Confirms cases beyond the work estimate's limits.
     pub allow_long: bool,
+    /// Runs advanced together in lock step on the analytic plant (1 to
+    /// [`control::BATCH_LANES`]; 1: every run alone). Consecutive runs of the same plant model,
+    /// control period and RK4 step share a batch; each gives the same row as alone, bit for
+    /// bit, so this changes only the speed (and the rows' wall time, which is the batch's
+    /// shared equally between its runs).
+    pub lanes: usize,
 }
 
 impl Default for SweepOptions {
@@ -354,6 +362,7 @@ impl Default for SweepOptions {
             shard: (0, 1),
             done: Vec::new(),
             allow_long: false,
+            lanes: BATCH_LANES,
         }
     }
 }
@@ -390,14 +399,19 @@ pub fn run_sweep(
     };
     // (case, plant steps of one run of it): the controllers of a case share its settings.
     let mut last: Option<(usize, f64)> = None;
-    for &(c, _) in &jobs {
+    // Groups of consecutive jobs that can run in one batch, built in the same pass.
+    let lanes = options.lanes.clamp(1, BATCH_LANES);
+    let mut groups: Vec<Vec<usize>> = Vec::new();
+    let mut open: Option<GroupKey> = None;
+    for (k, &(c, _)) in jobs.iter().enumerate() {
         if let Some((case, steps)) = last
             && case == c
         {
             total.plant_steps += steps;
+            join_group(&mut groups, &mut open, k, lanes, None);
             continue;
         }
-        let steps = match sweep.setup(&sweep.case(c)) {
+        let (steps, key) = match sweep.setup(&sweep.case(c)) {
             Ok(setup) => {
                 let one = WorkEstimate::new(
                     &setup.scenario.config,
@@ -409,13 +423,14 @@ pub fn run_sweep(
                 one.check(true)?;
                 total.control_samples = total.control_samples.max(one.control_samples);
                 total.substeps = total.substeps.max(one.substeps);
-                one.plant_steps
+                (one.plant_steps, GroupKey::of(sweep.plant, &setup, lanes))
             }
             // A case whose settings cannot apply is a row saying so, at no cost.
-            Err(_) => 0.0,
+            Err(_) => (0.0, None),
         };
         total.plant_steps += steps;
         last = Some((c, steps));
+        join_group(&mut groups, &mut open, k, lanes, Some(key));
     }
     total.check(options.allow_long)?;
     let next = AtomicUsize::new(0);
@@ -428,18 +443,41 @@ pub fn run_sweep(
                     if interrupt.load(Ordering::Relaxed) {
                         return;
                     }
-                    let k = next.fetch_add(1, Ordering::Relaxed);
-                    let Some(&(c, l)) = jobs.get(k) else {
+                    let g = next.fetch_add(1, Ordering::Relaxed);
+                    let Some(group) = groups.get(g) else {
                         return;
                     };
-                    let row = sweep.run_one(c, l, interrupt);
-                    if row.status == "interrupted" {
+                    let done: Vec<(usize, SweepRow)> = match group.as_slice() {
+                        [k] => {
+                            let (c, l) = jobs[*k];
+                            vec![(*k, sweep.run_one(c, l, interrupt))]
+                        }
+                        ks => {
+                            let pairs: Vec<(usize, usize)> = ks.iter().map(|&k| jobs[k]).collect();
+                            ks.iter()
+                                .copied()
+                                .zip(sweep.run_batch(&pairs, interrupt))
+                                .collect()
+                        }
+                    };
+                    let interrupted = done.iter().any(|(_, r)| r.status == "interrupted");
+                    let kept: Vec<_> = done
+                        .into_iter()
+                        .filter(|(_, r)| r.status != "interrupted")
+                        .collect();
+                    let count = kept.len();
+                    if let Ok(mut rows) = rows.lock() {
+                        rows.extend(kept);
+                    }
+                    if count > 0 {
+                        progress(
+                            finished.fetch_add(count, Ordering::Relaxed) + count,
+                            jobs.len(),
+                        );
+                    }
+                    if interrupted {
                         return;
                     }
-                    if let Ok(mut rows) = rows.lock() {
-                        rows.push((k, row));
-                    }
-                    progress(finished.fetch_add(1, Ordering::Relaxed) + 1, jobs.len());
                 }
             });
         }
@@ -447,6 +485,76 @@ pub fn run_sweep(
     let mut rows = rows.into_inner().unwrap_or_else(|e| e.into_inner());
     rows.sort_by_key(|(k, _)| *k);
     Ok(rows.into_iter().map(|(_, r)| r).collect())
+}
+
+/// What runs of a batch must share: a plant that batches (the analytic plant on a model the
+/// chain kernel takes), its dynamics, the control period and the RK4 step.
+struct GroupKey {
+    batch: AnalyticBatch,
+    control_period: f64,
+    step: f64,
+}
+
+impl GroupKey {
+    /// The key of a case's runs, or `None` when they run alone.
+    fn of(plant: PlantKind, setup: &setting::CaseSetup, lanes: usize) -> Option<GroupKey> {
+        if plant != PlantKind::Analytic || lanes < 2 {
+            return None;
+        }
+        let control_period = setup.scenario.config.control_period;
+        let step = plant.step(&setup.scenario.plants).min(control_period);
+        let batch = AnalyticBatch::new(&setup.plant_model, step, lanes).ok()?;
+        Some(GroupKey {
+            batch,
+            control_period,
+            step,
+        })
+    }
+
+    fn matches(&self, other: &GroupKey) -> bool {
+        self.control_period.to_bits() == other.control_period.to_bits()
+            && self.step.to_bits() == other.step.to_bits()
+            && self.batch.lanes() == other.batch.lanes()
+            && self.batch.same_dynamics(&other.batch)
+    }
+}
+
+/// Puts job `k` in the open group when its key (`None`: the same case as the previous job)
+/// matches and the group has room, else in a new group (open when the job can batch).
+fn join_group(
+    groups: &mut Vec<Vec<usize>>,
+    open: &mut Option<GroupKey>,
+    k: usize,
+    lanes: usize,
+    key: Option<Option<GroupKey>>,
+) {
+    let fits = |groups: &[Vec<usize>]| groups.last().is_some_and(|g| g.len() < lanes);
+    match key {
+        // Another controller of the previous job's case: the same key.
+        None => {
+            if open.is_some() && fits(groups) {
+                if let Some(g) = groups.last_mut() {
+                    g.push(k);
+                }
+            } else {
+                groups.push(vec![k]);
+            }
+        }
+        Some(None) => {
+            *open = None;
+            groups.push(vec![k]);
+        }
+        Some(Some(key)) => {
+            if open.as_ref().is_some_and(|o| o.matches(&key)) && fits(groups) {
+                if let Some(g) = groups.last_mut() {
+                    g.push(k);
+                }
+            } else {
+                groups.push(vec![k]);
+                *open = Some(key);
+            }
+        }
+    }
 }
 
 impl Sweep {
@@ -463,6 +571,80 @@ impl Sweep {
         // Metrics only: nothing is recorded.
         setup.scenario.config.record_every = usize::MAX / 2;
         Ok(setup)
+    }
+
+    /// Runs the (case, controller) pairs of one batch (their cases' plants share a
+    /// [`GroupKey`]): a row for each, as [`Sweep::run_one`] would give it.
+    fn run_batch(&self, pairs: &[(usize, usize)], interrupt: &AtomicBool) -> Vec<SweepRow> {
+        let mut rows: Vec<SweepRow> = Vec::with_capacity(pairs.len());
+        let mut setups = Vec::with_capacity(pairs.len());
+        for &(index, law) in pairs {
+            let case = self.case(index);
+            rows.push(SweepRow::new(
+                &case,
+                &self.laws[law].0,
+                self.scenario.model.dof(),
+            ));
+            setups.push(self.setup(&case));
+        }
+        // Every run's setup and controller, or (if any cannot be built) every run alone, where
+        // each says why.
+        let alone = || -> Vec<SweepRow> {
+            pairs
+                .iter()
+                .map(|&(c, l)| self.run_one(c, l, interrupt))
+                .collect()
+        };
+        let Ok(ready) = setups
+            .iter()
+            .zip(pairs)
+            .map(|(setup, &(_, law))| {
+                let setup = setup.as_ref().map_err(|_| ())?;
+                let controller = setup.laws[law]
+                    .1
+                    .build(&setup.controller_model)
+                    .map_err(|_| ())?;
+                Ok((setup, controller))
+            })
+            .collect::<Result<Vec<_>, ()>>()
+        else {
+            return alone();
+        };
+        let Some((first, _)) = ready.first() else {
+            return Vec::new();
+        };
+        let config = &first.scenario.config;
+        let step = self
+            .plant
+            .step(&first.scenario.plants)
+            .min(config.control_period);
+        let Ok(mut batch) = AnalyticBatch::new(&first.plant_model, step, pairs.len()) else {
+            return alone();
+        };
+        let mut ready = ready;
+        let mut runs: Vec<BatchRun> = ready
+            .iter_mut()
+            .map(|(setup, controller)| BatchRun {
+                controller: controller.as_mut(),
+                task: &setup.scenario.task,
+                config: &setup.scenario.config,
+            })
+            .collect();
+        match simulate_batch(&mut batch, &mut runs, interrupt) {
+            Ok(results) if results.len() == rows.len() => rows
+                .into_iter()
+                .zip(results)
+                .zip(&ready)
+                .map(|((row, result), (setup, _))| match result {
+                    Ok(run) => {
+                        let wall = run.wall_s;
+                        row.with_run(&run, &setup.plant_model, wall)
+                    }
+                    Err(e) => row.invalid(e.to_string()),
+                })
+                .collect(),
+            _ => alone(),
+        }
     }
 
     /// Runs controller `law` on case `index`: a row, whatever happened.
