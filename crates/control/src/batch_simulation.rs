@@ -8,6 +8,7 @@ use crate::analytic_batch::{AnalyticBatch, BATCH_LANES};
 use crate::controller::Controller;
 use crate::plant::PlantError;
 use crate::simulation::{Run, RunState, SimulationConfig, SimulationError, TrackingTask};
+use crate::trajectory::Reference;
 
 /// One run of a batch: its controller, what it tracks and how it runs.
 pub struct BatchRun<'a> {
@@ -76,6 +77,20 @@ pub fn simulate_batch<'a>(
         }
     }
     let steps = states.iter().flatten().map(|s| s.steps).max().unwrap_or(0);
+    // Runs of one trajectory sampled at the same times (most batches of a sweep): the first of
+    // them samples the reference, the others copy it (the same computation, done once).
+    let leader: Vec<Option<usize>> = (0..states.len())
+        .map(|lane| {
+            let me = states[lane].as_ref()?;
+            (0..lane).find(|&j| {
+                states[j]
+                    .as_ref()
+                    .is_some_and(|o| o.same_reference_times(me))
+            })
+        })
+        .collect();
+    let mut references: Vec<Reference> = (0..states.len()).map(|_| Reference::zeros(n)).collect();
+    let mut sampled_at: Vec<Option<usize>> = vec![None; states.len()];
     let mut failed: [Option<PlantError>; BATCH_LANES] = Default::default();
     let mut end = |lane: usize,
                    stopped: Option<SimulationError>,
@@ -104,15 +119,28 @@ pub fn simulate_batch<'a>(
                 end(lane, None, &mut states, runs, plant);
                 continue;
             }
+            let shared = leader[lane]
+                .filter(|&j| sampled_at[j] == Some(k))
+                .map(|j| &references[j]);
             let sampled = state
                 .control(
                     k,
                     runs[lane].controller,
                     plant.q(lane),
                     plant.dq(lane),
+                    shared,
                     interrupt,
                 )
                 .and_then(|()| Ok(plant.set_torque(lane, &state.tau, &state.tau_p)?));
+            // Published only when this sample's reference was taken (an early error may stop
+            // before it).
+            if sampled.is_ok() && shared.is_none() && leader.contains(&Some(lane)) {
+                let r = state.reference();
+                references[lane].q.copy_from_slice(&r.q);
+                references[lane].dq.copy_from_slice(&r.dq);
+                references[lane].ddq.copy_from_slice(&r.ddq);
+                sampled_at[lane] = Some(k);
+            }
             if let Err(e) = sampled {
                 end(lane, Some(e), &mut states, runs, plant);
             }

@@ -302,7 +302,7 @@ pub fn simulate_interruptible(
     plant.set_state(config.t0, &task.q0, &task.dq0)?;
     let mut run_loop = || -> Result<(), SimulationError> {
         for k in 0..run.steps {
-            run.control(k, controller, plant.q(), plant.dq(), interrupt)?;
+            run.control(k, controller, plant.q(), plant.dq(), None, interrupt)?;
             plant.step(&run.tau, &run.tau_p, config.control_period)?;
         }
         Ok(())
@@ -404,16 +404,18 @@ impl<'a> RunState<'a> {
         })
     }
 
-    /// Control sample `k` with the plant in state (q, dq): sample the reference, measure
-    /// (with optional noise), compute and saturate the torque into `self.tau`, sample the
-    /// perturbation into `self.tau_p`, take the metrics and record. The caller then integrates
-    /// the period.
+    /// Control sample `k` with the plant in state (q, dq): sample the reference (or take
+    /// `shared`, this run's reference at this sample computed by another run of the same
+    /// trajectory and times), measure (with optional noise), compute and saturate the torque
+    /// into `self.tau`, sample the perturbation into `self.tau_p`, take the metrics and record.
+    /// The caller then integrates the period.
     pub(crate) fn control(
         &mut self,
         k: usize,
         controller: &mut dyn Controller,
         q: &[f64],
         dq: &[f64],
+        shared: Option<&Reference>,
         interrupt: &AtomicBool,
     ) -> Result<(), SimulationError> {
         let (n, config) = (self.n, self.config);
@@ -434,7 +436,14 @@ impl<'a> RunState<'a> {
                 dq: dq.to_vec(),
             });
         }
-        self.task.trajectory.sample(t, &mut self.reference);
+        match shared {
+            Some(r) => {
+                self.reference.q.copy_from_slice(&r.q);
+                self.reference.dq.copy_from_slice(&r.dq);
+                self.reference.ddq.copy_from_slice(&r.ddq);
+            }
+            None => self.task.trajectory.sample(t, &mut self.reference),
+        }
         self.q_meas.copy_from_slice(q);
         self.dq_meas.copy_from_slice(dq);
         if let Some(noise_cfg) = &config.measurement_noise {
@@ -492,6 +501,18 @@ impl<'a> RunState<'a> {
             self.tail.push(sample);
         }
         Ok(())
+    }
+
+    /// The reference at the last sample.
+    pub(crate) fn reference(&self) -> &Reference {
+        &self.reference
+    }
+
+    /// Whether `other` samples the same reference at the same times.
+    pub(crate) fn same_reference_times(&self, other: &RunState<'_>) -> bool {
+        self.config.t0.to_bits() == other.config.t0.to_bits()
+            && self.config.control_period.to_bits() == other.config.control_period.to_bits()
+            && self.task.trajectory == other.task.trajectory
     }
 
     /// The run, ended at plant time `t_stop` in state (q, dq), complete when `stopped` is

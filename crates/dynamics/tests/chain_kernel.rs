@@ -40,6 +40,16 @@ fn check<const N: usize>(model: &Model, seed: u64) {
         for (a, b) in fixed.iter().zip(&general) {
             worst = worst.max((a - b).abs() / scale);
         }
+        // The bias C dq + g alone, against the general RNEA at zero acceleration.
+        let general_bias = model.bias(&mut data, &q, &dq).unwrap().to_vec();
+        let fixed_bias = kernel.bias(
+            &q.clone().try_into().unwrap(),
+            &dq.clone().try_into().unwrap(),
+        );
+        let scale = general_bias.iter().fold(1.0_f64, |m, v| m.max(v.abs()));
+        for (a, b) in fixed_bias.iter().zip(&general_bias) {
+            worst = worst.max((a - b).abs() / scale);
+        }
     }
     assert!(
         worst < 1e-11,

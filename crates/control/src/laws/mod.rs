@@ -9,6 +9,7 @@
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
+use crate::analytic_plant::Kernel;
 use dynamics::{Data, Model};
 
 use crate::controller::{ControlError, Controller};
@@ -42,6 +43,10 @@ pub trait Law: Controller + Sized + Send + 'static {
 pub(crate) struct Nominal {
     pub(crate) model: Model,
     pub(crate) data: Data,
+    /// The chain kernel of an axis-aligned chain (as the analytic plant picks it), for the bias.
+    kernel: Option<Box<Kernel>>,
+    /// The last [`Nominal::bias`].
+    pub(crate) bias: Vec<f64>,
 }
 
 impl Nominal {
@@ -49,7 +54,46 @@ impl Nominal {
         Self {
             model: model.clone(),
             data: Data::new(model),
+            kernel: Kernel::of(model).map(Box::new),
+            bias: vec![0.0; model.dof()],
         }
+    }
+
+    /// C(q, dq) dq + g(q) of the nominal model: by the fixed-size chain kernel where the
+    /// analytic plant uses it (the same recursions in body frames; it agrees with the general
+    /// RNEA to rounding), else by the general RNEA; into `self.bias`.
+    pub(crate) fn bias(&mut self, q: &[f64], dq: &[f64]) -> Result<(), dynamics::ModelError> {
+        fn fixed<const N: usize>(
+            kernel: &dynamics::ChainKernel<N>,
+            q: &[f64],
+            dq: &[f64],
+            out: &mut [f64],
+        ) -> bool {
+            let (Ok(q), Ok(dq)) = (<&[f64; N]>::try_from(q), <&[f64; N]>::try_from(dq)) else {
+                return false;
+            };
+            out.copy_from_slice(&kernel.bias(q, dq));
+            true
+        }
+        let out = &mut self.bias;
+        let done = match self.kernel.as_deref() {
+            Some(Kernel::C1(k)) => fixed(k, q, dq, out),
+            Some(Kernel::C2(k)) => fixed(k, q, dq, out),
+            Some(Kernel::C3(k)) => fixed(k, q, dq, out),
+            Some(Kernel::C4(k)) => fixed(k, q, dq, out),
+            Some(Kernel::C5(k)) => fixed(k, q, dq, out),
+            Some(Kernel::C6(k)) => fixed(k, q, dq, out),
+            Some(Kernel::C7(k)) => fixed(k, q, dq, out),
+            Some(Kernel::C8(k)) => fixed(k, q, dq, out),
+            None => false,
+        };
+        if done && out.iter().all(|v| v.is_finite()) {
+            return Ok(());
+        }
+        // The general path (which also reports bad inputs with the model's own errors).
+        let bias = self.model.bias(&mut self.data, q, dq)?;
+        self.bias.copy_from_slice(bias);
+        Ok(())
     }
 }
 

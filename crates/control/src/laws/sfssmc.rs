@@ -241,14 +241,13 @@ impl Controller for Sfssmc {
                 - rho * if sigma == 0.0 { 0.0 } else { sigma.signum() };
         }
         // C(q, dq) dq + g(q): the RNEA at zero acceleration.
-        let nominal = &mut self.nominal;
-        let bias = nominal
-            .model
-            .bias(&mut nominal.data, q, dq)
+        self.nominal
+            .bias(q, dq)
             .map_err(ControlError::model(Self::NAME))?;
         let h0 = g.h0();
+        let (bias, joints) = (&self.nominal.bias, self.nominal.model.joints());
         for i in 0..n {
-            tau[i] = h0 * self.v[i] + bias[i] + nominal.model.joints()[i].damping * dq[i];
+            tau[i] = h0 * self.v[i] + bias[i] + joints[i].damping * dq[i];
         }
         check_torque(Self::NAME, t, tau, &self.sigma)
     }
