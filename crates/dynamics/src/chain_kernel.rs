@@ -306,7 +306,7 @@ impl<const N: usize> ChainKernel<N> {
             // SAFETY: the CPU supports AVX2, checked just above.
             return unsafe { self.forward_dynamics_avx2(q, dq, tau) };
         }
-        self.scalar_body(q, dq, tau)
+        self.scalar_body::<true>(q, dq, tau)
     }
 
     /// [`Self::forward_dynamics`] compiled for AVX2.
@@ -318,23 +318,125 @@ impl<const N: usize> ChainKernel<N> {
         dq: &[f64; N],
         tau: &[f64; N],
     ) -> Result<[f64; N], (usize, f64)> {
-        self.scalar_body(q, dq, tau)
+        self.scalar_body::<true>(q, dq, tau)
     }
 
-    /// The recursions, inlined into each compiled variant.
+    /// C(q, dq) dq + g(q), the efforts that hold the chain at zero acceleration (no friction):
+    /// what a model-based law adds to its feedback. The forward dynamics' own Newton-Euler
+    /// passes (and the same AVX2 dispatch).
+    #[inline]
+    pub fn bias(&self, q: &[f64; N], dq: &[f64; N]) -> [f64; N] {
+        let zero = [0.0; N];
+        #[cfg(target_arch = "x86_64")]
+        if crate::simd::has_avx2() {
+            // SAFETY: the CPU supports AVX2, checked just above.
+            return unsafe { self.bias_avx2(q, dq) };
+        }
+        self.scalar_body::<false>(q, dq, &zero).unwrap_or(zero)
+    }
+
+    /// [`Self::bias`] compiled for AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn bias_avx2(&self, q: &[f64; N], dq: &[f64; N]) -> [f64; N] {
+        let zero = [0.0; N];
+        self.scalar_body::<false>(q, dq, &zero).unwrap_or(zero)
+    }
+
+    /// The recursions, inlined into each compiled variant: with `SOLVE`, ddq; without, the
+    /// bias C dq + g (the Newton-Euler passes only; `tau` unused).
     #[inline(always)]
-    pub(crate) fn scalar_body(
+    pub(crate) fn scalar_body<const SOLVE: bool>(
         &self,
         q: &[f64; N],
         dq: &[f64; N],
         tau: &[f64; N],
     ) -> Result<[f64; N], (usize, f64)> {
-        let (rot, pos) = self.kinematics(q);
-        let bias = self.bias_with(&rot, &pos, dq);
         let zero = Vector3::zeros();
-        let mut rhs = [0.0; N];
+        // Kinematics: parent_from_body rotation and the body origin in the parent.
+        let mut rot = [Rot::Identity; N];
+        let mut pos = [zero; N];
         for i in 0..N {
-            rhs[i] = tau[i] - bias[i] - self.joints[i].damping * dq[i];
+            let j = &self.joints[i];
+            if j.prismatic {
+                if !j.placement_rot_is_identity {
+                    rot[i] = Rot::General(j.placement_rot);
+                }
+                pos[i] = j.placement_pos + j.placement_rot * j.s.scaled(q[i]);
+            } else {
+                let sc = |sign: f64| crate::trig::sin_cos(sign * q[i]);
+                rot[i] = match (j.placement_rot_is_identity, j.s) {
+                    (true, Axis::X(sign)) => {
+                        let (sn, cs) = sc(sign);
+                        Rot::X(sn, cs)
+                    }
+                    (true, Axis::Y(sign)) => {
+                        let (sn, cs) = sc(sign);
+                        Rot::Y(sn, cs)
+                    }
+                    (true, Axis::Z(sign)) => {
+                        let (sn, cs) = sc(sign);
+                        Rot::Z(sn, cs)
+                    }
+                    _ => Rot::General(j.placement_rot * joint_rotation(j.axis_kind, &j.axis, q[i])),
+                };
+                pos[i] = j.placement_pos;
+            }
+        }
+        // Newton-Euler, outward: velocities and accelerations (ddq = 0, gravity as the base's
+        // acceleration), then each body's force F = I a + v x* (I v).
+        let (mut w, mut v, mut al, mut a) = (zero, zero, zero, self.base_accel);
+        let mut n_body = [zero; N];
+        let mut f_body = [zero; N];
+        for i in 0..N {
+            let j = &self.joints[i];
+            let r = &rot[i];
+            let p = &pos[i];
+            let (w_i, v_i, al_i, a_i) = if j.prismatic {
+                let sv = j.s.scaled(dq[i]);
+                let w_i = r.apply_t(&w);
+                let v_i = r.apply_t(&(v + w.cross(p))) + sv;
+                let al_i = r.apply_t(&al);
+                // a_i = X a_parent + v_i x (S dq_i), the spatial cross product of motions.
+                let a_i = r.apply_t(&(a + al.cross(p))) + j.s.cross_after(&w_i, dq[i]);
+                (w_i, v_i, al_i, a_i)
+            } else {
+                let w_i = r.apply_t(&w) + j.s.scaled(dq[i]);
+                let v_i = r.apply_t(&(v + w.cross(p)));
+                let al_i = r.apply_t(&al) + j.s.cross_after(&w_i, dq[i]);
+                let a_i = r.apply_t(&(a + al.cross(p))) + j.s.cross_after(&v_i, dq[i]);
+                (w_i, v_i, al_i, a_i)
+            };
+            // Momentum I v and force I a + v x* (I v).
+            let n_v = j.inertia_o * w_i + j.h.cross(&v_i);
+            let f_v = v_i * j.mass + w_i.cross(&j.h);
+            n_body[i] = j.inertia_o * al_i + j.h.cross(&a_i) + w_i.cross(&n_v) + v_i.cross(&f_v);
+            f_body[i] = a_i * j.mass + al_i.cross(&j.h) + w_i.cross(&f_v);
+            (w, v, al, a) = (w_i, v_i, al_i, a_i);
+        }
+        // Inward: each joint's bias effort, and its body's force carried to the parent.
+        let mut rhs = [0.0; N];
+        for i in (0..N).rev() {
+            let j = &self.joints[i];
+            let bias = if j.prismatic {
+                j.s.dot(&f_body[i])
+            } else {
+                j.s.dot(&n_body[i])
+            };
+            rhs[i] = if SOLVE {
+                tau[i] - bias - j.damping * dq[i]
+            } else {
+                bias
+            };
+            if i > 0 {
+                let f_p = rot[i].apply(&f_body[i]);
+                let n_p = rot[i].apply(&n_body[i]) + pos[i].cross(&f_p);
+                f_body[i - 1] += f_p;
+                n_body[i - 1] += n_p;
+            }
+        }
+        if !SOLVE {
+            return Ok(rhs);
         }
         // Composite inertias, inward, each in its body's frame about its origin.
         let mut cm = [0.0; N];
@@ -418,122 +520,5 @@ impl<const N: usize> ChainKernel<N> {
             rhs[r] = s / l[r][r];
         }
         Ok(rhs)
-    }
-
-    /// Each body's rotation in its parent (`parent_from_body`) and origin in the parent at q.
-    #[inline(always)]
-    fn kinematics(&self, q: &[f64; N]) -> ([Rot; N], [Vector3<f64>; N]) {
-        let zero = Vector3::zeros();
-        let mut rot = [Rot::Identity; N];
-        let mut pos = [zero; N];
-        for i in 0..N {
-            let j = &self.joints[i];
-            if j.prismatic {
-                if !j.placement_rot_is_identity {
-                    rot[i] = Rot::General(j.placement_rot);
-                }
-                pos[i] = j.placement_pos + j.placement_rot * j.s.scaled(q[i]);
-            } else {
-                let sc = |sign: f64| crate::trig::sin_cos(sign * q[i]);
-                rot[i] = match (j.placement_rot_is_identity, j.s) {
-                    (true, Axis::X(sign)) => {
-                        let (sn, cs) = sc(sign);
-                        Rot::X(sn, cs)
-                    }
-                    (true, Axis::Y(sign)) => {
-                        let (sn, cs) = sc(sign);
-                        Rot::Y(sn, cs)
-                    }
-                    (true, Axis::Z(sign)) => {
-                        let (sn, cs) = sc(sign);
-                        Rot::Z(sn, cs)
-                    }
-                    _ => Rot::General(j.placement_rot * joint_rotation(j.axis_kind, &j.axis, q[i])),
-                };
-                pos[i] = j.placement_pos;
-            }
-        }
-        (rot, pos)
-    }
-
-    /// C(q, dq) dq + g(q) from the kinematics at q: the recursive Newton-Euler passes with
-    /// ddq = 0 and the base accelerating against gravity.
-    #[inline(always)]
-    fn bias_with(&self, rot: &[Rot; N], pos: &[Vector3<f64>; N], dq: &[f64; N]) -> [f64; N] {
-        let zero = Vector3::zeros();
-        // Newton-Euler, outward: velocities and accelerations (ddq = 0, gravity as the base's
-        // acceleration), then each body's force F = I a + v x* (I v).
-        let (mut w, mut v, mut al, mut a) = (zero, zero, zero, self.base_accel);
-        let mut n_body = [zero; N];
-        let mut f_body = [zero; N];
-        for i in 0..N {
-            let j = &self.joints[i];
-            let r = &rot[i];
-            let p = &pos[i];
-            let (w_i, v_i, al_i, a_i) = if j.prismatic {
-                let sv = j.s.scaled(dq[i]);
-                let w_i = r.apply_t(&w);
-                let v_i = r.apply_t(&(v + w.cross(p))) + sv;
-                let al_i = r.apply_t(&al);
-                // a_i = X a_parent + v_i x (S dq_i), the spatial cross product of motions.
-                let a_i = r.apply_t(&(a + al.cross(p))) + j.s.cross_after(&w_i, dq[i]);
-                (w_i, v_i, al_i, a_i)
-            } else {
-                let w_i = r.apply_t(&w) + j.s.scaled(dq[i]);
-                let v_i = r.apply_t(&(v + w.cross(p)));
-                let al_i = r.apply_t(&al) + j.s.cross_after(&w_i, dq[i]);
-                let a_i = r.apply_t(&(a + al.cross(p))) + j.s.cross_after(&v_i, dq[i]);
-                (w_i, v_i, al_i, a_i)
-            };
-            // Momentum I v and force I a + v x* (I v).
-            let n_v = j.inertia_o * w_i + j.h.cross(&v_i);
-            let f_v = v_i * j.mass + w_i.cross(&j.h);
-            n_body[i] = j.inertia_o * al_i + j.h.cross(&a_i) + w_i.cross(&n_v) + v_i.cross(&f_v);
-            f_body[i] = a_i * j.mass + al_i.cross(&j.h) + w_i.cross(&f_v);
-            (w, v, al, a) = (w_i, v_i, al_i, a_i);
-        }
-        // Inward: each joint's bias effort, and its body's force carried to the parent.
-        let mut bias = [0.0; N];
-        for i in (0..N).rev() {
-            let j = &self.joints[i];
-            bias[i] = if j.prismatic {
-                j.s.dot(&f_body[i])
-            } else {
-                j.s.dot(&n_body[i])
-            };
-            if i > 0 {
-                let f_p = rot[i].apply(&f_body[i]);
-                let n_p = rot[i].apply(&n_body[i]) + pos[i].cross(&f_p);
-                f_body[i - 1] += f_p;
-                n_body[i - 1] += n_p;
-            }
-        }
-        bias
-    }
-
-    /// C(q, dq) dq + g(q), the efforts that hold the chain at zero acceleration (no friction):
-    /// what a model-based law adds to its feedback. The same recursions as
-    /// [`ChainKernel::forward_dynamics`] (and the same AVX2 dispatch).
-    #[inline]
-    pub fn bias(&self, q: &[f64; N], dq: &[f64; N]) -> [f64; N] {
-        #[cfg(target_arch = "x86_64")]
-        if crate::simd::has_avx2() {
-            // SAFETY: the CPU supports AVX2, checked just above.
-            return unsafe { self.bias_avx2(q, dq) };
-        }
-        self.bias_body(q, dq)
-    }
-
-    /// [`Self::bias`] compiled for AVX2.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn bias_avx2(&self, q: &[f64; N], dq: &[f64; N]) -> [f64; N] {
-        self.bias_body(q, dq)
-    }
-
-    #[inline(always)]
-    fn bias_body(&self, q: &[f64; N], dq: &[f64; N]) -> [f64; N] {
-        let (rot, pos) = self.kinematics(q);
-        self.bias_with(&rot, &pos, dq)
     }
 }

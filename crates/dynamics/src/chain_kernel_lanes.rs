@@ -453,7 +453,7 @@ mod tests {
                 avx2.map(|r| r.map(f64::to_bits))
             );
             let (q0, dq0, tau0) = (q.map(|r| r[0]), dq.map(|r| r[0]), tau.map(|r| r[0]));
-            let portable = kernel.scalar_body(&q0, &dq0, &tau0).unwrap();
+            let portable = kernel.scalar_body::<true>(&q0, &dq0, &tau0).unwrap();
             // SAFETY: AVX2 checked above.
             let avx2 = unsafe { kernel.forward_dynamics_avx2(&q0, &dq0, &tau0) }.unwrap();
             assert_eq!(portable.map(f64::to_bits), avx2.map(f64::to_bits));
