@@ -392,7 +392,17 @@ impl<const N: usize> ChainKernel<N> {
             let j = &self.joints[i];
             let r = &rot[i];
             let p = &pos[i];
-            let (w_i, v_i, al_i, a_i) = if j.prismatic {
+            // The first body's parent is the base, at rest: its motion is the joint's own and
+            // the base acceleration (the terms of the general case that vanish are skipped; a
+            // zero's sign is all they could change).
+            let (w_i, v_i, al_i, a_i) = if i == 0 {
+                let a_i = r.apply_t(&a);
+                if j.prismatic {
+                    (zero, j.s.scaled(dq[i]), zero, a_i)
+                } else {
+                    (j.s.scaled(dq[i]), zero, zero, a_i)
+                }
+            } else if j.prismatic {
                 let sv = j.s.scaled(dq[i]);
                 let w_i = r.apply_t(&w);
                 let v_i = r.apply_t(&(v + w.cross(p))) + sv;

@@ -293,7 +293,15 @@ impl<const N: usize> ChainKernel<N> {
             let p = pos[i];
             let dqi = S(dq[i]);
             let h = V::splat(&j.h);
-            let (w_i, v_i, al_i, a_i) = if j.prismatic {
+            // The first body: as the scalar kernel.
+            let (w_i, v_i, al_i, a_i) = if i == 0 {
+                let a_i = r.apply_t(&a);
+                if j.prismatic {
+                    (zero, j.s.scaled_lanes(dqi), zero, a_i)
+                } else {
+                    (j.s.scaled_lanes(dqi), zero, zero, a_i)
+                }
+            } else if j.prismatic {
                 let sv = j.s.scaled_lanes(dqi);
                 let w_i = r.apply_t(&w);
                 let v_i = r.apply_t(&(v + w.cross(p))) + sv;
