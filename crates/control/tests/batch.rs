@@ -164,3 +164,55 @@ fn batches_refuse_what_they_cannot_run() {
     let err = simulate_batch(&mut batch, &mut runs, &AtomicBool::new(false)).unwrap_err();
     assert!(err.to_string().contains("control_period"), "{err}");
 }
+
+/// An interrupt ends every run of a batch at its next sample, as it ends a run alone.
+#[test]
+fn an_interrupted_batch_stops_every_run_as_alone() {
+    let model = dynamics::sample::crs_a465().unwrap();
+    let task = TrackingTask {
+        trajectory: trajectory(),
+        perturbation: Default::default(),
+        q0: vec![0.0, 0.4, 0.9],
+        dq0: vec![0.0; 3],
+    };
+    let config = SimulationConfig {
+        duration: 0.1,
+        control_period: 50e-6,
+        ..Default::default()
+    };
+    let stop = AtomicBool::new(true);
+    let spec = LawSpec::default_for("sfssmc").unwrap().check(3).unwrap();
+    let mut alone_plant = AnalyticPlant::new(model.clone(), 25e-6).unwrap();
+    let mut alone_law = spec.build(&model).unwrap();
+    let alone = control::simulate_interruptible(
+        &mut alone_plant,
+        alone_law.as_mut(),
+        &task,
+        &config,
+        &stop,
+    )
+    .unwrap();
+    assert!(
+        alone
+            .stop
+            .as_ref()
+            .is_some_and(|e| e.to_string().contains("interrupted"))
+    );
+    let (mut a, mut b) = (spec.build(&model).unwrap(), spec.build(&model).unwrap());
+    let mut runs = [
+        BatchRun {
+            controller: a.as_mut(),
+            task: &task,
+            config: &config,
+        },
+        BatchRun {
+            controller: b.as_mut(),
+            task: &task,
+            config: &config,
+        },
+    ];
+    let mut batch = AnalyticBatch::new(&model, 25e-6, 4).unwrap();
+    for result in simulate_batch(&mut batch, &mut runs, &stop).unwrap() {
+        assert_eq!(fingerprint(&result.unwrap()), fingerprint(&alone));
+    }
+}

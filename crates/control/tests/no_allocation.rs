@@ -1,12 +1,13 @@
 //! The inner loop allocates nothing: a counting global allocator sees no allocation over
-//! thousands of plant steps (the fixed-size chain kernel and the general path) and law
-//! evaluations (the model-free proposed law and the model-based SFSSMC), once built.
+//! thousands of plant steps (the fixed-size chain kernel, the general path and a batch of four
+//! runs) and law evaluations (the model-free proposed law and the model-based SFSSMC), once
+//! built.
 #![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use control::{AnalyticPlant, LawSpec, Plant, Reference};
+use control::{AnalyticBatch, AnalyticPlant, LawSpec, Plant, Reference};
 
 struct Counting;
 
@@ -79,6 +80,33 @@ fn plant_steps_and_laws_allocate_nothing() {
         }
     });
     assert_eq!(count, 0, "allocations in 4 000 control periods");
+
+    // Four runs in one batch: the lanes' torques set, then one batched step per period.
+    let mut batch = AnalyticBatch::new(&model, 25e-6, 4).unwrap();
+    for lane in 0..4 {
+        let offset = 0.01 * lane as f64;
+        batch
+            .set_state(lane, 0.0, &[0.1 + offset, 0.3, 0.6], &[0.0; 3])
+            .unwrap();
+    }
+    let mut failed = Default::default();
+    let count = allocations(|| {
+        for k in 0..2_000 {
+            let t = k as f64 * 50e-6;
+            for lane in 0..4 {
+                let law = &mut laws[lane % 2];
+                let (q, dq) = (
+                    batch.q(lane).to_owned_array(),
+                    batch.dq(lane).to_owned_array(),
+                );
+                law.compute(t, &q, &dq, &reference, &mut tau).unwrap();
+                batch.set_torque(lane, &tau, &[0.0; 3]).unwrap();
+            }
+            batch.step(50e-6, &mut failed);
+        }
+    });
+    assert!(failed.iter().all(Option::is_none));
+    assert_eq!(count, 0, "allocations in 2 000 batched periods of 4 runs");
 }
 
 /// A copy of a 3-joint state on the stack (so that the test itself allocates nothing).
