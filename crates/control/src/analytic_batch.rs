@@ -194,7 +194,7 @@ impl AnalyticBatch {
     }
 
     /// Advances every running lane by `duration` (the substeps of
-    /// [`crate::AnalyticPlant::step`]). A lane that fails stops, and its error is put in
+    /// [`crate::Plant::step`] of [`crate::AnalyticPlant`]). A lane that fails stops, and its error is put in
     /// `failed[lane]` (with its time and state left where the single plant leaves them); the
     /// others go on. A bad duration, or one that takes too many substeps, fails every running
     /// lane.
