@@ -193,8 +193,8 @@ impl AnalyticBatch {
         }
     }
 
-    /// Advances every running lane by `duration` (the substeps of
-    /// [`crate::Plant::step`] of [`crate::AnalyticPlant`]). A lane that fails stops, and its error is put in
+    /// Advances every running lane by `duration` (the substeps of [`crate::Plant::step`] of
+    /// [`crate::AnalyticPlant`]). A lane that fails stops, and its error is put in
     /// `failed[lane]` (with its time and state left where the single plant leaves them); the
     /// others go on. A bad duration, or one that takes too many substeps, fails every running
     /// lane.
