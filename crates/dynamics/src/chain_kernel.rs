@@ -64,7 +64,7 @@ impl Axis {
 
     /// axis * d.
     #[inline(always)]
-    fn scaled(&self, d: f64) -> Vector3<f64> {
+    pub(crate) fn scaled(&self, d: f64) -> Vector3<f64> {
         match *self {
             Axis::X(s) => unit_scaled::<0>(s * d),
             Axis::Y(s) => unit_scaled::<1>(s * d),
@@ -75,7 +75,7 @@ impl Axis {
 
     /// axis . v.
     #[inline(always)]
-    fn dot(&self, v: &Vector3<f64>) -> f64 {
+    pub(crate) fn dot(&self, v: &Vector3<f64>) -> f64 {
         match *self {
             Axis::X(s) => s * v.x,
             Axis::Y(s) => s * v.y,
@@ -86,7 +86,7 @@ impl Axis {
 
     /// w x (axis d).
     #[inline(always)]
-    fn cross_after(&self, w: &Vector3<f64>, d: f64) -> Vector3<f64> {
+    pub(crate) fn cross_after(&self, w: &Vector3<f64>, d: f64) -> Vector3<f64> {
         match *self {
             Axis::X(s) => cross_unit::<0>(w, s * d),
             Axis::Y(s) => cross_unit::<1>(w, s * d),
@@ -97,7 +97,7 @@ impl Axis {
 
     /// I axis for a symmetric I (a column for a coordinate axis).
     #[inline(always)]
-    fn times(&self, i: &Matrix3<f64>) -> Vector3<f64> {
+    pub(crate) fn times(&self, i: &Matrix3<f64>) -> Vector3<f64> {
         match *self {
             Axis::X(s) => i.column(0) * s,
             Axis::Y(s) => i.column(1) * s,
@@ -111,7 +111,7 @@ impl Axis {
 /// about that axis with no placement rotation) by the angle with sine and cosine (s, c), or a
 /// general matrix.
 #[derive(Clone, Copy, Debug)]
-enum Rot {
+pub(crate) enum Rot {
     Identity,
     X(f64, f64),
     Y(f64, f64),
@@ -158,7 +158,7 @@ fn plane_sandwich<const A: usize, const B: usize>(
 impl Rot {
     /// parent_from_body * v.
     #[inline(always)]
-    fn apply(&self, v: &Vector3<f64>) -> Vector3<f64> {
+    pub(crate) fn apply(&self, v: &Vector3<f64>) -> Vector3<f64> {
         match *self {
             Rot::Identity => *v,
             Rot::X(s, c) => plane::<1, 2>(v, s, c),
@@ -170,7 +170,7 @@ impl Rot {
 
     /// body_from_parent * v.
     #[inline(always)]
-    fn apply_t(&self, v: &Vector3<f64>) -> Vector3<f64> {
+    pub(crate) fn apply_t(&self, v: &Vector3<f64>) -> Vector3<f64> {
         match *self {
             Rot::Identity => *v,
             Rot::X(s, c) => plane::<1, 2>(v, -s, c),
@@ -182,7 +182,7 @@ impl Rot {
 
     /// R I R^T for a symmetric I.
     #[inline(always)]
-    fn sandwich(&self, i: &Matrix3<f64>) -> Matrix3<f64> {
+    pub(crate) fn sandwich(&self, i: &Matrix3<f64>) -> Matrix3<f64> {
         match *self {
             Rot::Identity => *i,
             Rot::X(s, c) => plane_sandwich::<1, 2>(i, s, c),
@@ -343,19 +343,10 @@ impl<const N: usize> ChainKernel<N> {
         self.scalar_body::<false>(q, dq, &zero).unwrap_or(zero)
     }
 
-    /// The recursions, inlined into each compiled variant: with `SOLVE`, ddq; without, the
-    /// bias C dq + g (the Newton-Euler passes only; `tau` unused).
+    /// Each body's rotation in its parent (`parent_from_body`) and its origin in the parent, at
+    /// q.
     #[inline(always)]
-    pub(crate) fn scalar_body<const SOLVE: bool>(
-        &self,
-        q: &[f64; N],
-        dq: &[f64; N],
-        tau: &[f64; N],
-    ) -> Result<[f64; N], (usize, f64)> {
-        let zero = Vector3::zeros();
-        // Kinematics: parent_from_body rotation and the body origin in the parent.
-        let mut rot = [Rot::Identity; N];
-        let mut pos = [zero; N];
+    pub(crate) fn kinematics(&self, q: &[f64; N], rot: &mut [Rot; N], pos: &mut [Vector3<f64>; N]) {
         for i in 0..N {
             let j = &self.joints[i];
             if j.prismatic {
@@ -383,6 +374,21 @@ impl<const N: usize> ChainKernel<N> {
                 pos[i] = j.placement_pos;
             }
         }
+    }
+
+    /// The recursions, inlined into each compiled variant: with `SOLVE`, ddq; without, the
+    /// bias C dq + g (the Newton-Euler passes only; `tau` unused).
+    #[inline(always)]
+    pub(crate) fn scalar_body<const SOLVE: bool>(
+        &self,
+        q: &[f64; N],
+        dq: &[f64; N],
+        tau: &[f64; N],
+    ) -> Result<[f64; N], (usize, f64)> {
+        let zero = Vector3::zeros();
+        let mut rot = [Rot::Identity; N];
+        let mut pos = [zero; N];
+        self.kinematics(q, &mut rot, &mut pos);
         // Newton-Euler, outward: velocities and accelerations (ddq = 0, gravity as the base's
         // acceleration), then each body's force F = I a + v x* (I v).
         let (mut w, mut v, mut al, mut a) = (zero, zero, zero, self.base_accel);

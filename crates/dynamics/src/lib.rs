@@ -33,6 +33,7 @@
 
 mod bounds;
 mod chain_kernel;
+mod chain_kernel_aba;
 mod chain_kernel_lanes;
 mod coriolis;
 mod crba;
