@@ -27,7 +27,7 @@ impl Articulated {
 
     /// The inertia seen from the parent: rotated by R = parent_from_body, then moved from
     /// the body origin to the parent's by p (the body origin in the parent).
-    fn to_parent(&self, r: &Rot, p: &Vector3<f64>) -> Articulated {
+    fn seen_from_parent(&self, r: &Rot, p: &Vector3<f64>) -> Articulated {
         let a1 = r.sandwich(&self.a);
         let c1 = r.sandwich(&self.c);
         // R B R^T for a general B: R on the columns, then on the rows.
@@ -173,7 +173,7 @@ impl<const N: usize> ChainKernel<N> {
                 let scale = u[i] * inv;
                 let p_n = pa_n[i] + in_ + u_n[i] * scale;
                 let p_f = pa_f[i] + if_ + u_f[i] * scale;
-                let moved = reduced.to_parent(&rot[i], &pos[i]);
+                let moved = reduced.seen_from_parent(&rot[i], &pos[i]);
                 let parent = &mut ia[i - 1];
                 parent.a += moved.a;
                 parent.b += moved.b;
