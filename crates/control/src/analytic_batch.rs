@@ -10,7 +10,7 @@
 //! give, and from then on computes a copy of a live lane's inputs, which nobody reads: a
 //! diverging run can neither stop nor change the others.
 
-use dynamics::{ChainKernel, Model};
+use dynamics::{ChainKernelLanes, Model};
 
 use crate::analytic_plant::Kernel;
 use crate::plant::{PlantError, check_state, substeps};
@@ -22,11 +22,59 @@ pub const BATCH_LANES: usize = 4;
 /// substep no larger than `max_step` (the same substeps as [`crate::AnalyticPlant::new`]).
 #[derive(Clone, Debug)]
 pub struct AnalyticBatch {
+    /// Lane 0's model's kernel: the structure every lane shares.
     kernel: Box<Kernel>,
+    /// Every lane's constants, in lanes.
+    lanes_kernel: Box<LanesKernel>,
     model_name: String,
     dof: usize,
     max_step: f64,
     s: Lanes,
+}
+
+/// The chain kernel of the batch's size over its lanes (each lane its own model's constants).
+#[derive(Clone, Debug)]
+#[allow(clippy::large_enum_variant)]
+enum LanesKernel {
+    C1(ChainKernelLanes<1, BATCH_LANES>),
+    C2(ChainKernelLanes<2, BATCH_LANES>),
+    C3(ChainKernelLanes<3, BATCH_LANES>),
+    C4(ChainKernelLanes<4, BATCH_LANES>),
+    C5(ChainKernelLanes<5, BATCH_LANES>),
+    C6(ChainKernelLanes<6, BATCH_LANES>),
+    C7(ChainKernelLanes<7, BATCH_LANES>),
+    C8(ChainKernelLanes<8, BATCH_LANES>),
+}
+
+impl LanesKernel {
+    /// Every lane `kernel`.
+    fn of(kernel: &Kernel) -> Self {
+        match kernel {
+            Kernel::C1(k) => LanesKernel::C1(ChainKernelLanes::new(k)),
+            Kernel::C2(k) => LanesKernel::C2(ChainKernelLanes::new(k)),
+            Kernel::C3(k) => LanesKernel::C3(ChainKernelLanes::new(k)),
+            Kernel::C4(k) => LanesKernel::C4(ChainKernelLanes::new(k)),
+            Kernel::C5(k) => LanesKernel::C5(ChainKernelLanes::new(k)),
+            Kernel::C6(k) => LanesKernel::C6(ChainKernelLanes::new(k)),
+            Kernel::C7(k) => LanesKernel::C7(ChainKernelLanes::new(k)),
+            Kernel::C8(k) => LanesKernel::C8(ChainKernelLanes::new(k)),
+        }
+    }
+
+    /// Lane `lane` takes `kernel`'s constants; `false` for another size or structure.
+    fn set_lane(&mut self, lane: usize, kernel: &Kernel) -> bool {
+        match (self, kernel) {
+            (LanesKernel::C1(l), Kernel::C1(k)) => l.set_lane(lane, k),
+            (LanesKernel::C2(l), Kernel::C2(k)) => l.set_lane(lane, k),
+            (LanesKernel::C3(l), Kernel::C3(k)) => l.set_lane(lane, k),
+            (LanesKernel::C4(l), Kernel::C4(k)) => l.set_lane(lane, k),
+            (LanesKernel::C5(l), Kernel::C5(k)) => l.set_lane(lane, k),
+            (LanesKernel::C6(l), Kernel::C6(k)) => l.set_lane(lane, k),
+            (LanesKernel::C7(l), Kernel::C7(k)) => l.set_lane(lane, k),
+            (LanesKernel::C8(l), Kernel::C8(k)) => l.set_lane(lane, k),
+            _ => false,
+        }
+    }
 }
 
 /// The lanes' states, joint-major (`q[i][lane]`): the layout the batched kernel reads.
@@ -71,6 +119,7 @@ impl AnalyticBatch {
         })?;
         let n = model.dof();
         Ok(Self {
+            lanes_kernel: Box::new(LanesKernel::of(&kernel)),
             kernel: Box::new(kernel),
             model_name: model.name().to_string(),
             dof: n,
@@ -88,15 +137,33 @@ impl AnalyticBatch {
         })
     }
 
-    /// Whether a plant of `model` integrates exactly as this batch's lanes do (the same
-    /// dynamics; the step is the caller's to match), so that it can join the batch.
+    /// Whether a plant of `model` can take a lane of this batch ([`AnalyticBatch::set_model`]):
+    /// a model of the same structure (joints, axes, placements, gravity), whatever its masses,
+    /// inertias, armature and friction.
     pub fn accepts(&self, model: &Model) -> bool {
-        Kernel::of(model).is_some_and(|k| k == *self.kernel)
+        Kernel::of(model).is_some_and(|k| self.kernel.same_structure(&k))
     }
 
-    /// Whether `other` integrates the same dynamics as this batch.
-    pub fn same_dynamics(&self, other: &AnalyticBatch) -> bool {
-        self.kernel == other.kernel
+    /// Whether `other` batches models of this batch's structure.
+    pub fn same_structure(&self, other: &AnalyticBatch) -> bool {
+        self.kernel.same_structure(&other.kernel)
+    }
+
+    /// Lane `lane` integrates `model` from now on (the batch was built with one model for
+    /// every lane): its inertial constants may differ from the others', its structure may not.
+    pub fn set_model(&mut self, lane: usize, model: &Model) -> Result<(), PlantError> {
+        self.check_lane(lane)?;
+        let kernel = Kernel::of(model).filter(|k| self.kernel.same_structure(k));
+        if !kernel.is_some_and(|k| self.lanes_kernel.set_lane(lane, &k)) {
+            return Err(PlantError::NotBatchable {
+                model: model.name().to_string(),
+                reason: format!(
+                    "its joints, axes or placements differ from those of model {} in the batch",
+                    self.model_name
+                ),
+            });
+        }
+        Ok(())
     }
 
     /// Whether `model` can be batched at all.
@@ -229,15 +296,15 @@ impl AnalyticBatch {
                     self.s.t[lane] = t_start[lane] + k as f64 * h;
                 }
             }
-            match &*self.kernel {
-                Kernel::C1(kernel) => self.s.rk4(kernel, h, failed),
-                Kernel::C2(kernel) => self.s.rk4(kernel, h, failed),
-                Kernel::C3(kernel) => self.s.rk4(kernel, h, failed),
-                Kernel::C4(kernel) => self.s.rk4(kernel, h, failed),
-                Kernel::C5(kernel) => self.s.rk4(kernel, h, failed),
-                Kernel::C6(kernel) => self.s.rk4(kernel, h, failed),
-                Kernel::C7(kernel) => self.s.rk4(kernel, h, failed),
-                Kernel::C8(kernel) => self.s.rk4(kernel, h, failed),
+            match &*self.lanes_kernel {
+                LanesKernel::C1(kernel) => self.s.rk4(kernel, h, failed),
+                LanesKernel::C2(kernel) => self.s.rk4(kernel, h, failed),
+                LanesKernel::C3(kernel) => self.s.rk4(kernel, h, failed),
+                LanesKernel::C4(kernel) => self.s.rk4(kernel, h, failed),
+                LanesKernel::C5(kernel) => self.s.rk4(kernel, h, failed),
+                LanesKernel::C6(kernel) => self.s.rk4(kernel, h, failed),
+                LanesKernel::C7(kernel) => self.s.rk4(kernel, h, failed),
+                LanesKernel::C8(kernel) => self.s.rk4(kernel, h, failed),
             }
             for lane in 0..self.s.lanes {
                 if self.s.alive[lane]
@@ -278,7 +345,7 @@ impl Lanes {
     /// plant, lane by lane.
     fn rk4<const N: usize>(
         &mut self,
-        kernel: &ChainKernel<N>,
+        kernel: &ChainKernelLanes<N, BATCH_LANES>,
         h: f64,
         failed: &mut [Option<PlantError>; BATCH_LANES],
     ) {
@@ -345,7 +412,7 @@ impl Lanes {
                         }
                     }
                 }
-                match kernel.forward_dynamics_lanes::<W>(&qs, &dqs, &tau) {
+                match kernel.forward_dynamics(&qs, &dqs, &tau) {
                     Ok(ddq) => break ddq,
                     Err((lane, pivot, value)) => {
                         // A copied lane fails as its source does.

@@ -56,6 +56,22 @@ pub(crate) enum Kernel {
 }
 
 impl Kernel {
+    /// Whether `other` is a kernel of the same size and structure (see
+    /// [`ChainKernel::same_structure`]).
+    pub(crate) fn same_structure(&self, other: &Kernel) -> bool {
+        match (self, other) {
+            (Kernel::C1(a), Kernel::C1(b)) => a.same_structure(b),
+            (Kernel::C2(a), Kernel::C2(b)) => a.same_structure(b),
+            (Kernel::C3(a), Kernel::C3(b)) => a.same_structure(b),
+            (Kernel::C4(a), Kernel::C4(b)) => a.same_structure(b),
+            (Kernel::C5(a), Kernel::C5(b)) => a.same_structure(b),
+            (Kernel::C6(a), Kernel::C6(b)) => a.same_structure(b),
+            (Kernel::C7(a), Kernel::C7(b)) => a.same_structure(b),
+            (Kernel::C8(a), Kernel::C8(b)) => a.same_structure(b),
+            _ => false,
+        }
+    }
+
     /// The kernel of an axis-aligned chain of at most 8 joints, where it is the faster path.
     pub(crate) fn of(model: &Model) -> Option<Self> {
         fn aligned<const N: usize>(model: &Model) -> Option<ChainKernel<N>> {

@@ -119,16 +119,88 @@ fn each_run_of_a_batch_equals_the_run_alone() {
     }
 }
 
+/// Lanes of different models of one structure (payloads, inertia errors): each run of the batch
+/// equals the run alone on its own model.
+#[test]
+fn lanes_of_different_models_equal_their_runs_alone() {
+    let model = dynamics::sample::crs_a465().unwrap();
+    let models = [
+        model.clone(),
+        model.with_scaled_inertia(1.7).unwrap(),
+        model
+            .with_payload(2, 2.5, nalgebra::Vector3::new(0.1, 0.0, 0.0))
+            .unwrap(),
+        model.with_scaled_damping(0.3).unwrap(),
+    ];
+    let task = TrackingTask {
+        trajectory: trajectory(),
+        perturbation: Default::default(),
+        q0: vec![0.02, 0.42, 0.88],
+        dq0: vec![0.0; 3],
+    };
+    let config = SimulationConfig {
+        duration: 0.3,
+        control_period: 50e-6,
+        record_every: 11,
+        ..Default::default()
+    };
+    let spec = LawSpec::default_for("sfssmc").unwrap().check(3).unwrap();
+    let alone: Vec<String> = models
+        .iter()
+        .map(|m| {
+            let mut plant = AnalyticPlant::new(m.clone(), 25e-6).unwrap();
+            let mut law = spec.build(&model).unwrap();
+            fingerprint(&simulate(&mut plant, law.as_mut(), &task, &config).unwrap())
+        })
+        .collect();
+    assert_ne!(
+        alone[0], alone[1],
+        "the models were meant to move differently"
+    );
+    let mut laws: Vec<_> = models.iter().map(|_| spec.build(&model).unwrap()).collect();
+    let mut runs: Vec<BatchRun> = laws
+        .iter_mut()
+        .map(|law| BatchRun {
+            controller: law.as_mut(),
+            task: &task,
+            config: &config,
+        })
+        .collect();
+    let mut batch = AnalyticBatch::new(&models[0], 25e-6, 4).unwrap();
+    for (lane, m) in models.iter().enumerate() {
+        batch.set_model(lane, m).unwrap();
+    }
+    let results = simulate_batch(&mut batch, &mut runs, &AtomicBool::new(false)).unwrap();
+    for (k, result) in results.into_iter().enumerate() {
+        assert!(
+            fingerprint(&result.unwrap()) == alone[k],
+            "lane {k}'s model: the batch differs from the run alone"
+        );
+    }
+}
+
 #[test]
 fn batches_refuse_what_they_cannot_run() {
     let model = dynamics::sample::crs_a465().unwrap();
     assert!(AnalyticBatch::supports(&model));
     assert!(AnalyticBatch::new(&model, 25e-6, 5).is_err());
     assert!(AnalyticBatch::new(&model, 0.0, 4).is_err());
-    let batch = AnalyticBatch::new(&model, 25e-6, 2).unwrap();
+    let mut batch = AnalyticBatch::new(&model, 25e-6, 2).unwrap();
     assert!(batch.accepts(&model));
+    // Other inertial constants: a lane of its own; another structure (a longer arm): refused.
     let heavier = model.with_scaled_inertia(1.5).unwrap();
-    assert!(!batch.accepts(&heavier));
+    assert!(batch.accepts(&heavier));
+    batch.set_model(1, &heavier).unwrap();
+    assert!(
+        batch.set_model(2, &heavier).is_err(),
+        "lane 2 of a batch of two"
+    );
+    let mut moved = model.clone();
+    moved
+        .set_gravity(nalgebra::Vector3::new(0.0, -9.81, 0.0))
+        .unwrap();
+    assert!(!batch.accepts(&moved));
+    assert!(batch.set_model(0, &moved).is_err());
     // Runs of two control periods cannot share a batch.
     let task = TrackingTask {
         trajectory: Trajectory::Constant { q: vec![0.0; 3] },

@@ -79,11 +79,14 @@ fn bench(c: &mut Criterion) {
         })
     });
     // W runs at once: the time of one call for W states (divide by W for the time per state).
+    let lanes1 = dynamics::ChainKernelLanes::<3, 1>::new(&kernel);
+    let lanes4 = dynamics::ChainKernelLanes::<3, 4>::new(&kernel);
+    let lanes8 = dynamics::ChainKernelLanes::<3, 8>::new(&kernel);
     let (q1, dq1, tau1) = (q.map(|x| [x]), dq.map(|x| [x]), tau.map(|x| [x]));
     c.bench_function("forward_dynamics_chain_kernel_lanes1", |b| {
         b.iter(|| {
-            kernel
-                .forward_dynamics_lanes::<1>(black_box(&q1), black_box(&dq1), black_box(&tau1))
+            lanes1
+                .forward_dynamics(black_box(&q1), black_box(&dq1), black_box(&tau1))
                 .map(|a| a[0][0])
         })
     });
@@ -96,8 +99,8 @@ fn bench(c: &mut Criterion) {
     let tau4 = [[1.0; 4], [2.0; 4], [-1.0; 4]];
     c.bench_function("forward_dynamics_chain_kernel_lanes4", |b| {
         b.iter(|| {
-            kernel
-                .forward_dynamics_lanes::<4>(black_box(&q4), black_box(&dq4), black_box(&tau4))
+            lanes4
+                .forward_dynamics(black_box(&q4), black_box(&dq4), black_box(&tau4))
                 .map(|a| a[0][0])
         })
     });
@@ -113,8 +116,8 @@ fn bench(c: &mut Criterion) {
     let tau8 = [[1.0; 8], [2.0; 8], [-1.0; 8]];
     c.bench_function("forward_dynamics_chain_kernel_lanes8", |b| {
         b.iter(|| {
-            kernel
-                .forward_dynamics_lanes::<8>(black_box(&q8), black_box(&dq8), black_box(&tau8))
+            lanes8
+                .forward_dynamics(black_box(&q8), black_box(&dq8), black_box(&tau8))
                 .map(|a| a[0][0])
         })
     });

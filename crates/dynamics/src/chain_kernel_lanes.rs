@@ -189,7 +189,7 @@ impl<const W: usize> Rot<W> {
 /// `m (|p|^2 1 - p p^T) + 2 (p . h) 1 - h p^T - p h^T`: what moving a body of mass m and first
 /// moment h (about its origin) by p adds to its inertia about the new origin.
 #[inline(always)]
-fn shift<const W: usize>(m: f64, h: &V<W>, p: &V<W>) -> M<W> {
+fn shift<const W: usize>(m: S<W>, h: &V<W>, p: &V<W>) -> M<W> {
     let d = p.dot(*p) * m + p.dot(*h) * 2.0;
     let z = S::splat(0.0);
     let mut s = M([[z; 3]; 3]);
@@ -202,7 +202,172 @@ fn shift<const W: usize>(m: f64, h: &V<W>, p: &V<W>) -> M<W> {
     s
 }
 
+/// Where the batched recursions read the bodies' inertial constants: one model for every lane
+/// (a [`ChainKernel`], whose constants are broadcast) or one per lane ([`LaneConstants`]). The
+/// arithmetic per lane is the same either way.
+pub(crate) trait Inertials<const N: usize, const W: usize> {
+    fn mass(&self, i: usize) -> S<W>;
+    fn first_moment(&self, i: usize) -> V<W>;
+    fn inertia(&self, i: usize) -> M<W>;
+    /// I_o v.
+    fn inertia_times(&self, i: usize, v: V<W>) -> V<W>;
+    fn armature(&self, i: usize) -> S<W>;
+    fn damping(&self, i: usize) -> S<W>;
+}
+
+impl<const N: usize, const W: usize> Inertials<N, W> for ChainKernel<N> {
+    #[inline(always)]
+    fn mass(&self, i: usize) -> S<W> {
+        S::splat(self.joints[i].mass)
+    }
+    #[inline(always)]
+    fn first_moment(&self, i: usize) -> V<W> {
+        V::splat(&self.joints[i].h)
+    }
+    #[inline(always)]
+    fn inertia(&self, i: usize) -> M<W> {
+        M::splat(&self.joints[i].inertia_o)
+    }
+    #[inline(always)]
+    fn inertia_times(&self, i: usize, v: V<W>) -> V<W> {
+        M::const_mul_v(&self.joints[i].inertia_o, v)
+    }
+    #[inline(always)]
+    fn armature(&self, i: usize) -> S<W> {
+        S::splat(self.joints[i].armature)
+    }
+    #[inline(always)]
+    fn damping(&self, i: usize) -> S<W> {
+        S::splat(self.joints[i].damping)
+    }
+}
+
+impl<const N: usize, const W: usize> Inertials<N, W> for LaneConstants<N, W> {
+    #[inline(always)]
+    fn mass(&self, i: usize) -> S<W> {
+        self.mass[i]
+    }
+    #[inline(always)]
+    fn first_moment(&self, i: usize) -> V<W> {
+        self.h[i]
+    }
+    #[inline(always)]
+    fn inertia(&self, i: usize) -> M<W> {
+        self.inertia[i]
+    }
+    #[inline(always)]
+    fn inertia_times(&self, i: usize, v: V<W>) -> V<W> {
+        self.inertia[i].mul_v(v)
+    }
+    #[inline(always)]
+    fn armature(&self, i: usize) -> S<W> {
+        self.armature[i]
+    }
+    #[inline(always)]
+    fn damping(&self, i: usize) -> S<W> {
+        self.damping[i]
+    }
+}
+
+/// The inertial constants of each lane: the bodies' masses, first moments and inertias, the
+/// joints' armature and friction, one model per lane (models of one structure: the same
+/// joints, axes and placements).
+#[derive(Clone, Debug)]
+pub(crate) struct LaneConstants<const N: usize, const W: usize> {
+    mass: [S<W>; N],
+    h: [V<W>; N],
+    inertia: [M<W>; N],
+    armature: [S<W>; N],
+    damping: [S<W>; N],
+}
+
+impl<const N: usize, const W: usize> LaneConstants<N, W> {
+    /// Every lane `kernel`'s constants.
+    fn splat(kernel: &ChainKernel<N>) -> Self {
+        let j = &kernel.joints;
+        Self {
+            mass: std::array::from_fn(|i| S::splat(j[i].mass)),
+            h: std::array::from_fn(|i| V::splat(&j[i].h)),
+            inertia: std::array::from_fn(|i| M::splat(&j[i].inertia_o)),
+            armature: std::array::from_fn(|i| S::splat(j[i].armature)),
+            damping: std::array::from_fn(|i| S::splat(j[i].damping)),
+        }
+    }
+
+    /// Lane `lane` takes `kernel`'s constants.
+    fn set(&mut self, lane: usize, kernel: &ChainKernel<N>) {
+        for (i, j) in kernel.joints.iter().enumerate() {
+            self.mass[i].0[lane] = j.mass;
+            self.armature[i].0[lane] = j.armature;
+            self.damping[i].0[lane] = j.damping;
+            for r in 0..3 {
+                self.h[i].0[r].0[lane] = j.h[r];
+                for c in 0..3 {
+                    self.inertia[i].0[r][c].0[lane] = j.inertia_o[(r, c)];
+                }
+            }
+        }
+    }
+}
+
+/// The chain kernel over `W` lanes whose models may differ in their inertial constants
+/// (masses, first moments, inertias, armature, friction: a payload, an inertia error per run)
+/// but share one structure (joints, axes, placements, gravity): each lane computes, bit for
+/// bit, what [`ChainKernel::forward_dynamics`] of its own model gives.
+#[derive(Clone, Debug)]
+pub struct ChainKernelLanes<const N: usize, const W: usize> {
+    structure: ChainKernel<N>,
+    constants: LaneConstants<N, W>,
+}
+
+impl<const N: usize, const W: usize> ChainKernelLanes<N, W> {
+    /// Every lane `kernel`.
+    pub fn new(kernel: &ChainKernel<N>) -> Self {
+        Self {
+            structure: kernel.clone(),
+            constants: LaneConstants::splat(kernel),
+        }
+    }
+
+    /// Lane `lane` takes the constants of `kernel`; `false` (and nothing changes) when
+    /// `kernel` has another structure or the lane is out of range.
+    pub fn set_lane(&mut self, lane: usize, kernel: &ChainKernel<N>) -> bool {
+        if lane >= W || !self.structure.same_structure(kernel) {
+            return false;
+        }
+        self.constants.set(lane, kernel);
+        true
+    }
+
+    /// The forward dynamics of lane k's model at state k, for every lane (see
+    /// [`ChainKernel::forward_dynamics_lanes`]).
+    #[inline]
+    pub fn forward_dynamics(
+        &self,
+        q: &[[f64; W]; N],
+        dq: &[[f64; W]; N],
+        tau: &[[f64; W]; N],
+    ) -> Result<[[f64; W]; N], (usize, usize, f64)> {
+        self.structure.lanes_dispatch(&self.constants, q, dq, tau)
+    }
+}
+
 impl<const N: usize> ChainKernel<N> {
+    /// Whether `other` has this kernel's structure (joints, axes, placements, gravity), its
+    /// inertial constants aside.
+    pub fn same_structure(&self, other: &ChainKernel<N>) -> bool {
+        self.base_accel == other.base_accel
+            && self.joints.iter().zip(&other.joints).all(|(a, b)| {
+                a.placement_rot == b.placement_rot
+                    && a.placement_rot_is_identity == b.placement_rot_is_identity
+                    && a.placement_pos == b.placement_pos
+                    && a.axis == b.axis
+                    && a.axis_kind == b.axis_kind
+                    && a.s == b.s
+                    && a.prismatic == b.prismatic
+            })
+    }
+
     /// The forward dynamics of `W` states at once (`W` runs of this model advanced in lock
     /// step), `q[i][k]` being joint i of run k: lane k of the result is bit for bit what
     /// [`ChainKernel::forward_dynamics`] gives for run k (the same operations in the same
@@ -212,6 +377,8 @@ impl<const N: usize> ChainKernel<N> {
     /// On x86-64 CPUs with AVX2 (checked at run time) the same code is compiled for 256-bit
     /// registers, four lanes per instruction: only the instructions change, not the operations
     /// (no fused multiply-add is enabled), so the results are the same bits.
+    ///
+    /// Every lane is this model; [`ChainKernelLanes`] lets the lanes' models differ.
     #[inline]
     pub fn forward_dynamics_lanes<const W: usize>(
         &self,
@@ -219,30 +386,44 @@ impl<const N: usize> ChainKernel<N> {
         dq: &[[f64; W]; N],
         tau: &[[f64; W]; N],
     ) -> Result<[[f64; W]; N], (usize, usize, f64)> {
+        self.lanes_dispatch(self, q, dq, tau)
+    }
+
+    #[inline]
+    fn lanes_dispatch<const W: usize, C: Inertials<N, W>>(
+        &self,
+        constants: &C,
+        q: &[[f64; W]; N],
+        dq: &[[f64; W]; N],
+        tau: &[[f64; W]; N],
+    ) -> Result<[[f64; W]; N], (usize, usize, f64)> {
         #[cfg(target_arch = "x86_64")]
         if crate::simd::has_avx2() {
             // SAFETY: the CPU supports AVX2, checked just above.
-            return unsafe { self.forward_dynamics_lanes_avx2(q, dq, tau) };
+            return unsafe { self.forward_dynamics_lanes_avx2(constants, q, dq, tau) };
         }
-        self.lanes_body(q, dq, tau)
+        self.lanes_body(constants, q, dq, tau)
     }
 
     /// [`Self::forward_dynamics_lanes`] compiled for AVX2.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
-    pub(crate) fn forward_dynamics_lanes_avx2<const W: usize>(
+    pub(crate) fn forward_dynamics_lanes_avx2<const W: usize, C: Inertials<N, W>>(
         &self,
+        constants: &C,
         q: &[[f64; W]; N],
         dq: &[[f64; W]; N],
         tau: &[[f64; W]; N],
     ) -> Result<[[f64; W]; N], (usize, usize, f64)> {
-        self.lanes_body(q, dq, tau)
+        self.lanes_body(constants, q, dq, tau)
     }
 
-    /// The recursions, inlined into each compiled variant.
+    /// The recursions, inlined into each compiled variant: the structure from `self`, the
+    /// inertial constants from `c`.
     #[inline(always)]
-    pub(crate) fn lanes_body<const W: usize>(
+    pub(crate) fn lanes_body<const W: usize, C: Inertials<N, W>>(
         &self,
+        c: &C,
         q: &[[f64; W]; N],
         dq: &[[f64; W]; N],
         tau: &[[f64; W]; N],
@@ -292,7 +473,7 @@ impl<const N: usize> ChainKernel<N> {
             let r = &rot[i];
             let p = pos[i];
             let dqi = S(dq[i]);
-            let h = V::splat(&j.h);
+            let h = c.first_moment(i);
             // The first body: as the scalar kernel.
             let (w_i, v_i, al_i, a_i) = if i == 0 {
                 let a_i = r.apply_t(&a);
@@ -317,11 +498,10 @@ impl<const N: usize> ChainKernel<N> {
                 (w_i, v_i, al_i, a_i)
             };
             // Momentum I v and force I a + v x* (I v).
-            let n_v = M::const_mul_v(&j.inertia_o, w_i) + h.cross(v_i);
-            let f_v = v_i.scale_f(j.mass) + w_i.cross(h);
-            n_body[i] =
-                M::const_mul_v(&j.inertia_o, al_i) + h.cross(a_i) + w_i.cross(n_v) + v_i.cross(f_v);
-            f_body[i] = a_i.scale_f(j.mass) + al_i.cross(h) + w_i.cross(f_v);
+            let n_v = c.inertia_times(i, w_i) + h.cross(v_i);
+            let f_v = v_i.scale(c.mass(i)) + w_i.cross(h);
+            n_body[i] = c.inertia_times(i, al_i) + h.cross(a_i) + w_i.cross(n_v) + v_i.cross(f_v);
+            f_body[i] = a_i.scale(c.mass(i)) + al_i.cross(h) + w_i.cross(f_v);
             (w, v, al, a) = (w_i, v_i, al_i, a_i);
         }
         // Inward: each joint's bias effort, and its body's force carried to the parent.
@@ -333,7 +513,7 @@ impl<const N: usize> ChainKernel<N> {
             } else {
                 j.s.dot_lanes(&n_body[i])
             };
-            rhs[i] = S(tau[i]) - bias - S(dq[i]) * j.damping;
+            rhs[i] = S(tau[i]) - bias - S(dq[i]) * c.damping(i);
             if i > 0 {
                 let f_p = rot[i].apply(&f_body[i]);
                 let n_p = rot[i].apply(&n_body[i]) + pos[i].cross(f_p);
@@ -342,20 +522,20 @@ impl<const N: usize> ChainKernel<N> {
             }
         }
         // Composite inertias, inward, each in its body's frame about its origin.
-        let mut cm = [0.0; N];
+        let mut cm = [S::<W>::splat(0.0); N];
         let mut ch = [zero; N];
         let mut ci = [M::splat(&Matrix3::zeros()); N];
         for i in 0..N {
-            cm[i] = self.joints[i].mass;
-            ch[i] = V::splat(&self.joints[i].h);
-            ci[i] = M::splat(&self.joints[i].inertia_o);
+            cm[i] = c.mass(i);
+            ch[i] = c.first_moment(i);
+            ci[i] = c.inertia(i);
         }
         for i in (1..N).rev() {
             let p = pos[i];
             let h_rot = rot[i].apply(&ch[i]);
             let moved = rot[i].sandwich(&ci[i]) + shift(cm[i], &h_rot, &p);
             cm[i - 1] += cm[i];
-            ch[i - 1] += h_rot + p.scale_f(cm[i]);
+            ch[i - 1] += h_rot + p.scale(cm[i]);
             ci[i - 1] += moved;
         }
         // H: column i is the composite's force under a unit motion of joint i, carried inward.
@@ -364,10 +544,7 @@ impl<const N: usize> ChainKernel<N> {
         for i in 0..N {
             let j = &self.joints[i];
             let (mut n, mut f) = if j.prismatic {
-                (
-                    j.s.cross_after_lanes(&ch[i], one),
-                    j.s.scaled_lanes(S::splat(cm[i])),
-                )
+                (j.s.cross_after_lanes(&ch[i], one), j.s.scaled_lanes(cm[i]))
             } else {
                 (j.s.times_lanes(&ci[i]), -j.s.cross_after_lanes(&ch[i], one))
             };
@@ -376,7 +553,7 @@ impl<const N: usize> ChainKernel<N> {
             } else {
                 j.s.dot_lanes(&n)
             };
-            hm[i][i] = own + j.armature;
+            hm[i][i] = own + c.armature(i);
             for k in (0..i).rev() {
                 let fp = rot[k + 1].apply(&f);
                 n = rot[k + 1].apply(&n) + pos[k + 1].cross(fp);
@@ -453,9 +630,11 @@ mod tests {
             let dq: [[f64; 4]; 3] = std::array::from_fn(|_| std::array::from_fn(|_| next()));
             let tau: [[f64; 4]; 3] =
                 std::array::from_fn(|_| std::array::from_fn(|_| 10.0 * next()));
-            let portable = kernel.lanes_body(&q, &dq, &tau).unwrap();
+            let constants = super::LaneConstants::splat(&kernel);
+            let portable = kernel.lanes_body(&constants, &q, &dq, &tau).unwrap();
             // SAFETY: AVX2 checked above.
-            let avx2 = unsafe { kernel.forward_dynamics_lanes_avx2(&q, &dq, &tau) }.unwrap();
+            let avx2 =
+                unsafe { kernel.forward_dynamics_lanes_avx2(&constants, &q, &dq, &tau) }.unwrap();
             assert_eq!(
                 portable.map(|r| r.map(f64::to_bits)),
                 avx2.map(|r| r.map(f64::to_bits))

@@ -60,6 +60,7 @@ mod xml_depth;
 
 pub use bounds::{BoundsSearch, ModelBounds};
 pub use chain_kernel::{ChainKernel, MAX_CHAIN_KERNEL};
+pub use chain_kernel_lanes::ChainKernelLanes;
 pub use data::{BodyKinematics, Data};
 pub use error::ModelError;
 pub use geometry::{Geometry, LinkShape, ShapeRole};

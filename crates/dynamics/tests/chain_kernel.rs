@@ -151,3 +151,65 @@ fn lanes_give_each_state_the_scalar_kernels_accelerations() {
         8,
     );
 }
+
+/// Lanes of four models of one structure (scaled inertias, a payload, scaled friction, with
+/// armature): each lane is its own model's scalar kernel, bit for bit; a model of another
+/// structure cannot take a lane.
+#[test]
+fn lanes_of_different_models_give_each_models_bits() {
+    let a465 = dynamics::sample::crs_a465().unwrap();
+    let mut with_armature = a465.with_scaled_inertia(0.8).unwrap();
+    with_armature.set_armature(&[0.2, 0.1, 0.05]).unwrap();
+    let models = [
+        a465.with_scaled_inertia(1.6).unwrap(),
+        a465.with_payload(2, 3.0, nalgebra::Vector3::new(0.05, 0.0, 0.02))
+            .unwrap(),
+        a465.with_scaled_damping(2.0).unwrap(),
+        with_armature,
+    ];
+    let kernels: Vec<ChainKernel<3>> = models
+        .iter()
+        .map(|m| ChainKernel::<3>::new(m).unwrap())
+        .collect();
+    let mut lanes = dynamics::ChainKernelLanes::<3, 4>::new(&ChainKernel::new(&a465).unwrap());
+    for (k, kernel) in kernels.iter().enumerate() {
+        assert!(lanes.set_lane(k, kernel));
+    }
+    let mut moved = a465.clone();
+    moved
+        .set_gravity(nalgebra::Vector3::new(0.0, 0.0, -3.7))
+        .unwrap();
+    assert!(!lanes.set_lane(0, &ChainKernel::new(&moved).unwrap()));
+    assert!(!lanes.set_lane(4, &kernels[0]));
+    let mut rng = Rng::new(21);
+    for _ in 0..50 {
+        let mut q = [[0.0; 4]; 3];
+        let mut dq = [[0.0; 4]; 3];
+        let mut tau = [[0.0; 4]; 3];
+        for k in 0..4 {
+            let qk = q_in_range(&a465, &mut rng, (-3.0, 3.0));
+            for i in 0..3 {
+                q[i][k] = qk[i];
+                dq[i][k] = rng.uniform(-2.0, 2.0);
+                tau[i][k] = rng.uniform(-20.0, 20.0);
+            }
+        }
+        let batched = lanes.forward_dynamics(&q, &dq, &tau).unwrap();
+        for (k, kernel) in kernels.iter().enumerate() {
+            let one = kernel
+                .forward_dynamics(
+                    &std::array::from_fn(|i| q[i][k]),
+                    &std::array::from_fn(|i| dq[i][k]),
+                    &std::array::from_fn(|i| tau[i][k]),
+                )
+                .unwrap();
+            for i in 0..3 {
+                assert_eq!(
+                    batched[i][k].to_bits(),
+                    one[i].to_bits(),
+                    "lane {k}, joint {i}"
+                );
+            }
+        }
+    }
+}

@@ -488,7 +488,8 @@ pub fn run_sweep(
 }
 
 /// What runs of a batch must share: a plant that batches (the analytic plant on a model the
-/// chain kernel takes), its dynamics, the control period and the RK4 step.
+/// chain kernel takes), the model's structure (its inertial constants may differ: a payload,
+/// an inertia error), the control period and the RK4 step.
 struct GroupKey {
     batch: AnalyticBatch,
     control_period: f64,
@@ -515,7 +516,7 @@ impl GroupKey {
         self.control_period.to_bits() == other.control_period.to_bits()
             && self.step.to_bits() == other.step.to_bits()
             && self.batch.lanes() == other.batch.lanes()
-            && self.batch.same_dynamics(&other.batch)
+            && self.batch.same_structure(&other.batch)
     }
 }
 
@@ -621,6 +622,14 @@ impl Sweep {
         let Ok(mut batch) = AnalyticBatch::new(&first.plant_model, step, pairs.len()) else {
             return alone();
         };
+        // Each lane its own case's plant model.
+        if ready
+            .iter()
+            .enumerate()
+            .any(|(lane, (setup, _))| batch.set_model(lane, &setup.plant_model).is_err())
+        {
+            return alone();
+        }
         let mut ready = ready;
         let mut runs: Vec<BatchRun> = ready
             .iter_mut()
