@@ -1,9 +1,9 @@
-//! The analytic plant over lanes: up to [`BATCH_LANES`] runs of one model advanced in lock
-//! step, each lane bit for bit the [`AnalyticPlant`](crate::AnalyticPlant) it stands for.
+//! The analytic plant over lanes: up to [`BATCH_LANES`] runs advanced in lock step, on models
+//! of one structure (each lane's masses, inertias, armature and friction its own), each lane
+//! bit for bit the [`AnalyticPlant`](crate::AnalyticPlant) it stands for.
 //!
 //! The RK4 stages of all lanes are computed together by the chain kernel's batched forward
-//! dynamics ([`dynamics::ChainKernel::forward_dynamics_lanes`]), which the compiler vectorises
-//! across lanes. Every lane takes the same operations in the same order as the single plant
+//! dynamics ([`dynamics::ChainKernelLanes`]), which the compiler vectorises across lanes. Every lane takes the same operations in the same order as the single plant
 //! (same stage weights, same checks, same kernel arithmetic), so a run gives the same bits in a
 //! batch as alone, whatever the other lanes hold. A lane that fails (a non-finite state, an
 //! inertia matrix that is not positive definite) stops with the error the single plant would
@@ -18,8 +18,9 @@ use crate::plant::{PlantError, check_state, substeps};
 /// The lanes of a batch: four f64 lanes fill the 256-bit registers of AVX2.
 pub const BATCH_LANES: usize = 4;
 
-/// Up to [`BATCH_LANES`] analytic plants of one model, integrated together by RK4 at a fixed
-/// substep no larger than `max_step` (the same substeps as [`crate::AnalyticPlant::new`]).
+/// Up to [`BATCH_LANES`] analytic plants of one structure ([`AnalyticBatch::set_model`] gives a
+/// lane its own model), integrated together by RK4 at a fixed substep no larger than
+/// `max_step` (the same substeps as [`crate::AnalyticPlant::new`]).
 #[derive(Clone, Debug)]
 pub struct AnalyticBatch {
     /// Lane 0's model's kernel: the structure every lane shares.

@@ -1,4 +1,4 @@
-//! The simulation loop over a batch: up to [`BATCH_LANES`] runs of one model on an
+//! The simulation loop over a batch: up to [`BATCH_LANES`] runs on the lanes of an
 //! [`AnalyticBatch`], in lock step.
 
 use std::sync::atomic::AtomicBool;
@@ -23,8 +23,8 @@ pub struct BatchRun<'a> {
 /// Runs each of `runs` on its lane of `plant`, in lock step: at every control sample each
 /// running lane computes its torque exactly as [`crate::simulate`] does (the same code), then
 /// the batch integrates every lane's period at once. Each run's result is the one
-/// [`crate::simulate_interruptible`] gives for it on a [`crate::AnalyticPlant`] of the same
-/// model and step, to the last bit (a run that stops early stops alone, the others go on),
+/// [`crate::simulate_interruptible`] gives for it on a [`crate::AnalyticPlant`] of its lane's
+/// model and the batch's step, to the last bit (a run that stops early stops alone, the others go on),
 /// except [`Run::wall_s`], which is the batch's wall time shared equally between its runs.
 ///
 /// Runs of different durations end at their own sample. A call whose runs do not fit the batch
