@@ -42,7 +42,7 @@ pub struct AnalyticPlant {
 
 /// A chain kernel of the model's size. Built once per plant and held boxed, so that the
 /// variants' different sizes cost nothing.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 #[allow(clippy::large_enum_variant)]
 pub(crate) enum Kernel {
     C1(ChainKernel<1>),

@@ -1,11 +1,9 @@
-//! The chain kernel's batched forward dynamics: `W` states of one model at once (`W` runs
-//! advanced in lock step), in the lanes of `crate::lanes`, the same recursions as
-//! [`ChainKernel::forward_dynamics`] written over lanes so that the compiler vectorises across
-//! runs (on this machine, 4 lanes compute 4 states in 434 ns, 108 ns per state, against 171 ns
-//! for one state alone). The scalar kernel stays its own code: written over one lane, the same
-//! recursions took 204 ns.
-
-use nalgebra::Matrix3;
+//! The chain kernel's batched forward dynamics: `W` states at once (`W` runs advanced in lock
+//! step, each lane its own model of one structure), in the lanes of `crate::lanes`, the same
+//! recursions as [`ChainKernel::forward_dynamics`] written over lanes so that the compiler
+//! vectorises across runs (on this machine, with AVX2, 4 lanes compute 4 states in 246-267 ns,
+//! 62-67 ns per state, against 154-158 ns for one state alone). The scalar kernel stays its own
+//! code: written over one lane, the same recursions took 175-186 ns.
 
 use crate::chain_kernel::{Axis, ChainKernel};
 use crate::kinematics::joint_rotation;
@@ -202,73 +200,6 @@ fn shift<const W: usize>(m: S<W>, h: &V<W>, p: &V<W>) -> M<W> {
     s
 }
 
-/// Where the batched recursions read the bodies' inertial constants: one model for every lane
-/// (a [`ChainKernel`], whose constants are broadcast) or one per lane ([`LaneConstants`]). The
-/// arithmetic per lane is the same either way.
-pub(crate) trait Inertials<const N: usize, const W: usize> {
-    fn mass(&self, i: usize) -> S<W>;
-    fn first_moment(&self, i: usize) -> V<W>;
-    fn inertia(&self, i: usize) -> M<W>;
-    /// I_o v.
-    fn inertia_times(&self, i: usize, v: V<W>) -> V<W>;
-    fn armature(&self, i: usize) -> S<W>;
-    fn damping(&self, i: usize) -> S<W>;
-}
-
-impl<const N: usize, const W: usize> Inertials<N, W> for ChainKernel<N> {
-    #[inline(always)]
-    fn mass(&self, i: usize) -> S<W> {
-        S::splat(self.joints[i].mass)
-    }
-    #[inline(always)]
-    fn first_moment(&self, i: usize) -> V<W> {
-        V::splat(&self.joints[i].h)
-    }
-    #[inline(always)]
-    fn inertia(&self, i: usize) -> M<W> {
-        M::splat(&self.joints[i].inertia_o)
-    }
-    #[inline(always)]
-    fn inertia_times(&self, i: usize, v: V<W>) -> V<W> {
-        M::const_mul_v(&self.joints[i].inertia_o, v)
-    }
-    #[inline(always)]
-    fn armature(&self, i: usize) -> S<W> {
-        S::splat(self.joints[i].armature)
-    }
-    #[inline(always)]
-    fn damping(&self, i: usize) -> S<W> {
-        S::splat(self.joints[i].damping)
-    }
-}
-
-impl<const N: usize, const W: usize> Inertials<N, W> for LaneConstants<N, W> {
-    #[inline(always)]
-    fn mass(&self, i: usize) -> S<W> {
-        self.mass[i]
-    }
-    #[inline(always)]
-    fn first_moment(&self, i: usize) -> V<W> {
-        self.h[i]
-    }
-    #[inline(always)]
-    fn inertia(&self, i: usize) -> M<W> {
-        self.inertia[i]
-    }
-    #[inline(always)]
-    fn inertia_times(&self, i: usize, v: V<W>) -> V<W> {
-        self.inertia[i].mul_v(v)
-    }
-    #[inline(always)]
-    fn armature(&self, i: usize) -> S<W> {
-        self.armature[i]
-    }
-    #[inline(always)]
-    fn damping(&self, i: usize) -> S<W> {
-        self.damping[i]
-    }
-}
-
 /// The inertial constants of each lane: the bodies' masses, first moments and inertias, the
 /// joints' armature and friction, one model per lane (models of one structure: the same
 /// joints, axes and placements).
@@ -378,7 +309,9 @@ impl<const N: usize> ChainKernel<N> {
     /// registers, four lanes per instruction: only the instructions change, not the operations
     /// (no fused multiply-add is enabled), so the results are the same bits.
     ///
-    /// Every lane is this model; [`ChainKernelLanes`] lets the lanes' models differ.
+    /// Every lane is this model (its constants copied into lanes at each call); a batch that
+    /// calls it repeatedly holds a [`ChainKernelLanes`], which also lets the lanes' models
+    /// differ.
     #[inline]
     pub fn forward_dynamics_lanes<const W: usize>(
         &self,
@@ -386,13 +319,13 @@ impl<const N: usize> ChainKernel<N> {
         dq: &[[f64; W]; N],
         tau: &[[f64; W]; N],
     ) -> Result<[[f64; W]; N], (usize, usize, f64)> {
-        self.lanes_dispatch(self, q, dq, tau)
+        ChainKernelLanes::new(self).forward_dynamics(q, dq, tau)
     }
 
     #[inline]
-    fn lanes_dispatch<const W: usize, C: Inertials<N, W>>(
+    fn lanes_dispatch<const W: usize>(
         &self,
-        constants: &C,
+        constants: &LaneConstants<N, W>,
         q: &[[f64; W]; N],
         dq: &[[f64; W]; N],
         tau: &[[f64; W]; N],
@@ -408,9 +341,9 @@ impl<const N: usize> ChainKernel<N> {
     /// [`Self::forward_dynamics_lanes`] compiled for AVX2.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
-    pub(crate) fn forward_dynamics_lanes_avx2<const W: usize, C: Inertials<N, W>>(
+    pub(crate) fn forward_dynamics_lanes_avx2<const W: usize>(
         &self,
-        constants: &C,
+        constants: &LaneConstants<N, W>,
         q: &[[f64; W]; N],
         dq: &[[f64; W]; N],
         tau: &[[f64; W]; N],
@@ -421,9 +354,9 @@ impl<const N: usize> ChainKernel<N> {
     /// The recursions, inlined into each compiled variant: the structure from `self`, the
     /// inertial constants from `c`.
     #[inline(always)]
-    pub(crate) fn lanes_body<const W: usize, C: Inertials<N, W>>(
+    pub(crate) fn lanes_body<const W: usize>(
         &self,
-        c: &C,
+        c: &LaneConstants<N, W>,
         q: &[[f64; W]; N],
         dq: &[[f64; W]; N],
         tau: &[[f64; W]; N],
@@ -473,7 +406,7 @@ impl<const N: usize> ChainKernel<N> {
             let r = &rot[i];
             let p = pos[i];
             let dqi = S(dq[i]);
-            let h = c.first_moment(i);
+            let h = c.h[i];
             // The first body: as the scalar kernel.
             let (w_i, v_i, al_i, a_i) = if i == 0 {
                 let a_i = r.apply_t(&a);
@@ -498,10 +431,10 @@ impl<const N: usize> ChainKernel<N> {
                 (w_i, v_i, al_i, a_i)
             };
             // Momentum I v and force I a + v x* (I v).
-            let n_v = c.inertia_times(i, w_i) + h.cross(v_i);
-            let f_v = v_i.scale(c.mass(i)) + w_i.cross(h);
-            n_body[i] = c.inertia_times(i, al_i) + h.cross(a_i) + w_i.cross(n_v) + v_i.cross(f_v);
-            f_body[i] = a_i.scale(c.mass(i)) + al_i.cross(h) + w_i.cross(f_v);
+            let n_v = c.inertia[i].mul_v(w_i) + h.cross(v_i);
+            let f_v = v_i.scale(c.mass[i]) + w_i.cross(h);
+            n_body[i] = c.inertia[i].mul_v(al_i) + h.cross(a_i) + w_i.cross(n_v) + v_i.cross(f_v);
+            f_body[i] = a_i.scale(c.mass[i]) + al_i.cross(h) + w_i.cross(f_v);
             (w, v, al, a) = (w_i, v_i, al_i, a_i);
         }
         // Inward: each joint's bias effort, and its body's force carried to the parent.
@@ -513,7 +446,7 @@ impl<const N: usize> ChainKernel<N> {
             } else {
                 j.s.dot_lanes(&n_body[i])
             };
-            rhs[i] = S(tau[i]) - bias - S(dq[i]) * c.damping(i);
+            rhs[i] = S(tau[i]) - bias - S(dq[i]) * c.damping[i];
             if i > 0 {
                 let f_p = rot[i].apply(&f_body[i]);
                 let n_p = rot[i].apply(&n_body[i]) + pos[i].cross(f_p);
@@ -524,11 +457,13 @@ impl<const N: usize> ChainKernel<N> {
         // Composite inertias, inward, each in its body's frame about its origin.
         let mut cm = [S::<W>::splat(0.0); N];
         let mut ch = [zero; N];
-        let mut ci = [M::splat(&Matrix3::zeros()); N];
+        let mut ci = [M([[S::splat(0.0); 3]; 3]); N];
+        // Joint by joint, not as whole-array copies: those measured 10 % slower in the sweep.
+        #[allow(clippy::manual_memcpy)]
         for i in 0..N {
-            cm[i] = c.mass(i);
-            ch[i] = c.first_moment(i);
-            ci[i] = c.inertia(i);
+            cm[i] = c.mass[i];
+            ch[i] = c.h[i];
+            ci[i] = c.inertia[i];
         }
         for i in (1..N).rev() {
             let p = pos[i];
@@ -553,7 +488,7 @@ impl<const N: usize> ChainKernel<N> {
             } else {
                 j.s.dot_lanes(&n)
             };
-            hm[i][i] = own + c.armature(i);
+            hm[i][i] = own + c.armature[i];
             for k in (0..i).rev() {
                 let fp = rot[k + 1].apply(&f);
                 n = rot[k + 1].apply(&n) + pos[k + 1].cross(fp);
