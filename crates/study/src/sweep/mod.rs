@@ -408,7 +408,7 @@ pub fn run_sweep(
             && case == c
         {
             total.plant_steps += steps;
-            join_group(&mut groups, &mut open, k, lanes, None);
+            join_group(&mut groups, &mut open, k, lanes, Join::SameCase);
             continue;
         }
         let (steps, key) = match sweep.setup(&sweep.case(c)) {
@@ -430,7 +430,8 @@ pub fn run_sweep(
         };
         total.plant_steps += steps;
         last = Some((c, steps));
-        join_group(&mut groups, &mut open, k, lanes, Some(key));
+        let join = key.map_or(Join::Alone, |key| Join::Key(Box::new(key)));
+        join_group(&mut groups, &mut open, k, lanes, join);
     }
     total.check(options.allow_long)?;
     let next = AtomicUsize::new(0);
@@ -520,39 +521,39 @@ impl GroupKey {
     }
 }
 
-/// Puts job `k` in the open group when its key (`None`: the same case as the previous job)
-/// matches and the group has room, else in a new group (open when the job can batch).
+/// How a job may join the open group of a sweep's batches.
+enum Join {
+    /// Another controller of the previous job's case: that job's key.
+    SameCase,
+    /// A job that runs alone (another plant, a model the chain kernel does not take, or a
+    /// case whose settings cannot apply).
+    Alone,
+    /// A job of a case of its own, with its key.
+    Key(Box<GroupKey>),
+}
+
+/// Puts job `k` in the open group when it may join it and the group has fewer than `lanes`
+/// jobs, else in a new group (the open one when the job can batch).
 fn join_group(
     groups: &mut Vec<Vec<usize>>,
     open: &mut Option<GroupKey>,
     k: usize,
     lanes: usize,
-    key: Option<Option<GroupKey>>,
+    join: Join,
 ) {
-    let fits = |groups: &[Vec<usize>]| groups.last().is_some_and(|g| g.len() < lanes);
-    match key {
-        // Another controller of the previous job's case: the same key.
-        None => {
-            if open.is_some() && fits(groups) {
-                if let Some(g) = groups.last_mut() {
-                    g.push(k);
-                }
-            } else {
-                groups.push(vec![k]);
-            }
-        }
-        Some(None) => {
-            *open = None;
+    let matches = match &join {
+        Join::SameCase => open.is_some(),
+        Join::Alone => false,
+        Join::Key(key) => open.as_ref().is_some_and(|o| o.matches(key)),
+    };
+    match groups.last_mut() {
+        Some(group) if matches && group.len() < lanes => group.push(k),
+        _ => {
             groups.push(vec![k]);
-        }
-        Some(Some(key)) => {
-            if open.as_ref().is_some_and(|o| o.matches(&key)) && fits(groups) {
-                if let Some(g) = groups.last_mut() {
-                    g.push(k);
-                }
-            } else {
-                groups.push(vec![k]);
-                *open = Some(key);
+            match join {
+                Join::SameCase => {}
+                Join::Alone => *open = None,
+                Join::Key(key) => *open = Some(*key),
             }
         }
     }
