@@ -104,6 +104,22 @@ fn bench(c: &mut Criterion) {
                 .map(|a| a[0][0])
         })
     });
+    let closed = dynamics::ClosedFormKernel::<3>::new(&model).unwrap();
+    c.bench_function("forward_dynamics_closed_form", |b| {
+        b.iter(|| {
+            closed
+                .forward_dynamics(black_box(&q), black_box(&dq), black_box(&tau))
+                .map(|a| a[0])
+        })
+    });
+    let closed4 = dynamics::ClosedFormLanes::<3, 4>::new(&closed);
+    c.bench_function("forward_dynamics_closed_form_lanes4", |b| {
+        b.iter(|| {
+            closed4
+                .forward_dynamics(black_box(&q4), black_box(&dq4), black_box(&tau4))
+                .map(|a| a[0][0])
+        })
+    });
     c.bench_function("forward_dynamics_chain_kernel_aba", |b| {
         b.iter(|| {
             kernel

@@ -35,6 +35,7 @@ mod bounds;
 mod chain_kernel;
 mod chain_kernel_aba;
 mod chain_kernel_lanes;
+mod closed_form;
 mod coriolis;
 mod crba;
 mod data;
@@ -61,6 +62,9 @@ mod xml_depth;
 pub use bounds::{BoundsSearch, ModelBounds};
 pub use chain_kernel::{ChainKernel, MAX_CHAIN_KERNEL};
 pub use chain_kernel_lanes::ChainKernelLanes;
+pub use closed_form::{
+    ClosedFormKernel, ClosedFormLanes, MAX_CLOSED_FORM, MAX_CLOSED_FORM_TERMS, MAX_CLOSED_FORM_USED,
+};
 pub use data::{BodyKinematics, Data};
 pub use error::ModelError;
 pub use geometry::{Geometry, LinkShape, ShapeRole};

@@ -1,6 +1,7 @@
 //! Shared helpers for the dynamics crate's integration tests.
 #![allow(
     dead_code,
+    unused_imports,
     missing_docs,
     unreachable_pub,
     clippy::unwrap_used,

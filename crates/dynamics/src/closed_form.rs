@@ -1,0 +1,756 @@
+//! The forward dynamics of a small model (at most [`MAX_CLOSED_FORM`] joints) in closed form:
+//! H(q), C(q, dq) dq and g(q) as sums of products of the joints' sines and cosines, whose
+//! coefficients are found once, when a plant is built, from the recursive algorithms
+//! themselves. It is what symbolic generators of robot dynamics produce, found numerically
+//! instead of symbolically, and it is the fastest path on the CRS A465 (about half the chain
+//! kernel's time, see the benches).
+//!
+//! Why the form is exact:
+//! - The kinetic energy of every body is a quadratic form in dq whose coefficients involve each
+//!   joint's rotation at most twice (once in each of the two velocity factors, each expressed in
+//!   the frame of the later joint of the pair), so every entry of H(q) is a trigonometric
+//!   polynomial of degree at most 2 in each revolute angle (a span of 1, cos q, sin q, cos 2q,
+//!   sin 2q) and a polynomial of degree at most 2 in each prismatic offset. Entry H_ij does not
+//!   depend on the joints that support both bodies i and j (on the first joint of a chain).
+//! - The potential energy is linear in each joint's rotation, so g(q) = dV/dq has degree at most
+//!   1 in each angle.
+//! - C(q, dq) dq = sum over j, k of Gamma_ijk(q) dq_j dq_k, with the Christoffel symbols
+//!   Gamma_ijk = (dH_ij/dq_k + dH_ik/dq_j - dH_jk/dq_i) / 2 of the same H; the derivatives of the
+//!   basis functions stay in the basis.
+//!
+//! So the coefficients follow from H and g at 5^N grid points (5 equally spaced angles per
+//! revolute joint, 5 offsets of -1 to 1 m per prismatic joint: exact interpolation for the
+//! degrees above, done per coordinate), computed by the composite-rigid-body algorithm and the
+//! Newton-Euler gravity pass of [`Model`]. Coefficients below 1e-13 of the largest of their kind
+//! (the rounding noise of the fit, about 1e-16 of it) are dropped: on the CRS A465, 52 terms
+//! remain. The kernel is then checked against [`Model::crba`] and [`Model::bias`] at 32
+//! pseudo-random states and refused (`None`) when any entry differs by more than 1e-9 of the
+//! entry's scale, or when more than [`MAX_CLOSED_FORM_TERMS`] terms remain (where the recursive
+//! kernels are faster).
+//!
+//! The result differs from the recursive algorithms by rounding only (1e-14 relative on the
+//! CRS A465 against the general path, tested); it is a different order of operations, so runs
+//! on it are not bit-identical to runs on the chain kernel.
+//!
+//! Evaluation: the sine and cosine of each joint some term depends on (at most
+//! [`MAX_CLOSED_FORM_USED`]; the A465's waist enters none), the table of products of their
+//! basis functions, the velocity monomials dq_j dq_k, then for each output (H's lower triangle,
+//! then C dq + g) the sum of its terms `coefficient x monomial x product` in four partial sums,
+//! and the solve of H ddq = tau - C dq - g - D dq (by the adjugate up to 3 joints, by LDL^T for
+//! 4). Written once over `W` lanes ([`ClosedFormLanes`], runs in lock step, each lane its own
+//! coefficients); the single kernel is one lane of it, compiled without AVX2, which made it
+//! slower here.
+
+use nalgebra::SMatrix;
+
+use crate::data::Data;
+use crate::model::{JointKind, Model};
+
+/// The most joints a closed form is built for: beyond, the grid (5^N points) and the terms grow
+/// faster than the recursions' cost.
+pub const MAX_CLOSED_FORM: usize = 4;
+
+/// The most terms a closed form may keep: each costs about 1 ns here, so that beyond this
+/// count the chain kernel is faster.
+pub const MAX_CLOSED_FORM_TERMS: usize = 160;
+
+/// Basis functions per coordinate.
+const BASIS: usize = 5;
+/// Outputs: H's lower triangle and the bias, for 4 joints.
+const MAX_OUTPUTS: usize = 14;
+/// The most joints the terms may depend on (the table of products has 5^3 = 125 entries).
+pub const MAX_CLOSED_FORM_USED: usize = 3;
+
+/// What a joint's coordinate is, which sets its basis functions and interpolation nodes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Coordinate {
+    /// An angle: 1, cos q, sin q, cos 2q, sin 2q.
+    Angle,
+    /// An offset: 1, q, q^2, q^3, q^4 (the last two vanish; kept so both kinds share a size).
+    Offset,
+}
+
+impl Coordinate {
+    fn nodes(self) -> [f64; BASIS] {
+        match self {
+            Coordinate::Angle => {
+                std::array::from_fn(|m| 2.0 * std::f64::consts::PI * m as f64 / BASIS as f64)
+            }
+            Coordinate::Offset => [-1.0, -0.5, 0.0, 0.5, 1.0],
+        }
+    }
+
+    /// The basis functions at x, as the fit sees them.
+    fn basis(self, x: f64) -> [f64; BASIS] {
+        match self {
+            Coordinate::Angle => [1.0, x.cos(), x.sin(), (2.0 * x).cos(), (2.0 * x).sin()],
+            Coordinate::Offset => [1.0, x, x * x, x * x * x, x * x * x * x],
+        }
+    }
+
+    /// d(phi_a)/dx = scale phi_b: `Some((b, scale))`, `None` for the constant.
+    fn derivative(self, a: usize) -> Option<(usize, f64)> {
+        match (self, a) {
+            (_, 0) => None,
+            (Coordinate::Angle, 1) => Some((2, -1.0)),
+            (Coordinate::Angle, 2) => Some((1, 1.0)),
+            (Coordinate::Angle, 3) => Some((4, -2.0)),
+            (Coordinate::Angle, _) => Some((3, 2.0)),
+            (Coordinate::Offset, a) => Some((a - 1, a as f64)),
+        }
+    }
+}
+
+/// Index of H_ij (either order) in the lower triangle, row by row.
+const fn lower(i: usize, j: usize) -> usize {
+    let (i, j) = if i >= j { (i, j) } else { (j, i) };
+    i * (i + 1) / 2 + j
+}
+
+/// The terms' shape, shared by every model of one structure: which product of basis functions
+/// and which monomial each term multiplies, and where each output's terms end.
+#[derive(Clone, Debug, PartialEq)]
+struct Pattern<const N: usize> {
+    coordinates: [Coordinate; N],
+    /// The joints some term depends on (their basis functions are computed), in order.
+    used: Box<[usize]>,
+    /// Per term, its product of the used joints' basis functions: sum over the used joints u of
+    /// a_u 5^u, an index into the table of all such products.
+    product: Box<[u8]>,
+    /// Per term, its velocity monomial (0: the constant 1).
+    monomial: Box<[u8]>,
+    /// The end of each output's terms (H's lower triangle, then the bias).
+    ends: [u16; MAX_OUTPUTS],
+}
+
+/// The closed-form forward dynamics of one model of `N` joints (see the module doc).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ClosedFormKernel<const N: usize> {
+    lanes: ClosedFormLanes<N, 1>,
+}
+
+/// The closed form over `W` lanes whose models share one pattern of terms (masses, inertias,
+/// armature and friction may differ: a payload, an inertia error per run): each lane computes,
+/// bit for bit, what [`ClosedFormKernel::forward_dynamics`] of its own model gives.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ClosedFormLanes<const N: usize, const W: usize> {
+    pattern: Pattern<N>,
+    coefficients: Box<[[f64; W]]>,
+    armature: [[f64; W]; N],
+    damping: [[f64; W]; N],
+}
+
+/// A small deterministic generator for the build-time check (no dependency, same states on
+/// every machine).
+struct CheckStates(u64);
+
+impl CheckStates {
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    }
+}
+
+impl<const N: usize> ClosedFormKernel<N> {
+    /// The closed form of `model`, or `None` when the model does not have exactly `N` joints,
+    /// `N` is 0 or beyond [`MAX_CLOSED_FORM`], the form needs more than
+    /// [`MAX_CLOSED_FORM_TERMS`] terms, or it fails the check against the recursive
+    /// algorithms (see the module doc). Any tree of at most 4 joints qualifies, whatever its
+    /// joint frames and axes.
+    pub fn new(model: &Model) -> Option<Self> {
+        Self::with_max_terms(model, MAX_CLOSED_FORM_TERMS)
+    }
+
+    /// [`ClosedFormKernel::new`] with another cap on the terms: general joint frames and axes
+    /// give dense forms (951 terms for four joints of the 7-joint test arm), correct but slower
+    /// than the chain kernel.
+    pub fn with_max_terms(model: &Model, max_terms: usize) -> Option<Self> {
+        if N == 0 || N > MAX_CLOSED_FORM || model.dof() != N {
+            return None;
+        }
+        let joints = model.joints();
+        let coordinates: [Coordinate; N] = std::array::from_fn(|k| match joints[k].kind {
+            JointKind::Revolute => Coordinate::Angle,
+            JointKind::Prismatic => Coordinate::Offset,
+        });
+        let armature: [f64; N] = std::array::from_fn(|k| joints[k].armature);
+        let damping: [f64; N] = std::array::from_fn(|k| joints[k].damping);
+        let grid = BASIS.pow(N as u32);
+        let nh = N * (N + 1) / 2;
+        let digits = |g: usize| -> [usize; N] {
+            let mut rest = g;
+            std::array::from_fn(|_| {
+                let a = rest % BASIS;
+                rest /= BASIS;
+                a
+            })
+        };
+        let number = |d: &[usize; N]| d.iter().rev().fold(0, |g, &a| g * BASIS + a);
+        // H (armature aside) and g at every grid point.
+        let mut data = Data::new(model);
+        let mut h_fit = vec![vec![0.0; grid]; nh];
+        let mut g_fit = vec![vec![0.0; grid]; N];
+        for g in 0..grid {
+            let d = digits(g);
+            let q: [f64; N] = std::array::from_fn(|k| coordinates[k].nodes()[d[k]]);
+            let h = model.crba(&mut data, &q).ok()?;
+            for i in 0..N {
+                for j in 0..=i {
+                    let arm = if i == j { armature[i] } else { 0.0 };
+                    h_fit[lower(i, j)][g] = h[(i, j)] - arm;
+                }
+            }
+            let gravity = model.gravity(&mut data, &q).ok()?;
+            for i in 0..N {
+                g_fit[i][g] = gravity[i];
+            }
+        }
+        // Values at the nodes -> coefficients, one coordinate at a time.
+        let mut inverse = [SMatrix::<f64, BASIS, BASIS>::zeros(); N];
+        for k in 0..N {
+            let nodes = coordinates[k].nodes();
+            let at =
+                SMatrix::<f64, BASIS, BASIS>::from_fn(|m, b| coordinates[k].basis(nodes[m])[b]);
+            inverse[k] = at.try_inverse()?;
+        }
+        let fit = |values: &mut Vec<f64>| {
+            let mut stride = 1;
+            for inv in &inverse {
+                let old = values.clone();
+                for (g, value) in values.iter_mut().enumerate() {
+                    let b = (g / stride) % BASIS;
+                    let base = g - b * stride;
+                    *value = (0..BASIS)
+                        .map(|m| inv[(b, m)] * old[base + m * stride])
+                        .sum();
+                }
+                stride *= BASIS;
+            }
+        };
+        for values in h_fit.iter_mut().chain(g_fit.iter_mut()) {
+            fit(values);
+        }
+        // The bias: gravity, then the Christoffel symbols' terms per velocity monomial.
+        let nm = 1 + nh;
+        let mut bias = vec![vec![vec![0.0; grid]; nm]; N];
+        let derivative = |entry: usize, k: usize, scale: f64, out: &mut Vec<f64>| {
+            for (g, &c) in h_fit[entry].iter().enumerate() {
+                let mut d = digits(g);
+                if c != 0.0
+                    && let Some((b, s)) = coordinates[k].derivative(d[k])
+                {
+                    d[k] = b;
+                    out[number(&d)] += scale * s * c;
+                }
+            }
+        };
+        for (i, per_monomial) in bias.iter_mut().enumerate() {
+            per_monomial[0].clone_from(&g_fit[i]);
+            for j in 0..N {
+                for k in 0..N {
+                    let out = &mut per_monomial[1 + lower(j, k)];
+                    derivative(lower(i, j), k, 0.5, out);
+                    derivative(lower(i, k), j, 0.5, out);
+                    derivative(lower(j, k), i, -0.5, out);
+                }
+            }
+        }
+        // Keep what is above the fit's rounding noise.
+        let largest = |v: &[Vec<f64>]| v.iter().flatten().fold(0.0f64, |m, c| m.max(c.abs()));
+        let (h_scale, g_scale) = (largest(&h_fit), largest(&g_fit));
+        let mut terms = Terms::<N>::default();
+        let mut ends = [0u16; MAX_OUTPUTS];
+        for (e, values) in h_fit.iter().enumerate() {
+            for (g, &c) in values.iter().enumerate() {
+                terms.keep(c, digits(g), 0, h_scale);
+            }
+            ends[e] = terms.coefficients.len() as u16;
+        }
+        for (i, per_monomial) in bias.iter().enumerate() {
+            for (m, values) in per_monomial.iter().enumerate() {
+                let scale = if m == 0 { g_scale } else { h_scale };
+                for (g, &c) in values.iter().enumerate() {
+                    terms.keep(c, digits(g), m, scale);
+                }
+            }
+            ends[nh + i] = terms.coefficients.len() as u16;
+        }
+        if terms.coefficients.len() > max_terms {
+            return None;
+        }
+        let used: Vec<usize> = (0..N)
+            .filter(|&k| terms.digits.iter().any(|d| d[k] != 0))
+            .collect();
+        if used.len() > MAX_CLOSED_FORM_USED {
+            return None;
+        }
+        let product = terms
+            .digits
+            .iter()
+            .map(|d| used.iter().rev().fold(0, |p, &k| p * BASIS + d[k]) as u8)
+            .collect();
+        let Terms {
+            monomial,
+            coefficients,
+            ..
+        } = terms;
+        let kernel = Self {
+            lanes: ClosedFormLanes {
+                pattern: Pattern {
+                    coordinates,
+                    used: used.into(),
+                    product,
+                    monomial: monomial.into(),
+                    ends,
+                },
+                coefficients: coefficients.into(),
+                armature: armature.map(|a| [a]),
+                damping: damping.map(|d| [d]),
+            },
+        };
+        kernel.agrees_with(model, &mut data).then_some(kernel)
+    }
+
+    /// The build-time check: H and C dq + g against the recursive algorithms at 32 states
+    /// (angles in [-pi, pi], offsets in [-1, 1] m, rates in [-3, 3]).
+    fn agrees_with(&self, model: &Model, data: &mut Data) -> bool {
+        let mut states = CheckStates(0x5eed);
+        let coordinates = self.lanes.pattern.coordinates;
+        for _ in 0..32 {
+            let q: [f64; N] = std::array::from_fn(|k| match coordinates[k] {
+                Coordinate::Angle => std::f64::consts::PI * states.next(),
+                Coordinate::Offset => states.next(),
+            });
+            let dq: [f64; N] = std::array::from_fn(|_| 3.0 * states.next());
+            let mut out = [[0.0; 1]; MAX_OUTPUTS];
+            self.lanes
+                .outputs(&q.map(|x| [x]), &dq.map(|x| [x]), &mut out);
+            let Ok(h) = model.crba(data, &q) else {
+                return false;
+            };
+            let h_scale = h.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            for i in 0..N {
+                for j in 0..=i {
+                    let arm = if i == j {
+                        self.lanes.armature[i][0]
+                    } else {
+                        0.0
+                    };
+                    if !((out[lower(i, j)][0] + arm - h[(i, j)]).abs() <= 1e-9 * h_scale) {
+                        return false;
+                    }
+                }
+            }
+            let Ok(bias) = model.bias(data, &q, &dq) else {
+                return false;
+            };
+            let b_scale = bias.iter().fold(h_scale, |m, v| m.max(v.abs()));
+            let nh = N * (N + 1) / 2;
+            if (0..N).any(|i| !((out[nh + i][0] - bias[i]).abs() <= 1e-9 * b_scale)) {
+                return false;
+            }
+        }
+        true
+    }
+
+    /// The number of terms kept (H, C dq and g together).
+    pub fn terms(&self) -> usize {
+        self.lanes.coefficients.len()
+    }
+
+    /// Whether `other` has this kernel's pattern of terms, so that both can share a batch
+    /// ([`ClosedFormLanes::set_lane`]); their coefficients may differ.
+    pub fn same_structure(&self, other: &ClosedFormKernel<N>) -> bool {
+        self.lanes.pattern == other.lanes.pattern
+    }
+
+    /// Joint accelerations under the joint efforts `tau` (N m or N), with the model's viscous
+    /// friction; `Err((pivot, value))` when H is not positive definite (the LDL^T pivot).
+    ///
+    /// On x86-64 CPUs with AVX2 (checked at run time) the same code is compiled with the AVX
+    /// encodings; no fused multiply-add is enabled, so the results are the same bits.
+    #[inline]
+    pub fn forward_dynamics(
+        &self,
+        q: &[f64; N],
+        dq: &[f64; N],
+        tau: &[f64; N],
+    ) -> Result<[f64; N], (usize, f64)> {
+        let (q, dq, tau) = (q.map(|x| [x]), dq.map(|x| [x]), tau.map(|x| [x]));
+        self.lanes
+            .forward_dynamics(&q, &dq, &tau)
+            .map(|ddq| ddq.map(|[x]| x))
+            .map_err(|(_, pivot, value)| (pivot, value))
+    }
+
+    /// C(q, dq) dq + g(q), friction aside: what a model-based law adds to its feedback.
+    #[inline]
+    pub fn bias(&self, q: &[f64; N], dq: &[f64; N]) -> [f64; N] {
+        self.lanes
+            .bias(&q.map(|x| [x]), &dq.map(|x| [x]))
+            .map(|[x]| x)
+    }
+}
+
+/// The terms kept while a closed form is built.
+struct Terms<const N: usize> {
+    /// Per term, each joint's basis function.
+    digits: Vec<[usize; N]>,
+    monomial: Vec<u8>,
+    coefficients: Vec<[f64; 1]>,
+}
+
+impl<const N: usize> Default for Terms<N> {
+    fn default() -> Self {
+        Self {
+            digits: Vec::new(),
+            monomial: Vec::new(),
+            coefficients: Vec::new(),
+        }
+    }
+}
+
+impl<const N: usize> Terms<N> {
+    /// Keeps the term `c` x monomial `m` x basis functions `d` (one per joint) when `c` is
+    /// above the fit's rounding noise, 1e-13 of `scale`.
+    fn keep(&mut self, c: f64, d: [usize; N], m: usize, scale: f64) {
+        if c.abs() > 1e-13 * scale {
+            self.digits.push(d);
+            self.monomial.push(m as u8);
+            self.coefficients.push([c]);
+        }
+    }
+}
+
+impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
+    /// Every lane `kernel`.
+    pub fn new(kernel: &ClosedFormKernel<N>) -> Self {
+        let one = &kernel.lanes;
+        Self {
+            pattern: one.pattern.clone(),
+            coefficients: one.coefficients.iter().map(|&[c]| [c; W]).collect(),
+            armature: one.armature.map(|[a]| [a; W]),
+            damping: one.damping.map(|[d]| [d; W]),
+        }
+    }
+
+    /// Lane `lane` takes the coefficients of `kernel`; `false` (and nothing changes) when
+    /// `kernel` has another pattern or the lane is out of range.
+    pub fn set_lane(&mut self, lane: usize, kernel: &ClosedFormKernel<N>) -> bool {
+        let one = &kernel.lanes;
+        if lane >= W || self.pattern != one.pattern {
+            return false;
+        }
+        for (c, &[k]) in self.coefficients.iter_mut().zip(one.coefficients.iter()) {
+            c[lane] = k;
+        }
+        for i in 0..N {
+            self.armature[i][lane] = one.armature[i][0];
+            self.damping[i][lane] = one.damping[i][0];
+        }
+        true
+    }
+
+    /// The forward dynamics of lane k's model at state k, for every lane: lane k is bit for
+    /// bit [`ClosedFormKernel::forward_dynamics`] of its model. `Err((lane, pivot, value))`
+    /// when a lane's H is not positive definite (the first such lane).
+    #[inline]
+    pub fn forward_dynamics(
+        &self,
+        q: &[[f64; W]; N],
+        dq: &[[f64; W]; N],
+        tau: &[[f64; W]; N],
+    ) -> Result<[[f64; W]; N], (usize, usize, f64)> {
+        #[cfg(target_arch = "x86_64")]
+        if W > 1 && crate::simd::has_avx2() {
+            // SAFETY: the CPU supports AVX2, checked just above.
+            return unsafe { self.forward_dynamics_avx2(q, dq, tau) };
+        }
+        self.forward_dynamics_body(q, dq, tau)
+    }
+
+    /// [`Self::forward_dynamics`] compiled for AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn forward_dynamics_avx2(
+        &self,
+        q: &[[f64; W]; N],
+        dq: &[[f64; W]; N],
+        tau: &[[f64; W]; N],
+    ) -> Result<[[f64; W]; N], (usize, usize, f64)> {
+        self.forward_dynamics_body(q, dq, tau)
+    }
+
+    /// C(q, dq) dq + g(q) in every lane.
+    #[inline]
+    pub fn bias(&self, q: &[[f64; W]; N], dq: &[[f64; W]; N]) -> [[f64; W]; N] {
+        let mut out = [[0.0; W]; MAX_OUTPUTS];
+        self.outputs(q, dq, &mut out);
+        let nh = N * (N + 1) / 2;
+        std::array::from_fn(|i| out[nh + i])
+    }
+
+    /// H (lower triangle, armature aside) and the bias, by the terms: with the table of
+    /// products of the used joints' basis functions sized for their count (at most
+    /// [`MAX_CLOSED_FORM_USED`]; 1, 8, 32 or 128 entries, indexed with a mask, so that the sums have no
+    /// bounds checks).
+    #[inline(always)]
+    fn outputs(&self, q: &[[f64; W]; N], dq: &[[f64; W]; N], out: &mut [[f64; W]; MAX_OUTPUTS]) {
+        match self.pattern.used.len() {
+            0 => self.outputs_with::<1>(q, dq, out),
+            1 => self.outputs_with::<8>(q, dq, out),
+            2 => self.outputs_with::<32>(q, dq, out),
+            _ => self.outputs_with::<128>(q, dq, out),
+        }
+    }
+
+    #[inline(always)]
+    fn outputs_with<const SIZE: usize>(
+        &self,
+        q: &[[f64; W]; N],
+        dq: &[[f64; W]; N],
+        out: &mut [[f64; W]; MAX_OUTPUTS],
+    ) {
+        let p = &self.pattern;
+        // The products: joint u's basis functions times the table so far (5^u entries).
+        let mut products = [[0.0; W]; SIZE];
+        products[0] = [1.0; W];
+        let mut len = 1;
+        for &k in p.used.iter() {
+            let mut f = [[0.0; W]; BASIS];
+            match p.coordinates[k] {
+                Coordinate::Angle => {
+                    let (sin, cos) = lanes_sin_cos(&q[k]);
+                    for l in 0..W {
+                        let (s, c) = (sin[l], cos[l]);
+                        (f[1][l], f[2][l]) = (c, s);
+                        f[3][l] = c * c - s * s;
+                        f[4][l] = 2.0 * (s * c);
+                    }
+                }
+                Coordinate::Offset => {
+                    for l in 0..W {
+                        let x = q[k][l];
+                        f[1][l] = x;
+                        f[2][l] = x * x;
+                        f[3][l] = f[2][l] * x;
+                        f[4][l] = f[2][l] * f[2][l];
+                    }
+                }
+            }
+            for a in (1..BASIS).rev() {
+                for i in 0..len {
+                    let mut v = [0.0; W];
+                    for l in 0..W {
+                        v[l] = products[i][l] * f[a][l];
+                    }
+                    products[(a * len + i) & (SIZE - 1)] = v;
+                }
+            }
+            len *= BASIS;
+        }
+        let mut monomial = [[1.0; W]; 16];
+        for j in 0..N {
+            for k in 0..=j {
+                for l in 0..W {
+                    monomial[1 + lower(j, k)][l] = dq[j][l] * dq[k][l];
+                }
+            }
+        }
+        // Each output's terms in four partial sums (term t into sum t mod 4), so that the
+        // additions form four short chains instead of one long one.
+        let outputs = N * (N + 1) / 2 + N;
+        let mut start = 0;
+        for (o, value) in out.iter_mut().enumerate().take(outputs) {
+            let end = p.ends[o] as usize;
+            let coefficients = &self.coefficients[start..end];
+            let (monomials, products_of) = (&p.monomial[start..end], &p.product[start..end]);
+            let term = |t: usize, sum: &mut [f64; W]| {
+                let m = &monomial[monomials[t] as usize & 15];
+                let f = &products[products_of[t] as usize & (SIZE - 1)];
+                let c = &coefficients[t];
+                for l in 0..W {
+                    sum[l] += (c[l] * m[l]) * f[l];
+                }
+            };
+            let (mut s0, mut s1, mut s2, mut s3) = ([0.0; W], [0.0; W], [0.0; W], [0.0; W]);
+            let count = coefficients
+                .len()
+                .min(monomials.len())
+                .min(products_of.len());
+            let mut t = 0;
+            while t + 4 <= count {
+                term(t, &mut s0);
+                term(t + 1, &mut s1);
+                term(t + 2, &mut s2);
+                term(t + 3, &mut s3);
+                t += 4;
+            }
+            for (t, sum) in (t..count).zip([&mut s0, &mut s1, &mut s2]) {
+                term(t, sum);
+            }
+            let sums = [s0, s1, s2, s3];
+            for l in 0..W {
+                value[l] = (sums[0][l] + sums[1][l]) + (sums[2][l] + sums[3][l]);
+            }
+            start = end;
+        }
+    }
+
+    #[inline(always)]
+    fn forward_dynamics_body(
+        &self,
+        q: &[[f64; W]; N],
+        dq: &[[f64; W]; N],
+        tau: &[[f64; W]; N],
+    ) -> Result<[[f64; W]; N], (usize, usize, f64)> {
+        let mut out = [[0.0; W]; MAX_OUTPUTS];
+        self.outputs(q, dq, &mut out);
+        let nh = N * (N + 1) / 2;
+        let mut rhs = [[0.0; W]; N];
+        for i in 0..N {
+            for l in 0..W {
+                rhs[i][l] = tau[i][l] - out[nh + i][l] - self.damping[i][l] * dq[i][l];
+            }
+        }
+        let mut h = [[[0.0; W]; N]; N];
+        for i in 0..N {
+            for j in 0..N {
+                h[i][j] = out[lower(i, j)];
+            }
+            for l in 0..W {
+                h[i][i][l] += self.armature[i][l];
+            }
+        }
+        if N <= 3 {
+            return solve_by_cofactors(&h, &rhs);
+        }
+        // H = L D L^T: u[r][c] = L_rc D_c (r > c), inv[c] = 1 / D_c.
+        let mut u = [[[0.0; W]; N]; N];
+        let mut inv = [[0.0; W]; N];
+        for c in 0..N {
+            let mut d = h[c][c];
+            for l in 0..W {
+                for k in 0..c {
+                    d[l] -= u[c][k][l] * (u[c][k][l] * inv[k][l]);
+                }
+            }
+            if let Some(l) = (0..W).find(|&l| !(d[l] > 0.0)) {
+                return Err((l, c, d[l]));
+            }
+            for l in 0..W {
+                inv[c][l] = 1.0 / d[l];
+            }
+            for r in c + 1..N {
+                let mut s = h[r][c];
+                for l in 0..W {
+                    for k in 0..c {
+                        s[l] -= u[r][k][l] * (u[c][k][l] * inv[k][l]);
+                    }
+                }
+                u[r][c] = s;
+            }
+        }
+        // L y = rhs, then D z = y, then L^T ddq = z.
+        for r in 0..N {
+            for k in 0..r {
+                for l in 0..W {
+                    rhs[r][l] -= (u[r][k][l] * inv[k][l]) * rhs[k][l];
+                }
+            }
+        }
+        for r in 0..N {
+            for l in 0..W {
+                rhs[r][l] *= inv[r][l];
+            }
+        }
+        for r in (0..N).rev() {
+            for k in r + 1..N {
+                for l in 0..W {
+                    rhs[r][l] -= (u[k][r][l] * inv[r][l]) * rhs[k][l];
+                }
+            }
+        }
+        Ok(rhs)
+    }
+}
+
+/// H ddq = rhs for N <= 3 by the adjugate, in every lane: ddq = adj(H) rhs / det H, whose
+/// chain of dependent operations (the cofactors, the determinant, one division) is a third of
+/// an LDL^T solve's (three divisions in a row). H is positive definite exactly when its leading
+/// minors are (Sylvester's criterion); otherwise `Err((lane, pivot, value))` with the LDL^T
+/// pivot that fails, the ratio of the leading minors.
+#[inline(always)]
+fn solve_by_cofactors<const N: usize, const W: usize>(
+    h: &[[[f64; W]; N]; N],
+    rhs: &[[f64; W]; N],
+) -> Result<[[f64; W]; N], (usize, usize, f64)> {
+    let mut x = [[0.0; W]; N];
+    let mut minors = [[0.0; W]; 3];
+    for l in 0..W {
+        let at = |i: usize, j: usize| h[i.min(N - 1)][j.min(N - 1)][l];
+        let b = |i: usize| rhs[i.min(N - 1)][l];
+        match N {
+            1 => {
+                minors[0][l] = at(0, 0);
+                x[0][l] = b(0) / at(0, 0);
+            }
+            2 => {
+                let det = at(0, 0) * at(1, 1) - at(0, 1) * at(0, 1);
+                (minors[0][l], minors[1][l]) = (at(0, 0), det);
+                let inv = 1.0 / det;
+                x[0][l] = (at(1, 1) * b(0) - at(0, 1) * b(1)) * inv;
+                x[N - 1][l] = (at(0, 0) * b(1) - at(0, 1) * b(0)) * inv;
+            }
+            _ => {
+                let c00 = at(1, 1) * at(2, 2) - at(1, 2) * at(1, 2);
+                let c01 = at(1, 2) * at(0, 2) - at(0, 1) * at(2, 2);
+                let c02 = at(0, 1) * at(1, 2) - at(1, 1) * at(0, 2);
+                let c11 = at(0, 0) * at(2, 2) - at(0, 2) * at(0, 2);
+                let c12 = at(0, 1) * at(0, 2) - at(0, 0) * at(1, 2);
+                let c22 = at(0, 0) * at(1, 1) - at(0, 1) * at(0, 1);
+                let det = (at(0, 0) * c00 + at(0, 1) * c01) + at(0, 2) * c02;
+                (minors[0][l], minors[1][l], minors[2][l]) = (at(0, 0), c22, det);
+                let inv = 1.0 / det;
+                let (b0, b1, b2) = (b(0), b(1), b(2));
+                x[0][l] = ((c00 * b0 + c01 * b1) + c02 * b2) * inv;
+                x[1.min(N - 1)][l] = ((c01 * b0 + c11 * b1) + c12 * b2) * inv;
+                x[N - 1][l] = ((c02 * b0 + c12 * b1) + c22 * b2) * inv;
+            }
+        }
+    }
+    for l in 0..W {
+        for c in 0..N.min(3) {
+            if !(minors[c][l] > 0.0) {
+                let value = if c == 0 {
+                    minors[0][l]
+                } else {
+                    minors[c][l] / minors[c - 1][l]
+                };
+                return Err((l, c, value));
+            }
+        }
+    }
+    Ok(x)
+}
+
+/// (sin, cos) in every lane: four lanes at once by `sin_cos4`, the same bits as `sin_cos`.
+#[inline(always)]
+fn lanes_sin_cos<const W: usize>(q: &[f64; W]) -> ([f64; W], [f64; W]) {
+    let (mut sn, mut cs) = ([0.0; W], [0.0; W]);
+    let mut k = 0;
+    while k + 4 <= W {
+        let x = [q[k], q[k + 1], q[k + 2], q[k + 3]];
+        let (s4, c4) = crate::trig::sin_cos4(&x);
+        sn[k..k + 4].copy_from_slice(&s4);
+        cs[k..k + 4].copy_from_slice(&c4);
+        k += 4;
+    }
+    for k in k..W {
+        (sn[k], cs[k]) = crate::trig::sin_cos(q[k]);
+    }
+    (sn, cs)
+}

@@ -1,0 +1,189 @@
+//! The closed-form dynamics against the recursive algorithms: on the bundled arm and on small
+//! models cut from the test robots (rotated frames, a general axis, a continuous and a
+//! prismatic joint, damping, armature, a tree), ddq and C dq + g agree with the general path
+//! at random states to rounding; the lanes give each lane its own model's bits; models beyond
+//! the closed form's size are refused.
+#![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
+
+mod common;
+
+use common::{Rng, q_in_range, robots};
+use dynamics::{ClosedFormKernel, ClosedFormLanes, Data, Model};
+
+/// The largest difference from the general path, relative to each result's largest entry.
+fn worst_difference<const N: usize>(model: &Model, seed: u64) -> f64 {
+    let kernel = ClosedFormKernel::<N>::with_max_terms(model, 5000).expect("a closed form");
+    let mut data = Data::new(model);
+    let mut rng = Rng::new(seed);
+    let mut worst: f64 = 0.0;
+    for _ in 0..300 {
+        let q = q_in_range(model, &mut rng, (-3.0, 3.0));
+        let dq: Vec<f64> = (0..N).map(|_| rng.uniform(-3.0, 3.0)).collect();
+        let tau: Vec<f64> = (0..N).map(|_| rng.uniform(-20.0, 20.0)).collect();
+        let general = model
+            .forward_dynamics(&mut data, &q, &dq, &tau)
+            .unwrap()
+            .to_vec();
+        let (qa, dqa, taua) = (
+            q.clone().try_into().unwrap(),
+            dq.clone().try_into().unwrap(),
+            tau.try_into().unwrap(),
+        );
+        let closed = kernel.forward_dynamics(&qa, &dqa, &taua).unwrap();
+        let scale = general.iter().fold(1.0_f64, |m, v| m.max(v.abs()));
+        for (a, b) in closed.iter().zip(&general) {
+            worst = worst.max((a - b).abs() / scale);
+        }
+        let general_bias = model.bias(&mut data, &q, &dq).unwrap().to_vec();
+        let closed_bias = kernel.bias(&qa, &dqa);
+        let scale = general_bias.iter().fold(1.0_f64, |m, v| m.max(v.abs()));
+        for (a, b) in closed_bias.iter().zip(&general_bias) {
+            worst = worst.max((a - b).abs() / scale);
+        }
+    }
+    worst
+}
+
+fn seven_joint_arm() -> Model {
+    Model::from_urdf_str(&robots::seven_joint_arm()).unwrap()
+}
+
+#[test]
+fn the_closed_form_agrees_with_the_general_forward_dynamics() {
+    let a465 = dynamics::sample::crs_a465().unwrap();
+    let worst = worst_difference::<3>(&a465, 1);
+    assert!(worst < 1e-12, "crs_a465: {worst:e}");
+    let mut with_armature = a465
+        .with_payload(2, 2.5, nalgebra::Vector3::new(0.03, -0.02, 0.1))
+        .unwrap();
+    with_armature.set_armature(&[0.2, 0.1, 0.05]).unwrap();
+    let worst = worst_difference::<3>(&with_armature, 2);
+    assert!(
+        worst < 1e-12,
+        "crs_a465 with payload and armature: {worst:e}"
+    );
+    // The 7-joint arm's first four joints (revolute z, revolute y in a rotated frame, a
+    // continuous joint about a general axis, a prismatic joint), its wrist locked.
+    let arm = seven_joint_arm();
+    let four = arm
+        .locked(&[("j5", 0.3), ("j6", -0.4), ("j7", 0.2)])
+        .unwrap();
+    assert!(
+        ClosedFormKernel::<4>::new(&four).is_none(),
+        "a dense form is refused"
+    );
+    let worst = worst_difference::<4>(&four, 3);
+    assert!(worst < 1e-11, "four joints of the 7-joint arm: {worst:e}");
+    let three = arm
+        .locked(&[("j1", 0.2), ("j4", 0.05), ("j5", 0.3), ("j6", -0.4)])
+        .unwrap();
+    let worst = worst_difference::<3>(&three, 4);
+    assert!(worst < 1e-11, "j2, j3, j7 of the 7-joint arm: {worst:e}");
+    // A tree: the branching robot's lift and left arm (a prismatic joint under a branch).
+    let tree = Model::from_urdf_str(&robots::branching_tree()).unwrap();
+    let keep = ["lift", "left_yaw", "left_pitch", "left_elbow"];
+    let lock: Vec<(String, f64)> = tree
+        .joints()
+        .iter()
+        .filter(|j| !keep.contains(&j.name.as_str()))
+        .map(|j| (j.name.clone(), 0.1))
+        .collect();
+    let branch = tree.locked(&lock).unwrap();
+    assert_eq!(branch.dof(), 4);
+    let worst = worst_difference::<4>(&branch, 5);
+    assert!(worst < 1e-11, "four joints of the tree: {worst:e}");
+}
+
+#[test]
+fn the_closed_form_is_refused_beyond_its_size() {
+    let a465 = dynamics::sample::crs_a465().unwrap();
+    assert!(ClosedFormKernel::<2>::new(&a465).is_none());
+    assert!(ClosedFormKernel::<4>::new(&a465).is_none());
+    assert!(ClosedFormKernel::<7>::new(&seven_joint_arm()).is_none());
+    let kernel = ClosedFormKernel::<3>::new(&a465).unwrap();
+    assert!(kernel.terms() <= dynamics::MAX_CLOSED_FORM_TERMS);
+}
+
+/// Lanes of four models with one pattern of terms (scaled inertias, scaled friction, armature,
+/// another gravity): each lane is its own model's closed form, bit for bit; a model with
+/// another pattern cannot take a lane.
+#[test]
+fn closed_form_lanes_give_each_models_bits() {
+    let a465 = dynamics::sample::crs_a465().unwrap();
+    let mut with_armature = a465.with_scaled_inertia(0.8).unwrap();
+    with_armature.set_armature(&[0.2, 0.1, 0.05]).unwrap();
+    let mut moon = a465.clone();
+    moon.set_gravity(nalgebra::Vector3::new(0.0, 0.0, -1.62))
+        .unwrap();
+    let models = [
+        a465.with_scaled_inertia(1.6).unwrap(),
+        moon,
+        a465.with_scaled_damping(2.0).unwrap(),
+        with_armature,
+    ];
+    let kernels: Vec<ClosedFormKernel<3>> = models
+        .iter()
+        .map(|m| ClosedFormKernel::<3>::new(m).unwrap())
+        .collect();
+    let mut lanes = ClosedFormLanes::<3, 4>::new(&ClosedFormKernel::new(&a465).unwrap());
+    for (k, kernel) in kernels.iter().enumerate() {
+        assert!(lanes.set_lane(k, kernel), "lane {k}");
+    }
+    assert!(!lanes.set_lane(4, &kernels[0]));
+    // Gravity along the first joint's axis no longer: more terms, another pattern.
+    let mut tilted = a465.clone();
+    tilted
+        .set_gravity(nalgebra::Vector3::new(1.0, 0.0, -9.7))
+        .unwrap();
+    let tilted = ClosedFormKernel::<3>::new(&tilted).unwrap();
+    assert!(tilted.terms() > kernels[0].terms());
+    assert!(!lanes.set_lane(0, &tilted));
+    let mut rng = Rng::new(21);
+    for _ in 0..50 {
+        let mut q = [[0.0; 4]; 3];
+        let mut dq = [[0.0; 4]; 3];
+        let mut tau = [[0.0; 4]; 3];
+        for k in 0..4 {
+            let qk = q_in_range(&a465, &mut rng, (-3.0, 3.0));
+            for i in 0..3 {
+                q[i][k] = qk[i];
+                dq[i][k] = rng.uniform(-3.0, 3.0);
+                tau[i][k] = rng.uniform(-20.0, 20.0);
+            }
+        }
+        let batched = lanes.forward_dynamics(&q, &dq, &tau).unwrap();
+        let batched_bias = lanes.bias(&q, &dq);
+        for (k, kernel) in kernels.iter().enumerate() {
+            let (qk, dqk, tauk) = (
+                std::array::from_fn(|i| q[i][k]),
+                std::array::from_fn(|i| dq[i][k]),
+                std::array::from_fn(|i| tau[i][k]),
+            );
+            let one = kernel.forward_dynamics(&qk, &dqk, &tauk).unwrap();
+            let bias = kernel.bias(&qk, &dqk);
+            for i in 0..3 {
+                assert!(
+                    batched[i][k].to_bits() == one[i].to_bits(),
+                    "lane {k} joint {i}"
+                );
+                assert!(
+                    batched_bias[i][k].to_bits() == bias[i].to_bits(),
+                    "lane {k} joint {i}"
+                );
+            }
+        }
+    }
+}
+
+/// A model whose inertia matrix is singular (a massless chain) is reported with the pivot, not
+/// turned into NaN.
+#[test]
+fn a_singular_inertia_is_an_error() {
+    let a465 = dynamics::sample::crs_a465().unwrap();
+    let kernel = ClosedFormKernel::<3>::new(&a465).unwrap();
+    // Scaling all coefficients to zero is not reachable from a model; a NaN state is.
+    let nan = kernel.forward_dynamics(&[f64::NAN, 0.0, 0.0], &[0.0; 3], &[0.0; 3]);
+    let finite = kernel.forward_dynamics(&[0.0, f64::NAN, 0.0], &[0.0; 3], &[0.0; 3]);
+    assert!(nan.is_ok(), "q1 does not enter the A465's dynamics");
+    assert!(matches!(finite, Err((_, v)) if v.is_nan()));
+}
