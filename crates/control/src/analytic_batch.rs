@@ -2,15 +2,17 @@
 //! of one structure (each lane's masses, inertias, armature and friction its own), each lane
 //! bit for bit the [`AnalyticPlant`](crate::AnalyticPlant) it stands for.
 //!
-//! The RK4 stages of all lanes are computed together by the chain kernel's batched forward
-//! dynamics ([`dynamics::ChainKernelLanes`]), which the compiler vectorises across lanes. Every lane takes the same operations in the same order as the single plant
+//! The RK4 stages of all lanes are computed together by the batched forward dynamics of the
+//! plant's fixed-size kernel ([`dynamics::ClosedFormLanes`], [`dynamics::ChainKernelLanes`]),
+//! which the compiler vectorises across lanes. Every lane takes the same operations in the
+//! same order as the single plant
 //! (same stage weights, same checks, same kernel arithmetic), so a run gives the same bits in a
 //! batch as alone, whatever the other lanes hold. A lane that fails (a non-finite state, an
 //! inertia matrix that is not positive definite) stops with the error the single plant would
 //! give, and from then on computes a copy of a live lane's inputs, which nobody reads: a
 //! diverging run can neither stop nor change the others.
 
-use dynamics::{ChainKernelLanes, Model};
+use dynamics::{ChainKernelLanes, ClosedFormLanes, FixedDynamicsLanes, Model};
 
 use crate::analytic_plant::Kernel;
 use crate::plant::{PlantError, check_state, substeps};
@@ -33,10 +35,14 @@ pub struct AnalyticBatch {
     s: Lanes,
 }
 
-/// The chain kernel of the batch's size over its lanes (each lane its own model's constants).
+/// The batch's fixed-size kernel over its lanes (each lane its own model's constants).
 #[derive(Clone, Debug)]
 #[allow(clippy::large_enum_variant)]
 enum LanesKernel {
+    F1(ClosedFormLanes<1, BATCH_LANES>),
+    F2(ClosedFormLanes<2, BATCH_LANES>),
+    F3(ClosedFormLanes<3, BATCH_LANES>),
+    F4(ClosedFormLanes<4, BATCH_LANES>),
     C1(ChainKernelLanes<1, BATCH_LANES>),
     C2(ChainKernelLanes<2, BATCH_LANES>),
     C3(ChainKernelLanes<3, BATCH_LANES>),
@@ -51,6 +57,10 @@ impl LanesKernel {
     /// Every lane `kernel`.
     fn of(kernel: &Kernel) -> Self {
         match kernel {
+            Kernel::F1(k) => LanesKernel::F1(ClosedFormLanes::new(k)),
+            Kernel::F2(k) => LanesKernel::F2(ClosedFormLanes::new(k)),
+            Kernel::F3(k) => LanesKernel::F3(ClosedFormLanes::new(k)),
+            Kernel::F4(k) => LanesKernel::F4(ClosedFormLanes::new(k)),
             Kernel::C1(k) => LanesKernel::C1(ChainKernelLanes::new(k)),
             Kernel::C2(k) => LanesKernel::C2(ChainKernelLanes::new(k)),
             Kernel::C3(k) => LanesKernel::C3(ChainKernelLanes::new(k)),
@@ -62,9 +72,13 @@ impl LanesKernel {
         }
     }
 
-    /// Lane `lane` takes `kernel`'s constants; `false` for another size or structure.
+    /// Lane `lane` takes `kernel`'s constants; `false` for another size, kind or structure.
     fn set_lane(&mut self, lane: usize, kernel: &Kernel) -> bool {
         match (self, kernel) {
+            (LanesKernel::F1(l), Kernel::F1(k)) => l.set_lane(lane, k),
+            (LanesKernel::F2(l), Kernel::F2(k)) => l.set_lane(lane, k),
+            (LanesKernel::F3(l), Kernel::F3(k)) => l.set_lane(lane, k),
+            (LanesKernel::F4(l), Kernel::F4(k)) => l.set_lane(lane, k),
             (LanesKernel::C1(l), Kernel::C1(k)) => l.set_lane(lane, k),
             (LanesKernel::C2(l), Kernel::C2(k)) => l.set_lane(lane, k),
             (LanesKernel::C3(l), Kernel::C3(k)) => l.set_lane(lane, k),
@@ -96,9 +110,9 @@ struct Lanes {
 impl AnalyticBatch {
     /// `lanes` plants of `model` (1 to [`BATCH_LANES`]), at rest at q = 0 and not yet
     /// running: [`AnalyticBatch::set_state`] starts a lane. Only models on which
-    /// [`crate::AnalyticPlant::new`] takes the fixed-size chain kernel can be batched (serial
-    /// chains of at most 8 joints about coordinate axes); others are
-    /// [`PlantError::NotBatchable`].
+    /// [`crate::AnalyticPlant::new`] takes a fixed-size kernel can be batched (a closed form of
+    /// at most 4 joints, or a serial chain of at most 8 joints about coordinate axes); others
+    /// are [`PlantError::NotBatchable`].
     pub fn new(model: &Model, max_step: f64, lanes: usize) -> Result<Self, PlantError> {
         if !(max_step.is_finite() && max_step > 0.0) {
             return Err(PlantError::BadStep {
@@ -116,7 +130,11 @@ impl AnalyticBatch {
             )));
         }
         let kernel = Kernel::of(model).ok_or_else(|| {
-            not("only serial chains of at most 8 joints about coordinate axes are".to_string())
+            not(
+                "only models with a closed form (at most 4 joints) and serial chains of at most \
+                 8 joints about coordinate axes are"
+                    .to_string(),
+            )
         })?;
         let n = model.dof();
         Ok(Self {
@@ -139,8 +157,9 @@ impl AnalyticBatch {
     }
 
     /// Whether a plant of `model` can take a lane of this batch ([`AnalyticBatch::set_model`]):
-    /// a model of the same structure (joints, axes, placements, gravity), whatever its masses,
-    /// inertias, armature and friction.
+    /// a model of the same structure, whatever its masses, inertias, armature and friction (for
+    /// a chain kernel: the same joints, axes, placements and gravity; for a closed form: the
+    /// same pattern of terms, which payloads and inertia errors usually keep).
     pub fn accepts(&self, model: &Model) -> bool {
         Kernel::of(model).is_some_and(|k| self.kernel.same_structure(&k))
     }
@@ -298,6 +317,10 @@ impl AnalyticBatch {
                 }
             }
             match &*self.lanes_kernel {
+                LanesKernel::F1(kernel) => self.s.rk4(kernel, h, failed),
+                LanesKernel::F2(kernel) => self.s.rk4(kernel, h, failed),
+                LanesKernel::F3(kernel) => self.s.rk4(kernel, h, failed),
+                LanesKernel::F4(kernel) => self.s.rk4(kernel, h, failed),
                 LanesKernel::C1(kernel) => self.s.rk4(kernel, h, failed),
                 LanesKernel::C2(kernel) => self.s.rk4(kernel, h, failed),
                 LanesKernel::C3(kernel) => self.s.rk4(kernel, h, failed),
@@ -344,9 +367,9 @@ impl Lanes {
 
     /// One RK4 step of `h` for every running lane: the stages of `rk4_fixed` of the single
     /// plant, lane by lane.
-    fn rk4<const N: usize>(
+    fn rk4<const N: usize, K: FixedDynamicsLanes<N, BATCH_LANES>>(
         &mut self,
-        kernel: &ChainKernelLanes<N, BATCH_LANES>,
+        kernel: &K,
         h: f64,
         failed: &mut [Option<PlantError>; BATCH_LANES],
     ) {

@@ -1,6 +1,6 @@
 //! The analytic plant: the model's forward dynamics integrated by fixed-step classical RK4.
 
-use dynamics::{ChainKernel, Data, Model};
+use dynamics::{ChainKernel, ClosedFormKernel, Data, FixedDynamics, Model};
 use serde::{Deserialize, Serialize};
 
 use crate::plant::{Plant, PlantError, check_state, check_step, substeps};
@@ -35,16 +35,22 @@ pub struct AnalyticPlant {
     k_q: [Vec<f64>; 4],
     k_dq: [Vec<f64>; 4],
     tau_total: Vec<f64>,
-    /// The fixed-size kernel of a serial chain of at most 8 joints (same model, computed on
-    /// the stack); `None`: the general path.
+    /// The fixed-size kernel (closed form or chain kernel; same model, computed on the stack);
+    /// `None`: the general path.
     kernel: Option<Box<Kernel>>,
 }
 
-/// A chain kernel of the model's size. Built once per plant and held boxed, so that the
-/// variants' different sizes cost nothing.
+/// A fixed-size kernel of the model's size: the closed form of a model of at most 4 joints
+/// (where it exists: [`ClosedFormKernel::new`]), else the chain kernel of an axis-aligned chain
+/// of at most 8 joints. Built once per plant and held boxed, so that the variants' different
+/// sizes cost nothing.
 #[derive(Clone, Debug)]
 #[allow(clippy::large_enum_variant)]
 pub(crate) enum Kernel {
+    F1(ClosedFormKernel<1>),
+    F2(ClosedFormKernel<2>),
+    F3(ClosedFormKernel<3>),
+    F4(ClosedFormKernel<4>),
     C1(ChainKernel<1>),
     C2(ChainKernel<2>),
     C3(ChainKernel<3>),
@@ -55,11 +61,38 @@ pub(crate) enum Kernel {
     C8(ChainKernel<8>),
 }
 
+/// `$body` with `$k` bound to the kernel inside `$kernel` (a `&Kernel`), whatever its variant:
+/// the body is compiled once per size and kind (a generic function over
+/// [`dynamics::FixedDynamics`] is the usual body).
+macro_rules! on_kernel {
+    ($kernel:expr, $k:ident => $body:expr) => {
+        match $kernel {
+            Kernel::F1($k) => $body,
+            Kernel::F2($k) => $body,
+            Kernel::F3($k) => $body,
+            Kernel::F4($k) => $body,
+            Kernel::C1($k) => $body,
+            Kernel::C2($k) => $body,
+            Kernel::C3($k) => $body,
+            Kernel::C4($k) => $body,
+            Kernel::C5($k) => $body,
+            Kernel::C6($k) => $body,
+            Kernel::C7($k) => $body,
+            Kernel::C8($k) => $body,
+        }
+    };
+}
+pub(crate) use on_kernel;
+
 impl Kernel {
-    /// Whether `other` is a kernel of the same size and structure (see
-    /// [`ChainKernel::same_structure`]).
+    /// Whether `other` is a kernel of the same size, kind and structure, so that both can share
+    /// a batch (see [`ChainKernel::same_structure`], [`ClosedFormKernel::same_structure`]).
     pub(crate) fn same_structure(&self, other: &Kernel) -> bool {
         match (self, other) {
+            (Kernel::F1(a), Kernel::F1(b)) => a.same_structure(b),
+            (Kernel::F2(a), Kernel::F2(b)) => a.same_structure(b),
+            (Kernel::F3(a), Kernel::F3(b)) => a.same_structure(b),
+            (Kernel::F4(a), Kernel::F4(b)) => a.same_structure(b),
             (Kernel::C1(a), Kernel::C1(b)) => a.same_structure(b),
             (Kernel::C2(a), Kernel::C2(b)) => a.same_structure(b),
             (Kernel::C3(a), Kernel::C3(b)) => a.same_structure(b),
@@ -72,8 +105,23 @@ impl Kernel {
         }
     }
 
-    /// The kernel of an axis-aligned chain of at most 8 joints, where it is the faster path.
+    /// The fastest fixed-size kernel of `model`: its closed form (at most 4 joints and 160
+    /// terms; about half the chain kernel's time on the CRS A465), else the chain kernel of an
+    /// axis-aligned chain of at most 8 joints; `None`: the general path.
     pub(crate) fn of(model: &Model) -> Option<Self> {
+        let closed = match model.dof() {
+            1 => ClosedFormKernel::new(model).map(Kernel::F1),
+            2 => ClosedFormKernel::new(model).map(Kernel::F2),
+            3 => ClosedFormKernel::new(model).map(Kernel::F3),
+            4 => ClosedFormKernel::new(model).map(Kernel::F4),
+            _ => None,
+        };
+        closed.or_else(|| Self::chain_kernel_of(model))
+    }
+
+    /// The chain kernel of an axis-aligned chain of at most 8 joints, where it is faster than
+    /// the general path.
+    pub(crate) fn chain_kernel_of(model: &Model) -> Option<Self> {
         fn aligned<const N: usize>(model: &Model) -> Option<ChainKernel<N>> {
             ChainKernel::new(model).filter(ChainKernel::is_axis_aligned)
         }
@@ -89,13 +137,21 @@ impl Kernel {
             _ => return None,
         })
     }
+
+    /// Whether this is a closed form (else a chain kernel).
+    pub(crate) fn is_closed_form(&self) -> bool {
+        matches!(
+            self,
+            Kernel::F1(_) | Kernel::F2(_) | Kernel::F3(_) | Kernel::F4(_)
+        )
+    }
 }
 
 /// One classical RK4 step of `h` on the stack: the same stages, weights and order of
-/// operations as [`AnalyticPlant`]'s general path, with the chain kernel's forward dynamics.
+/// operations as [`AnalyticPlant`]'s general path, with a fixed-size kernel's forward dynamics.
 #[inline]
-fn rk4_fixed<const N: usize>(
-    kernel: &ChainKernel<N>,
+fn rk4_fixed<const N: usize, K: FixedDynamics<N>>(
+    kernel: &K,
     q: &mut [f64],
     dq: &mut [f64],
     tau: &[f64],
@@ -108,7 +164,7 @@ fn rk4_fixed<const N: usize>(
         <[f64; N]>::try_from(tau),
     ) else {
         return Err(PlantError::Model(dynamics::ModelError::Dimension {
-            what: "the chain kernel's state",
+            what: "the fixed-size kernel's state",
             found: q.len(),
             expected: N,
         }));
@@ -150,26 +206,44 @@ fn rk4_fixed<const N: usize>(
 }
 
 impl AnalyticPlant {
-    /// A plant at rest at q = 0, integrating with substeps of at most `max_step` seconds. A
-    /// serial chain of at most 8 joints whose joints move about coordinate axes of unrotated
-    /// frames (the CRS A465) integrates with the fixed-size kernel ([`dynamics::ChainKernel`],
-    /// faster there); other models with the general forward dynamics.
+    /// A plant at rest at q = 0, integrating with substeps of at most `max_step` seconds, on
+    /// the fastest forward dynamics its model has: the closed form of a model of at most 4
+    /// joints ([`dynamics::ClosedFormKernel`]: the CRS A465, most small arms), else the chain
+    /// kernel of a serial chain of at most 8 joints about coordinate axes of unrotated frames
+    /// ([`dynamics::ChainKernel`]), else the general forward dynamics. All three compute model
+    /// (1) and agree to rounding.
     pub fn new(model: Model, max_step: f64) -> Result<Self, PlantError> {
-        Self::build(model, max_step, true)
+        let kernel = Kernel::of(&model);
+        Self::build(model, max_step, kernel)
+    }
+
+    /// [`AnalyticPlant::new`] without the closed form: the chain kernel where the model has
+    /// one (an axis-aligned serial chain of at most 8 joints), else the general path. The
+    /// reference the closed form is checked and timed against.
+    pub fn new_chain_kernel(model: Model, max_step: f64) -> Result<Self, PlantError> {
+        let kernel = Kernel::chain_kernel_of(&model);
+        Self::build(model, max_step, kernel)
     }
 
     /// [`AnalyticPlant::new`] on the general forward dynamics whatever the model: the reference
-    /// path that the fixed-size kernel is checked and timed against.
+    /// path that the fixed-size kernels are checked and timed against.
     pub fn new_general(model: Model, max_step: f64) -> Result<Self, PlantError> {
-        Self::build(model, max_step, false)
+        Self::build(model, max_step, None)
     }
 
-    /// Whether this plant integrates with the fixed-size chain kernel.
+    /// Whether this plant integrates with the fixed-size chain kernel
+    /// ([`dynamics::ChainKernel`]).
     pub fn uses_chain_kernel(&self) -> bool {
-        self.kernel.is_some()
+        self.kernel.as_deref().is_some_and(|k| !k.is_closed_form())
     }
 
-    fn build(model: Model, max_step: f64, fixed: bool) -> Result<Self, PlantError> {
+    /// Whether this plant integrates with the closed form of its model's dynamics
+    /// ([`dynamics::ClosedFormKernel`]; the CRS A465 does).
+    pub fn uses_closed_form(&self) -> bool {
+        self.kernel.as_deref().is_some_and(Kernel::is_closed_form)
+    }
+
+    fn build(model: Model, max_step: f64, kernel: Option<Kernel>) -> Result<Self, PlantError> {
         if !(max_step.is_finite() && max_step > 0.0) {
             return Err(PlantError::BadStep {
                 what: "RK4 step",
@@ -178,11 +252,7 @@ impl AnalyticPlant {
         }
         let n = model.dof();
         let data = Data::new(&model);
-        let kernel = if fixed {
-            Kernel::of(&model).map(Box::new)
-        } else {
-            None
-        };
+        let kernel = kernel.map(Box::new);
         Ok(Self {
             model,
             data,
@@ -212,16 +282,8 @@ impl AnalyticPlant {
     /// One RK4 step of length `h` with the total torque in `self.tau_total`.
     fn rk4(&mut self, h: f64) -> Result<(), PlantError> {
         let (q, dq, tau, t) = (&mut self.q, &mut self.dq, &self.tau_total, self.t);
-        match self.kernel.as_deref() {
-            Some(Kernel::C1(k)) => return rk4_fixed(k, q, dq, tau, h, t),
-            Some(Kernel::C2(k)) => return rk4_fixed(k, q, dq, tau, h, t),
-            Some(Kernel::C3(k)) => return rk4_fixed(k, q, dq, tau, h, t),
-            Some(Kernel::C4(k)) => return rk4_fixed(k, q, dq, tau, h, t),
-            Some(Kernel::C5(k)) => return rk4_fixed(k, q, dq, tau, h, t),
-            Some(Kernel::C6(k)) => return rk4_fixed(k, q, dq, tau, h, t),
-            Some(Kernel::C7(k)) => return rk4_fixed(k, q, dq, tau, h, t),
-            Some(Kernel::C8(k)) => return rk4_fixed(k, q, dq, tau, h, t),
-            None => {}
+        if let Some(kernel) = self.kernel.as_deref() {
+            return on_kernel!(kernel, k => rk4_fixed(k, q, dq, tau, h, t));
         }
         let n = self.q.len();
         let stages = [0.0, 0.5, 0.5, 1.0];

@@ -119,8 +119,8 @@ fn each_run_of_a_batch_equals_the_run_alone() {
     }
 }
 
-/// Lanes of different models of one structure (payloads, inertia errors): each run of the batch
-/// equals the run alone on its own model.
+/// Lanes of different models of one structure (a payload on the forearm's axis, inertia errors,
+/// friction): each run of the batch equals the run alone on its own model.
 #[test]
 fn lanes_of_different_models_equal_their_runs_alone() {
     let model = dynamics::sample::crs_a465().unwrap();
@@ -128,7 +128,7 @@ fn lanes_of_different_models_equal_their_runs_alone() {
         model.clone(),
         model.with_scaled_inertia(1.7).unwrap(),
         model
-            .with_payload(2, 2.5, nalgebra::Vector3::new(0.1, 0.0, 0.0))
+            .with_payload(2, 2.5, nalgebra::Vector3::new(0.0, 0.0, 0.1))
             .unwrap(),
         model.with_scaled_damping(0.3).unwrap(),
     ];
@@ -191,6 +191,14 @@ fn batches_refuse_what_they_cannot_run() {
     let heavier = model.with_scaled_inertia(1.5).unwrap();
     assert!(batch.accepts(&heavier));
     batch.set_model(1, &heavier).unwrap();
+    // A payload off the forearm's axis adds terms to the A465's closed form (52 -> 84): the
+    // plant alone computes more terms, so it cannot share the lanes of the arm without it.
+    let off_axis = model
+        .with_payload(2, 2.5, nalgebra::Vector3::new(0.1, 0.0, 0.0))
+        .unwrap();
+    assert!(AnalyticBatch::supports(&off_axis));
+    assert!(!batch.accepts(&off_axis));
+    assert!(batch.set_model(1, &off_axis).is_err());
     assert!(
         batch.set_model(2, &heavier).is_err(),
         "lane 2 of a batch of two"

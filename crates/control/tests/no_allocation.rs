@@ -45,9 +45,11 @@ fn plant_steps_and_laws_allocate_nothing() {
     };
     let mut plants = [
         AnalyticPlant::new(model.clone(), 25e-6).unwrap(),
+        AnalyticPlant::new_chain_kernel(model.clone(), 25e-6).unwrap(),
         AnalyticPlant::new_general(model.clone(), 25e-6).unwrap(),
     ];
-    assert!(plants[0].uses_chain_kernel() && !plants[1].uses_chain_kernel());
+    assert!(plants[0].uses_closed_form() && plants[1].uses_chain_kernel());
+    assert!(!plants[2].uses_chain_kernel() && !plants[2].uses_closed_form());
     let mut laws: Vec<_> = ["proposed", "sfssmc"]
         .iter()
         .map(|name| {

@@ -118,34 +118,41 @@ fn crs_a465() -> dynamics::Model {
     dynamics::sample::crs_a465().unwrap()
 }
 
-/// The fixed-size chain kernel and the general forward dynamics integrate the same motion:
-/// 1 s of the arm under friction, a torque and gravity from the same state, both RK4 at 25 us,
-/// agree to rounding (the two compute model (1) by different recursions).
+/// The closed form, the fixed-size chain kernel and the general forward dynamics integrate the
+/// same motion: 1 s of the arm under friction, a torque and gravity from the same state, all
+/// RK4 at 25 us, agree to rounding (the three compute model (1) by different formulations).
 #[test]
-fn the_chain_kernel_plant_follows_the_general_plant() {
+fn the_fixed_size_plants_follow_the_general_plant() {
     let model = dynamics::sample::crs_a465().unwrap();
-    let mut fixed = AnalyticPlant::new(model.clone(), 25e-6).unwrap();
+    let mut closed = AnalyticPlant::new(model.clone(), 25e-6).unwrap();
+    let mut chain = AnalyticPlant::new_chain_kernel(model.clone(), 25e-6).unwrap();
     let mut general = AnalyticPlant::new_general(model, 25e-6).unwrap();
-    assert!(fixed.uses_chain_kernel() && !general.uses_chain_kernel());
+    assert!(closed.uses_closed_form() && !closed.uses_chain_kernel());
+    assert!(chain.uses_chain_kernel() && !chain.uses_closed_form());
+    assert!(!general.uses_chain_kernel() && !general.uses_closed_form());
     let (q0, dq0) = ([0.3, -0.4, 0.9], [1.0, -0.5, 0.2]);
-    fixed.set_state(0.0, &q0, &dq0).unwrap();
-    general.set_state(0.0, &q0, &dq0).unwrap();
+    for plant in [&mut closed, &mut chain, &mut general] {
+        plant.set_state(0.0, &q0, &dq0).unwrap();
+    }
     let mut worst: f64 = 0.0;
     for k in 0..20_000 {
         let t = k as f64 * 50e-6;
         let tau = [2.0 * t.sin(), 5.0 * (2.0 * t).cos(), -1.0];
-        fixed.step(&tau, &[0.0; 3], 50e-6).unwrap();
-        general.step(&tau, &[0.0; 3], 50e-6).unwrap();
-        for (a, b) in fixed
-            .q()
-            .iter()
-            .zip(general.q())
-            .chain(fixed.dq().iter().zip(general.dq()))
-        {
-            worst = worst.max((a - b).abs());
+        for plant in [&mut closed, &mut chain, &mut general] {
+            plant.step(&tau, &[0.0; 3], 50e-6).unwrap();
+        }
+        for fixed in [&closed, &chain] {
+            for (a, b) in fixed
+                .q()
+                .iter()
+                .zip(general.q())
+                .chain(fixed.dq().iter().zip(general.dq()))
+            {
+                worst = worst.max((a - b).abs());
+            }
         }
     }
     // The arm swung: the comparison is not of a state at rest.
-    assert!((fixed.q()[1] - q0[1]).abs() > 0.1);
+    assert!((closed.q()[1] - q0[1]).abs() > 0.1);
     assert!(worst < 1e-9, "largest difference {worst:e}");
 }

@@ -41,6 +41,7 @@ mod crba;
 mod data;
 mod energy;
 mod error;
+mod fixed_dynamics;
 mod forward_dynamics;
 mod geometry;
 mod inertial_change;
@@ -67,6 +68,7 @@ pub use closed_form::{
 };
 pub use data::{BodyKinematics, Data};
 pub use error::ModelError;
+pub use fixed_dynamics::{FixedDynamics, FixedDynamicsLanes};
 pub use geometry::{Geometry, LinkShape, ShapeRole};
 pub use mesh_path::{MeshPathError, PackagePaths};
 pub use model::{Joint, JointKind, JointLimits, LinkFrame, Model, STANDARD_GRAVITY};

@@ -9,7 +9,7 @@
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
-use crate::analytic_plant::Kernel;
+use crate::analytic_plant::{Kernel, on_kernel};
 use dynamics::{Data, Model};
 
 use crate::controller::{ControlError, Controller};
@@ -43,7 +43,8 @@ pub trait Law: Controller + Sized + Send + 'static {
 pub(crate) struct Nominal {
     pub(crate) model: Model,
     pub(crate) data: Data,
-    /// The chain kernel of an axis-aligned chain (as the analytic plant picks it), for the bias.
+    /// The fixed-size kernel the analytic plant would pick (closed form or chain kernel), for
+    /// the bias.
     kernel: Option<Box<Kernel>>,
     /// The last [`Nominal::bias`].
     pub(crate) bias: Vec<f64>,
@@ -59,12 +60,12 @@ impl Nominal {
         }
     }
 
-    /// C(q, dq) dq + g(q) of the nominal model: by the fixed-size chain kernel where the
-    /// analytic plant uses it (the same recursions in body frames; it agrees with the general
-    /// RNEA to rounding), else by the general RNEA; into `self.bias`.
+    /// C(q, dq) dq + g(q) of the nominal model: by the fixed-size kernel where the analytic
+    /// plant uses one (the closed form, or the chain kernel's recursions in body frames; both
+    /// agree with the general RNEA to rounding), else by the general RNEA; into `self.bias`.
     pub(crate) fn bias(&mut self, q: &[f64], dq: &[f64]) -> Result<(), dynamics::ModelError> {
         fn fixed<const N: usize>(
-            kernel: &dynamics::ChainKernel<N>,
+            kernel: &impl dynamics::FixedDynamics<N>,
             q: &[f64],
             dq: &[f64],
             out: &mut [f64],
@@ -77,14 +78,7 @@ impl Nominal {
         }
         let out = &mut self.bias;
         let done = match self.kernel.as_deref() {
-            Some(Kernel::C1(k)) => fixed(k, q, dq, out),
-            Some(Kernel::C2(k)) => fixed(k, q, dq, out),
-            Some(Kernel::C3(k)) => fixed(k, q, dq, out),
-            Some(Kernel::C4(k)) => fixed(k, q, dq, out),
-            Some(Kernel::C5(k)) => fixed(k, q, dq, out),
-            Some(Kernel::C6(k)) => fixed(k, q, dq, out),
-            Some(Kernel::C7(k)) => fixed(k, q, dq, out),
-            Some(Kernel::C8(k)) => fixed(k, q, dq, out),
+            Some(kernel) => on_kernel!(kernel, k => fixed(k, q, dq, out)),
             None => false,
         };
         if done && out.iter().all(|v| v.is_finite()) {
