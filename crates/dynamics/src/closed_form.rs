@@ -744,6 +744,15 @@ fn lanes_sin_cos<const W: usize>(q: &[f64; W]) -> ([f64; W], [f64; W]) {
     let mut k = 0;
     while k + 4 <= W {
         let x = [q[k], q[k + 1], q[k + 2], q[k + 3]];
+        // The AVX2 body called directly, so that it can be inlined into the AVX2 kernel.
+        #[cfg(target_arch = "x86_64")]
+        let (s4, c4) = if crate::simd::has_avx2() {
+            // SAFETY: the CPU supports AVX2, checked just above.
+            unsafe { crate::trig::sin_cos4_avx2(&x) }
+        } else {
+            crate::trig::sin_cos4(&x)
+        };
+        #[cfg(not(target_arch = "x86_64"))]
         let (s4, c4) = crate::trig::sin_cos4(&x);
         sn[k..k + 4].copy_from_slice(&s4);
         cs[k..k + 4].copy_from_slice(&c4);

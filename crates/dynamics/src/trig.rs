@@ -122,7 +122,7 @@ pub fn sin_cos4(x: &[f64; 4]) -> ([f64; 4], [f64; 4]) {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 #[inline]
-fn sin_cos4_avx2(x: &[f64; 4]) -> ([f64; 4], [f64; 4]) {
+pub(crate) fn sin_cos4_avx2(x: &[f64; 4]) -> ([f64; 4], [f64; 4]) {
     use std::arch::x86_64::*;
     let set = _mm256_set1_pd;
     let (add, sub, mul) = (_mm256_add_pd, _mm256_sub_pd, _mm256_mul_pd);
@@ -218,13 +218,21 @@ fn sin_cos4_avx2(x: &[f64; 4]) -> ([f64; 4], [f64; 4]) {
     );
     let rare = _mm256_movemask_pd(rare);
     if rare != 0 {
-        for k in 0..4 {
-            if rare & (1 << k) != 0 {
-                (sin[k], cos[k]) = sin_cos(x[k]);
-            }
-        }
+        rare_lanes(x, rare, &mut sin, &mut cos);
     }
     (sin, cos)
+}
+
+/// [`sin_cos`] for the lanes of `sin_cos4_avx2` set in the mask `rare`; kept out of line so that
+/// the common path is small enough to be inlined into its callers.
+#[cold]
+#[inline(never)]
+fn rare_lanes(x: &[f64; 4], rare: i32, sin: &mut [f64; 4], cos: &mut [f64; 4]) {
+    for k in 0..4 {
+        if rare & (1 << k) != 0 {
+            (sin[k], cos[k]) = sin_cos(x[k]);
+        }
+    }
 }
 
 #[cfg(test)]
