@@ -63,7 +63,7 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
         return (kernel_sin(x, 0.0), kernel_cos(x, 0.0));
     }
     if !(ax < 8.0e5) {
-        return x.sin_cos();
+        return std_sin_cos(x);
     }
     // Cody-Waite reduction x = n pi/2 + (y0 + y1), as musl's __rem_pio2 (medium case).
     let f = x * INV_PIO2 + TOINT - TOINT;
@@ -94,6 +94,16 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
         2 => (-s, -c),
         _ => (-c, s),
     }
+}
+
+/// The standard library's `sin_cos`, for the arguments the reduction above does not cover.
+/// Out of line on purpose: inlined, the compiler treated the library call as free of side
+/// effects and made it on every call, before the test that selects it (measured: a call of
+/// glibc's `sincos` for every `sin_cos`, a tenth of a paper run).
+#[cold]
+#[inline(never)]
+fn std_sin_cos(x: f64) -> (f64, f64) {
+    x.sin_cos()
 }
 
 /// [`sin_cos`] of four arguments at once, lane by lane the same bits. On x86-64 CPUs with AVX2
