@@ -72,7 +72,7 @@ pub use simulation::{
     MAX_CONTROL_SAMPLES, MeasurementNoise, Run, SimulationConfig, SimulationError, TrackingTask,
     simulate, simulate_interruptible,
 };
-pub use trajectory::{Reference, Trajectory, TrajectoryBounds, TrajectoryError};
+pub use trajectory::{Reference, Trajectory, TrajectoryBounds, TrajectoryError, TrajectorySampler};
 
 /// The Euclidean norm of a vector.
 pub(crate) fn norm(v: &[f64]) -> f64 {

@@ -10,7 +10,7 @@ use crate::perturbation::Perturbation;
 use crate::plant::{Plant, PlantError};
 use crate::random::uniform_pm1;
 use crate::recording::{Recording, SampleRef, Tail};
-use crate::trajectory::{Reference, Trajectory};
+use crate::trajectory::{Reference, Trajectory, TrajectorySampler};
 
 /// Bounded measurement noise: q and dq are read with uniform noise in [-q, q] and [-dq, dq],
 /// drawn from `seed` and the sample index (reproducible).
@@ -333,6 +333,7 @@ pub(crate) struct RunState<'a> {
     metrics: MetricsAccumulator,
     events: Vec<Event>,
     reference: Reference,
+    sampler: TrajectorySampler<'a>,
     /// The torque computed at the last sample, held over its period, N m.
     pub(crate) tau: Vec<f64>,
     /// The perturbation at the last sample, N m.
@@ -393,6 +394,7 @@ impl<'a> RunState<'a> {
             metrics,
             events,
             reference: Reference::zeros(n),
+            sampler: task.trajectory.sampler(),
             tau: vec![0.0; n],
             tau_p: vec![0.0; n],
             q_meas: vec![0.0; n],
@@ -442,7 +444,7 @@ impl<'a> RunState<'a> {
                 self.reference.dq.copy_from_slice(&r.dq);
                 self.reference.ddq.copy_from_slice(&r.ddq);
             }
-            None => self.task.trajectory.sample(t, &mut self.reference),
+            None => self.sampler.sample(t, &mut self.reference),
         }
         self.q_meas.copy_from_slice(q);
         self.dq_meas.copy_from_slice(dq);
@@ -533,7 +535,7 @@ impl<'a> RunState<'a> {
             // A run that stops early shows its last control samples, and the state it stopped in.
             self.tail.drain_into(&mut recording);
             if recording.t.last().is_none_or(|&t| t < t_stop) {
-                self.task.trajectory.sample(t_stop, &mut self.reference);
+                self.sampler.sample(t_stop, &mut self.reference);
                 for i in 0..n {
                     self.e[i] = q[i] - self.reference.q[i];
                 }

@@ -24,6 +24,27 @@ impl Reference {
     }
 }
 
+/// A [`Trajectory`] made ready for sampling at many instants ([`Trajectory::sampler`]): for a
+/// sum of sines, the sines and cosines of its phases computed once, so that a sample takes one
+/// `sin_cos` per frequency (6 for the paper's reference) instead of one per joint and frequency
+/// (18). [`Trajectory::sample`] goes through it too: the same bits everywhere.
+#[derive(Clone, Debug)]
+pub struct TrajectorySampler<'t> {
+    trajectory: &'t Trajectory,
+    /// (sin phi_ik, cos phi_ik), joint by joint.
+    phase: Vec<(f64, f64)>,
+    /// (sin w_k t, cos w_k t) of the current sample.
+    wave: Vec<(f64, f64)>,
+}
+
+impl TrajectorySampler<'_> {
+    /// Writes q_d(t), dq_d(t), ddq_d(t) into `out`.
+    pub fn sample(&mut self, t: f64, out: &mut Reference) {
+        self.trajectory
+            .sample_with(&self.phase, &mut self.wave, t, out);
+    }
+}
+
 /// Why a trajectory is not acceptable.
 #[derive(Debug, thiserror::Error)]
 pub enum TrajectoryError {
@@ -184,21 +205,58 @@ impl Trajectory {
         }
     }
 
-    /// Writes q_d(t), dq_d(t), ddq_d(t) into `out`.
+    /// Writes q_d(t), dq_d(t), ddq_d(t) into `out`. A caller that samples many instants holds
+    /// a [`TrajectorySampler`] instead (the same values, without this call's allocation).
     pub fn sample(&self, t: f64, out: &mut Reference) {
+        self.sampler().sample(t, out);
+    }
+
+    /// This trajectory made ready for sampling at many instants.
+    pub fn sampler(&self) -> TrajectorySampler<'_> {
+        let (phase, wave) = match self {
+            Trajectory::SumOfSines { omega, phase, .. } => (
+                phase.iter().flatten().map(|&p| sin_cos(p)).collect(),
+                vec![(0.0, 0.0); omega.len()],
+            ),
+            _ => (Vec::new(), Vec::new()),
+        };
+        TrajectorySampler {
+            trajectory: self,
+            phase,
+            wave,
+        }
+    }
+
+    fn sample_with(
+        &self,
+        phases: &[(f64, f64)],
+        wave: &mut [(f64, f64)],
+        t: f64,
+        out: &mut Reference,
+    ) {
         match self {
             Trajectory::SumOfSines {
                 offset,
                 omega,
                 amplitude,
-                phase,
+                ..
             } => {
+                // sin(w t + phi) = sin(w t) cos(phi) + cos(w t) sin(phi): one sin_cos per
+                // frequency, shared by the joints, instead of one per joint and frequency.
+                for (w, &omega) in wave.iter_mut().zip(omega) {
+                    *w = sin_cos(omega * t);
+                }
+                let per_joint = omega.len();
                 for i in 0..offset.len() {
                     let (mut q, mut dq, mut ddq) = (offset[i], 0.0, 0.0);
-                    for k in 0..omega.len() {
-                        let w = omega[k];
-                        let a = amplitude[i][k];
-                        let (s, c) = sin_cos(w * t + phase[i][k]);
+                    let terms = wave
+                        .iter()
+                        .zip(omega)
+                        .zip(&amplitude[i])
+                        .zip(&phases[i * per_joint..(i + 1) * per_joint]);
+                    for ((((sw, cw), &w), &a), &(sp, cp)) in terms {
+                        let s = sw * cp + cw * sp;
+                        let c = cw * cp - sw * sp;
                         q += a * s;
                         dq += a * w * c;
                         ddq -= a * w * w * s;
@@ -264,9 +322,10 @@ impl Trajectory {
             t_at: vec![[0.0; 4]; n],
         };
         let steps = ((t1 - t0) / dt).ceil().max(1.0) as usize;
+        let mut sampler = self.sampler();
         for s in 0..=steps {
             let t = (t0 + s as f64 * dt).min(t1);
-            self.sample(t, &mut r);
+            sampler.sample(t, &mut r);
             for i in 0..n {
                 if r.q[i] < b.q_min[i] {
                     b.q_min[i] = r.q[i];
