@@ -399,13 +399,16 @@ impl Lanes {
         let mut k_q = [[[0.0; W]; N]; 4];
         let mut k_dq = [[[0.0; W]; N]; 4];
         let stages = [0.0, 0.5, 0.5, 1.0];
+        let mut base = None;
         for s in 0..4 {
             let (mut qs, mut dqs) = (q0, dq0);
+            let mut delta = [[0.0; W]; N];
             if s > 0 {
                 let a = stages[s] * h;
                 for i in 0..N {
                     for lane in 0..W {
-                        qs[i][lane] = q0[i][lane] + a * k_q[s - 1][i][lane];
+                        delta[i][lane] = a * k_q[s - 1][i][lane];
+                        qs[i][lane] = q0[i][lane] + delta[i][lane];
                         dqs[i][lane] = dq0[i][lane] + a * k_dq[s - 1][i][lane];
                     }
                 }
@@ -431,12 +434,29 @@ impl Lanes {
                 for lane in 0..W {
                     if !alive[lane] {
                         for i in 0..N {
-                            (qs[i][lane], dqs[i][lane], tau[i][lane]) =
-                                (qs[i][source], dqs[i][source], tau[i][source]);
+                            (qs[i][lane], dqs[i][lane], tau[i][lane], delta[i][lane]) = (
+                                qs[i][source],
+                                dqs[i][source],
+                                tau[i][source],
+                                delta[i][source],
+                            );
                         }
                     }
                 }
-                match kernel.forward_dynamics(&qs, &dqs, &tau) {
+                // As the single plant: the first stage's angles carried to the later stages
+                // (a dead lane's copy of a live lane's state takes that lane's base too).
+                let angles = match &mut base {
+                    None => *base.insert(kernel.angles(&qs)),
+                    Some(base) => {
+                        for lane in 0..W {
+                            if !alive[lane] {
+                                K::copy_lane(base, lane, source);
+                            }
+                        }
+                        kernel.angles_moved(base, &delta, &qs)
+                    }
+                };
+                match kernel.forward_dynamics_at(&angles, &qs, &dqs, &tau) {
                     Ok(ddq) => break ddq,
                     Err((lane, pivot, value)) => {
                         // A copied lane fails as its source does.

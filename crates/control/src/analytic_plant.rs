@@ -172,12 +172,15 @@ fn rk4_fixed<const N: usize, K: FixedDynamics<N>>(
     let mut k_q = [[0.0; N]; 4];
     let mut k_dq = [[0.0; N]; 4];
     let stages = [0.0, 0.5, 0.5, 1.0];
+    let mut base = None;
     for s in 0..4 {
         let (mut qs, mut dqs) = (q0, dq0);
+        let mut delta = [0.0; N];
         if s > 0 {
             let a = stages[s] * h;
             for i in 0..N {
-                qs[i] = q0[i] + a * k_q[s - 1][i];
+                delta[i] = a * k_q[s - 1][i];
+                qs[i] = q0[i] + delta[i];
                 dqs[i] = dq0[i] + a * k_dq[s - 1][i];
             }
         }
@@ -188,8 +191,14 @@ fn rk4_fixed<const N: usize, K: FixedDynamics<N>>(
                 dq: dqs.to_vec(),
             });
         }
+        // The first stage's angles (a closed form's sines and cosines), carried to the later
+        // stages by angle addition.
+        let angles = match &base {
+            None => *base.insert(kernel.angles(&qs)),
+            Some(base) => kernel.angles_moved(base, &delta, &qs),
+        };
         k_dq[s] = kernel
-            .forward_dynamics(&qs, &dqs, &tau)
+            .forward_dynamics_at(&angles, &qs, &dqs, &tau)
             .map_err(|(pivot, value)| dynamics::ModelError::NotPositiveDefinite {
                 q: qs.to_vec(),
                 pivot,

@@ -123,6 +123,26 @@ struct Pattern<const N: usize> {
     ends: [u16; MAX_OUTPUTS],
 }
 
+/// The sines and cosines of a state's joint angles in `W` lanes, as the closed form reads them
+/// (only the angles its terms depend on; the others hold sin 0 and cos 0).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Angles<const N: usize, const W: usize> {
+    sin: [[f64; W]; N],
+    cos: [[f64; W]; N],
+}
+
+impl<const N: usize, const W: usize> Angles<N, W> {
+    /// Lane `to` takes lane `from`'s values (both below `W`; otherwise nothing changes).
+    pub fn copy_lane(&mut self, to: usize, from: usize) {
+        if to < W && from < W {
+            for k in 0..N {
+                self.sin[k][to] = self.sin[k][from];
+                self.cos[k][to] = self.cos[k][from];
+            }
+        }
+    }
+}
+
 /// The closed-form forward dynamics of one model of `N` joints (see the module doc).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ClosedFormKernel<const N: usize> {
@@ -326,8 +346,9 @@ impl<const N: usize> ClosedFormKernel<N> {
             });
             let dq: [f64; N] = std::array::from_fn(|_| 3.0 * states.next());
             let mut out = [[0.0; 1]; MAX_OUTPUTS];
+            let q1 = q.map(|x| [x]);
             self.lanes
-                .outputs(&q.map(|x| [x]), &dq.map(|x| [x]), &mut out);
+                .outputs(&self.lanes.angles(&q1), &q1, &dq.map(|x| [x]), &mut out);
             let Ok(h) = model.crba(data, &q) else {
                 return false;
             };
@@ -392,6 +413,42 @@ impl<const N: usize> ClosedFormKernel<N> {
         self.lanes
             .bias(&q.map(|x| [x]), &dq.map(|x| [x]))
             .map(|[x]| x)
+    }
+
+    /// The sines and cosines of the angles the terms depend on, at `q`
+    /// ([`ClosedFormLanes::angles`]).
+    #[inline]
+    pub fn angles(&self, q: &[f64; N]) -> Angles<N, 1> {
+        self.lanes.angles(&q.map(|x| [x]))
+    }
+
+    /// `base` moved by `delta` to `q` ([`ClosedFormLanes::angles_moved`]).
+    #[inline]
+    pub fn angles_moved(
+        &self,
+        base: &Angles<N, 1>,
+        delta: &[f64; N],
+        q: &[f64; N],
+    ) -> Angles<N, 1> {
+        self.lanes
+            .angles_moved(base, &delta.map(|x| [x]), &q.map(|x| [x]))
+    }
+
+    /// [`Self::forward_dynamics`] at a state whose angles are `angles`
+    /// ([`ClosedFormLanes::forward_dynamics_at`]).
+    #[inline]
+    pub fn forward_dynamics_at(
+        &self,
+        angles: &Angles<N, 1>,
+        q: &[f64; N],
+        dq: &[f64; N],
+        tau: &[f64; N],
+    ) -> Result<[f64; N], (usize, f64)> {
+        let (q, dq, tau) = (q.map(|x| [x]), dq.map(|x| [x]), tau.map(|x| [x]));
+        self.lanes
+            .forward_dynamics_at(angles, &q, &dq, &tau)
+            .map(|ddq| ddq.map(|[x]| x))
+            .map_err(|(_, pivot, value)| (pivot, value))
     }
 }
 
@@ -467,28 +524,121 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
         #[cfg(target_arch = "x86_64")]
         if W > 1 && crate::simd::has_avx2() {
             // SAFETY: the CPU supports AVX2, checked just above.
-            return unsafe { self.forward_dynamics_avx2(q, dq, tau) };
+            return unsafe { self.forward_dynamics_avx2(None, q, dq, tau) };
         }
-        self.forward_dynamics_body(q, dq, tau)
+        self.forward_dynamics_body(&self.angles_body(q), q, dq, tau)
     }
 
-    /// [`Self::forward_dynamics`] compiled for AVX2.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn forward_dynamics_avx2(
+    /// [`Self::forward_dynamics`] at a state whose angles' sines and cosines are `angles`
+    /// (from [`Self::angles`] or [`Self::angles_moved`]): the RK4 stages after the first
+    /// carry the first stage's by angle addition instead of computing them anew.
+    #[inline]
+    pub fn forward_dynamics_at(
         &self,
+        angles: &Angles<N, W>,
         q: &[[f64; W]; N],
         dq: &[[f64; W]; N],
         tau: &[[f64; W]; N],
     ) -> Result<[[f64; W]; N], (usize, usize, f64)> {
-        self.forward_dynamics_body(q, dq, tau)
+        #[cfg(target_arch = "x86_64")]
+        if W > 1 && crate::simd::has_avx2() {
+            // SAFETY: the CPU supports AVX2, checked just above.
+            return unsafe { self.forward_dynamics_avx2(Some(angles), q, dq, tau) };
+        }
+        self.forward_dynamics_body(angles, q, dq, tau)
+    }
+
+    /// [`Self::forward_dynamics`] and [`Self::forward_dynamics_at`] compiled for AVX2 (without
+    /// `angles`, computing them).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn forward_dynamics_avx2(
+        &self,
+        angles: Option<&Angles<N, W>>,
+        q: &[[f64; W]; N],
+        dq: &[[f64; W]; N],
+        tau: &[[f64; W]; N],
+    ) -> Result<[[f64; W]; N], (usize, usize, f64)> {
+        match angles {
+            Some(angles) => self.forward_dynamics_body(angles, q, dq, tau),
+            None => self.forward_dynamics_body(&self.angles_body(q), q, dq, tau),
+        }
+    }
+
+    /// The sines and cosines of the angles the terms depend on, at `q`.
+    #[inline]
+    pub fn angles(&self, q: &[[f64; W]; N]) -> Angles<N, W> {
+        #[cfg(target_arch = "x86_64")]
+        if W > 1 && crate::simd::has_avx2() {
+            // SAFETY: the CPU supports AVX2, checked just above.
+            return unsafe { self.angles_avx2(q) };
+        }
+        self.angles_body(q)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn angles_avx2(&self, q: &[[f64; W]; N]) -> Angles<N, W> {
+        self.angles_body(q)
+    }
+
+    #[inline(always)]
+    fn angles_body(&self, q: &[[f64; W]; N]) -> Angles<N, W> {
+        let mut angles = Angles {
+            sin: [[0.0; W]; N],
+            cos: [[1.0; W]; N],
+        };
+        for &k in self.pattern.used.iter() {
+            if self.pattern.coordinates[k] == Coordinate::Angle {
+                (angles.sin[k], angles.cos[k]) = lanes_sin_cos(&q[k]);
+            }
+        }
+        angles
+    }
+
+    /// The angles of `base` moved by `delta` (the state `q` = base + delta): by angle addition
+    /// where |delta| <= 1e-3 rad (sin and cos of delta by their series to the first neglected
+    /// term below 1e-17 absolute), by `sin_cos(q)` elsewhere, lane by lane.
+    #[inline]
+    pub fn angles_moved(
+        &self,
+        base: &Angles<N, W>,
+        delta: &[[f64; W]; N],
+        q: &[[f64; W]; N],
+    ) -> Angles<N, W> {
+        let mut moved = *base;
+        for &k in self.pattern.used.iter() {
+            if self.pattern.coordinates[k] != Coordinate::Angle {
+                continue;
+            }
+            let mut far = false;
+            for l in 0..W {
+                let d = delta[k][l];
+                let d2 = d * d;
+                // sin d = d (1 - d^2/6 (1 - d^2/20)), cos d - 1 = -d^2/2 (1 - d^2/12).
+                let sd = d * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0)));
+                let cm1 = -(d2 * 0.5) * (1.0 - d2 * (1.0 / 12.0));
+                let (s0, c0) = (base.sin[k][l], base.cos[k][l]);
+                moved.sin[k][l] = s0 + (s0 * cm1 + c0 * sd);
+                moved.cos[k][l] = c0 + (c0 * cm1 - s0 * sd);
+                far |= !(d.abs() <= 1e-3);
+            }
+            if far {
+                for l in 0..W {
+                    if !(delta[k][l].abs() <= 1e-3) {
+                        (moved.sin[k][l], moved.cos[k][l]) = crate::trig::sin_cos(q[k][l]);
+                    }
+                }
+            }
+        }
+        moved
     }
 
     /// C(q, dq) dq + g(q) in every lane.
     #[inline]
     pub fn bias(&self, q: &[[f64; W]; N], dq: &[[f64; W]; N]) -> [[f64; W]; N] {
         let mut out = [[0.0; W]; MAX_OUTPUTS];
-        self.outputs(q, dq, &mut out);
+        self.outputs(&self.angles(q), q, dq, &mut out);
         let nh = N * (N + 1) / 2;
         std::array::from_fn(|i| out[nh + i])
     }
@@ -498,18 +648,25 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
     /// [`MAX_CLOSED_FORM_USED`]; 1, 8, 32 or 128 entries, indexed with a mask, so that the sums have no
     /// bounds checks).
     #[inline(always)]
-    fn outputs(&self, q: &[[f64; W]; N], dq: &[[f64; W]; N], out: &mut [[f64; W]; MAX_OUTPUTS]) {
+    fn outputs(
+        &self,
+        angles: &Angles<N, W>,
+        q: &[[f64; W]; N],
+        dq: &[[f64; W]; N],
+        out: &mut [[f64; W]; MAX_OUTPUTS],
+    ) {
         match self.pattern.used.len() {
-            0 => self.outputs_with::<1>(q, dq, out),
-            1 => self.outputs_with::<8>(q, dq, out),
-            2 => self.outputs_with::<32>(q, dq, out),
-            _ => self.outputs_with::<128>(q, dq, out),
+            0 => self.outputs_with::<1>(angles, q, dq, out),
+            1 => self.outputs_with::<8>(angles, q, dq, out),
+            2 => self.outputs_with::<32>(angles, q, dq, out),
+            _ => self.outputs_with::<128>(angles, q, dq, out),
         }
     }
 
     #[inline(always)]
     fn outputs_with<const SIZE: usize>(
         &self,
+        angles: &Angles<N, W>,
         q: &[[f64; W]; N],
         dq: &[[f64; W]; N],
         out: &mut [[f64; W]; MAX_OUTPUTS],
@@ -523,7 +680,7 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
             let mut f = [[0.0; W]; BASIS];
             match p.coordinates[k] {
                 Coordinate::Angle => {
-                    let (sin, cos) = lanes_sin_cos(&q[k]);
+                    let (sin, cos) = (&angles.sin[k], &angles.cos[k]);
                     for l in 0..W {
                         let (s, c) = (sin[l], cos[l]);
                         (f[1][l], f[2][l]) = (c, s);
@@ -603,12 +760,13 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
     #[inline(always)]
     fn forward_dynamics_body(
         &self,
+        angles: &Angles<N, W>,
         q: &[[f64; W]; N],
         dq: &[[f64; W]; N],
         tau: &[[f64; W]; N],
     ) -> Result<[[f64; W]; N], (usize, usize, f64)> {
         let mut out = [[0.0; W]; MAX_OUTPUTS];
-        self.outputs(q, dq, &mut out);
+        self.outputs(angles, q, dq, &mut out);
         let nh = N * (N + 1) / 2;
         let mut rhs = [[0.0; W]; N];
         for i in 0..N {

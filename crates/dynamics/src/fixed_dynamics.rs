@@ -4,10 +4,30 @@
 
 use crate::chain_kernel::ChainKernel;
 use crate::chain_kernel_lanes::ChainKernelLanes;
-use crate::closed_form::{ClosedFormKernel, ClosedFormLanes};
+use crate::closed_form::{Angles, ClosedFormKernel, ClosedFormLanes};
 
 /// The forward dynamics of a model of `N` joints, on the stack.
 pub trait FixedDynamics<const N: usize> {
+    /// What the kernel computes of a state's joint angles and can carry to a nearby state
+    /// (the closed form: their sines and cosines, see [`ClosedFormLanes::angles_moved`]); `()`
+    /// for a kernel that keeps nothing.
+    type Angles: Copy;
+
+    /// The angles' part of the state `q`.
+    fn angles(&self, q: &[f64; N]) -> Self::Angles;
+
+    /// `base` carried to `q` = base's state + `delta`.
+    fn angles_moved(&self, base: &Self::Angles, delta: &[f64; N], q: &[f64; N]) -> Self::Angles;
+
+    /// [`FixedDynamics::forward_dynamics`] at `q`, whose angles' part is `angles`.
+    fn forward_dynamics_at(
+        &self,
+        angles: &Self::Angles,
+        q: &[f64; N],
+        dq: &[f64; N],
+        tau: &[f64; N],
+    ) -> Result<[f64; N], (usize, f64)>;
+
     /// Joint accelerations under the efforts `tau`, with the model's viscous friction;
     /// `Err((pivot, value))` when H is not positive definite.
     fn forward_dynamics(
@@ -23,6 +43,32 @@ pub trait FixedDynamics<const N: usize> {
 
 /// The forward dynamics of `W` states at once (`q[i][lane]`), each lane its own model's bits.
 pub trait FixedDynamicsLanes<const N: usize, const W: usize> {
+    /// As [`FixedDynamics::Angles`], in lanes.
+    type Angles: Copy;
+
+    /// The angles' part of the states `q`.
+    fn angles(&self, q: &[[f64; W]; N]) -> Self::Angles;
+
+    /// Lane `to` of `angles` takes lane `from`'s values.
+    fn copy_lane(angles: &mut Self::Angles, to: usize, from: usize);
+
+    /// `base` carried to `q` = base's states + `delta`, lane by lane.
+    fn angles_moved(
+        &self,
+        base: &Self::Angles,
+        delta: &[[f64; W]; N],
+        q: &[[f64; W]; N],
+    ) -> Self::Angles;
+
+    /// [`FixedDynamicsLanes::forward_dynamics`] at `q`, whose angles' part is `angles`.
+    fn forward_dynamics_at(
+        &self,
+        angles: &Self::Angles,
+        q: &[[f64; W]; N],
+        dq: &[[f64; W]; N],
+        tau: &[[f64; W]; N],
+    ) -> Result<[[f64; W]; N], (usize, usize, f64)>;
+
     /// Every lane's accelerations; `Err((lane, pivot, value))` for the first lane whose H is
     /// not positive definite.
     fn forward_dynamics(
@@ -34,6 +80,25 @@ pub trait FixedDynamicsLanes<const N: usize, const W: usize> {
 }
 
 impl<const N: usize> FixedDynamics<N> for ChainKernel<N> {
+    type Angles = ();
+
+    #[inline]
+    fn angles(&self, _q: &[f64; N]) {}
+
+    #[inline]
+    fn angles_moved(&self, _base: &(), _delta: &[f64; N], _q: &[f64; N]) {}
+
+    #[inline]
+    fn forward_dynamics_at(
+        &self,
+        _angles: &(),
+        q: &[f64; N],
+        dq: &[f64; N],
+        tau: &[f64; N],
+    ) -> Result<[f64; N], (usize, f64)> {
+        ChainKernel::forward_dynamics(self, q, dq, tau)
+    }
+
     #[inline]
     fn forward_dynamics(
         &self,
@@ -51,6 +116,29 @@ impl<const N: usize> FixedDynamics<N> for ChainKernel<N> {
 }
 
 impl<const N: usize> FixedDynamics<N> for ClosedFormKernel<N> {
+    type Angles = Angles<N, 1>;
+
+    #[inline]
+    fn angles(&self, q: &[f64; N]) -> Angles<N, 1> {
+        ClosedFormKernel::angles(self, q)
+    }
+
+    #[inline]
+    fn angles_moved(&self, base: &Angles<N, 1>, delta: &[f64; N], q: &[f64; N]) -> Angles<N, 1> {
+        ClosedFormKernel::angles_moved(self, base, delta, q)
+    }
+
+    #[inline]
+    fn forward_dynamics_at(
+        &self,
+        angles: &Angles<N, 1>,
+        q: &[f64; N],
+        dq: &[f64; N],
+        tau: &[f64; N],
+    ) -> Result<[f64; N], (usize, f64)> {
+        ClosedFormKernel::forward_dynamics_at(self, angles, q, dq, tau)
+    }
+
     #[inline]
     fn forward_dynamics(
         &self,
@@ -68,6 +156,28 @@ impl<const N: usize> FixedDynamics<N> for ClosedFormKernel<N> {
 }
 
 impl<const N: usize, const W: usize> FixedDynamicsLanes<N, W> for ChainKernelLanes<N, W> {
+    type Angles = ();
+
+    #[inline]
+    fn angles(&self, _q: &[[f64; W]; N]) {}
+
+    #[inline]
+    fn copy_lane(_angles: &mut (), _to: usize, _from: usize) {}
+
+    #[inline]
+    fn angles_moved(&self, _base: &(), _delta: &[[f64; W]; N], _q: &[[f64; W]; N]) {}
+
+    #[inline]
+    fn forward_dynamics_at(
+        &self,
+        _angles: &(),
+        q: &[[f64; W]; N],
+        dq: &[[f64; W]; N],
+        tau: &[[f64; W]; N],
+    ) -> Result<[[f64; W]; N], (usize, usize, f64)> {
+        ChainKernelLanes::forward_dynamics(self, q, dq, tau)
+    }
+
     #[inline]
     fn forward_dynamics(
         &self,
@@ -80,6 +190,39 @@ impl<const N: usize, const W: usize> FixedDynamicsLanes<N, W> for ChainKernelLan
 }
 
 impl<const N: usize, const W: usize> FixedDynamicsLanes<N, W> for ClosedFormLanes<N, W> {
+    type Angles = Angles<N, W>;
+
+    #[inline]
+    fn angles(&self, q: &[[f64; W]; N]) -> Angles<N, W> {
+        ClosedFormLanes::angles(self, q)
+    }
+
+    #[inline]
+    fn copy_lane(angles: &mut Angles<N, W>, to: usize, from: usize) {
+        angles.copy_lane(to, from);
+    }
+
+    #[inline]
+    fn angles_moved(
+        &self,
+        base: &Angles<N, W>,
+        delta: &[[f64; W]; N],
+        q: &[[f64; W]; N],
+    ) -> Angles<N, W> {
+        ClosedFormLanes::angles_moved(self, base, delta, q)
+    }
+
+    #[inline]
+    fn forward_dynamics_at(
+        &self,
+        angles: &Angles<N, W>,
+        q: &[[f64; W]; N],
+        dq: &[[f64; W]; N],
+        tau: &[[f64; W]; N],
+    ) -> Result<[[f64; W]; N], (usize, usize, f64)> {
+        ClosedFormLanes::forward_dynamics_at(self, angles, q, dq, tau)
+    }
+
     #[inline]
     fn forward_dynamics(
         &self,

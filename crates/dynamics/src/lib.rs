@@ -64,7 +64,8 @@ pub use bounds::{BoundsSearch, ModelBounds};
 pub use chain_kernel::{ChainKernel, MAX_CHAIN_KERNEL};
 pub use chain_kernel_lanes::ChainKernelLanes;
 pub use closed_form::{
-    ClosedFormKernel, ClosedFormLanes, MAX_CLOSED_FORM, MAX_CLOSED_FORM_TERMS, MAX_CLOSED_FORM_USED,
+    Angles, ClosedFormKernel, ClosedFormLanes, MAX_CLOSED_FORM, MAX_CLOSED_FORM_TERMS,
+    MAX_CLOSED_FORM_USED,
 };
 pub use data::{BodyKinematics, Data};
 pub use error::ModelError;
