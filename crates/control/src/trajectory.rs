@@ -1,6 +1,6 @@
 //! Reference trajectories q_d(t) with analytic first and second derivatives.
 
-use dynamics::{Model, sin_cos};
+use dynamics::{Model, sin_cos, sin_cos4};
 
 /// One sample of a reference: q_d, dq_d, ddq_d (rad, rad/s, rad/s^2).
 #[derive(Clone, Debug, PartialEq)]
@@ -243,8 +243,16 @@ impl Trajectory {
             } => {
                 // sin(w t + phi) = sin(w t) cos(phi) + cos(w t) sin(phi): one sin_cos per
                 // frequency, shared by the joints, instead of one per joint and frequency.
-                for (w, &omega) in wave.iter_mut().zip(omega) {
-                    *w = sin_cos(omega * t);
+                // Four frequencies at a time (sin_cos4 gives sin_cos's bits).
+                for (w, omega) in wave.chunks_mut(4).zip(omega.chunks(4)) {
+                    let mut x = [0.0; 4];
+                    for (x, &omega) in x.iter_mut().zip(omega) {
+                        *x = omega * t;
+                    }
+                    let (sin, cos) = sin_cos4(&x);
+                    for (k, w) in w.iter_mut().enumerate() {
+                        *w = (sin[k], cos[k]);
+                    }
                 }
                 let per_joint = omega.len();
                 for i in 0..offset.len() {
