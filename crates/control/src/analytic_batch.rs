@@ -413,10 +413,15 @@ impl Lanes {
                     }
                 }
             }
+            // Every lane's check at once (no branch per joint), then the lanes that fail.
+            let mut finite = [true; W];
+            for i in 0..N {
+                for lane in 0..W {
+                    finite[lane] &= qs[i][lane].is_finite() & dqs[i][lane].is_finite();
+                }
+            }
             for lane in 0..W {
-                if alive[lane]
-                    && (0..N).any(|i| !(qs[i][lane].is_finite() && dqs[i][lane].is_finite()))
-                {
+                if alive[lane] && !finite[lane] {
                     failed[lane] = Some(PlantError::NonFinite {
                         t: self.t[lane],
                         q: (0..N).map(|i| qs[i][lane]).collect(),

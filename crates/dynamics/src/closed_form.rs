@@ -606,6 +606,32 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
         delta: &[[f64; W]; N],
         q: &[[f64; W]; N],
     ) -> Angles<N, W> {
+        #[cfg(target_arch = "x86_64")]
+        if W > 1 && crate::simd::has_avx2() {
+            // SAFETY: the CPU supports AVX2, checked just above.
+            return unsafe { self.angles_moved_avx2(base, delta, q) };
+        }
+        self.angles_moved_body(base, delta, q)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn angles_moved_avx2(
+        &self,
+        base: &Angles<N, W>,
+        delta: &[[f64; W]; N],
+        q: &[[f64; W]; N],
+    ) -> Angles<N, W> {
+        self.angles_moved_body(base, delta, q)
+    }
+
+    #[inline(always)]
+    fn angles_moved_body(
+        &self,
+        base: &Angles<N, W>,
+        delta: &[[f64; W]; N],
+        q: &[[f64; W]; N],
+    ) -> Angles<N, W> {
         let mut moved = *base;
         for &k in self.pattern.used.iter() {
             if self.pattern.coordinates[k] != Coordinate::Angle {

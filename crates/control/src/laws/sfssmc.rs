@@ -134,12 +134,36 @@ impl Phi {
     /// phi'(x): alpha |x|^(alpha-1) outside, l1 + l2 beta |x|^(beta-1) inside.
     #[inline]
     pub fn derivative(&self, x: f64) -> f64 {
+        self.value_and_derivative(x).1
+    }
+
+    /// (phi(x), phi'(x)) with one power: |x|^(a-1) = |x|^a / |x| (see [`power_and_rate`]).
+    #[inline]
+    pub fn value_and_derivative(&self, x: f64) -> (f64, f64) {
         let a = x.abs();
+        let sign = if x == 0.0 { 0.0 } else { x.signum() };
         if a >= self.delta {
-            self.alpha * a.powf(self.alpha - 1.0)
+            let (p, rate) = power_and_rate(a, self.alpha);
+            (sign * p, self.alpha * rate)
         } else {
-            self.l1 + self.l2 * self.beta * a.powf(self.beta - 1.0)
+            let (p, rate) = power_and_rate(a, self.beta);
+            (
+                self.l1 * x + self.l2 * (sign * p),
+                self.l1 + self.l2 * self.beta * rate,
+            )
         }
+    }
+}
+
+/// (a^p, a^(p-1)) for a >= 0 with one power: a^(p-1) = a^p / a for a > 0 (within an ulp or two
+/// of the second power), both by `powf` at a = 0 (0, and 0 or infinity).
+#[inline]
+pub fn power_and_rate(a: f64, p: f64) -> (f64, f64) {
+    if a > 0.0 {
+        let v = a.powf(p);
+        (v, v / a)
+    } else {
+        (a.powf(p), a.powf(p - 1.0))
     }
 }
 
@@ -231,11 +255,15 @@ impl Controller for Sfssmc {
         let rho = g.a0 + g.a1 * dq_norm2;
         for i in 0..n {
             let (e, de) = errors(q, dq, reference, i);
-            let sigma = de + g.c1[i] * self.phi.value(e) + g.c2[i] * sig(e, g.r);
+            let (phi, dphi) = self.phi.value_and_derivative(e);
+            // sig^r(e) and |e|^(r-1) from one power.
+            let (e_r, e_r1) = power_and_rate(e.abs(), g.r);
+            let sig_r = if e == 0.0 { 0.0 } else { e.signum() * e_r };
+            let sigma = de + g.c1[i] * phi + g.c2[i] * sig_r;
             self.sigma[i] = sigma;
             self.v[i] = reference.ddq[i]
-                - g.c1[i] * self.phi.derivative(e) * de
-                - g.c2[i] * g.r * e.abs().powf(g.r - 1.0) * de
+                - g.c1[i] * dphi * de
+                - g.c2[i] * g.r * e_r1 * de
                 - g.k1[i] * sig(sigma, g.nu1)
                 - g.k2[i] * sig(sigma, g.nu2)
                 - rho * if sigma == 0.0 { 0.0 } else { sigma.signum() };
