@@ -87,7 +87,7 @@ fn lanes_sin_cos<const W: usize>(sign: f64, q: &[f64; W]) -> (S<W>, S<W>) {
             sign * q[k + 2],
             sign * q[k + 3],
         ];
-        let (s4, c4) = crate::trig::sin_cos4(&x);
+        let (s4, c4) = sin_cos4_out_of_line(&x);
         sn.0[k..k + 4].copy_from_slice(&s4);
         cs.0[k..k + 4].copy_from_slice(&c4);
         k += 4;
@@ -96,6 +96,13 @@ fn lanes_sin_cos<const W: usize>(sign: f64, q: &[f64; W]) -> (S<W>, S<W>) {
         (sn.0[k], cs.0[k]) = crate::trig::sin_cos(sign * q[k]);
     }
     (sn, cs)
+}
+
+/// `sin_cos4`, kept out of this kernel: inlined into its AVX2 body it made the kernel 40 %
+/// slower here (364 against 263 ns for four states; register pressure in a large function).
+#[inline(never)]
+fn sin_cos4_out_of_line(x: &[f64; 4]) -> ([f64; 4], [f64; 4]) {
+    crate::trig::sin_cos4(x)
 }
 
 /// A body's rotation in its parent, per lane: the identity, a rotation about a coordinate axis
