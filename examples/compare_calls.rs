@@ -13,7 +13,7 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use control::{AnalyticPlant, Plant};
-use dynamics::{ChainKernel, Data, Model};
+use dynamics::{ChainKernel, ClosedFormKernel, Data, Model};
 
 const REPS: usize = 200_000;
 const STATES: usize = 64;
@@ -110,9 +110,20 @@ fn main() -> Result<()> {
                 }
             }),
         );
+        if let Some(closed) = ClosedFormKernel::<3>::new(&model) {
+            emit(
+                "forward_dynamics_closed_form",
+                time(|k| {
+                    let (q, dq, tau) = &arrays[k];
+                    if let Ok(a) = closed.forward_dynamics(black_box(q), dq, tau) {
+                        sum += a[0];
+                    }
+                }),
+            );
+        }
     }
-    // One RK4 step of 25 us from each state, the torque held (the plant's own path: the chain
-    // kernel where it applies).
+    // One RK4 step of 25 us from each state, the torque held (the plant's own path: the closed
+    // form on this arm).
     let mut plant = AnalyticPlant::new(model.clone(), 25e-6)?;
     emit(
         "rk4_step_25us",

@@ -17,6 +17,7 @@ CALLS = [
     ("crba", "CRBA, H(q)"),
     ("forward_dynamics", "forward dynamics (ours: CRBA + RNEA + Cholesky; Pinocchio: ABA; MuJoCo: mj_forward)"),
     ("forward_dynamics_kernel", "forward dynamics, this project's chain kernel"),
+    ("forward_dynamics_closed_form", "forward dynamics, this project's closed form (the plant's path)"),
     ("rk4_step_25us", "one RK4 step of 25 us (4 forward dynamics)"),
     ("euler_step_50us", "one Euler step of 50 us (MuJoCo mj_step)"),
     ("rapier_step_50us", "one rapier multibody step of 50 us (this project's rapier plant)"),
