@@ -187,3 +187,76 @@ fn a_singular_inertia_is_an_error() {
     assert!(nan.is_ok(), "q1 does not enter the A465's dynamics");
     assert!(matches!(finite, Err((_, v)) if v.is_nan()));
 }
+
+/// Angles carried by angle addition agree with the sines and cosines computed anew: to a few
+/// ulps for the small moves of an RK4 stage (|delta| <= 1e-3 rad), exactly (`sin_cos`) beyond;
+/// and the forward dynamics at the carried angles agrees with the one that computes them.
+#[test]
+fn carried_angles_agree_with_angles_computed_anew() {
+    let a465 = dynamics::sample::crs_a465().unwrap();
+    let kernel = ClosedFormKernel::<3>::new(&a465).unwrap();
+    let mut rng = Rng::new(33);
+    let mut worst: f64 = 0.0;
+    for k in 0..2000 {
+        let q0 = q_in_range(&a465, &mut rng, (-3.0, 3.0));
+        let q0: [f64; 3] = q0.try_into().unwrap();
+        // Small moves mostly, some beyond the series' range.
+        let scale = if k % 10 == 0 { 0.5 } else { 1e-3 };
+        let delta: [f64; 3] = std::array::from_fn(|_| rng.uniform(-scale, scale));
+        let q: [f64; 3] = std::array::from_fn(|i| q0[i] + delta[i]);
+        let moved = kernel.angles_moved(&kernel.angles(&q0), &delta, &q);
+        let anew = kernel.angles(&q);
+        let dq = [0.7, -1.1, 0.4];
+        let tau = [3.0, -8.0, 2.0];
+        let a = kernel.forward_dynamics_at(&moved, &q, &dq, &tau).unwrap();
+        let b = kernel.forward_dynamics(&q, &dq, &tau).unwrap();
+        let scale = b.iter().fold(1.0_f64, |m, v| m.max(v.abs()));
+        for i in 0..3 {
+            worst = worst.max((a[i] - b[i]).abs() / scale);
+        }
+        if delta.iter().all(|d| d.abs() > 1e-3) {
+            assert_eq!(moved, anew, "beyond 1e-3 rad the angles are computed anew");
+        }
+    }
+    assert!(worst < 1e-13, "largest relative difference {worst:e}");
+}
+
+/// Carried angles in lanes, some lanes near and some beyond the series' range: each lane is the
+/// single kernel's bits, and so is the forward dynamics at them.
+#[test]
+fn carried_angles_in_lanes_give_each_lanes_bits() {
+    let a465 = dynamics::sample::crs_a465().unwrap();
+    let kernel = ClosedFormKernel::<3>::new(&a465).unwrap();
+    let lanes = ClosedFormLanes::<3, 4>::new(&kernel);
+    let mut rng = Rng::new(44);
+    for _ in 0..200 {
+        let mut q0 = [[0.0; 4]; 3];
+        let mut delta = [[0.0; 4]; 3];
+        let mut q = [[0.0; 4]; 3];
+        let dq = [[0.5; 4], [-0.3; 4], [0.9; 4]];
+        let tau = [[1.0; 4], [-2.0; 4], [0.5; 4]];
+        for l in 0..4 {
+            let scale = if l == 2 { 0.3 } else { 2e-3 };
+            for i in 0..3 {
+                q0[i][l] = rng.uniform(-3.0, 3.0);
+                delta[i][l] = rng.uniform(-scale, scale);
+                q[i][l] = q0[i][l] + delta[i][l];
+            }
+        }
+        let moved = lanes.angles_moved(&lanes.angles(&q0), &delta, &q);
+        let batched = lanes.forward_dynamics_at(&moved, &q, &dq, &tau).unwrap();
+        for l in 0..4 {
+            let at = |v: &[[f64; 4]; 3]| std::array::from_fn(|i| v[i][l]);
+            let one_moved = kernel.angles_moved(&kernel.angles(&at(&q0)), &at(&delta), &at(&q));
+            let one = kernel
+                .forward_dynamics_at(&one_moved, &at(&q), &at(&dq), &at(&tau))
+                .unwrap();
+            for i in 0..3 {
+                assert!(
+                    batched[i][l].to_bits() == one[i].to_bits(),
+                    "lane {l} joint {i}"
+                );
+            }
+        }
+    }
+}
