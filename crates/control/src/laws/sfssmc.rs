@@ -141,12 +141,19 @@ impl Phi {
     #[inline]
     pub fn value_and_derivative(&self, x: f64) -> (f64, f64) {
         let a = x.abs();
+        self.value_and_derivative_ln(x, a.ln())
+    }
+
+    /// [`Phi::value_and_derivative`] given ln |x| (shared with the law's other powers of |x|).
+    #[inline]
+    pub fn value_and_derivative_ln(&self, x: f64, ln_a: f64) -> (f64, f64) {
+        let a = x.abs();
         let sign = if x == 0.0 { 0.0 } else { x.signum() };
         if a >= self.delta {
-            let (p, rate) = power_and_rate(a, self.alpha);
+            let (p, rate) = power_and_rate(a, ln_a, self.alpha);
             (sign * p, self.alpha * rate)
         } else {
-            let (p, rate) = power_and_rate(a, self.beta);
+            let (p, rate) = power_and_rate(a, ln_a, self.beta);
             (
                 self.l1 * x + self.l2 * (sign * p),
                 self.l1 + self.l2 * self.beta * rate,
@@ -155,12 +162,13 @@ impl Phi {
     }
 }
 
-/// (a^p, a^(p-1)) for a >= 0 with one power: a^(p-1) = a^p / a for a > 0 (within an ulp or two
-/// of the second power), both by `powf` at a = 0 (0, and 0 or infinity).
+/// (a^p, a^(p-1)) for a >= 0 given `ln_a` = ln a: a^p = exp(p ln a), so that several powers of
+/// one base share one logarithm (relative error about |p ln a| ulp, 1e-15 for the errors of a
+/// tracking run), and a^(p-1) = a^p / a; both by `powf` at a = 0 (0, and 0 or infinity).
 #[inline]
-pub fn power_and_rate(a: f64, p: f64) -> (f64, f64) {
+pub fn power_and_rate(a: f64, ln_a: f64, p: f64) -> (f64, f64) {
     if a > 0.0 {
-        let v = a.powf(p);
+        let v = (p * ln_a).exp();
         (v, v / a)
     } else {
         (a.powf(p), a.powf(p - 1.0))
@@ -255,18 +263,23 @@ impl Controller for Sfssmc {
         let rho = g.a0 + g.a1 * dq_norm2;
         for i in 0..n {
             let (e, de) = errors(q, dq, reference, i);
-            let (phi, dphi) = self.phi.value_and_derivative(e);
-            // sig^r(e) and |e|^(r-1) from one power.
-            let (e_r, e_r1) = power_and_rate(e.abs(), g.r);
+            // Every power of |e| from one logarithm, and both powers of |sigma| from another.
+            let ln_e = e.abs().ln();
+            let (phi, dphi) = self.phi.value_and_derivative_ln(e, ln_e);
+            let (e_r, e_r1) = power_and_rate(e.abs(), ln_e, g.r);
             let sig_r = if e == 0.0 { 0.0 } else { e.signum() * e_r };
             let sigma = de + g.c1[i] * phi + g.c2[i] * sig_r;
             self.sigma[i] = sigma;
+            let ln_s = sigma.abs().ln();
+            let sign_s = if sigma == 0.0 { 0.0 } else { sigma.signum() };
+            let sig_nu1 = sign_s * power_and_rate(sigma.abs(), ln_s, g.nu1).0;
+            let sig_nu2 = sign_s * power_and_rate(sigma.abs(), ln_s, g.nu2).0;
             self.v[i] = reference.ddq[i]
                 - g.c1[i] * dphi * de
                 - g.c2[i] * g.r * e_r1 * de
-                - g.k1[i] * sig(sigma, g.nu1)
-                - g.k2[i] * sig(sigma, g.nu2)
-                - rho * if sigma == 0.0 { 0.0 } else { sigma.signum() };
+                - g.k1[i] * sig_nu1
+                - g.k2[i] * sig_nu2
+                - rho * sign_s;
         }
         // C(q, dq) dq + g(q): the RNEA at zero acceleration.
         self.nominal
