@@ -25,8 +25,8 @@
 //! (the rounding noise of the fit, about 1e-16 of it) are dropped: on the CRS A465, 52 terms
 //! remain. The kernel is then checked against [`Model::crba`] and [`Model::bias`] at 32
 //! pseudo-random states and refused (`None`) when any entry differs by more than 1e-9 of the
-//! entry's scale, or when more than [`MAX_CLOSED_FORM_TERMS`] terms remain (where the recursive
-//! kernels are faster).
+//! entry's scale, or when more than [`MAX_CLOSED_FORM_TERMS`] terms remain or the terms depend on
+//! more than [`MAX_CLOSED_FORM_USED`] joints (where the recursive kernels are faster).
 //!
 //! The result differs from the recursive algorithms by rounding only (1e-14 relative on the
 //! CRS A465 against the general path, tested); it is a different order of operations, so runs
@@ -37,7 +37,8 @@
 //! basis functions, the velocity monomials dq_j dq_k, then for each output (H's lower triangle,
 //! then C dq + g) the sum of its terms `coefficient x monomial x product` in four partial sums,
 //! and the solve of H ddq = tau - C dq - g - D dq (by the adjugate up to 3 joints, by LDL^T for
-//! 4). Written once over `W` lanes ([`ClosedFormLanes`], runs in lock step, each lane its own
+//! 4). Inside an RK4 step the later stages' sines and cosines are the first stage's carried by
+//! angle addition ([`ClosedFormLanes::angles_moved`]). Written once over `W` lanes ([`ClosedFormLanes`], runs in lock step, each lane its own
 //! coefficients); the single kernel is one lane of it, compiled without AVX2, which made it
 //! slower here.
 
@@ -177,9 +178,10 @@ impl CheckStates {
 impl<const N: usize> ClosedFormKernel<N> {
     /// The closed form of `model`, or `None` when the model does not have exactly `N` joints,
     /// `N` is 0 or beyond [`MAX_CLOSED_FORM`], the form needs more than
-    /// [`MAX_CLOSED_FORM_TERMS`] terms, or it fails the check against the recursive
-    /// algorithms (see the module doc). Any tree of at most 4 joints qualifies, whatever its
-    /// joint frames and axes.
+    /// [`MAX_CLOSED_FORM_TERMS`] terms or depends on more than [`MAX_CLOSED_FORM_USED`]
+    /// joints, or it fails the check against the recursive algorithms (see the module doc).
+    /// Any tree of at most 4 joints has a closed form, whatever its joint frames and axes; the
+    /// caps keep only those faster than the recursions.
     pub fn new(model: &Model) -> Option<Self> {
         Self::with_max_terms(model, MAX_CLOSED_FORM_TERMS)
     }
@@ -191,6 +193,8 @@ impl<const N: usize> ClosedFormKernel<N> {
         if N == 0 || N > MAX_CLOSED_FORM || model.dof() != N {
             return None;
         }
+        // The ends of the outputs' terms are held in 16 bits.
+        let max_terms = max_terms.min(u16::MAX as usize);
         let joints = model.joints();
         let coordinates: [Coordinate; N] = std::array::from_fn(|k| match joints[k].kind {
             JointKind::Revolute => Coordinate::Angle,

@@ -62,6 +62,14 @@ fn the_closed_form_agrees_with_the_general_forward_dynamics() {
         worst < 1e-12,
         "crs_a465 with payload and armature: {worst:e}"
     );
+    // One and two joints (the other solves): the A465 with its waist, or waist and shoulder,
+    // locked.
+    let two = a465.locked(&[("waist", 0.4)]).unwrap();
+    let worst = worst_difference::<2>(&two, 6);
+    assert!(worst < 1e-12, "shoulder and elbow: {worst:e}");
+    let one = a465.locked(&[("waist", 0.4), ("shoulder", -0.3)]).unwrap();
+    let worst = worst_difference::<1>(&one, 7);
+    assert!(worst < 1e-12, "elbow alone: {worst:e}");
     // The 7-joint arm's first four joints (revolute z, revolute y in a rotated frame, a
     // continuous joint about a general axis, a prismatic joint), its wrist locked.
     let arm = seven_joint_arm();
@@ -175,17 +183,18 @@ fn closed_form_lanes_give_each_models_bits() {
     }
 }
 
-/// A model whose inertia matrix is singular (a massless chain) is reported with the pivot, not
-/// turned into NaN.
+/// A non-finite angle that the terms depend on makes H's leading minors NaN: the solve reports
+/// the failing pivot instead of returning NaN accelerations. The A465's waist angle enters no
+/// term, so a NaN there changes nothing (the plants check the state before any forward
+/// dynamics).
 #[test]
-fn a_singular_inertia_is_an_error() {
+fn a_nan_angle_is_reported_by_the_solve() {
     let a465 = dynamics::sample::crs_a465().unwrap();
     let kernel = ClosedFormKernel::<3>::new(&a465).unwrap();
-    // Scaling all coefficients to zero is not reachable from a model; a NaN state is.
-    let nan = kernel.forward_dynamics(&[f64::NAN, 0.0, 0.0], &[0.0; 3], &[0.0; 3]);
-    let finite = kernel.forward_dynamics(&[0.0, f64::NAN, 0.0], &[0.0; 3], &[0.0; 3]);
-    assert!(nan.is_ok(), "q1 does not enter the A465's dynamics");
-    assert!(matches!(finite, Err((_, v)) if v.is_nan()));
+    let waist = kernel.forward_dynamics(&[f64::NAN, 0.0, 0.0], &[0.0; 3], &[0.0; 3]);
+    assert!(waist.is_ok_and(|a| a.iter().all(|v| v.is_finite())));
+    let shoulder = kernel.forward_dynamics(&[0.0, f64::NAN, 0.0], &[0.0; 3], &[0.0; 3]);
+    assert!(matches!(shoulder, Err((_, v)) if v.is_nan()));
 }
 
 /// Angles carried by angle addition agree with the sines and cosines computed anew: to a few
