@@ -8,7 +8,7 @@
 
 mod common;
 
-use common::{Rng, q_in_range, robots, test_models};
+use common::{Rng, lane_states, q_in_range, robots, test_models};
 use dynamics::{ChainKernel, Data, Model};
 
 fn check<const N: usize>(model: &Model, seed: u64) {
@@ -117,17 +117,7 @@ fn lanes_give_each_state_the_scalar_kernels_accelerations() {
         let mut rng = Rng::new(seed);
         let mut worst: f64 = 0.0;
         for _ in 0..50 {
-            let mut q = [[0.0; 4]; N];
-            let mut dq = [[0.0; 4]; N];
-            let mut tau = [[0.0; 4]; N];
-            for k in 0..4 {
-                let qk = q_in_range(model, &mut rng, (-3.0, 3.0));
-                for i in 0..N {
-                    q[i][k] = qk[i];
-                    dq[i][k] = rng.uniform(-2.0, 2.0);
-                    tau[i][k] = rng.uniform(-20.0, 20.0);
-                }
-            }
+            let (q, dq, tau) = lane_states::<N>(model, &mut rng, 2.0);
             let lanes = kernel.forward_dynamics_lanes::<4>(&q, &dq, &tau).unwrap();
             for k in 0..4 {
                 let one = kernel
@@ -183,17 +173,7 @@ fn lanes_of_different_models_give_each_models_bits() {
     assert!(!lanes.set_lane(4, &kernels[0]));
     let mut rng = Rng::new(21);
     for _ in 0..50 {
-        let mut q = [[0.0; 4]; 3];
-        let mut dq = [[0.0; 4]; 3];
-        let mut tau = [[0.0; 4]; 3];
-        for k in 0..4 {
-            let qk = q_in_range(&a465, &mut rng, (-3.0, 3.0));
-            for i in 0..3 {
-                q[i][k] = qk[i];
-                dq[i][k] = rng.uniform(-2.0, 2.0);
-                tau[i][k] = rng.uniform(-20.0, 20.0);
-            }
-        }
+        let (q, dq, tau) = lane_states::<3>(&a465, &mut rng, 2.0);
         let batched = lanes.forward_dynamics(&q, &dq, &tau).unwrap();
         for (k, kernel) in kernels.iter().enumerate() {
             let one = kernel

@@ -7,7 +7,7 @@
 
 mod common;
 
-use common::{Rng, q_in_range, robots};
+use common::{Rng, lane_states, q_in_range, robots};
 use dynamics::{ClosedFormKernel, ClosedFormLanes, Data, Model};
 
 /// The largest difference from the general path, relative to each result's largest entry.
@@ -148,17 +148,7 @@ fn closed_form_lanes_give_each_models_bits() {
     assert!(!lanes.set_lane(0, &tilted));
     let mut rng = Rng::new(21);
     for _ in 0..50 {
-        let mut q = [[0.0; 4]; 3];
-        let mut dq = [[0.0; 4]; 3];
-        let mut tau = [[0.0; 4]; 3];
-        for k in 0..4 {
-            let qk = q_in_range(&a465, &mut rng, (-3.0, 3.0));
-            for i in 0..3 {
-                q[i][k] = qk[i];
-                dq[i][k] = rng.uniform(-3.0, 3.0);
-                tau[i][k] = rng.uniform(-20.0, 20.0);
-            }
-        }
+        let (q, dq, tau) = lane_states::<3>(&a465, &mut rng, 3.0);
         let batched = lanes.forward_dynamics(&q, &dq, &tau).unwrap();
         let batched_bias = lanes.bias(&q, &dq);
         for (k, kernel) in kernels.iter().enumerate() {

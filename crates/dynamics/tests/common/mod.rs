@@ -59,3 +59,22 @@ pub fn q_in_range(model: &Model, rng: &mut Rng, unbounded: (f64, f64)) -> Vec<f6
         })
         .collect()
 }
+
+/// Four random states of `model` in lanes (`q[i][lane]`): positions in the joint ranges (or
+/// -3..3), rates in +-`rate`, efforts in +-20.
+pub type LaneStates<const N: usize> = ([[f64; 4]; N], [[f64; 4]; N], [[f64; 4]; N]);
+
+pub fn lane_states<const N: usize>(model: &Model, rng: &mut Rng, rate: f64) -> LaneStates<N> {
+    let mut q = [[0.0; 4]; N];
+    let mut dq = [[0.0; 4]; N];
+    let mut tau = [[0.0; 4]; N];
+    for k in 0..4 {
+        let qk = q_in_range(model, rng, (-3.0, 3.0));
+        for i in 0..N {
+            q[i][k] = qk[i];
+            dq[i][k] = rng.uniform(-rate, rate);
+            tau[i][k] = rng.uniform(-20.0, 20.0);
+        }
+    }
+    (q, dq, tau)
+}
