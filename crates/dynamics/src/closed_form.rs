@@ -393,10 +393,12 @@ impl<const N: usize> ClosedFormKernel<N> {
     }
 
     /// Joint accelerations under the joint efforts `tau` (N m or N), with the model's viscous
-    /// friction; `Err((pivot, value))` when H is not positive definite (the LDL^T pivot).
+    /// friction; `Err((pivot, value))` when H is not positive definite (the LDL^T pivot, or
+    /// the ratio of leading minors that fails for the adjugate solve).
     ///
-    /// On x86-64 CPUs with AVX2 (checked at run time) the same code is compiled with the AVX
-    /// encodings; no fused multiply-add is enabled, so the results are the same bits.
+    /// The single kernel runs baseline x86-64 code (its AVX2 build measured slower here); the
+    /// lanes run AVX2 code where the CPU has it, without fused multiply-add, so that every lane
+    /// is this function's bits.
     #[inline]
     pub fn forward_dynamics(
         &self,
@@ -404,11 +406,7 @@ impl<const N: usize> ClosedFormKernel<N> {
         dq: &[f64; N],
         tau: &[f64; N],
     ) -> Result<[f64; N], (usize, f64)> {
-        let (q, dq, tau) = (q.map(|x| [x]), dq.map(|x| [x]), tau.map(|x| [x]));
-        self.lanes
-            .forward_dynamics(&q, &dq, &tau)
-            .map(|ddq| ddq.map(|[x]| x))
-            .map_err(|(_, pivot, value)| (pivot, value))
+        self.forward_dynamics_at(&self.angles(q), q, dq, tau)
     }
 
     /// C(q, dq) dq + g(q), friction aside: what a model-based law adds to its feedback.
