@@ -112,6 +112,11 @@ fn bench(c: &mut Criterion) {
                 .map(|a| a[0])
         })
     });
+    // Building the closed form (the fit on 125 grid points and the check at 32 states): paid
+    // once per plant, so once per run of a sweep.
+    c.bench_function("closed_form_build", |b| {
+        b.iter(|| dynamics::ClosedFormKernel::<3>::new(black_box(&model)).map(|k| k.terms()))
+    });
     let closed4 = dynamics::ClosedFormLanes::<3, 4>::new(&closed);
     c.bench_function("forward_dynamics_closed_form_lanes4", |b| {
         b.iter(|| {
