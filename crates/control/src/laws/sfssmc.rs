@@ -9,7 +9,7 @@
 use dynamics::Model;
 use serde::{Deserialize, Serialize};
 
-use crate::controller::{ControlError, Controller, check_inputs, check_torque, errors, sig};
+use crate::controller::{ControlError, Controller, check_inputs, check_torque, errors};
 use crate::gain::{Gain, GainError, Range};
 use crate::laws::{Law, Nominal, check_dof};
 use crate::trajectory::Reference;
@@ -121,14 +121,11 @@ impl Phi {
         }
     }
 
-    /// phi(x) = sig^alpha(x) for |x| >= delta, l1 x + l2 sig^beta(x) inside.
+    /// phi(x) = sig^alpha(x) for |x| >= delta, l1 x + l2 sig^beta(x) inside (the law's own
+    /// evaluation, [`Phi::value_and_derivative`]).
     #[inline]
     pub fn value(&self, x: f64) -> f64 {
-        if x.abs() >= self.delta {
-            sig(x, self.alpha)
-        } else {
-            self.l1 * x + self.l2 * sig(x, self.beta)
-        }
+        self.value_and_derivative(x).0
     }
 
     /// phi'(x): alpha |x|^(alpha-1) outside, l1 + l2 beta |x|^(beta-1) inside.
@@ -148,7 +145,7 @@ impl Phi {
     #[inline]
     pub fn value_and_derivative_ln(&self, x: f64, ln_a: f64) -> (f64, f64) {
         let a = x.abs();
-        let sign = if x == 0.0 { 0.0 } else { x.signum() };
+        let sign = sign(x);
         if a >= self.delta {
             let (p, rate) = power_and_rate(a, ln_a, self.alpha);
             (sign * p, self.alpha * rate)
@@ -160,6 +157,12 @@ impl Phi {
             )
         }
     }
+}
+
+/// sign(x): -1, 0 or 1 (0 at +-0, unlike `f64::signum`).
+#[inline]
+fn sign(x: f64) -> f64 {
+    if x == 0.0 { 0.0 } else { x.signum() }
 }
 
 /// (a^p, a^(p-1)) for a >= 0 given `ln_a` = ln a: a^p = exp(p ln a), so that several powers of
@@ -271,9 +274,16 @@ impl Controller for Sfssmc {
             let sigma = de + g.c1[i] * phi + g.c2[i] * sig_r;
             self.sigma[i] = sigma;
             let ln_s = sigma.abs().ln();
-            let sign_s = if sigma == 0.0 { 0.0 } else { sigma.signum() };
-            let sig_nu1 = sign_s * power_and_rate(sigma.abs(), ln_s, g.nu1).0;
-            let sig_nu2 = sign_s * power_and_rate(sigma.abs(), ln_s, g.nu2).0;
+            let sign_s = sign(sigma);
+            // sig^nu(sigma), 0 at sigma = 0 whatever nu (as `sig`).
+            let sig_nu = |nu: f64| {
+                if sigma == 0.0 {
+                    0.0
+                } else {
+                    sign_s * power_and_rate(sigma.abs(), ln_s, nu).0
+                }
+            };
+            let (sig_nu1, sig_nu2) = (sig_nu(g.nu1), sig_nu(g.nu2));
             self.v[i] = reference.ddq[i]
                 - g.c1[i] * dphi * de
                 - g.c2[i] * g.r * e_r1 * de
