@@ -135,10 +135,7 @@ pub fn simulate_batch<'a>(
             // Published only when this sample's reference was taken (an early error may stop
             // before it).
             if sampled.is_ok() && shared.is_none() && leader.contains(&Some(lane)) {
-                let r = state.reference();
-                references[lane].q.copy_from_slice(&r.q);
-                references[lane].dq.copy_from_slice(&r.dq);
-                references[lane].ddq.copy_from_slice(&r.ddq);
+                references[lane].copy_from(state.reference());
                 sampled_at[lane] = Some(k);
             }
             if let Err(e) = sampled {

@@ -439,11 +439,7 @@ impl<'a> RunState<'a> {
             });
         }
         match shared {
-            Some(r) => {
-                self.reference.q.copy_from_slice(&r.q);
-                self.reference.dq.copy_from_slice(&r.dq);
-                self.reference.ddq.copy_from_slice(&r.ddq);
-            }
+            Some(r) => self.reference.copy_from(r),
             None => self.sampler.sample(t, &mut self.reference),
         }
         self.q_meas.copy_from_slice(q);

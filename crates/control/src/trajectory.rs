@@ -22,6 +22,13 @@ impl Reference {
             ddq: vec![0.0; n],
         }
     }
+
+    /// Takes `other`'s values, in place (both of one joint count).
+    pub(crate) fn copy_from(&mut self, other: &Reference) {
+        self.q.copy_from_slice(&other.q);
+        self.dq.copy_from_slice(&other.dq);
+        self.ddq.copy_from_slice(&other.ddq);
+    }
 }
 
 /// A [`Trajectory`] made ready for sampling at many instants ([`Trajectory::sampler`]): for a
@@ -40,8 +47,80 @@ pub struct TrajectorySampler<'t> {
 impl TrajectorySampler<'_> {
     /// Writes q_d(t), dq_d(t), ddq_d(t) into `out`.
     pub fn sample(&mut self, t: f64, out: &mut Reference) {
-        self.trajectory
-            .sample_with(&self.phase, &mut self.wave, t, out);
+        let (phases, wave) = (&self.phase, &mut self.wave);
+        match self.trajectory {
+            Trajectory::SumOfSines {
+                offset,
+                omega,
+                amplitude,
+                ..
+            } => {
+                // sin(w t + phi) = sin(w t) cos(phi) + cos(w t) sin(phi): one sin_cos per
+                // frequency, shared by the joints, instead of one per joint and frequency.
+                // Four frequencies at a time (sin_cos4 gives sin_cos's bits).
+                for (w, omega) in wave.chunks_mut(4).zip(omega.chunks(4)) {
+                    let mut x = [0.0; 4];
+                    for (x, &omega) in x.iter_mut().zip(omega) {
+                        *x = omega * t;
+                    }
+                    let (sin, cos) = sin_cos4(&x);
+                    for (k, w) in w.iter_mut().enumerate() {
+                        *w = (sin[k], cos[k]);
+                    }
+                }
+                let per_joint = omega.len();
+                for i in 0..offset.len() {
+                    let (mut q, mut dq, mut ddq) = (offset[i], 0.0, 0.0);
+                    let terms = wave
+                        .iter()
+                        .zip(omega)
+                        .zip(&amplitude[i])
+                        .zip(&phases[i * per_joint..(i + 1) * per_joint]);
+                    for ((((sw, cw), &w), &a), &(sp, cp)) in terms {
+                        let s = sw * cp + cw * sp;
+                        let c = cw * cp - sw * sp;
+                        q += a * s;
+                        dq += a * w * c;
+                        ddq -= a * w * w * s;
+                    }
+                    out.q[i] = q;
+                    out.dq[i] = dq;
+                    out.ddq[i] = ddq;
+                }
+            }
+            Trajectory::Quintic {
+                start,
+                goal,
+                t0,
+                duration,
+            } => {
+                let tau = ((t - t0) / duration).clamp(0.0, 1.0);
+                let inside = t > *t0 && t < t0 + duration;
+                // s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5.
+                let s = tau * tau * tau * (10.0 + tau * (-15.0 + 6.0 * tau));
+                let ds = if inside {
+                    30.0 * tau * tau * (1.0 - tau) * (1.0 - tau) / duration
+                } else {
+                    0.0
+                };
+                let dds = if inside {
+                    60.0 * tau * (1.0 - tau) * (1.0 - 2.0 * tau) / (duration * duration)
+                } else {
+                    0.0
+                };
+                for i in 0..start.len() {
+                    let d = goal[i] - start[i];
+                    out.q[i] = start[i] + d * s;
+                    out.dq[i] = d * ds;
+                    out.ddq[i] = d * dds;
+                }
+            }
+            Trajectory::Constant { q } => {
+                out.q.copy_from_slice(q);
+                out.dq.iter_mut().for_each(|v| *v = 0.0);
+                out.ddq.iter_mut().for_each(|v| *v = 0.0);
+            }
+        }
     }
 }
 
@@ -224,88 +303,6 @@ impl Trajectory {
             trajectory: self,
             phase,
             wave,
-        }
-    }
-
-    fn sample_with(
-        &self,
-        phases: &[(f64, f64)],
-        wave: &mut [(f64, f64)],
-        t: f64,
-        out: &mut Reference,
-    ) {
-        match self {
-            Trajectory::SumOfSines {
-                offset,
-                omega,
-                amplitude,
-                ..
-            } => {
-                // sin(w t + phi) = sin(w t) cos(phi) + cos(w t) sin(phi): one sin_cos per
-                // frequency, shared by the joints, instead of one per joint and frequency.
-                // Four frequencies at a time (sin_cos4 gives sin_cos's bits).
-                for (w, omega) in wave.chunks_mut(4).zip(omega.chunks(4)) {
-                    let mut x = [0.0; 4];
-                    for (x, &omega) in x.iter_mut().zip(omega) {
-                        *x = omega * t;
-                    }
-                    let (sin, cos) = sin_cos4(&x);
-                    for (k, w) in w.iter_mut().enumerate() {
-                        *w = (sin[k], cos[k]);
-                    }
-                }
-                let per_joint = omega.len();
-                for i in 0..offset.len() {
-                    let (mut q, mut dq, mut ddq) = (offset[i], 0.0, 0.0);
-                    let terms = wave
-                        .iter()
-                        .zip(omega)
-                        .zip(&amplitude[i])
-                        .zip(&phases[i * per_joint..(i + 1) * per_joint]);
-                    for ((((sw, cw), &w), &a), &(sp, cp)) in terms {
-                        let s = sw * cp + cw * sp;
-                        let c = cw * cp - sw * sp;
-                        q += a * s;
-                        dq += a * w * c;
-                        ddq -= a * w * w * s;
-                    }
-                    out.q[i] = q;
-                    out.dq[i] = dq;
-                    out.ddq[i] = ddq;
-                }
-            }
-            Trajectory::Quintic {
-                start,
-                goal,
-                t0,
-                duration,
-            } => {
-                let tau = ((t - t0) / duration).clamp(0.0, 1.0);
-                let inside = t > *t0 && t < t0 + duration;
-                // s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5.
-                let s = tau * tau * tau * (10.0 + tau * (-15.0 + 6.0 * tau));
-                let ds = if inside {
-                    30.0 * tau * tau * (1.0 - tau) * (1.0 - tau) / duration
-                } else {
-                    0.0
-                };
-                let dds = if inside {
-                    60.0 * tau * (1.0 - tau) * (1.0 - 2.0 * tau) / (duration * duration)
-                } else {
-                    0.0
-                };
-                for i in 0..start.len() {
-                    let d = goal[i] - start[i];
-                    out.q[i] = start[i] + d * s;
-                    out.dq[i] = d * ds;
-                    out.ddq[i] = d * dds;
-                }
-            }
-            Trajectory::Constant { q } => {
-                out.q.copy_from_slice(q);
-                out.dq.iter_mut().for_each(|v| *v = 0.0);
-                out.ddq.iter_mut().for_each(|v| *v = 0.0);
-            }
         }
     }
 
