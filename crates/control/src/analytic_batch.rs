@@ -448,10 +448,10 @@ impl Lanes {
                         }
                     }
                 }
-                // As the single plant: the first stage's angles carried to the later stages
-                // (a dead lane's copy of a live lane's state takes that lane's base too).
-                let angles = match &mut base {
-                    None => *base.insert(kernel.angles(&qs)),
+                // As the single plant: the first stage's angles computed (again, when a lane
+                // failed and took a live lane's copy), carried to the later stages (a dead
+                // lane's copy of a live lane's state takes that lane's base too).
+                let angles = match base.as_mut().filter(|_| s > 0) {
                     Some(base) => {
                         for lane in 0..W {
                             if !alive[lane] {
@@ -460,6 +460,7 @@ impl Lanes {
                         }
                         kernel.angles_moved(base, &delta, &qs)
                     }
+                    None => *base.insert(kernel.angles(&qs)),
                 };
                 match kernel.forward_dynamics_at(&angles, &qs, &dqs, &tau) {
                     Ok(ddq) => break ddq,
