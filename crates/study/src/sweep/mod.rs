@@ -488,8 +488,8 @@ pub fn run_sweep(
     Ok(rows.into_iter().map(|(_, r)| r).collect())
 }
 
-/// What runs of a batch must share: a plant that batches (the analytic plant on a model the
-/// chain kernel takes), the model's structure (its inertial constants may differ: a payload,
+/// What runs of a batch must share: a plant that batches (the analytic plant on a model with a
+/// fixed-size kernel: a closed form or the chain kernel), the model's structure (its inertial constants may differ: a payload,
 /// an inertia error), the control period and the RK4 step.
 struct GroupKey {
     batch: AnalyticBatch,
@@ -525,8 +525,8 @@ impl GroupKey {
 enum Join {
     /// Another controller of the previous job's case: that job's key.
     SameCase,
-    /// A job that runs alone (another plant, a model the chain kernel does not take, or a
-    /// case whose settings cannot apply).
+    /// A job that runs alone (another plant, a model without a fixed-size kernel, or a case
+    /// whose settings cannot apply).
     Alone,
     /// A job of a case of its own, with its key.
     Key(Box<GroupKey>),
