@@ -30,34 +30,24 @@ fn check<const N: usize>(model: &Model, seed: u64) {
             .forward_dynamics(&mut data, &q, &dq, &tau)
             .unwrap()
             .to_vec();
-        let fixed = kernel
-            .forward_dynamics(
-                &q.clone().try_into().unwrap(),
-                &dq.clone().try_into().unwrap(),
-                &tau.clone().try_into().unwrap(),
-            )
-            .unwrap();
+        let (qa, dqa, taua): ([f64; N], [f64; N], [f64; N]) = (
+            q.clone().try_into().unwrap(),
+            dq.clone().try_into().unwrap(),
+            tau.try_into().unwrap(),
+        );
+        let fixed = kernel.forward_dynamics(&qa, &dqa, &taua).unwrap();
         let scale = general.iter().fold(1.0_f64, |m, v| m.max(v.abs()));
         for (a, b) in fixed.iter().zip(&general) {
             worst = worst.max((a - b).abs() / scale);
         }
         // The articulated-body algorithm on the same state.
-        let aba = kernel
-            .forward_dynamics_aba(
-                &q.clone().try_into().unwrap(),
-                &dq.clone().try_into().unwrap(),
-                &tau.clone().try_into().unwrap(),
-            )
-            .unwrap();
+        let aba = kernel.forward_dynamics_aba(&qa, &dqa, &taua).unwrap();
         for (a, b) in aba.iter().zip(&general) {
             worst = worst.max((a - b).abs() / scale);
         }
         // The bias C dq + g alone, against the general RNEA at zero acceleration.
         let general_bias = model.bias(&mut data, &q, &dq).unwrap().to_vec();
-        let fixed_bias = kernel.bias(
-            &q.clone().try_into().unwrap(),
-            &dq.clone().try_into().unwrap(),
-        );
+        let fixed_bias = kernel.bias(&qa, &dqa);
         let scale = general_bias.iter().fold(1.0_f64, |m, v| m.max(v.abs()));
         for (a, b) in fixed_bias.iter().zip(&general_bias) {
             worst = worst.max((a - b).abs() / scale);
