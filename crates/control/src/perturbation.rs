@@ -1,5 +1,6 @@
 //! External perturbation torques tau_p(t) of the paper's model (1) (Assumption 3.1: bounded).
 
+use crate::grid_waves::GridWaves;
 use crate::random::{signed_unit, splitmix64};
 
 /// One component of a perturbation; a [`Perturbation`] sums them. In a scenario file, a
@@ -152,20 +153,97 @@ impl Perturbation {
         Ok(())
     }
 
-    /// Writes tau_p(t) into `out`.
+    /// Writes tau_p(t) into `out`. A caller that samples many instants holds a
+    /// [`PerturbationSampler`] instead (the same values, without this call's allocation).
     pub fn sample(&self, t: f64, out: &mut [f64]) {
+        self.sampler().sample(t, out);
+    }
+
+    /// This perturbation made ready for sampling at many instants.
+    pub fn sampler(&self) -> PerturbationSampler<'_> {
+        let waves = self
+            .terms
+            .iter()
+            .map(|p| match p {
+                PerturbationTerm::Sinusoid { omega, phase, .. } => GridWaves::new(omega, phase),
+                _ => GridWaves::new(&[], &[]),
+            })
+            .collect();
+        PerturbationSampler {
+            perturbation: self,
+            waves,
+        }
+    }
+
+    /// The time of the first switch-on, if any term starts after t = -inf.
+    pub fn first_start(&self) -> Option<f64> {
+        self.terms
+            .iter()
+            .map(|p| match p {
+                PerturbationTerm::Sinusoid { start, .. }
+                | PerturbationTerm::Step { start, .. }
+                | PerturbationTerm::Noise { start, .. } => *start,
+            })
+            .reduce(f64::min)
+    }
+
+    /// A bound p_max >= ||tau_p(t)|| for all t (Assumption 3.1): the sum of each term's bound,
+    /// where a term's bound is the norm of its amplitudes (conservative when terms partly cancel).
+    pub fn bound(&self) -> f64 {
+        self.terms
+            .iter()
+            .map(|p| match p {
+                PerturbationTerm::Sinusoid { amplitude, .. } => crate::norm(amplitude),
+                PerturbationTerm::Step { value, .. } => crate::norm(value),
+                PerturbationTerm::Noise { amplitude, .. } => crate::norm(amplitude),
+            })
+            .sum()
+    }
+}
+
+/// A [`Perturbation`] made ready for sampling at many instants ([`Perturbation::sampler`]): a
+/// sinusoid's waves turn from one sample of a time grid to the next
+/// ([`PerturbationSampler::sample_at`]). [`Perturbation::sample`] goes through it too.
+#[derive(Clone, Debug)]
+pub struct PerturbationSampler<'p> {
+    perturbation: &'p Perturbation,
+    /// Per term, the waves of a sinusoid (none for the others).
+    waves: Vec<GridWaves>,
+}
+
+impl PerturbationSampler<'_> {
+    /// Writes tau_p(t) into `out`.
+    pub fn sample(&mut self, t: f64, out: &mut [f64]) {
+        self.write(t, out, |waves| {
+            waves.at_time(t);
+        });
+    }
+
+    /// Writes tau_p at the grid's sample k, t_k = `t0` + k `period`, into `out`. A sinusoid
+    /// computes its waves at the anchor samples, every [`ANCHOR_EVERY`](crate::ANCHOR_EVERY)-th, and turns them from
+    /// one sample to the next in between: the values are those of
+    /// [`PerturbationSampler::sample`] at t_k to the bit at the anchors and within 1e-14 of the
+    /// amplitudes between them, and depend on k alone.
+    pub fn sample_at(&mut self, k: usize, t0: f64, period: f64, out: &mut [f64]) {
+        self.write(t0 + k as f64 * period, out, |waves| {
+            waves.at_sample(k, t0, period);
+        });
+    }
+
+    /// tau_p at `t`, a sinusoid's waves brought to `t` by `advance` while it is on.
+    fn write(&mut self, t: f64, out: &mut [f64], advance: impl Fn(&mut GridWaves)) {
         out.iter_mut().for_each(|v| *v = 0.0);
-        for p in &self.terms {
+        for (p, waves) in self.perturbation.terms.iter().zip(&mut self.waves) {
             match p {
                 PerturbationTerm::Sinusoid {
-                    start,
-                    amplitude,
-                    omega,
-                    phase,
+                    start, amplitude, ..
                 } => {
                     if t >= *start {
-                        for i in 0..out.len() {
-                            out[i] += amplitude[i] * (omega[i] * t + phase[i]).sin();
+                        advance(waves);
+                        for (out, (&a, &(sin, _))) in
+                            out.iter_mut().zip(amplitude.iter().zip(waves.values()))
+                        {
+                            *out += a * sin;
                         }
                     }
                 }
@@ -194,30 +272,5 @@ impl Perturbation {
                 }
             }
         }
-    }
-
-    /// The time of the first switch-on, if any term starts after t = -inf.
-    pub fn first_start(&self) -> Option<f64> {
-        self.terms
-            .iter()
-            .map(|p| match p {
-                PerturbationTerm::Sinusoid { start, .. }
-                | PerturbationTerm::Step { start, .. }
-                | PerturbationTerm::Noise { start, .. } => *start,
-            })
-            .reduce(f64::min)
-    }
-
-    /// A bound p_max >= ||tau_p(t)|| for all t (Assumption 3.1): the sum of each term's bound,
-    /// where a term's bound is the norm of its amplitudes (conservative when terms partly cancel).
-    pub fn bound(&self) -> f64 {
-        self.terms
-            .iter()
-            .map(|p| match p {
-                PerturbationTerm::Sinusoid { amplitude, .. } => crate::norm(amplitude),
-                PerturbationTerm::Step { value, .. } => crate::norm(value),
-                PerturbationTerm::Noise { amplitude, .. } => crate::norm(amplitude),
-            })
-            .sum()
     }
 }

@@ -6,7 +6,7 @@ use std::time::Instant;
 use crate::controller::{ControlError, Controller};
 use crate::event::{Event, EventKind};
 use crate::metrics::{Metrics, MetricsAccumulator};
-use crate::perturbation::Perturbation;
+use crate::perturbation::{Perturbation, PerturbationSampler};
 use crate::plant::{Plant, PlantError};
 use crate::random::uniform_pm1;
 use crate::recording::{Recording, SampleRef, Tail};
@@ -334,6 +334,7 @@ pub(crate) struct RunState<'a> {
     events: Vec<Event>,
     reference: Reference,
     sampler: TrajectorySampler<'a>,
+    perturbation: PerturbationSampler<'a>,
     /// The torque computed at the last sample, held over its period, N m.
     pub(crate) tau: Vec<f64>,
     /// The perturbation at the last sample, N m.
@@ -395,6 +396,7 @@ impl<'a> RunState<'a> {
             events,
             reference: Reference::zeros(n),
             sampler: task.trajectory.sampler(),
+            perturbation: task.perturbation.sampler(),
             tau: vec![0.0; n],
             tau_p: vec![0.0; n],
             q_meas: vec![0.0; n],
@@ -440,7 +442,10 @@ impl<'a> RunState<'a> {
         }
         match shared {
             Some(r) => self.reference.copy_from(r),
-            None => self.sampler.sample(t, &mut self.reference),
+            None => {
+                self.sampler
+                    .sample_at(k, config.t0, config.control_period, &mut self.reference)
+            }
         }
         self.q_meas.copy_from_slice(q);
         self.dq_meas.copy_from_slice(dq);
@@ -475,7 +480,8 @@ impl<'a> RunState<'a> {
                 }
             }
         }
-        self.task.perturbation.sample(t, &mut self.tau_p);
+        self.perturbation
+            .sample_at(k, config.t0, config.control_period, &mut self.tau_p);
         for i in 0..n {
             self.e[i] = q[i] - self.reference.q[i];
         }

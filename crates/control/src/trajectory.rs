@@ -1,6 +1,8 @@
 //! Reference trajectories q_d(t) with analytic first and second derivatives.
 
-use dynamics::{Model, sin_cos, sin_cos4};
+use dynamics::{Model, sin_cos};
+
+use crate::grid_waves::GridWaves;
 
 /// One sample of a reference: q_d, dq_d, ddq_d (rad, rad/s, rad/s^2).
 #[derive(Clone, Debug, PartialEq)]
@@ -34,20 +36,42 @@ impl Reference {
 /// A [`Trajectory`] made ready for sampling at many instants ([`Trajectory::sampler`]): for a
 /// sum of sines, the sines and cosines of its phases computed once, so that a sample takes one
 /// `sin_cos` per frequency (6 for the paper's reference) instead of one per joint and frequency
-/// (18). [`Trajectory::sample`] goes through it too: the same bits everywhere.
+/// (18), and none at all between the anchors of a time grid ([`TrajectorySampler::sample_at`]).
+/// [`Trajectory::sample`] goes through it too: the same bits everywhere.
 #[derive(Clone, Debug)]
 pub struct TrajectorySampler<'t> {
     trajectory: &'t Trajectory,
     /// (sin phi_ik, cos phi_ik), joint by joint.
     phase: Vec<(f64, f64)>,
-    /// (sin w_k t, cos w_k t) of the current sample.
-    wave: Vec<(f64, f64)>,
+    /// sin and cos of w_k t, one per frequency.
+    waves: GridWaves,
 }
 
 impl TrajectorySampler<'_> {
     /// Writes q_d(t), dq_d(t), ddq_d(t) into `out`.
     pub fn sample(&mut self, t: f64, out: &mut Reference) {
-        let (phases, wave) = (&self.phase, &mut self.wave);
+        if let Trajectory::SumOfSines { .. } = self.trajectory {
+            self.waves.at_time(t);
+        }
+        self.write(t, out);
+    }
+
+    /// Writes q_d, dq_d, ddq_d at the grid's sample k, t_k = `t0` + k `period`, into `out`.
+    /// A sum of sines computes its waves at the anchor samples, every [`ANCHOR_EVERY`](crate::ANCHOR_EVERY)-th, and
+    /// turns them from one sample to the next in between: the values are those of
+    /// [`TrajectorySampler::sample`] at t_k to the bit at the anchors and within 1e-14
+    /// (relative to the amplitudes) between them, and depend on k alone (not on the samples
+    /// asked before); called for k = 0, 1, 2, ... in order a sample costs no `sin_cos`
+    /// between anchors.
+    pub fn sample_at(&mut self, k: usize, t0: f64, period: f64, out: &mut Reference) {
+        if let Trajectory::SumOfSines { .. } = self.trajectory {
+            self.waves.at_sample(k, t0, period);
+        }
+        self.write(t0 + k as f64 * period, out);
+    }
+
+    /// The reference at `t`, a sum of sines from the waves at `t`.
+    fn write(&self, t: f64, out: &mut Reference) {
         match self.trajectory {
             Trajectory::SumOfSines {
                 offset,
@@ -55,23 +79,13 @@ impl TrajectorySampler<'_> {
                 amplitude,
                 ..
             } => {
-                // sin(w t + phi) = sin(w t) cos(phi) + cos(w t) sin(phi): one sin_cos per
-                // frequency, shared by the joints, instead of one per joint and frequency.
-                // Four frequencies at a time (sin_cos4 gives sin_cos's bits).
-                for (w, omega) in wave.chunks_mut(4).zip(omega.chunks(4)) {
-                    let mut x = [0.0; 4];
-                    for (x, &omega) in x.iter_mut().zip(omega) {
-                        *x = omega * t;
-                    }
-                    let (sin, cos) = sin_cos4(&x);
-                    for (k, w) in w.iter_mut().enumerate() {
-                        *w = (sin[k], cos[k]);
-                    }
-                }
+                // sin(w t + phi) = sin(w t) cos(phi) + cos(w t) sin(phi): the waves of the
+                // frequencies, shared by the joints.
+                let (phases, waves) = (&self.phase, self.waves.values());
                 let per_joint = omega.len();
                 for i in 0..offset.len() {
                     let (mut q, mut dq, mut ddq) = (offset[i], 0.0, 0.0);
-                    let terms = wave
+                    let terms = waves
                         .iter()
                         .zip(omega)
                         .zip(&amplitude[i])
@@ -292,17 +306,17 @@ impl Trajectory {
 
     /// This trajectory made ready for sampling at many instants.
     pub fn sampler(&self) -> TrajectorySampler<'_> {
-        let (phase, wave) = match self {
+        let (phase, waves) = match self {
             Trajectory::SumOfSines { omega, phase, .. } => (
                 phase.iter().flatten().map(|&p| sin_cos(p)).collect(),
-                vec![(0.0, 0.0); omega.len()],
+                GridWaves::new(omega, &vec![0.0; omega.len()]),
             ),
-            _ => (Vec::new(), Vec::new()),
+            _ => (Vec::new(), GridWaves::new(&[], &[])),
         };
         TrajectorySampler {
             trajectory: self,
             phase,
-            wave,
+            waves,
         }
     }
 

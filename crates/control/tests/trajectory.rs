@@ -188,3 +188,119 @@ fn metrics_of_known_signals() {
     assert!((r.reach_time_s.unwrap() - 0.3).abs() < 1e-9);
     assert!((r.max_abs_e_after_deg[0] - a.to_degrees()).abs() < 1e-6);
 }
+
+/// q_d, dq_d, ddq_d of a sum of sines by the formula, with the C library's sine and cosine:
+/// the truth the sampler is checked against.
+fn sum_of_sines_by_formula(traj: &Trajectory, t: f64) -> Reference {
+    let Trajectory::SumOfSines {
+        offset,
+        omega,
+        amplitude,
+        phase,
+    } = traj
+    else {
+        panic!("a sum of sines")
+    };
+    let mut r = Reference::zeros(offset.len());
+    for i in 0..offset.len() {
+        r.q[i] = offset[i];
+        for k in 0..omega.len() {
+            let x = omega[k] * t + phase[i][k];
+            r.q[i] += amplitude[i][k] * x.sin();
+            r.dq[i] += amplitude[i][k] * omega[k] * x.cos();
+            r.ddq[i] -= amplitude[i][k] * omega[k] * omega[k] * x.sin();
+        }
+    }
+    r
+}
+
+/// Along the paper's 20 kHz grid over 10 s, the sampler's waves turned from sample to sample
+/// stay within 1e-13 of the formula (rad, rad/s, rad/s^2), equal `sample(t_k)` to the bit at
+/// every anchor, and give the same bits whatever order the samples are asked in.
+#[test]
+fn samples_on_a_grid_follow_the_formula_and_do_not_depend_on_the_order() {
+    let traj = paper_trajectory();
+    let (t0, period, samples) = (0.0, 50e-6, 200_000usize);
+    let mut sampler = traj.sampler();
+    let (mut r, mut direct) = (Reference::zeros(3), Reference::zeros(3));
+    let mut in_order = Vec::new();
+    let mut worst: f64 = 0.0;
+    for k in 0..=samples {
+        let t = t0 + k as f64 * period;
+        sampler.sample_at(k, t0, period, &mut r);
+        let truth = sum_of_sines_by_formula(&traj, t);
+        for i in 0..3 {
+            worst = worst
+                .max((r.q[i] - truth.q[i]).abs())
+                .max((r.dq[i] - truth.dq[i]).abs())
+                .max((r.ddq[i] - truth.ddq[i]).abs() / 4.0);
+        }
+        if k.is_multiple_of(control::ANCHOR_EVERY) {
+            traj.sample(t, &mut direct);
+            assert_eq!(r, direct, "anchor k = {k}");
+        }
+        if k % 997 == 0 || k % control::ANCHOR_EVERY == 63 {
+            in_order.push((k, r.clone()));
+        }
+    }
+    assert!(worst < 1e-13, "worst deviation from the formula {worst:e}");
+    // Asked out of order (another sampler, backwards), every sample is the same bits.
+    let mut other = traj.sampler();
+    for (k, expected) in in_order.iter().rev() {
+        other.sample_at(*k, t0, period, &mut r);
+        assert_eq!(&r, expected, "k = {k}");
+    }
+}
+
+/// A sinusoidal perturbation on a grid: within 1e-13 N m of a sin(w t + phi), zero before the
+/// switch-on, and the same bits whatever order the samples are asked in.
+#[test]
+fn perturbation_samples_on_a_grid_follow_the_formula() {
+    let (amplitude, omega, phase) = ([2.0, 1.5, 1.0], [2.0, 3.0, 4.0], [0.0, 1.0, 2.0]);
+    let p = Perturbation {
+        terms: vec![
+            PerturbationTerm::Sinusoid {
+                start: 2.0,
+                amplitude: amplitude.to_vec(),
+                omega: omega.to_vec(),
+                phase: phase.to_vec(),
+            },
+            PerturbationTerm::Step {
+                start: 5.0,
+                value: vec![0.5; 3],
+            },
+        ],
+    };
+    let (t0, period) = (0.1, 50e-6);
+    let mut sampler = p.sampler();
+    let mut out = [0.0; 3];
+    let mut kept = Vec::new();
+    let mut worst: f64 = 0.0;
+    for k in 0..200_000usize {
+        let t = t0 + k as f64 * period;
+        sampler.sample_at(k, t0, period, &mut out);
+        for i in 0..3 {
+            let mut truth = if t >= 2.0 {
+                amplitude[i] * (omega[i] * t + phase[i]).sin()
+            } else {
+                0.0
+            };
+            if t >= 5.0 {
+                truth += 0.5;
+            }
+            if t < 2.0 {
+                assert_eq!(out[i], 0.0, "t = {t}");
+            }
+            worst = worst.max((out[i] - truth).abs());
+        }
+        if k % 1009 == 0 {
+            kept.push((k, out));
+        }
+    }
+    assert!(worst < 1e-13, "worst deviation from the formula {worst:e}");
+    let mut other = p.sampler();
+    for (k, expected) in kept.iter().rev() {
+        other.sample_at(*k, t0, period, &mut out);
+        assert_eq!(&out, expected, "k = {k}");
+    }
+}

@@ -352,7 +352,7 @@ impl<const N: usize> ClosedFormKernel<N> {
             let mut out = [[0.0; 1]; MAX_OUTPUTS];
             let q1 = q.map(|x| [x]);
             self.lanes
-                .outputs(&self.lanes.angles(&q1), &q1, &dq.map(|x| [x]), &mut out);
+                .outputs(&self.lanes.angles(&q1), &q1, &dq.map(|x| [x]), 0, &mut out);
             let Ok(h) = model.crba(data, &q) else {
                 return false;
             };
@@ -666,12 +666,14 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
     #[inline]
     pub fn bias(&self, q: &[[f64; W]; N], dq: &[[f64; W]; N]) -> [[f64; W]; N] {
         let mut out = [[0.0; W]; MAX_OUTPUTS];
-        self.outputs(&self.angles(q), q, dq, &mut out);
         let nh = N * (N + 1) / 2;
+        self.outputs(&self.angles(q), q, dq, nh, &mut out);
         std::array::from_fn(|i| out[nh + i])
     }
 
-    /// H (lower triangle, armature aside) and the bias, by the terms: with the table of
+    /// H (lower triangle, armature aside) and the bias, by the terms, from output `first` on
+    /// (0: all; N (N + 1) / 2: the bias alone; the outputs before `first` are left as they
+    /// are): with the table of
     /// products of the used joints' basis functions sized for their count (at most
     /// [`MAX_CLOSED_FORM_USED`]; 1, 8, 32 or 128 entries, indexed with a mask, so that the sums have no
     /// bounds checks).
@@ -681,13 +683,14 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
         angles: &Angles<N, W>,
         q: &[[f64; W]; N],
         dq: &[[f64; W]; N],
+        first: usize,
         out: &mut [[f64; W]; MAX_OUTPUTS],
     ) {
         match self.pattern.used.len() {
-            0 => self.outputs_with::<1>(angles, q, dq, out),
-            1 => self.outputs_with::<8>(angles, q, dq, out),
-            2 => self.outputs_with::<32>(angles, q, dq, out),
-            _ => self.outputs_with::<128>(angles, q, dq, out),
+            0 => self.outputs_with::<1>(angles, q, dq, first, out),
+            1 => self.outputs_with::<8>(angles, q, dq, first, out),
+            2 => self.outputs_with::<32>(angles, q, dq, first, out),
+            _ => self.outputs_with::<128>(angles, q, dq, first, out),
         }
     }
 
@@ -697,6 +700,7 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
         angles: &Angles<N, W>,
         q: &[[f64; W]; N],
         dq: &[[f64; W]; N],
+        first: usize,
         out: &mut [[f64; W]; MAX_OUTPUTS],
     ) {
         let p = &self.pattern;
@@ -748,8 +752,11 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
         // Each output's terms in four partial sums (term t into sum t mod 4), so that the
         // additions form four short chains instead of one long one.
         let outputs = N * (N + 1) / 2 + N;
-        let mut start = 0;
-        for (o, value) in out.iter_mut().enumerate().take(outputs) {
+        let mut start = match first {
+            0 => 0,
+            f => p.ends[f - 1] as usize,
+        };
+        for (o, value) in out.iter_mut().enumerate().take(outputs).skip(first) {
             let end = p.ends[o] as usize;
             let coefficients = &self.coefficients[start..end];
             let (monomials, products_of) = (&p.monomial[start..end], &p.product[start..end]);
@@ -794,7 +801,7 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
         tau: &[[f64; W]; N],
     ) -> Result<[[f64; W]; N], (usize, usize, f64)> {
         let mut out = [[0.0; W]; MAX_OUTPUTS];
-        self.outputs(angles, q, dq, &mut out);
+        self.outputs(angles, q, dq, 0, &mut out);
         let nh = N * (N + 1) / 2;
         let mut rhs = [[0.0; W]; N];
         for i in 0..N {
