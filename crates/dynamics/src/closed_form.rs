@@ -704,12 +704,16 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
         out: &mut [[f64; W]; MAX_OUTPUTS],
     ) {
         let p = &self.pattern;
-        // The products: joint u's basis functions times the table so far (5^u entries).
-        let mut products = [[0.0; W]; SIZE];
-        products[0] = [1.0; W];
-        let mut len = 1;
-        for &k in p.used.iter() {
-            let mut f = [[0.0; W]; BASIS];
+        // Each used joint's basis functions, by value (in registers), then their products
+        // with constant indices: a table built entry by entry from earlier entries made the
+        // compiler read pairs of entries just written one by one, a stalled store forwarding
+        // that cost a tenth of an RK4 step. Entry a + 5 b + 25 c is f_0[a] f_1[b] f_2[c],
+        // multiplied in that order (f[0] = 1).
+        let basis = |u: usize| -> [[f64; W]; BASIS] {
+            let mut f = [[1.0; W]; BASIS];
+            let Some(&k) = p.used.get(u) else {
+                return f;
+            };
             match p.coordinates[k] {
                 Coordinate::Angle => {
                     let (sin, cos) = (&angles.sin[k], &angles.cos[k]);
@@ -730,16 +734,32 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
                     }
                 }
             }
-            for a in (1..BASIS).rev() {
-                for i in 0..len {
-                    let mut v = [0.0; W];
-                    for l in 0..W {
-                        v[l] = products[i][l] * f[a][l];
+            f
+        };
+        let mul = |a: &[f64; W], b: &[f64; W]| -> [f64; W] { std::array::from_fn(|l| a[l] * b[l]) };
+        let mut products = [[1.0; W]; SIZE];
+        match SIZE {
+            1 => {}
+            8 => products[..BASIS].copy_from_slice(&basis(0)),
+            32 => {
+                let (f0, f1) = (basis(0), basis(1));
+                for b in 0..BASIS {
+                    for a in 0..BASIS {
+                        products[(a + BASIS * b) & (SIZE - 1)] = mul(&f0[a], &f1[b]);
                     }
-                    products[(a * len + i) & (SIZE - 1)] = v;
                 }
             }
-            len *= BASIS;
+            _ => {
+                let (f0, f1, f2) = (basis(0), basis(1), basis(2));
+                for c in 0..BASIS {
+                    for b in 0..BASIS {
+                        for a in 0..BASIS {
+                            let v = mul(&mul(&f0[a], &f1[b]), &f2[c]);
+                            products[(a + BASIS * (b + BASIS * c)) & (SIZE - 1)] = v;
+                        }
+                    }
+                }
+            }
         }
         let mut monomial = [[1.0; W]; 16];
         for j in 0..N {
