@@ -41,10 +41,24 @@ impl Reference {
 #[derive(Clone, Debug)]
 pub struct TrajectorySampler<'t> {
     trajectory: &'t Trajectory,
-    /// (sin phi_ik, cos phi_ik), joint by joint.
-    phase: Vec<(f64, f64)>,
+    /// Per four joints and frequency (the fours in order, each four's frequencies in order),
+    /// the amplitudes split by the phases.
+    terms: Vec<WaveTerms>,
     /// sin and cos of w_k t, one per frequency.
     waves: GridWaves,
+}
+
+/// Four joints' waves of one frequency w, a_i sin(w t + phi_i), by angle addition:
+/// q_i = alpha_i sin(w t) + beta_i cos(w t), dq_i = w (alpha_i cos(w t) - beta_i sin(w t)),
+/// ddq_i = -w^2 q_i, with alpha_i = a_i cos(phi_i), beta_i = a_i sin(phi_i) (zero past the
+/// last joint).
+#[derive(Clone, Copy, Debug)]
+struct WaveTerms {
+    alpha: [f64; 4],
+    beta: [f64; 4],
+    w_alpha: [f64; 4],
+    w_beta: [f64; 4],
+    w2: f64,
 }
 
 impl TrajectorySampler<'_> {
@@ -73,33 +87,34 @@ impl TrajectorySampler<'_> {
     /// The reference at `t`, a sum of sines from the waves at `t`.
     fn write(&self, t: f64, out: &mut Reference) {
         match self.trajectory {
-            Trajectory::SumOfSines {
-                offset,
-                omega,
-                amplitude,
-                ..
-            } => {
-                // sin(w t + phi) = sin(w t) cos(phi) + cos(w t) sin(phi): the waves of the
+            Trajectory::SumOfSines { offset, omega, .. } => {
+                // a sin(w t + phi) = alpha sin(w t) + beta cos(w t): the waves of the
                 // frequencies, shared by the joints.
-                let (phases, waves) = (&self.phase, self.waves.values());
-                let per_joint = omega.len();
-                for i in 0..offset.len() {
-                    let (mut q, mut dq, mut ddq) = (offset[i], 0.0, 0.0);
-                    let terms = waves
-                        .iter()
-                        .zip(omega)
-                        .zip(&amplitude[i])
-                        .zip(&phases[i * per_joint..(i + 1) * per_joint]);
-                    for ((((sw, cw), &w), &a), &(sp, cp)) in terms {
-                        let s = sw * cp + cw * sp;
-                        let c = cw * cp - sw * sp;
-                        q += a * s;
-                        dq += a * w * c;
-                        ddq -= a * w * w * s;
+                // Four joints at a time (zero terms pad the last four), the frequencies
+                // outside: four independent chains of additions in one vector, each joint's
+                // terms summed in the order of its frequencies.
+                let (waves, per_joint) = (self.waves.values(), omega.len());
+                for j0 in (0..offset.len()).step_by(4) {
+                    let joints = (offset.len() - j0).min(4);
+                    let terms = self.terms.get(j0 / 4 * per_joint..(j0 / 4 + 1) * per_joint);
+                    let (mut q, mut dq, mut ddq) = ([0.0; 4], [0.0; 4], [0.0; 4]);
+                    // A loop, not `copy_from_slice`: for a length known only at run time
+                    // that is a call of memmove.
+                    #[allow(clippy::manual_memcpy)]
+                    for l in 0..joints {
+                        q[l] = offset[j0 + l];
                     }
-                    out.q[i] = q;
-                    out.dq[i] = dq;
-                    out.ddq[i] = ddq;
+                    for (term, &(sw, cw)) in terms.unwrap_or_default().iter().zip(waves) {
+                        for l in 0..4 {
+                            let x = term.alpha[l] * sw + term.beta[l] * cw;
+                            q[l] += x;
+                            dq[l] += term.w_alpha[l] * cw - term.w_beta[l] * sw;
+                            ddq[l] -= term.w2 * x;
+                        }
+                    }
+                    for l in 0..joints {
+                        (out.q[j0 + l], out.dq[j0 + l], out.ddq[j0 + l]) = (q[l], dq[l], ddq[l]);
+                    }
                 }
             }
             Trajectory::Quintic {
@@ -306,16 +321,41 @@ impl Trajectory {
 
     /// This trajectory made ready for sampling at many instants.
     pub fn sampler(&self) -> TrajectorySampler<'_> {
-        let (phase, waves) = match self {
-            Trajectory::SumOfSines { omega, phase, .. } => (
-                phase.iter().flatten().map(|&p| sin_cos(p)).collect(),
-                GridWaves::new(omega, &vec![0.0; omega.len()]),
-            ),
+        let (terms, waves) = match self {
+            Trajectory::SumOfSines {
+                omega,
+                amplitude,
+                phase,
+                ..
+            } => {
+                // Joints in fours, each four's frequencies in order.
+                let mut terms = Vec::new();
+                for j0 in (0..amplitude.len()).step_by(4) {
+                    for (k, &w) in omega.iter().enumerate() {
+                        let mut t = WaveTerms {
+                            alpha: [0.0; 4],
+                            beta: [0.0; 4],
+                            w_alpha: [0.0; 4],
+                            w_beta: [0.0; 4],
+                            w2: w * w,
+                        };
+                        for l in 0..(amplitude.len() - j0).min(4) {
+                            let a = amplitude[j0 + l].get(k).copied().unwrap_or(0.0);
+                            let phi = phase.get(j0 + l).and_then(|p| p.get(k)).copied();
+                            let (sp, cp) = sin_cos(phi.unwrap_or(0.0));
+                            (t.alpha[l], t.beta[l]) = (a * cp, a * sp);
+                            (t.w_alpha[l], t.w_beta[l]) = (w * t.alpha[l], w * t.beta[l]);
+                        }
+                        terms.push(t);
+                    }
+                }
+                (terms, GridWaves::new(omega, &vec![0.0; omega.len()]))
+            }
             _ => (Vec::new(), GridWaves::new(&[], &[])),
         };
         TrajectorySampler {
             trajectory: self,
-            phase,
+            terms,
             waves,
         }
     }

@@ -304,3 +304,44 @@ fn perturbation_samples_on_a_grid_follow_the_formula() {
         assert_eq!(&out, expected, "k = {k}");
     }
 }
+
+/// Sums of sines of more joints than one vector's four (the sampler takes joints in fours)
+/// and of no frequencies at all (the offsets) follow the formula.
+#[test]
+fn sums_of_sines_of_any_joint_count_follow_the_formula() {
+    let joints = 6;
+    let omega = vec![0.7, 1.3, 2.9];
+    let traj = Trajectory::SumOfSines {
+        offset: (0..joints).map(|i| 0.1 * i as f64).collect(),
+        omega: omega.clone(),
+        amplitude: (0..joints)
+            .map(|i| omega.iter().map(|w| 0.05 * (i + 1) as f64 / w).collect())
+            .collect(),
+        phase: (0..joints)
+            .map(|i| omega.iter().map(|w| w * i as f64 - 1.0).collect())
+            .collect(),
+    };
+    let mut r = Reference::zeros(joints);
+    for t in [0.0, 0.37, 2.5, 9.99, 123.4] {
+        traj.sample(t, &mut r);
+        let truth = sum_of_sines_by_formula(&traj, t);
+        for i in 0..joints {
+            assert!((r.q[i] - truth.q[i]).abs() < 1e-14, "q{i} at {t}");
+            assert!((r.dq[i] - truth.dq[i]).abs() < 1e-14, "dq{i} at {t}");
+            assert!((r.ddq[i] - truth.ddq[i]).abs() < 1e-13, "ddq{i} at {t}");
+        }
+    }
+    let flat = Trajectory::SumOfSines {
+        offset: vec![0.4, -0.2],
+        omega: vec![],
+        amplitude: vec![vec![], vec![]],
+        phase: vec![vec![], vec![]],
+    };
+    let mut r = Reference::zeros(2);
+    r.q = vec![9.0; 2];
+    flat.sample(1.0, &mut r);
+    assert_eq!(
+        (r.q, r.dq, r.ddq),
+        (vec![0.4, -0.2], vec![0.0; 2], vec![0.0; 2])
+    );
+}
