@@ -8,7 +8,6 @@ use crate::analytic_batch::{AnalyticBatch, BATCH_LANES};
 use crate::controller::Controller;
 use crate::plant::PlantError;
 use crate::simulation::{Run, RunState, SimulationConfig, SimulationError, TrackingTask};
-use crate::trajectory::Reference;
 
 /// One run of a batch: its controller, what it tracks and how it runs.
 pub struct BatchRun<'a> {
@@ -89,7 +88,7 @@ pub fn simulate_batch<'a>(
             })
         })
         .collect();
-    let mut references: Vec<Reference> = (0..states.len()).map(|_| Reference::zeros(n)).collect();
+    // The sample at which each leader last sampled its reference.
     let mut sampled_at: Vec<Option<usize>> = vec![None; states.len()];
     let mut failed: [Option<PlantError>; BATCH_LANES] = Default::default();
     let mut end = |lane: usize,
@@ -112,7 +111,9 @@ pub fn simulate_batch<'a>(
     };
     for k in 0..steps {
         for lane in 0..states.len() {
-            let Some(state) = states[lane].as_mut() else {
+            // A leader is an earlier lane: its reference is read in place.
+            let (earlier, rest) = states.split_at_mut(lane);
+            let Some(state) = rest[0].as_mut() else {
                 continue;
             };
             if k >= state.steps {
@@ -121,7 +122,8 @@ pub fn simulate_batch<'a>(
             }
             let shared = leader[lane]
                 .filter(|&j| sampled_at[j] == Some(k))
-                .map(|j| &references[j]);
+                .and_then(|j| earlier[j].as_ref())
+                .map(|leader| leader.reference());
             let sampled = state
                 .control(
                     k,
@@ -132,10 +134,9 @@ pub fn simulate_batch<'a>(
                     interrupt,
                 )
                 .and_then(|()| Ok(plant.set_torque(lane, &state.tau, &state.tau_p)?));
-            // Published only when this sample's reference was taken (an early error may stop
-            // before it).
+            // A leader's reference counts as sampled only when this sample's was taken (an
+            // early error may stop before it).
             if sampled.is_ok() && shared.is_none() && leader.contains(&Some(lane)) {
-                references[lane].copy_from(state.reference());
                 sampled_at[lane] = Some(k);
             }
             if let Err(e) = sampled {

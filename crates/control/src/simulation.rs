@@ -440,29 +440,32 @@ impl<'a> RunState<'a> {
                 dq: dq.to_vec(),
             });
         }
-        match shared {
-            Some(r) => self.reference.copy_from(r),
+        // A shared reference is read where it is (not copied: a run that shares it never
+        // publishes its own, and `finish` samples the reference again).
+        let reference = match shared {
+            Some(r) => r,
             None => {
-                self.sampler
-                    .sample_at(k, config.t0, config.control_period, &mut self.reference)
+                let (t0, period) = (config.t0, config.control_period);
+                self.sampler.sample_at(k, t0, period, &mut self.reference);
+                &self.reference
             }
-        }
-        self.q_meas.copy_from_slice(q);
-        self.dq_meas.copy_from_slice(dq);
-        if let Some(noise_cfg) = &config.measurement_noise {
-            for i in 0..n {
-                self.q_meas[i] += noise_cfg.q * uniform_pm1(noise_cfg.seed, k as u64, 2 * i as u64);
-                self.dq_meas[i] +=
-                    noise_cfg.dq * uniform_pm1(noise_cfg.seed, k as u64, 2 * i as u64 + 1);
+        };
+        // The measurement: the state itself without noise.
+        let (q_meas, dq_meas) = match &config.measurement_noise {
+            Some(noise_cfg) => {
+                self.q_meas.copy_from_slice(q);
+                self.dq_meas.copy_from_slice(dq);
+                for i in 0..n {
+                    self.q_meas[i] +=
+                        noise_cfg.q * uniform_pm1(noise_cfg.seed, k as u64, 2 * i as u64);
+                    self.dq_meas[i] +=
+                        noise_cfg.dq * uniform_pm1(noise_cfg.seed, k as u64, 2 * i as u64 + 1);
+                }
+                (&self.q_meas[..], &self.dq_meas[..])
             }
-        }
-        controller.compute(
-            t,
-            &self.q_meas,
-            &self.dq_meas,
-            &self.reference,
-            &mut self.tau,
-        )?;
+            None => (q, dq),
+        };
+        controller.compute(t, q_meas, dq_meas, reference, &mut self.tau)?;
         if let Some(limit) = &config.saturation {
             for i in 0..n {
                 if self.tau[i].abs() > limit[i] {
@@ -483,7 +486,7 @@ impl<'a> RunState<'a> {
         self.perturbation
             .sample_at(k, config.t0, config.control_period, &mut self.tau_p);
         for i in 0..n {
-            self.e[i] = q[i] - self.reference.q[i];
+            self.e[i] = q[i] - reference.q[i];
         }
         let s = controller.sliding();
         self.metrics.add(t, &self.e, s, &self.tau);
@@ -491,8 +494,8 @@ impl<'a> RunState<'a> {
             t,
             q,
             dq,
-            q_d: &self.reference.q,
-            dq_d: &self.reference.dq,
+            q_d: &reference.q,
+            dq_d: &reference.dq,
             e: &self.e,
             s,
             tau: &self.tau,
@@ -507,7 +510,7 @@ impl<'a> RunState<'a> {
         Ok(())
     }
 
-    /// The reference at the last sample.
+    /// The reference this run sampled last (not one it was given to share).
     pub(crate) fn reference(&self) -> &Reference {
         &self.reference
     }

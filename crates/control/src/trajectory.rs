@@ -24,13 +24,6 @@ impl Reference {
             ddq: vec![0.0; n],
         }
     }
-
-    /// Takes `other`'s values, in place (both of one joint count).
-    pub(crate) fn copy_from(&mut self, other: &Reference) {
-        self.q.copy_from_slice(&other.q);
-        self.dq.copy_from_slice(&other.dq);
-        self.ddq.copy_from_slice(&other.ddq);
-    }
 }
 
 /// A [`Trajectory`] made ready for sampling at many instants ([`Trajectory::sampler`]): for a
