@@ -138,7 +138,12 @@ impl Tail {
         for (series, part) in self.series.iter_mut().zip(parts) {
             series[slot * self.n..(slot + 1) * self.n].copy_from_slice(part);
         }
-        self.next = (slot + 1) % self.capacity;
+        // The next slot without a division (this runs at every control sample).
+        self.next = if slot + 1 == self.capacity {
+            0
+        } else {
+            slot + 1
+        };
         self.len = (self.len + 1).min(self.capacity);
     }
 
