@@ -771,7 +771,8 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
         }
         // Each output's terms in four partial sums (term t into sum t mod 4), so that the
         // additions form four short chains instead of one long one.
-        let outputs = N * (N + 1) / 2 + N;
+        let nh = N * (N + 1) / 2;
+        let outputs = nh + N;
         let mut start = match first {
             0 => 0,
             f => p.ends[f - 1] as usize,
@@ -780,29 +781,46 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
             let end = p.ends[o] as usize;
             let coefficients = &self.coefficients[start..end];
             let (monomials, products_of) = (&p.monomial[start..end], &p.product[start..end]);
-            let term = |t: usize, sum: &mut [f64; W]| {
-                let m = &monomial[monomials[t] as usize & 15];
-                let f = &products[products_of[t] as usize & (SIZE - 1)];
-                let c = &coefficients[t];
-                for l in 0..W {
-                    sum[l] += (c[l] * m[l]) * f[l];
-                }
-            };
+            // H's terms (and gravity's) have the monomial 1, whose product c 1 = c is exact:
+            // H's outputs skip it (the same bits, a load and a multiplication fewer per term).
             let (mut s0, mut s1, mut s2, mut s3) = ([0.0; W], [0.0; W], [0.0; W], [0.0; W]);
             let count = coefficients
                 .len()
                 .min(monomials.len())
                 .min(products_of.len());
-            let mut t = 0;
-            while t + 4 <= count {
-                term(t, &mut s0);
-                term(t + 1, &mut s1);
-                term(t + 2, &mut s2);
-                term(t + 3, &mut s3);
-                t += 4;
+            macro_rules! sum_terms {
+                ($term:expr) => {{
+                    let term = $term;
+                    let mut t = 0;
+                    while t + 4 <= count {
+                        term(t, &mut s0);
+                        term(t + 1, &mut s1);
+                        term(t + 2, &mut s2);
+                        term(t + 3, &mut s3);
+                        t += 4;
+                    }
+                    for (t, sum) in (t..count).zip([&mut s0, &mut s1, &mut s2]) {
+                        term(t, sum);
+                    }
+                }};
             }
-            for (t, sum) in (t..count).zip([&mut s0, &mut s1, &mut s2]) {
-                term(t, sum);
+            if o < nh {
+                sum_terms!(|t: usize, sum: &mut [f64; W]| {
+                    let f = &products[products_of[t] as usize & (SIZE - 1)];
+                    let c = &coefficients[t];
+                    for l in 0..W {
+                        sum[l] += c[l] * f[l];
+                    }
+                });
+            } else {
+                sum_terms!(|t: usize, sum: &mut [f64; W]| {
+                    let m = &monomial[monomials[t] as usize & 15];
+                    let f = &products[products_of[t] as usize & (SIZE - 1)];
+                    let c = &coefficients[t];
+                    for l in 0..W {
+                        sum[l] += (c[l] * m[l]) * f[l];
+                    }
+                });
             }
             let sums = [s0, s1, s2, s3];
             for l in 0..W {
