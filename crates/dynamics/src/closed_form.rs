@@ -777,7 +777,7 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
             0 => 0,
             f => p.ends[f - 1] as usize,
         };
-        for (o, value) in out.iter_mut().enumerate().take(outputs).skip(first) {
+        for o in first..outputs.min(MAX_OUTPUTS) {
             let end = p.ends[o] as usize;
             let coefficients = &self.coefficients[start..end];
             let (monomials, products_of) = (&p.monomial[start..end], &p.product[start..end]);
@@ -824,7 +824,7 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
             }
             let sums = [s0, s1, s2, s3];
             for l in 0..W {
-                value[l] = (sums[0][l] + sums[1][l]) + (sums[2][l] + sums[3][l]);
+                out[o][l] = (sums[0][l] + sums[1][l]) + (sums[2][l] + sums[3][l]);
             }
             start = end;
         }
