@@ -34,14 +34,15 @@ pub(crate) struct GridWaves {
 }
 
 impl GridWaves {
-    /// Waves of the frequencies `omega` (rad/s) and phases `phase` (rad), one per wave.
+    /// Waves of the frequencies `omega` (rad/s) and phases `phase` (rad), one per pair (the
+    /// shorter list sets the count; validated inputs have equal lengths).
     pub(crate) fn new(omega: &[f64], phase: &[f64]) -> Self {
-        debug_assert_eq!(omega.len(), phase.len());
+        let count = omega.len().min(phase.len());
         Self {
-            omega: omega.to_vec(),
-            phase: phase.to_vec(),
-            turn: vec![(0.0, 1.0); omega.len()],
-            value: vec![(0.0, 1.0); omega.len()],
+            omega: omega[..count].to_vec(),
+            phase: phase[..count].to_vec(),
+            turn: vec![(0.0, 1.0); count],
+            value: vec![(0.0, 1.0); count],
             grid: None,
             last: None,
         }
