@@ -6,10 +6,11 @@
 //! sin(x + d) = sin x cos d + cos x sin d, cos(x + d) = cos x cos d - sin x sin d,
 //! four multiplications and two additions instead of a `sin_cos`. Every [`ANCHOR_EVERY`]-th
 //! sample the values are computed afresh from t_k, so the rotations' rounding (about one ulp
-//! each, at most 63 in a row) stays below 1e-14, and the value at sample k depends on k alone
-//! (a run gives the same bits whichever samples were asked before, alone or in a batch). That is the size of the direct evaluation's own error: w t_k itself is rounded, and
-//! t_k = t0 + k T carries an error of an ulp of t (2e-15 s at 10 s), which a wave of 4 rad/s
-//! turns into 1e-14 rad.
+//! each, at most 63 in a row) stays below 1e-14. That is the size of the direct evaluation's
+//! own error: w t_k itself is rounded, and t_k = t0 + k T carries an error of an ulp of t
+//! (2e-15 s at 10 s), which a wave of 4 rad/s turns into 1e-14 rad. The value at sample k
+//! depends on k alone, so a run gives the same bits whichever samples were asked before, alone
+//! or in a batch.
 
 use dynamics::{sin_cos, sin_cos4};
 
@@ -27,9 +28,9 @@ pub(crate) struct GridWaves {
     turn: Vec<(f64, f64)>,
     /// (sin, cos) of w_j t + phi_j at the last time asked for.
     value: Vec<(f64, f64)>,
-    /// The grid (bits of t0 and T) that `turn` is for, and the index of the sample in `value`
-    /// when it is a sample of that grid.
+    /// The grid (bits of t0 and T) that `turn` is for.
     grid: Option<(u64, u64)>,
+    /// The index of the grid sample `value` holds (`None` after [`GridWaves::at_time`]).
     last: Option<usize>,
 }
 

@@ -220,8 +220,8 @@ impl PerturbationSampler<'_> {
     }
 
     /// Writes tau_p at the grid's sample k, t_k = `t0` + k `period`, into `out`. A sinusoid
-    /// computes its waves at the anchor samples, every [`ANCHOR_EVERY`](crate::ANCHOR_EVERY)-th, and turns them from
-    /// one sample to the next in between: the values are those of
+    /// computes its waves at the anchor samples, every [`ANCHOR_EVERY`](crate::ANCHOR_EVERY)-th,
+    /// and turns them from one sample to the next in between: the values are those of
     /// [`PerturbationSampler::sample`] at t_k to the bit at the anchors and within 1e-14 of the
     /// amplitudes between them, and depend on k alone.
     pub fn sample_at(&mut self, k: usize, t0: f64, period: f64, out: &mut [f64]) {

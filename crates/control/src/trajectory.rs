@@ -41,9 +41,9 @@ pub struct TrajectorySampler<'t> {
     waves: GridWaves,
 }
 
-/// Four joints' waves of one frequency w, a_i sin(w t + phi_i), by angle addition:
-/// q_i = alpha_i sin(w t) + beta_i cos(w t), dq_i = w (alpha_i cos(w t) - beta_i sin(w t)),
-/// ddq_i = -w^2 q_i, with alpha_i = a_i cos(phi_i), beta_i = a_i sin(phi_i) (zero past the
+/// Four joints' waves of one frequency w, x_i = a_i sin(w t + phi_i), by angle addition:
+/// x_i = alpha_i sin(w t) + beta_i cos(w t), dx_i = w (alpha_i cos(w t) - beta_i sin(w t)),
+/// ddx_i = -w^2 x_i, with alpha_i = a_i cos(phi_i), beta_i = a_i sin(phi_i) (zero past the
 /// last joint).
 #[derive(Clone, Copy, Debug)]
 struct WaveTerms {
@@ -64,12 +64,12 @@ impl TrajectorySampler<'_> {
     }
 
     /// Writes q_d, dq_d, ddq_d at the grid's sample k, t_k = `t0` + k `period`, into `out`.
-    /// A sum of sines computes its waves at the anchor samples, every [`ANCHOR_EVERY`](crate::ANCHOR_EVERY)-th, and
-    /// turns them from one sample to the next in between: the values are those of
-    /// [`TrajectorySampler::sample`] at t_k to the bit at the anchors and within 1e-14
-    /// (relative to the amplitudes) between them, and depend on k alone (not on the samples
-    /// asked before); called for k = 0, 1, 2, ... in order a sample costs no `sin_cos`
-    /// between anchors.
+    /// A sum of sines computes its waves at the anchor samples, every
+    /// [`ANCHOR_EVERY`](crate::ANCHOR_EVERY)-th, and turns them from one sample to the next in
+    /// between: the values are those of [`TrajectorySampler::sample`] at t_k to the bit at the
+    /// anchors and within 1e-14 (relative to the amplitudes) between them, and depend on k
+    /// alone (not on the samples asked before); called for k = 0, 1, 2, ... in order a sample
+    /// costs no `sin_cos` between anchors.
     pub fn sample_at(&mut self, k: usize, t0: f64, period: f64, out: &mut Reference) {
         if let Trajectory::SumOfSines { .. } = self.trajectory {
             self.waves.at_sample(k, t0, period);
@@ -81,11 +81,10 @@ impl TrajectorySampler<'_> {
     fn write(&self, t: f64, out: &mut Reference) {
         match self.trajectory {
             Trajectory::SumOfSines { offset, omega, .. } => {
-                // a sin(w t + phi) = alpha sin(w t) + beta cos(w t): the waves of the
-                // frequencies, shared by the joints.
-                // Four joints at a time (zero terms pad the last four), the frequencies
-                // outside: four independent chains of additions in one vector, each joint's
-                // terms summed in the order of its frequencies.
+                // a sin(w t + phi) = alpha sin(w t) + beta cos(w t) on the waves of the
+                // frequencies, shared by the joints. Four joints at a time (zero terms pad the
+                // last four), the frequencies outside: four independent chains of additions in
+                // one vector, each joint's terms summed in the order of its frequencies.
                 let (waves, per_joint) = (self.waves.values(), omega.len());
                 for j0 in (0..offset.len()).step_by(4) {
                     let joints = (offset.len() - j0).min(4);

@@ -689,10 +689,9 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
 
     /// H (lower triangle, armature aside) and the bias, by the terms, from output `first` on
     /// (0: all; N (N + 1) / 2: the bias alone; the outputs before `first` are left as they
-    /// are): with the table of
-    /// products of the used joints' basis functions sized for their count (at most
-    /// [`MAX_CLOSED_FORM_USED`]; 1, 8, 32 or 128 entries, indexed with a mask, so that the sums have no
-    /// bounds checks).
+    /// are): with the table of products of the used joints' basis functions sized for their
+    /// count (at most [`MAX_CLOSED_FORM_USED`]; 1, 8, 32 or 128 entries, indexed with a mask,
+    /// so that the sums have no bounds checks).
     #[inline(always)]
     fn outputs(
         &self,
