@@ -302,3 +302,68 @@ fn coriolis_product_matches_the_matrix() {
 fn crs_a465() -> dynamics::Model {
     dynamics::sample::crs_a465().unwrap()
 }
+
+/// SFSSMC's torque against its formula written out with `powf` (docs/controllers.md, section
+/// 2) and the model's RNEA bias, at errors inside and outside phi's region |e| < delta and of
+/// either sign, with the paper's exponents (nu1 = 2.5 and nu2 = 0.5, which the law evaluates by
+/// square roots) and with exponents that are not half-integers (by exp and ln).
+#[test]
+fn sfssmc_torque_follows_its_formula() {
+    let model = crs_a465();
+    let mut data = Data::new(&model);
+    let paper = SfssmcSpec::paper();
+    let mut other = SfssmcSpec::paper();
+    (other.nu1, other.nu2) = (2.3, 0.6);
+    for spec in [paper, other] {
+        let mut law = Sfssmc::new(Sfssmc::parse(&spec, 3).unwrap(), &model).unwrap();
+        let (alpha, beta, delta, r) = (spec.alpha, spec.beta, spec.delta, spec.r);
+        let l2 = (alpha - 1.0) / (beta - 1.0) * delta.powf(alpha - beta);
+        let l1 = delta.powf(alpha - 1.0) - l2 * delta.powf(beta - 1.0);
+        let sig = |x: f64, p: f64| x.signum() * x.abs().powf(p);
+        let h0 = 2.0 / (spec.gamma1 + spec.gamma2);
+        for (e, de) in [
+            ([0.05, -0.2, 0.6], [0.3, -0.1, 0.02]),
+            ([-0.4, 0.29, -0.31], [-0.5, 0.7, 0.1]),
+            ([1e-3, -2e-5, 0.9], [1e-2, 3.0, -0.4]),
+        ] {
+            let q = [0.1, 0.4, -0.2];
+            let dq = [0.3, -0.2, 0.5];
+            let mut reference = reference(3);
+            for i in 0..3 {
+                reference.q[i] = q[i] - e[i];
+                reference.dq[i] = dq[i] - de[i];
+                reference.ddq[i] = 0.5 * i as f64 - 0.3;
+            }
+            let mut tau = [0.0; 3];
+            law.compute(0.0, &q, &dq, &reference, &mut tau).unwrap();
+            let bias = model.bias(&mut data, &q, &dq).unwrap().to_vec();
+            let rho = spec.a0 + spec.a1 * dq.iter().map(|x| x * x).sum::<f64>();
+            for i in 0..3 {
+                let (x, a) = (e[i], e[i].abs());
+                let (phi, dphi) = if a >= delta {
+                    (sig(x, alpha), alpha * a.powf(alpha - 1.0))
+                } else {
+                    (
+                        l1 * x + l2 * sig(x, beta),
+                        l1 + l2 * beta * a.powf(beta - 1.0),
+                    )
+                };
+                let sigma = de[i] + 3.0 * phi + 3.0 * sig(x, r);
+                let v = reference.ddq[i]
+                    - 3.0 * dphi * de[i]
+                    - 3.0 * r * a.powf(r - 1.0) * de[i]
+                    - 5.0 * sig(sigma, spec.nu1)
+                    - 5.0 * sig(sigma, spec.nu2)
+                    - rho * sigma.signum();
+                let expected = h0 * v + bias[i] + 0.5 * dq[i];
+                assert!(
+                    (tau[i] - expected).abs() < 1e-12 * (1.0 + expected.abs()),
+                    "nu = ({}, {}), e = {e:?}: joint {i} {} against {expected}",
+                    spec.nu1,
+                    spec.nu2,
+                    tau[i]
+                );
+            }
+        }
+    }
+}

@@ -178,6 +178,25 @@ pub fn power_and_rate(a: f64, ln_a: f64, p: f64) -> (f64, f64) {
     }
 }
 
+/// 2 nu when that is an integer from 1 to 16 (nu = 0.5, 1, 1.5, ... 8: the paper's nu1 = 2.5 and
+/// nu2 = 0.5), so that a^nu is [`half_integer_power`]; `None` otherwise.
+fn twice_if_half_integer(nu: f64) -> Option<u32> {
+    let m = 2.0 * nu;
+    (m == m.round() && (1.0..=16.0).contains(&m)).then_some(m as u32)
+}
+
+/// a^(m/2) for a >= 0: a^(m div 2) by multiplications, times sqrt a when m is odd. Faster than
+/// exp((m/2) ln a) and more accurate (a few ulp against |m/2 ln a| ulp), and needs no
+/// logarithm of a.
+#[inline]
+pub fn half_integer_power(a: f64, m: u32) -> f64 {
+    let mut v = if m % 2 == 1 { a.sqrt() } else { 1.0 };
+    for _ in 0..m / 2 {
+        v *= a;
+    }
+    v
+}
+
 /// The reconstructed SFSSMC:
 /// sigma = de + C1 phi(e) + C2 sig^r(e);
 /// v = ddq_d - C1 phi'(e) de - C2 r |e|^(r-1) de - K1 sig^nu1(sigma) - K2 sig^nu2(sigma)
@@ -188,6 +207,8 @@ pub struct Sfssmc {
     gains: SfssmcGains,
     phi: Phi,
     nominal: Nominal,
+    /// 2 nu1 and 2 nu2 where they are integers (see [`half_integer_power`]).
+    nu_halves: [Option<u32>; 2],
     sigma: Vec<f64>,
     v: Vec<f64>,
 }
@@ -227,6 +248,10 @@ impl Law for Sfssmc {
         let n = model.dof();
         Ok(Self {
             phi: Phi::new(gains.alpha, gains.beta, gains.delta),
+            nu_halves: [
+                twice_if_half_integer(gains.nu1),
+                twice_if_half_integer(gains.nu2),
+            ],
             gains,
             nominal: Nominal::new(model),
             sigma: vec![0.0; n],
@@ -273,17 +298,27 @@ impl Controller for Sfssmc {
             let sig_r = if e == 0.0 { 0.0 } else { e.signum() * e_r };
             let sigma = de + g.c1[i] * phi + g.c2[i] * sig_r;
             self.sigma[i] = sigma;
-            let ln_s = sigma.abs().ln();
-            let sign_s = sign(sigma);
-            // sig^nu(sigma), 0 at sigma = 0 whatever nu (as `sig`).
-            let sig_nu = |nu: f64| {
+            // sig^nu(sigma), 0 at sigma = 0 whatever nu (as `sig`); a half-integer nu (the
+            // paper's two) by multiplications and a square root, without ln |sigma|.
+            let (a_s, sign_s) = (sigma.abs(), sign(sigma));
+            let ln_s = if self.nu_halves.iter().all(Option::is_some) {
+                0.0
+            } else {
+                a_s.ln()
+            };
+            let sig_nu = |nu: f64, half: Option<u32>| {
                 if sigma == 0.0 {
                     0.0
                 } else {
-                    sign_s * power_and_rate(sigma.abs(), ln_s, nu).0
+                    sign_s
+                        * match half {
+                            Some(m) => half_integer_power(a_s, m),
+                            None => power_and_rate(a_s, ln_s, nu).0,
+                        }
                 }
             };
-            let (sig_nu1, sig_nu2) = (sig_nu(g.nu1), sig_nu(g.nu2));
+            let [half1, half2] = self.nu_halves;
+            let (sig_nu1, sig_nu2) = (sig_nu(g.nu1, half1), sig_nu(g.nu2, half2));
             self.v[i] = reference.ddq[i]
                 - g.c1[i] * dphi * de
                 - g.c2[i] * g.r * e_r1 * de
