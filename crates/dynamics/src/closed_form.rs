@@ -590,24 +590,8 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
             sin: [[0.0; W]; N],
             cos: [[1.0; W]; N],
         };
-        let p = &self.pattern;
-        if W == 1 && p.used.len() > 1 {
-            // One state: its used angles (at most 3) in the lanes of one `sin_cos4` (the
-            // same bits as a `sin_cos` each, in one call).
-            let mut x = [0.0; 4];
-            for (x, &k) in x.iter_mut().zip(p.used.iter()) {
-                *x = q[k][0];
-            }
-            let (sin, cos) = crate::trig::sin_cos4(&x);
-            for (u, &k) in p.used.iter().enumerate().take(4) {
-                if p.coordinates[k] == Coordinate::Angle {
-                    (angles.sin[k][0], angles.cos[k][0]) = (sin[u], cos[u]);
-                }
-            }
-            return angles;
-        }
-        for &k in p.used.iter() {
-            if p.coordinates[k] == Coordinate::Angle {
+        for &k in self.pattern.used.iter() {
+            if self.pattern.coordinates[k] == Coordinate::Angle {
                 (angles.sin[k], angles.cos[k]) = lanes_sin_cos(&q[k]);
             }
         }
