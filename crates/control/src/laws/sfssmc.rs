@@ -295,7 +295,7 @@ impl Controller for Sfssmc {
             let ln_e = e.abs().ln();
             let (phi, dphi) = self.phi.value_and_derivative_ln(e, ln_e);
             let (e_r, e_r1) = power_and_rate(e.abs(), ln_e, g.r);
-            let sig_r = if e == 0.0 { 0.0 } else { e.signum() * e_r };
+            let sig_r = sign(e) * e_r;
             let sigma = de + g.c1[i] * phi + g.c2[i] * sig_r;
             self.sigma[i] = sigma;
             // sig^nu(sigma), 0 at sigma = 0 whatever nu (as `sig`); a half-integer nu (the
