@@ -38,9 +38,9 @@
 //! then C dq + g) the sum of its terms `coefficient x monomial x product` in four partial sums,
 //! and the solve of H ddq = tau - C dq - g - D dq (by the adjugate up to 3 joints, by LDL^T for
 //! 4). Inside an RK4 step the later stages' sines and cosines are the first stage's carried by
-//! angle addition ([`ClosedFormLanes::angles_moved`]). Written once over `W` lanes ([`ClosedFormLanes`], runs in lock step, each lane its own
-//! coefficients); the single kernel is one lane of it, compiled without AVX2, which made it
-//! slower here.
+//! angle addition ([`ClosedFormLanes::angles_moved`]). Written once over `W` lanes
+//! ([`ClosedFormLanes`], runs in lock step, each lane its own coefficients); the single kernel
+//! is one lane of it, compiled without AVX2, which made it slower here.
 
 use nalgebra::SMatrix;
 

@@ -489,8 +489,8 @@ pub fn run_sweep(
 }
 
 /// What runs of a batch must share: a plant that batches (the analytic plant on a model with a
-/// fixed-size kernel: a closed form or the chain kernel), the model's structure (its inertial constants may differ: a payload,
-/// an inertia error), the control period and the RK4 step.
+/// fixed-size kernel: a closed form or the chain kernel), the model's structure (its inertial
+/// constants may differ: a payload, an inertia error), the control period and the RK4 step.
 struct GroupKey {
     batch: AnalyticBatch,
     control_period: f64,
