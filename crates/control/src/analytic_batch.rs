@@ -366,8 +366,37 @@ impl Lanes {
     }
 
     /// One RK4 step of `h` for every running lane: the stages of `rk4_fixed` of the single
-    /// plant, lane by lane.
+    /// plant, lane by lane. Compiled for AVX2 where the CPU has it, as one function with the
+    /// kernel's AVX2 code inlined into it (the stages' states then pass to the kernel in
+    /// registers, not through memory written in halves and read whole); without fused
+    /// multiply-add, so every lane keeps the single plant's bits.
     fn rk4<const N: usize, K: FixedDynamicsLanes<N, BATCH_LANES>>(
+        &mut self,
+        kernel: &K,
+        h: f64,
+        failed: &mut [Option<PlantError>; BATCH_LANES],
+    ) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2, checked just above.
+            return unsafe { self.rk4_avx2(kernel, h, failed) };
+        }
+        self.rk4_body(kernel, h, failed)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn rk4_avx2<const N: usize, K: FixedDynamicsLanes<N, BATCH_LANES>>(
+        &mut self,
+        kernel: &K,
+        h: f64,
+        failed: &mut [Option<PlantError>; BATCH_LANES],
+    ) {
+        self.rk4_body(kernel, h, failed)
+    }
+
+    #[inline(always)]
+    fn rk4_body<const N: usize, K: FixedDynamicsLanes<N, BATCH_LANES>>(
         &mut self,
         kernel: &K,
         h: f64,
