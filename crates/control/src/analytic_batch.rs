@@ -366,10 +366,11 @@ impl Lanes {
     }
 
     /// One RK4 step of `h` for every running lane: the stages of `rk4_fixed` of the single
-    /// plant, lane by lane. Compiled for AVX2 where the CPU has it, as one function with the
-    /// kernel's AVX2 code inlined into it (the stages' states then pass to the kernel in
-    /// registers, not through memory written in halves and read whole); without fused
-    /// multiply-add, so every lane keeps the single plant's bits.
+    /// plant, lane by lane. Compiled for AVX2 where the CPU has it, as one function into which
+    /// the closed form's code is inlined (its [`FixedDynamicsLanes`] methods take the caller's
+    /// instruction set): a batch step of four lanes measured 800 -> 650 ns against the
+    /// baseline step calling the kernel's own AVX2 functions. Without fused multiply-add, so
+    /// every lane keeps the single plant's bits.
     fn rk4<const N: usize, K: FixedDynamicsLanes<N, BATCH_LANES>>(
         &mut self,
         kernel: &K,

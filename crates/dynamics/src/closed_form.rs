@@ -585,7 +585,7 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
     }
 
     #[inline(always)]
-    fn angles_body(&self, q: &[[f64; W]; N]) -> Angles<N, W> {
+    pub(crate) fn angles_body(&self, q: &[[f64; W]; N]) -> Angles<N, W> {
         let mut angles = Angles {
             sin: [[0.0; W]; N],
             cos: [[1.0; W]; N],
@@ -628,7 +628,7 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
     }
 
     #[inline(always)]
-    fn angles_moved_body(
+    pub(crate) fn angles_moved_body(
         &self,
         base: &Angles<N, W>,
         delta: &[[f64; W]; N],
@@ -830,7 +830,7 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
     }
 
     #[inline(always)]
-    fn forward_dynamics_body(
+    pub(crate) fn forward_dynamics_body(
         &self,
         angles: &Angles<N, W>,
         q: &[[f64; W]; N],

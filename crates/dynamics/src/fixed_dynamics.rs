@@ -42,6 +42,12 @@ pub trait FixedDynamics<const N: usize> {
 }
 
 /// The forward dynamics of `W` states at once (`q[i][lane]`), each lane its own model's bits.
+///
+/// The closed form's methods here are inlined into the caller and compiled for the caller's
+/// instruction set, with no dispatch of their own (its inherent methods choose AVX2 at run
+/// time): call them from a function compiled for AVX2, as the batched plant's RK4 step is, to
+/// get vector code with no call and no state passed through memory in between. Either way the
+/// bits are the same (no fused multiply-add).
 pub trait FixedDynamicsLanes<const N: usize, const W: usize> {
     /// As [`FixedDynamics::Angles`], in lanes.
     type Angles: Copy;
@@ -192,9 +198,9 @@ impl<const N: usize, const W: usize> FixedDynamicsLanes<N, W> for ChainKernelLan
 impl<const N: usize, const W: usize> FixedDynamicsLanes<N, W> for ClosedFormLanes<N, W> {
     type Angles = Angles<N, W>;
 
-    #[inline]
+    #[inline(always)]
     fn angles(&self, q: &[[f64; W]; N]) -> Angles<N, W> {
-        ClosedFormLanes::angles(self, q)
+        self.angles_body(q)
     }
 
     #[inline]
@@ -202,17 +208,17 @@ impl<const N: usize, const W: usize> FixedDynamicsLanes<N, W> for ClosedFormLane
         angles.copy_lane(to, from);
     }
 
-    #[inline]
+    #[inline(always)]
     fn angles_moved(
         &self,
         base: &Angles<N, W>,
         delta: &[[f64; W]; N],
         q: &[[f64; W]; N],
     ) -> Angles<N, W> {
-        ClosedFormLanes::angles_moved(self, base, delta, q)
+        self.angles_moved_body(base, delta, q)
     }
 
-    #[inline]
+    #[inline(always)]
     fn forward_dynamics_at(
         &self,
         angles: &Angles<N, W>,
@@ -220,7 +226,7 @@ impl<const N: usize, const W: usize> FixedDynamicsLanes<N, W> for ClosedFormLane
         dq: &[[f64; W]; N],
         tau: &[[f64; W]; N],
     ) -> Result<[[f64; W]; N], (usize, usize, f64)> {
-        ClosedFormLanes::forward_dynamics_at(self, angles, q, dq, tau)
+        self.forward_dynamics_body(angles, q, dq, tau)
     }
 
     #[inline]
