@@ -316,7 +316,7 @@ impl AnalyticBatch {
                     self.s.t[lane] = t_start[lane] + k as f64 * h;
                 }
             }
-            match &*self.lanes_kernel {
+            let finite = match &*self.lanes_kernel {
                 LanesKernel::F1(kernel) => self.s.rk4(kernel, h, failed),
                 LanesKernel::F2(kernel) => self.s.rk4(kernel, h, failed),
                 LanesKernel::F3(kernel) => self.s.rk4(kernel, h, failed),
@@ -329,12 +329,9 @@ impl AnalyticBatch {
                 LanesKernel::C6(kernel) => self.s.rk4(kernel, h, failed),
                 LanesKernel::C7(kernel) => self.s.rk4(kernel, h, failed),
                 LanesKernel::C8(kernel) => self.s.rk4(kernel, h, failed),
-            }
+            };
             for lane in 0..self.s.lanes {
-                if self.s.alive[lane]
-                    && (0..self.dof)
-                        .any(|i| !(self.s.q[i][lane].is_finite() && self.s.dq[i][lane].is_finite()))
-                {
+                if self.s.alive[lane] && !finite[lane] {
                     self.s.alive[lane] = false;
                     self.s.publish(lane);
                     failed[lane] = Some(PlantError::NonFinite {
@@ -366,7 +363,8 @@ impl Lanes {
     }
 
     /// One RK4 step of `h` for every running lane: the stages of `rk4_fixed` of the single
-    /// plant, lane by lane. Compiled for AVX2 where the CPU has it, as one function into which
+    /// plant, lane by lane; per lane, whether its new state is finite (true for a lane that
+    /// is not running or failed in the step). Compiled for AVX2 where the CPU has it, as one function into which
     /// the closed form's code is inlined (its [`FixedDynamicsLanes`] methods take the caller's
     /// instruction set): a batch step of four lanes measured 800 -> 650 ns against the
     /// baseline step calling the kernel's own AVX2 functions. Without fused multiply-add, so
@@ -376,7 +374,7 @@ impl Lanes {
         kernel: &K,
         h: f64,
         failed: &mut [Option<PlantError>; BATCH_LANES],
-    ) {
+    ) -> [bool; BATCH_LANES] {
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the CPU supports AVX2, checked just above.
@@ -392,7 +390,7 @@ impl Lanes {
         kernel: &K,
         h: f64,
         failed: &mut [Option<PlantError>; BATCH_LANES],
-    ) {
+    ) -> [bool; BATCH_LANES] {
         self.rk4_body(kernel, h, failed)
     }
 
@@ -402,18 +400,18 @@ impl Lanes {
         kernel: &K,
         h: f64,
         failed: &mut [Option<PlantError>; BATCH_LANES],
-    ) {
+    ) -> [bool; BATCH_LANES] {
         const W: usize = BATCH_LANES;
         // The first running lane, whose inputs the other lanes copy; none: nothing to do.
         let Some(source) = (0..self.lanes).find(|&l| self.alive[l]) else {
-            return;
+            return [true; W];
         };
         let (Ok(q0), Ok(dq0), Ok(tau)) = (
             <&[[f64; W]; N]>::try_from(&self.q[..]),
             <&[[f64; W]; N]>::try_from(&self.dq[..]),
             <&[[f64; W]; N]>::try_from(&self.tau_total[..]),
         ) else {
-            return;
+            return [true; W];
         };
         let (mut q0, mut dq0, mut tau) = (*q0, *dq0, *tau);
         let mut alive = [false; W];
@@ -464,7 +462,7 @@ impl Lanes {
                 let Some(source) = (0..W).find(|&l| alive[l]) else {
                     // Every lane failed in this step.
                     self.alive = [false; W];
-                    return;
+                    return [true; W];
                 };
                 for lane in 0..W {
                     if !alive[lane] {
@@ -528,8 +526,12 @@ impl Lanes {
                         + k_dq[3][i][lane]);
             }
         }
+        // Every lane's end state checked at once, as the stages' (the caller stops the lanes
+        // that are not finite).
+        let mut finite = [true; W];
         for i in 0..N {
             for lane in 0..W {
+                finite[lane] &= q0[i][lane].is_finite() & dq0[i][lane].is_finite();
                 if alive[lane] {
                     self.q[i][lane] = q0[i][lane];
                     self.dq[i][lane] = dq0[i][lane];
@@ -537,5 +539,6 @@ impl Lanes {
             }
         }
         self.alive = alive;
+        finite
     }
 }

@@ -296,3 +296,61 @@ fn an_interrupted_batch_stops_every_run_as_alone() {
         assert_eq!(fingerprint(&result.unwrap()), fingerprint(&alone));
     }
 }
+
+/// A lane whose state overflows stops with the single plant's error, at its time and in its
+/// state, and the other lanes go on with the single plant's bits, over several steps of two
+/// substeps each.
+#[test]
+fn a_lane_that_overflows_fails_as_the_plant_alone_and_the_others_go_on() {
+    use control::Plant;
+    let model = dynamics::sample::crs_a465().unwrap();
+    let q = [
+        [0.1, 0.2, 0.3],
+        [0.0, -0.4, 0.9],
+        [0.5, 0.5, -0.5],
+        [-0.2, 0.1, 1.2],
+    ];
+    let dq = [0.4, -0.5, 0.6];
+    // Lane 2's torque makes its accelerations overflow in the first stage.
+    let tau = |lane: usize| {
+        if lane == 2 {
+            [f64::MAX, 0.0, 0.0]
+        } else {
+            [1.0, 2.0 - lane as f64, -1.0]
+        }
+    };
+    let mut batch = AnalyticBatch::new(&model, 25e-6, 4).unwrap();
+    let mut alone: Vec<AnalyticPlant> = (0..4)
+        .map(|lane| {
+            let mut plant = AnalyticPlant::new(model.clone(), 25e-6).unwrap();
+            plant.set_state(0.0, &q[lane], &dq).unwrap();
+            batch.set_state(lane, 0.0, &q[lane], &dq).unwrap();
+            plant
+        })
+        .collect();
+    for step in 0..3 {
+        let mut failed = Default::default();
+        for lane in 0..4 {
+            if batch.is_running(lane) {
+                batch.set_torque(lane, &tau(lane), &[0.0; 3]).unwrap();
+            }
+        }
+        batch.step(50e-6, &mut failed);
+        for lane in 0..4 {
+            if lane == 2 && step > 0 {
+                assert!(!batch.is_running(2) && failed[2].is_none());
+                continue;
+            }
+            let single = alone[lane].step(&tau(lane), &[0.0; 3], 50e-6);
+            match (&single, &failed[lane]) {
+                (Ok(()), None) => {}
+                (Err(a), Some(b)) => assert_eq!(a.to_string(), b.to_string()),
+                _ => panic!("lane {lane}, step {step}: alone {single:?}, batched {failed:?}"),
+            }
+            assert_eq!(single.is_err(), lane == 2, "lane {lane}");
+            assert_eq!(batch.time(lane).to_bits(), alone[lane].time().to_bits());
+            assert_eq!(batch.q(lane), alone[lane].q(), "lane {lane}, step {step}");
+            assert_eq!(batch.dq(lane), alone[lane].dq(), "lane {lane}, step {step}");
+        }
+    }
+}
