@@ -363,11 +363,12 @@ impl Lanes {
     }
 
     /// One RK4 step of `h` for every running lane: the stages of `rk4_fixed` of the single
-    /// plant, lane by lane; per lane, whether its new state is finite (true for a lane that
-    /// is not running or failed in the step). Compiled for AVX2 where the CPU has it, as one function into which
-    /// the closed form's code is inlined (its [`FixedDynamicsLanes`] methods take the caller's
-    /// instruction set): a batch step of four lanes measured 800 -> 650 ns against the
-    /// baseline step calling the kernel's own AVX2 functions. Without fused multiply-add, so
+    /// plant, lane by lane; per lane, whether its new state is finite (true for a lane that is
+    /// not running or failed in the step). Compiled for AVX2 where the CPU has it, as one
+    /// function into which the closed form's code is inlined (its [`FixedDynamicsLanes`]
+    /// methods take the caller's instruction set) instead of baseline code calling the
+    /// kernel's own AVX2 functions: with the end states' check done here, the batched
+    /// `throughput_64` sweep took 3.71 -> 3.30 s on one thread. Without fused multiply-add, so
     /// every lane keeps the single plant's bits.
     fn rk4<const N: usize, K: FixedDynamicsLanes<N, BATCH_LANES>>(
         &mut self,

@@ -229,13 +229,13 @@ impl<const N: usize, const W: usize> FixedDynamicsLanes<N, W> for ClosedFormLane
         self.forward_dynamics_body(angles, q, dq, tau)
     }
 
-    #[inline]
+    #[inline(always)]
     fn forward_dynamics(
         &self,
         q: &[[f64; W]; N],
         dq: &[[f64; W]; N],
         tau: &[[f64; W]; N],
     ) -> Result<[[f64; W]; N], (usize, usize, f64)> {
-        ClosedFormLanes::forward_dynamics(self, q, dq, tau)
+        self.forward_dynamics_body(&self.angles_body(q), q, dq, tau)
     }
 }
