@@ -92,17 +92,30 @@ pub(crate) struct SampleRef<'a> {
 }
 
 /// The last control samples that the recording's decimation skipped, kept in a ring so that a
-/// run that stops early can show its last milliseconds sample by sample. No allocation after
-/// construction.
+/// run that stops early can show its last milliseconds sample by sample. It keeps what only
+/// the run knows (the sample's index, q, dq, the sliding variable and the torque); the rest of
+/// a sample (its time, q_d, dq_d, e and tau_p) is a pure function of the index that the run
+/// computes again when it drains the ring, to the same bits. No allocation after construction.
 #[derive(Clone, Debug)]
 pub(crate) struct Tail {
     n: usize,
     capacity: usize,
-    t: Vec<f64>,
-    /// q, dq, q_d, dq_d, e, s, tau, tau_p: `capacity * n` each.
-    series: [Vec<f64>; 8],
+    /// Per slot, the control sample's index.
+    k: Vec<usize>,
+    /// Per slot, q, dq, s and tau side by side: `4 n` values.
+    rows: Vec<f64>,
     next: usize,
     len: usize,
+}
+
+/// One sample kept by a [`Tail`].
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Kept<'a> {
+    pub(crate) k: usize,
+    pub(crate) q: &'a [f64],
+    pub(crate) dq: &'a [f64],
+    pub(crate) s: &'a [f64],
+    pub(crate) tau: &'a [f64],
 }
 
 impl Tail {
@@ -111,32 +124,35 @@ impl Tail {
         Self {
             n,
             capacity,
-            t: vec![0.0; capacity],
-            series: std::array::from_fn(|_| vec![0.0; capacity * n]),
+            k: vec![0; capacity],
+            rows: vec![0.0; capacity * 4 * n],
             next: 0,
             len: 0,
         }
     }
 
-    /// Keeps `sample`, dropping the oldest when full.
-    pub(crate) fn push(&mut self, sample: SampleRef<'_>) {
+    /// Keeps control sample `k` (q, dq, s, tau: `n` values each), dropping the oldest when
+    /// full.
+    pub(crate) fn push(&mut self, k: usize, q: &[f64], dq: &[f64], s: &[f64], tau: &[f64]) {
         if self.capacity == 0 {
             return;
         }
-        let slot = self.next;
-        self.t[slot] = sample.t;
-        let parts = [
-            sample.q,
-            sample.dq,
-            sample.q_d,
-            sample.dq_d,
-            sample.e,
-            sample.s,
-            sample.tau,
-            sample.tau_p,
-        ];
-        for (series, part) in self.series.iter_mut().zip(parts) {
-            series[slot * self.n..(slot + 1) * self.n].copy_from_slice(part);
+        let (n, slot) = (self.n, self.next);
+        self.k[slot] = k;
+        let row = &mut self.rows[slot * 4 * n..(slot + 1) * 4 * n];
+        let (row_q, rest) = row.split_at_mut(n);
+        let (row_dq, rest) = rest.split_at_mut(n);
+        let (row_s, row_tau) = rest.split_at_mut(n);
+        // One loop over the joints (a few values: no call to memcpy per series).
+        // Zipped, so that a series of another length (a controller's sliding variable) cannot
+        // make it panic.
+        let parts = q.iter().zip(dq).zip(s).zip(tau);
+        let rows = row_q
+            .iter_mut()
+            .zip(row_dq.iter_mut())
+            .zip(row_s.iter_mut());
+        for ((((a, b), c), d), (((x, y), z), w)) in rows.zip(row_tau.iter_mut()).zip(parts) {
+            (*a, *b, *c, *d) = (*x, *y, *z, *w);
         }
         // The next slot without a division (this runs at every control sample).
         self.next = if slot + 1 == self.capacity {
@@ -152,25 +168,21 @@ impl Tail {
         self.len = 0;
     }
 
-    /// Appends the kept samples, oldest first, to `recording`, and forgets them.
-    pub(crate) fn drain_into(&mut self, recording: &mut Recording) {
+    /// The kept samples, oldest first.
+    pub(crate) fn kept(&self) -> impl Iterator<Item = Kept<'_>> {
         let n = self.n;
-        let start = (self.next + self.capacity - self.len) % self.capacity.max(1);
-        for k in 0..self.len {
-            let slot = (start + k) % self.capacity;
-            let part = |i: usize| &self.series[i][slot * n..(slot + 1) * n];
-            recording.push(SampleRef {
-                t: self.t[slot],
-                q: part(0),
-                dq: part(1),
-                q_d: part(2),
-                dq_d: part(3),
-                e: part(4),
-                s: part(5),
-                tau: part(6),
-                tau_p: part(7),
-            });
-        }
-        self.len = 0;
+        let capacity = self.capacity.max(1);
+        let start = (self.next + capacity - self.len) % capacity;
+        (0..self.len).map(move |j| {
+            let slot = (start + j) % capacity;
+            let row = &self.rows[slot * 4 * n..(slot + 1) * 4 * n];
+            Kept {
+                k: self.k[slot],
+                q: &row[..n],
+                dq: &row[n..2 * n],
+                s: &row[2 * n..3 * n],
+                tau: &row[3 * n..],
+            }
+        })
     }
 }

@@ -505,7 +505,7 @@ impl<'a> RunState<'a> {
             self.recording.push(sample);
             self.tail.clear();
         } else {
-            self.tail.push(sample);
+            self.tail.push(k, q, dq, s, &self.tau);
         }
         Ok(())
     }
@@ -537,8 +537,30 @@ impl<'a> RunState<'a> {
         let metrics = self.metrics.finish(config.duration);
         let mut recording = self.recording;
         if stopped.is_some() {
-            // A run that stops early shows its last control samples, and the state it stopped in.
-            self.tail.drain_into(&mut recording);
+            // A run that stops early shows its last control samples (the reference, error and
+            // perturbation of each computed again from its index, the same bits as at the
+            // sample), and the state it stopped in.
+            let (t0, period) = (config.t0, config.control_period);
+            let mut reference = Reference::zeros(n);
+            let (mut e, mut tau_p) = (vec![0.0; n], vec![0.0; n]);
+            for kept in self.tail.kept() {
+                self.sampler.sample_at(kept.k, t0, period, &mut reference);
+                self.perturbation.sample_at(kept.k, t0, period, &mut tau_p);
+                for i in 0..n {
+                    e[i] = kept.q[i] - reference.q[i];
+                }
+                recording.push(SampleRef {
+                    t: t0 + kept.k as f64 * period,
+                    q: kept.q,
+                    dq: kept.dq,
+                    q_d: &reference.q,
+                    dq_d: &reference.dq,
+                    e: &e,
+                    s: kept.s,
+                    tau: kept.tau,
+                    tau_p: &tau_p,
+                });
+            }
             if recording.t.last().is_none_or(|&t| t < t_stop) {
                 self.sampler.sample(t_stop, &mut self.reference);
                 for i in 0..n {

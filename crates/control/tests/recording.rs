@@ -1,0 +1,99 @@
+//! What a run that stops early records between its decimated samples: its last control
+//! samples, kept in a ring and completed when the run stops, must be the samples a run that
+//! records every sample takes at those times, bit for bit.
+#![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
+
+use control::{
+    AnalyticPlant, LawSpec, Perturbation, PerturbationTerm, SimulationConfig, TrackingTask,
+    Trajectory, simulate,
+};
+
+#[test]
+fn the_last_samples_of_a_run_that_stops_are_the_samples_it_took() {
+    let model = dynamics::sample::crs_a465().unwrap();
+    let task = TrackingTask {
+        trajectory: Trajectory::SumOfSines {
+            offset: vec![0.0, 0.4, 0.9],
+            omega: vec![1.0, 2.3, 3.1],
+            amplitude: vec![vec![0.3, 0.1, 0.05]; 3],
+            phase: vec![vec![0.0, 1.0, 2.0]; 3],
+        },
+        perturbation: Perturbation {
+            terms: vec![PerturbationTerm::Sinusoid {
+                start: 0.0005,
+                amplitude: vec![2.0, 1.5, 1.0],
+                omega: vec![2.0, 3.0, 4.0],
+                phase: vec![0.0, 1.0, 2.0],
+            }],
+        },
+        q0: vec![0.1, 0.5, 0.8],
+        dq0: vec![0.0; 3],
+    };
+    let run = |record_every: usize| {
+        let config = SimulationConfig {
+            duration: 0.5,
+            control_period: 50e-6,
+            record_every,
+            // The law's first pull on the 0.1 rad error passes this speed within 3 ms.
+            max_speed: 0.6,
+            ..Default::default()
+        };
+        let mut controller = LawSpec::default_for("sfssmc")
+            .unwrap()
+            .check(3)
+            .unwrap()
+            .build(&model)
+            .unwrap();
+        let mut plant = AnalyticPlant::new(model.clone(), 25e-6).unwrap();
+        simulate(&mut plant, controller.as_mut(), &task, &config).unwrap()
+    };
+    let (every, decimated) = (run(1), run(50));
+    let stop = decimated
+        .stop
+        .as_ref()
+        .expect("the run stops at the speed bound");
+    assert_eq!(stop.to_string(), every.stop.as_ref().unwrap().to_string());
+    let (a, b) = (&every.recording, &decimated.recording);
+    // The decimated run: every 50th sample, then the samples after the last of them (from the
+    // ring), then the state it stopped in (both runs end with it).
+    let on_grid =
+        b.t.iter()
+            .filter(|t| ((**t / 50e-6).round() as usize).is_multiple_of(50))
+            .count();
+    let kept = b.len() - on_grid - 1;
+    assert!(
+        (10..50).contains(&kept),
+        "{kept} samples after the last decimated one"
+    );
+    let stop_t = b.t[b.len() - 1];
+    assert!(stop_t > 0.001, "stopped at {stop_t} s");
+    let n = a.n;
+    for j in 0..b.len() {
+        let i =
+            a.t.iter()
+                .position(|t| t.to_bits() == b.t[j].to_bits())
+                .unwrap();
+        for (x, y) in [
+            (&a.q, &b.q),
+            (&a.dq, &b.dq),
+            (&a.q_d, &b.q_d),
+            (&a.dq_d, &b.dq_d),
+            (&a.e, &b.e),
+            (&a.de, &b.de),
+            (&a.s, &b.s),
+            (&a.tau, &b.tau),
+            (&a.tau_p, &b.tau_p),
+        ] {
+            assert_eq!(
+                &x[i * n..(i + 1) * n],
+                &y[j * n..(j + 1) * n],
+                "sample at {} s",
+                b.t[j]
+            );
+        }
+    }
+    assert_eq!(b.t.last(), a.t.last());
+    // The ring's samples carry the perturbation, which is on by then.
+    let n_b = b.tau_p.len();
+    assert!(b.tau_p[n_b - 2 * n..n_b - n].iter().all(|v| *v != 0.0));
+}
