@@ -143,16 +143,19 @@ impl Tail {
         let (row_q, rest) = row.split_at_mut(n);
         let (row_dq, rest) = rest.split_at_mut(n);
         let (row_s, row_tau) = rest.split_at_mut(n);
-        // One loop over the joints (a few values: no call to memcpy per series).
-        // Zipped, so that a series of another length (a controller's sliding variable) cannot
-        // make it panic.
-        let parts = q.iter().zip(dq).zip(s).zip(tau);
+        // The state and torque in one loop over the joints (a few values: no call to memcpy
+        // per series); the sliding variable on its own, zipped, so that one of another length
+        // (a custom controller's) can neither make this panic nor shift the other series.
+        let state = q.iter().zip(dq).zip(tau);
         let rows = row_q
             .iter_mut()
             .zip(row_dq.iter_mut())
-            .zip(row_s.iter_mut());
-        for ((((a, b), c), d), (((x, y), z), w)) in rows.zip(row_tau.iter_mut()).zip(parts) {
-            (*a, *b, *c, *d) = (*x, *y, *z, *w);
+            .zip(row_tau.iter_mut());
+        for (((a, b), d), ((x, y), w)) in rows.zip(state) {
+            (*a, *b, *d) = (*x, *y, *w);
+        }
+        for (c, z) in row_s.iter_mut().zip(s) {
+            *c = *z;
         }
         // The next slot without a division (this runs at every control sample).
         self.next = if slot + 1 == self.capacity {
