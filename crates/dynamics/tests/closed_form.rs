@@ -151,6 +151,20 @@ fn closed_form_lanes_give_each_models_bits() {
         let (q, dq, tau) = lane_states::<3>(&a465, &mut rng, 3.0);
         let batched = lanes.forward_dynamics(&q, &dq, &tau).unwrap();
         let batched_bias = lanes.bias(&q, &dq);
+        // The trait's methods take the caller's instruction set (baseline code here), the
+        // inherent ones choose AVX2 where the CPU has it: the same bits.
+        use dynamics::FixedDynamicsLanes;
+        let by_trait = FixedDynamicsLanes::forward_dynamics(&lanes, &q, &dq, &tau).unwrap();
+        let angles = FixedDynamicsLanes::angles(&lanes, &q);
+        let at = FixedDynamicsLanes::forward_dynamics_at(&lanes, &angles, &q, &dq, &tau).unwrap();
+        assert_eq!(
+            by_trait.map(|x| x.map(f64::to_bits)),
+            batched.map(|x| x.map(f64::to_bits))
+        );
+        assert_eq!(
+            at.map(|x| x.map(f64::to_bits)),
+            batched.map(|x| x.map(f64::to_bits))
+        );
         for (k, kernel) in kernels.iter().enumerate() {
             let (qk, dqk, tauk) = (
                 std::array::from_fn(|i| q[i][k]),
