@@ -55,14 +55,15 @@ impl Recording {
         self.t.is_empty()
     }
 
-    /// Appends one sample.
+    /// Appends one sample, with e = q - q_d and de = dq - dq_d from its series.
     pub(crate) fn push(&mut self, sample: SampleRef<'_>) {
         self.t.push(sample.t);
         self.q.extend_from_slice(sample.q);
         self.dq.extend_from_slice(sample.dq);
         self.q_d.extend_from_slice(sample.q_d);
         self.dq_d.extend_from_slice(sample.dq_d);
-        self.e.extend_from_slice(sample.e);
+        self.e
+            .extend(sample.q.iter().zip(sample.q_d).map(|(a, b)| a - b));
         self.de
             .extend(sample.dq.iter().zip(sample.dq_d).map(|(a, b)| a - b));
         self.s.extend_from_slice(sample.s);
@@ -85,7 +86,6 @@ pub(crate) struct SampleRef<'a> {
     pub(crate) dq: &'a [f64],
     pub(crate) q_d: &'a [f64],
     pub(crate) dq_d: &'a [f64],
-    pub(crate) e: &'a [f64],
     pub(crate) s: &'a [f64],
     pub(crate) tau: &'a [f64],
     pub(crate) tau_p: &'a [f64],
@@ -93,9 +93,10 @@ pub(crate) struct SampleRef<'a> {
 
 /// The last control samples that the recording's decimation skipped, kept in a ring so that a
 /// run that stops early can show its last milliseconds sample by sample. It keeps what only
-/// the run knows (the sample's index, q, dq, the sliding variable and the torque); the rest of
-/// a sample (its time, q_d, dq_d, e and tau_p) is a pure function of the index that the run
-/// computes again when it drains the ring, to the same bits. No allocation after construction.
+/// the run knows (the sample's index, q, dq, the sliding variable and the torque); its time,
+/// q_d, dq_d and tau_p are pure functions of the index that the run computes again when it
+/// drains the ring, to the same bits (e and de follow in [`Recording::push`]). No allocation
+/// after construction.
 #[derive(Clone, Debug)]
 pub(crate) struct Tail {
     n: usize,

@@ -496,7 +496,6 @@ impl<'a> RunState<'a> {
             dq,
             q_d: &reference.q,
             dq_d: &reference.dq,
-            e: &self.e,
             s,
             tau: &self.tau,
             tau_p: &self.tau_p,
@@ -537,25 +536,21 @@ impl<'a> RunState<'a> {
         let metrics = self.metrics.finish(config.duration);
         let mut recording = self.recording;
         if stopped.is_some() {
-            // A run that stops early shows its last control samples (the reference, error and
+            // A run that stops early shows its last control samples (the reference and
             // perturbation of each computed again from its index, the same bits as at the
             // sample), and the state it stopped in.
             let (t0, period) = (config.t0, config.control_period);
-            let mut reference = Reference::zeros(n);
-            let (mut e, mut tau_p) = (vec![0.0; n], vec![0.0; n]);
+            let mut tau_p = vec![0.0; n];
             for kept in self.tail.kept() {
-                self.sampler.sample_at(kept.k, t0, period, &mut reference);
+                self.sampler
+                    .sample_at(kept.k, t0, period, &mut self.reference);
                 self.perturbation.sample_at(kept.k, t0, period, &mut tau_p);
-                for i in 0..n {
-                    e[i] = kept.q[i] - reference.q[i];
-                }
                 recording.push(SampleRef {
                     t: t0 + kept.k as f64 * period,
                     q: kept.q,
                     dq: kept.dq,
-                    q_d: &reference.q,
-                    dq_d: &reference.dq,
-                    e: &e,
+                    q_d: &self.reference.q,
+                    dq_d: &self.reference.dq,
                     s: kept.s,
                     tau: kept.tau,
                     tau_p: &tau_p,
@@ -563,16 +558,12 @@ impl<'a> RunState<'a> {
             }
             if recording.t.last().is_none_or(|&t| t < t_stop) {
                 self.sampler.sample(t_stop, &mut self.reference);
-                for i in 0..n {
-                    self.e[i] = q[i] - self.reference.q[i];
-                }
                 recording.push(SampleRef {
                     t: t_stop,
                     q,
                     dq,
                     q_d: &self.reference.q,
                     dq_d: &self.reference.dq,
-                    e: &self.e,
                     s: controller.sliding(),
                     tau: &self.tau,
                     tau_p: &self.tau_p,
