@@ -7,6 +7,7 @@
 //! on the thread count: each run is independent and deterministic.
 
 mod arrow_table;
+mod batching;
 mod file;
 mod setting;
 pub(crate) mod spread;
@@ -27,6 +28,7 @@ use crate::runner::controller_labels;
 use crate::scenario::Scenario;
 use crate::work::WorkEstimate;
 pub use arrow_table::rows_arrow;
+use batching::{Batching, GroupKey};
 pub use setting::{SETTING_KEYS, Setting};
 pub use table::{SweepRow, merge_rows, read_rows, rows_csv, summary_json};
 
@@ -399,16 +401,15 @@ pub fn run_sweep(
     };
     // (case, plant steps of one run of it): the controllers of a case share its settings.
     let mut last: Option<(usize, f64)> = None;
-    // Groups of consecutive jobs that can run in one batch, built in the same pass.
+    // Groups of jobs that can run in one batch, built in the same pass.
     let lanes = options.lanes.clamp(1, BATCH_LANES);
-    let mut groups: Vec<Vec<usize>> = Vec::new();
-    let mut open: Option<GroupKey> = None;
-    for (k, &(c, _)) in jobs.iter().enumerate() {
+    let mut batching = Batching::new(lanes);
+    for (k, &(c, law)) in jobs.iter().enumerate() {
         if let Some((case, steps)) = last
             && case == c
         {
             total.plant_steps += steps;
-            join_group(&mut groups, &mut open, k, lanes, Join::SameCase);
+            batching.job(k, law);
             continue;
         }
         let (steps, key) = match sweep.setup(&sweep.case(c)) {
@@ -430,9 +431,10 @@ pub fn run_sweep(
         };
         total.plant_steps += steps;
         last = Some((c, steps));
-        let join = key.map_or(Join::Alone, |key| Join::Key(Box::new(key)));
-        join_group(&mut groups, &mut open, k, lanes, join);
+        batching.case(key);
+        batching.job(k, law);
     }
+    let groups = batching.finish();
     total.check(options.allow_long)?;
     let next = AtomicUsize::new(0);
     let finished = AtomicUsize::new(0);
@@ -486,77 +488,6 @@ pub fn run_sweep(
     let mut rows = rows.into_inner().unwrap_or_else(|e| e.into_inner());
     rows.sort_by_key(|(k, _)| *k);
     Ok(rows.into_iter().map(|(_, r)| r).collect())
-}
-
-/// What runs of a batch must share: a plant that batches (the analytic plant on a model with a
-/// fixed-size kernel: a closed form or the chain kernel), the model's structure (its inertial
-/// constants may differ: a payload, an inertia error), the control period and the RK4 step.
-struct GroupKey {
-    batch: AnalyticBatch,
-    control_period: f64,
-    step: f64,
-}
-
-impl GroupKey {
-    /// The key of a case's runs, or `None` when they run alone.
-    fn of(plant: PlantKind, setup: &setting::CaseSetup, lanes: usize) -> Option<GroupKey> {
-        if plant != PlantKind::Analytic || lanes < 2 {
-            return None;
-        }
-        let control_period = setup.scenario.config.control_period;
-        let step = plant.step(&setup.scenario.plants).min(control_period);
-        let batch = AnalyticBatch::new(&setup.plant_model, step, lanes).ok()?;
-        Some(GroupKey {
-            batch,
-            control_period,
-            step,
-        })
-    }
-
-    fn matches(&self, other: &GroupKey) -> bool {
-        self.control_period.to_bits() == other.control_period.to_bits()
-            && self.step.to_bits() == other.step.to_bits()
-            && self.batch.lanes() == other.batch.lanes()
-            && self.batch.same_structure(&other.batch)
-    }
-}
-
-/// How a job may join the open group of a sweep's batches.
-enum Join {
-    /// Another controller of the previous job's case: that job's key.
-    SameCase,
-    /// A job that runs alone (another plant, a model without a fixed-size kernel, or a case
-    /// whose settings cannot apply).
-    Alone,
-    /// A job of a case of its own, with its key.
-    Key(Box<GroupKey>),
-}
-
-/// Puts job `k` in the open group when it may join it and the group has fewer than `lanes`
-/// jobs, else in a new group (the open one when the job can batch).
-fn join_group(
-    groups: &mut Vec<Vec<usize>>,
-    open: &mut Option<GroupKey>,
-    k: usize,
-    lanes: usize,
-    join: Join,
-) {
-    let matches = match &join {
-        Join::SameCase => open.is_some(),
-        Join::Alone => false,
-        Join::Key(key) => open.as_ref().is_some_and(|o| o.matches(key)),
-    };
-    match groups.last_mut() {
-        Some(group) if matches && group.len() < lanes => group.push(k),
-        _ => {
-            groups.push(vec![k]);
-            match join {
-                Join::SameCase => {}
-                Join::Alone => *open = None,
-                Join::Key(key) => *open = Some(*key),
-            }
-        }
-    }
 }
 
 impl Sweep {
