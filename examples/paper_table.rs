@@ -292,14 +292,12 @@ fn print_report(
     }
     writeln!(out)?;
     let n = scenario.model.dof();
+    let rmse = |r: &control::Run, i: usize| {
+        study::units::to_position_unit(scenario.model.joints()[i].kind, r.metrics.rmse[i])
+    };
     for i in 0..n {
-        // The metrics convert every error with 180/pi; a prismatic joint's error is in m.
+        // The metrics are in SI units: rad, or m for a prismatic joint.
         let prismatic = scenario.model.joints()[i].kind == dynamics::JointKind::Prismatic;
-        let unit = if prismatic {
-            1e3 * std::f64::consts::PI / 180.0
-        } else {
-            1.0
-        };
         write!(
             out,
             "{:<6}",
@@ -312,8 +310,8 @@ fn print_report(
                 .find(|(name, _)| *name == r.controller)
                 .and_then(|(_, v)| v.get(i));
             match paper {
-                Some(p) => write!(out, " | {:>9.4} | {:>8.4}", unit * r.metrics.rmse_deg[i], p)?,
-                None => write!(out, " | {:>9.4} | {:>8}", unit * r.metrics.rmse_deg[i], "-")?,
+                Some(p) => write!(out, " | {:>9.4} | {:>8.4}", rmse(r, i), p)?,
+                None => write!(out, " | {:>9.4} | {:>8}", rmse(r, i), "-")?,
             }
         }
         writeln!(out)?;
@@ -343,11 +341,24 @@ fn print_report(
                 study::gains_text(gains)
             )?;
         }
+        let units = if scenario
+            .model
+            .joints()
+            .iter()
+            .any(|j| j.kind == dynamics::JointKind::Prismatic)
+        {
+            "deg|mm"
+        } else {
+            "deg"
+        };
         writeln!(
             out,
-            "    max |e| after {} s, deg  : [{}]",
+            "    max |e| after {} s, {units:<5}: [{}]",
             m.transient_end,
-            fmt(&m.max_abs_e_after_deg, 4)
+            fmt(
+                &study::units::to_position_units(&scenario.model, &m.max_abs_e_after),
+                4
+            )
         )?;
         writeln!(
             out,
@@ -442,16 +453,19 @@ fn print_report(
         }
     }
     if let Some(rates) = rates {
-        writeln!(out, "\nSampling-rate study (RMSE per joint, degrees):")?;
+        writeln!(
+            out,
+            "\nSampling-rate study (RMSE per joint, degrees; mm for a prismatic joint):"
+        )?;
         for r in rates {
-            match (&r.rmse_deg, r.diverged_at_s) {
-                (Some(v), _) => writeln!(
+            match (&r.metrics, r.diverged_at_s) {
+                (Some(m), _) => writeln!(
                     out,
                     "  {:<16} {:>5} kHz: stable,   RMSE [{}]",
                     r.controller,
                     r.control_rate_hz / 1e3,
-                    v.iter()
-                        .map(|x| format!("{x:.4}"))
+                    (0..m.rmse_deg.len())
+                        .map(|i| format!("{:.4}", m.rmse(i).unwrap_or(f64::NAN)))
                         .collect::<Vec<_>>()
                         .join(", ")
                 )?,

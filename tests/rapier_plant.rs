@@ -241,12 +241,12 @@ fn paper_scenario_rmse_agrees_with_the_analytic_plant() {
     for (a, r) in analytic.iter().zip(&rapier) {
         assert_eq!(a.controller, r.controller);
         for i in 0..3 {
-            let rel = (r.metrics.rmse_deg[i] - a.metrics.rmse_deg[i]).abs() / a.metrics.rmse_deg[i];
+            let rel = (r.metrics.rmse[i] - a.metrics.rmse[i]).abs() / a.metrics.rmse[i];
             eprintln!(
                 "{} joint {i}: RMSE analytic {:.5} rapier {:.5} ({:.3} %)",
                 a.controller,
-                a.metrics.rmse_deg[i],
-                r.metrics.rmse_deg[i],
+                a.metrics.rmse[i],
+                r.metrics.rmse[i],
                 100.0 * rel
             );
             assert!(rel < 0.01, "{} joint {i}: {rel}", a.controller);

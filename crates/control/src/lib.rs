@@ -34,7 +34,7 @@
 //!     ..SimulationConfig::default()
 //! };
 //! let run = simulate(&mut plant, controller.as_mut(), &task, &sim)?.completed()?;
-//! assert!(run.metrics.max_abs_e_after_deg[2] < 0.01);
+//! assert!(run.metrics.max_abs_e_after[2] < 0.01_f64.to_radians());
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 

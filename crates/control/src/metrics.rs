@@ -1,21 +1,23 @@
 //! Performance figures of a run, accumulated online at every control sample (so that they do
 //! not depend on how finely the run is recorded).
 
-/// What a run reports, per joint unless noted. Degrees only here, in reports.
+/// What a run reports, per joint unless noted, in each joint's SI units: a position error in
+/// rad for a revolute joint and m for a prismatic one, an effort in N m or N. Reports convert
+/// (Table I is in degrees).
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
 pub struct Metrics {
-    /// sqrt(mean over the run of e_i^2), degrees (Table I).
-    pub rmse_deg: Vec<f64>,
-    /// max |e_i| after `transient_end`, degrees.
-    pub max_abs_e_after_deg: Vec<f64>,
-    /// The time after which `max_abs_e_after_deg` is taken, s.
+    /// sqrt(mean over the run of e_i^2), rad or m (Table I, in degrees).
+    pub rmse: Vec<f64>,
+    /// max |e_i| after `transient_end`, rad or m.
+    pub max_abs_e_after: Vec<f64>,
+    /// The time after which `max_abs_e_after` is taken, s.
     pub transient_end: f64,
-    /// RMS torque, N m.
+    /// RMS effort, N m or N.
     pub rms_tau: Vec<f64>,
-    /// Peak |tau|, N m.
+    /// Peak |tau|, N m or N.
     pub max_abs_tau: Vec<f64>,
-    /// Total variation of the torque per second, sum_k |tau_k - tau_k-1| / T, N m/s: a
-    /// chattering figure.
+    /// Total variation of the effort per second, sum_k |tau_k - tau_k-1| / T, N m/s or N/s:
+    /// a chattering figure.
     pub torque_tv_per_s: Vec<f64>,
     /// The first time at which ||s|| (or ||sigma||) enters the band and stays in it to the end
     /// of the run; `None` if it is outside at the end.
@@ -65,7 +67,7 @@ impl MetricsAccumulator {
         }
     }
 
-    /// Adds one control sample: tracking error `e` (rad), sliding variable `s`, applied torque.
+    /// Adds one control sample: tracking error `e` (rad or m), sliding variable `s`, applied torque.
     pub fn add(&mut self, t: f64, e: &[f64], s: &[f64], tau: &[f64]) {
         if self.samples == 0 {
             self.t_first = t;
@@ -95,12 +97,8 @@ impl MetricsAccumulator {
     pub fn finish(&self, duration: f64) -> Metrics {
         let count = self.samples.max(1) as f64;
         Metrics {
-            rmse_deg: self
-                .sum_e2
-                .iter()
-                .map(|s| (s / count).sqrt().to_degrees())
-                .collect(),
-            max_abs_e_after_deg: self.max_e_after.iter().map(|e| e.to_degrees()).collect(),
+            rmse: self.sum_e2.iter().map(|s| (s / count).sqrt()).collect(),
+            max_abs_e_after: self.max_e_after.clone(),
             transient_end: self.transient_end,
             rms_tau: self.sum_tau2.iter().map(|s| (s / count).sqrt()).collect(),
             max_abs_tau: self.max_tau.clone(),

@@ -181,12 +181,12 @@ fn metrics_of_known_signals() {
         m.add(t, &[a * (w * t).sin()], &[s], &[tau]);
     }
     let r = m.finish(1.0);
-    assert!((r.rmse_deg[0] - (a / 2f64.sqrt()).to_degrees()).abs() < 1e-9);
+    assert!((r.rmse[0] - a / 2f64.sqrt()).abs() < 1e-11);
     assert!((r.torque_tv_per_s[0] - 1.0).abs() < 1e-12);
     assert!((r.rms_tau[0] - 0.5f64.sqrt()).abs() < 1e-3);
     assert_eq!(r.max_abs_tau[0], 1.0);
     assert!((r.reach_time_s.unwrap() - 0.3).abs() < 1e-9);
-    assert!((r.max_abs_e_after_deg[0] - a.to_degrees()).abs() < 1e-6);
+    assert!((r.max_abs_e_after[0] - a).abs() < 1e-8);
 }
 
 /// q_d, dq_d, ddq_d of a sum of sines by the formula, with the C library's sine and cosine:

@@ -19,7 +19,9 @@
 //! let scenario = Scenario::load("assets/scenarios/paper.toml")?;
 //! let runs = run_controllers(&scenario, &scenario.controllers, PlantKind::Analytic, &scenario.config)?;
 //! for run in &runs {
-//!     println!("{}: RMSE {:?} deg", run.controller, run.metrics.rmse_deg);
+//!     // In SI units inside (rad, or m for a prismatic joint); reports convert.
+//!     let deg: Vec<f64> = run.metrics.rmse.iter().map(|e| e.to_degrees()).collect();
+//!     println!("{}: RMSE {deg:?} deg", run.controller);
 //! }
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
@@ -39,6 +41,7 @@ pub mod scenario;
 mod starter;
 pub mod sweep;
 mod theorem_report;
+pub mod units;
 mod work;
 
 pub use error::{ScenarioError, StudyError};
@@ -47,7 +50,7 @@ pub use error_report::{error_report, exit_code};
 pub use interrupt::install_interrupt_handler;
 pub use paper::PAPER_TABLE_I;
 pub use plant_kind::{PlantKind, PlantSettings};
-pub use run_report::{RunReport, RunStatus, gains_text};
+pub use run_report::{ReportedMetrics, RunReport, RunStatus, gains_text};
 pub use runner::{controller_labels, run_controllers, run_controllers_interruptible};
 pub use sampling::{RateResult, sampling_study};
 pub use scenario::Scenario;

@@ -1,7 +1,10 @@
 //! The sampling-rate study: every controller of a scenario at each of several control rates.
 
+use dynamics::JointKind;
+
 use crate::error::StudyError;
 use crate::plant_kind::PlantKind;
+use crate::run_report::ReportedMetrics;
 use crate::runner::run_controllers;
 use crate::scenario::Scenario;
 
@@ -16,10 +19,8 @@ pub struct RateResult {
     pub stable: bool,
     /// When the run diverged, s.
     pub diverged_at_s: Option<f64>,
-    /// RMSE per joint, degrees, for a completed run.
-    pub rmse_deg: Option<Vec<f64>>,
-    /// max |e| after the transient, degrees, for a completed run.
-    pub max_abs_e_after_deg: Option<Vec<f64>>,
+    /// The metrics of a completed run, each joint in its report unit.
+    pub metrics: Option<ReportedMetrics>,
     /// Wall-clock time of the run, s.
     pub wall_s: f64,
 }
@@ -31,6 +32,7 @@ pub fn sampling_study(
     rates_hz: &[f64],
     plant: PlantKind,
 ) -> Result<Vec<RateResult>, StudyError> {
+    let kinds: Vec<JointKind> = scenario.model.joints().iter().map(|j| j.kind).collect();
     let mut out = Vec::new();
     for law in &scenario.controllers {
         for &rate in rates_hz {
@@ -44,8 +46,7 @@ pub fn sampling_study(
                     control_rate_hz: rate,
                     stable: complete,
                     diverged_at_s: run.stop.as_ref().and_then(|s| s.diverged_at()),
-                    rmse_deg: complete.then(|| run.metrics.rmse_deg.clone()),
-                    max_abs_e_after_deg: complete.then(|| run.metrics.max_abs_e_after_deg.clone()),
+                    metrics: complete.then(|| ReportedMetrics::of(&run.metrics, &kinds)),
                     wall_s: run.wall_s,
                 });
             }

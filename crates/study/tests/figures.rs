@@ -69,7 +69,7 @@ fn the_paper_figures_are_written_from_a_study() {
     let table = std::fs::read_to_string(dir.join("table1_rmse.svg")).unwrap();
     assert!(table.contains("sfssmc (paper)") && table.contains("1.051"));
     // The measured RMSE is printed on its bar, to three decimals.
-    let rmse = runs[0].metrics.rmse_deg[0];
+    let rmse = runs[0].metrics.rmse[0].to_degrees();
     assert!(table.contains(&format!("{rmse:.3}")));
     // Without published values, no Table I figure.
     let other = dir.join("no_paper");

@@ -46,16 +46,17 @@ fn paper_scenario_converges_reaches_and_is_deterministic() {
     for r in &results {
         assert!(r.is_complete(), "{:?}", r.stop);
         // The errors converge: max |e| over the last 2 s below 0.25 deg on every joint.
-        for (i, e) in r.metrics.max_abs_e_after_deg.iter().enumerate() {
+        for (i, e) in r.metrics.max_abs_e_after.iter().enumerate() {
+            let e = e.to_degrees();
             assert!(
-                *e < 0.25,
+                e < 0.25,
                 "{}: joint {i} max |e| after 8 s = {e} deg",
                 r.controller
             );
         }
         // The initial 10 deg error decays: RMSE between 0.3 and 2 deg (Table I's order).
-        for e in &r.metrics.rmse_deg {
-            assert!(*e > 0.3 && *e < 2.0, "{}: RMSE {e}", r.controller);
+        for e in r.metrics.rmse.iter().map(|e| e.to_degrees()) {
+            assert!(e > 0.3 && e < 2.0, "{}: RMSE {e} deg", r.controller);
         }
         assert!(
             r.metrics.reach_time_s.is_some(),
@@ -217,7 +218,14 @@ fn readme_headline_figures_hold() {
     ];
     for (name, rmse, tolerance) in readme {
         let run = runs.iter().find(|r| r.controller == name).unwrap();
-        for (i, (&got, readme)) in run.metrics.rmse_deg.iter().zip(rmse).enumerate() {
+        for (i, (got, readme)) in run
+            .metrics
+            .rmse
+            .iter()
+            .map(|e| e.to_degrees())
+            .zip(rmse)
+            .enumerate()
+        {
             let rel = (got - readme).abs() / readme;
             assert!(
                 rel < tolerance,

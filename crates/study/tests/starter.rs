@@ -56,8 +56,8 @@ fn starter_scenarios_run_every_controller_without_divergence() {
         .unwrap();
         for run in &runs {
             eprintln!(
-                "{name} {}: RMSE {:?} deg, max |e| after transient {:?}, stop {:?}",
-                run.controller, run.metrics.rmse_deg, run.metrics.max_abs_e_after_deg, run.stop
+                "{name} {}: RMSE {:?} (rad or m), max |e| after transient {:?}, stop {:?}",
+                run.controller, run.metrics.rmse, run.metrics.max_abs_e_after, run.stop
             );
         }
         for run in runs {

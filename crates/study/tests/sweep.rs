@@ -3,6 +3,9 @@
 //! potential energy, scaled inertias, scaled gains) checked against the model directly.
 #![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
 
+#[path = "../../../tests/support/robots.rs"]
+mod robots;
+
 use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
 
@@ -50,6 +53,11 @@ fn run_all(s: &Sweep) -> Vec<study::sweep::SweepRow> {
         &|_, _| {},
     )
     .unwrap()
+}
+
+/// Errors of the paper arm's revolute joints, rad, in degrees (as the rows write them).
+fn deg(rad: &[f64]) -> Vec<f64> {
+    rad.iter().map(|e| e.to_degrees()).collect()
 }
 
 fn no_wall(csv: &str) -> String {
@@ -276,19 +284,16 @@ values = [0.0, 0.05]
     for ctrl in ["proposed", "sfssmc"] {
         for friction in [0.0, 1.0] {
             assert_ne!(
-                find(ctrl, friction, 0.0).rmse_deg,
-                find(ctrl, friction, 0.05).rmse_deg
+                find(ctrl, friction, 0.0).rmse,
+                find(ctrl, friction, 0.05).rmse
             );
         }
     }
     assert_eq!(
-        find("proposed", 0.0, 0.0).rmse_deg,
-        find("proposed", 1.0, 0.0).rmse_deg
+        find("proposed", 0.0, 0.0).rmse,
+        find("proposed", 1.0, 0.0).rmse
     );
-    assert_ne!(
-        find("sfssmc", 0.0, 0.0).rmse_deg,
-        find("sfssmc", 1.0, 0.0).rmse_deg
-    );
+    assert_ne!(find("sfssmc", 0.0, 0.0).rmse, find("sfssmc", 1.0, 0.0).rmse);
 }
 
 #[test]
@@ -396,12 +401,14 @@ values = [-5.0, -10.0]
             .unwrap();
         assert_eq!(run.is_complete(), r.status == "complete", "case {}", r.case);
         assert_eq!(
-            run.metrics.rmse_deg, r.rmse_deg,
+            deg(&run.metrics.rmse),
+            r.rmse,
             "case {} {}",
-            r.case, r.controller
+            r.case,
+            r.controller
         );
         assert_eq!(run.metrics.rms_tau, r.rms_tau);
-        assert_eq!(run.metrics.max_abs_e_after_deg, r.max_e_after_deg);
+        assert_eq!(deg(&run.metrics.max_abs_e_after), r.max_e_after);
     }
 }
 
@@ -447,7 +454,7 @@ fn the_arrow_file_reads_back_to_the_rows() {
         if let Some(t) = r.stop_t {
             assert_eq!(stop_t.value(k), t);
         }
-        assert_eq!(rmse2.value(k).to_bits(), r.rmse_deg[1].to_bits());
+        assert_eq!(rmse2.value(k).to_bits(), r.rmse[1].to_bits());
     }
     assert!(
         rows.iter().any(|r| r.stop_t.is_some()) && rows.iter().any(|r| r.stop_t.is_none()),
@@ -496,5 +503,88 @@ fn sweep_figures_are_written_for_each_axis_and_the_map() {
     assert!(
         svg.contains("diverged"),
         "the proposed law diverges at 5 kHz"
+    );
+}
+
+/// A robot with a prismatic joint (the 7-joint test arm's fourth): its columns name the unit of
+/// each joint's figures (`rmse_mm_4`, `rms_tau_N_4` beside `rmse_deg_3`, `rms_tau_Nm_3`), and
+/// each row holds its run's SI metrics in those units (mm = 1000 m, deg = 180/pi rad), read
+/// back bit for bit.
+#[test]
+fn a_prismatic_joint_is_written_in_its_own_units() {
+    let dir = std::env::temp_dir().join(format!("smc_arm_sweep_prismatic_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let urdf = dir.join("seven_joint_arm.urdf");
+    std::fs::write(&urdf, robots::seven_joint_arm()).unwrap();
+    let options = study::StarterOptions {
+        duration: 0.25,
+        ..study::StarterOptions::default()
+    };
+    let (scenario, text) = study::starter_scenario(&urdf, &[], &options).unwrap();
+    let scenario_path = dir.join("scenario.toml");
+    std::fs::write(&scenario_path, &text).unwrap();
+    let sweep_path = dir.join("sweep.toml");
+    std::fs::write(
+        &sweep_path,
+        format!(
+            "name = \"prismatic\"\nscenario = \"{}\"\n[[grid]]\nkey = \"simulation.duration\"\nvalues = [0.25]\n",
+            scenario_path.display()
+        ),
+    )
+    .unwrap();
+    let s = Sweep::load(&sweep_path).unwrap();
+    let rows = run_all(&s);
+    let csv = rows_csv(&s, &rows);
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    for name in [
+        "rmse_deg_3",
+        "rmse_mm_4",
+        "max_e_after_mm_4",
+        "rms_tau_Nm_3",
+        "rms_tau_N_4",
+        "max_tau_N_4",
+        "tv_tau_N_per_s_4",
+        "rmse_deg_5",
+    ] {
+        assert!(header.contains(&name), "{name} in {header:?}");
+    }
+    assert!(!header.contains(&"rmse_deg_4") && !header.contains(&"rms_tau_Nm_4"));
+    let runs = study::run_controllers(
+        &scenario,
+        &scenario.controllers,
+        study::PlantKind::Analytic,
+        &scenario.config,
+    )
+    .unwrap();
+    assert_eq!(rows.len(), runs.len());
+    for (row, run) in rows.iter().zip(&runs) {
+        assert_eq!(row.controller, run.controller);
+        for i in 0..7 {
+            let scale = if i == 3 {
+                1e3
+            } else {
+                180.0 / std::f64::consts::PI
+            };
+            let expected = run.metrics.rmse[i] * scale;
+            assert!(
+                (row.rmse[i] - expected).abs() <= 1e-12 * expected.abs(),
+                "{} joint {}: {} against {expected}",
+                row.controller,
+                i + 1,
+                row.rmse[i]
+            );
+            assert_eq!(row.rms_tau[i], run.metrics.rms_tau[i]);
+        }
+    }
+    assert_eq!(
+        no_wall(&rows_csv(&s, &read_rows(&s, &csv).unwrap())),
+        no_wall(&csv)
+    );
+    let summary = study::sweep::summary_json(&s, &rows);
+    // The one-number figures are over the revolute joints, in degrees.
+    let first = &s.laws[0].0;
+    assert!(
+        summary["overall"][first]["rmse_mean_deg"]["n"].is_number(),
+        "{summary}"
     );
 }

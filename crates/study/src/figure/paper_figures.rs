@@ -308,14 +308,16 @@ pub fn paper_figures(
                 .map(|(_, v)| (k, v))
         })
         .collect();
-    if n == 3 && !published.is_empty() {
+    // (The paper's arm has three revolute joints; the chart is in degrees.)
+    let revolute = model.joints().iter().all(|j| j.kind == JointKind::Revolute);
+    if n == 3 && revolute && !published.is_empty() {
         let mut series = Vec::new();
         for (k, r) in runs.iter().enumerate() {
             series.push(BarSeries {
                 label: format!("{} (this project)", r.controller),
                 color: controller_color(k),
                 light: false,
-                values: r.metrics.rmse_deg.clone(),
+                values: r.metrics.rmse.iter().map(|e| e.to_degrees()).collect(),
             });
             if let Some((_, v)) = published.iter().find(|(p, _)| *p == k) {
                 series.push(BarSeries {

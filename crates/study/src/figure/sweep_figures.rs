@@ -11,24 +11,69 @@ use super::stability_map::{Cell, StabilityMap};
 use super::{controller_color, write_figure};
 use crate::error::StudyError;
 use crate::sweep::spread::{equal_count_bins, grid_values, nearest_rank};
-use crate::sweep::{AxisValues, Sweep, SweepRow};
+use crate::sweep::{AxisValues, Sweep, SweepRow, headline_kind};
+use crate::units::position_unit;
+use dynamics::JointKind;
 
 /// A metric of a row: (file-name tag, axis label, value).
-type Metric = (&'static str, &'static str, fn(&SweepRow) -> f64);
+type Metric = (&'static str, String, fn(&SweepRow) -> f64);
 
-const METRICS: [Metric; 3] = [
-    ("rmse", "mean RMSE over the joints (deg)", |r| {
-        r.rmse_mean_deg()
-    }),
-    (
-        "e_after",
-        "largest max |e| after the transient (deg)",
-        |r| r.max_e_after_deg.iter().copied().fold(0.0, f64::max),
-    ),
-    ("rms_tau", "largest RMS torque (N m)", |r| {
-        r.rms_tau.iter().copied().fold(0.0, f64::max)
-    }),
-];
+/// The joints the position figures are taken over, and their unit: "the joints (deg)", or
+/// "the revolute joints (deg)" for a model with prismatic joints too, or "the joints (mm)".
+fn over_joints(sweep: &Sweep) -> String {
+    let kinds = joint_kinds(sweep);
+    let kind = headline_kind(&kinds);
+    let which = if kinds.iter().all(|&k| k == kind) {
+        "the joints"
+    } else {
+        "the revolute joints"
+    };
+    format!("{which} ({})", position_unit(kind))
+}
+
+fn joint_kinds(sweep: &Sweep) -> Vec<JointKind> {
+    sweep
+        .scenario
+        .model
+        .joints()
+        .iter()
+        .map(|j| j.kind)
+        .collect()
+}
+
+/// The unit of the largest effort over the joints: "N m", "N", or "N m or N".
+fn effort_unit(sweep: &Sweep) -> &'static str {
+    let joints = sweep.scenario.model.joints();
+    match (
+        joints.iter().any(|j| j.kind == JointKind::Revolute),
+        joints.iter().any(|j| j.kind == JointKind::Prismatic),
+    ) {
+        (true, true) => "N m or N",
+        (false, true) => "N",
+        _ => "N m",
+    }
+}
+
+fn metrics(sweep: &Sweep) -> [Metric; 3] {
+    let over = over_joints(sweep);
+    [
+        (
+            "rmse",
+            format!("mean RMSE over {over}"),
+            SweepRow::rmse_mean,
+        ),
+        (
+            "e_after",
+            format!("largest max |e| after the transient, over {over}"),
+            SweepRow::max_e_after_max,
+        ),
+        (
+            "rms_tau",
+            format!("largest RMS effort ({})", effort_unit(sweep)),
+            |r| r.rms_tau.iter().copied().fold(0.0, f64::max),
+        ),
+    ]
+}
 
 /// The 5th, 50th and 95th percentiles (nearest rank), or `None` when empty.
 fn percentiles(mut v: Vec<f64>) -> Option<(f64, f64, f64)> {
@@ -123,8 +168,8 @@ fn axis_figure(sweep: &Sweep, rows: &[SweepRow], a: usize) -> Chart {
             .collect(),
     };
     let mut panels = Vec::new();
-    for (m, (_, y_label, metric)) in METRICS.iter().enumerate() {
-        let mut p = Panel::new("", x_label.clone(), *y_label);
+    for (m, (_, y_label, metric)) in metrics(sweep).iter().enumerate() {
+        let mut p = Panel::new("", x_label.clone(), y_label.clone());
         p.log_y = true;
         for (k, (name, _)) in sweep.laws.iter().enumerate() {
             let color = controller_color(k);
@@ -237,7 +282,7 @@ fn axis_figure(sweep: &Sweep, rows: &[SweepRow], a: usize) -> Chart {
 fn distribution(sweep: &Sweep, rows: &[SweepRow]) -> Chart {
     let mut p = Panel::new(
         "",
-        "mean RMSE over the joints (deg)",
+        format!("mean RMSE over {}", over_joints(sweep)),
         "fraction of completed runs with a smaller RMSE",
     );
     p.y_range = Some((0.0, 1.0));
@@ -245,7 +290,7 @@ fn distribution(sweep: &Sweep, rows: &[SweepRow]) -> Chart {
         let mut v: Vec<f64> = rows
             .iter()
             .filter(|r| &r.controller == name && r.status == "complete")
-            .map(SweepRow::rmse_mean_deg)
+            .map(SweepRow::rmse_mean)
             .filter(|x| x.is_finite())
             .collect();
         v.sort_by(f64::total_cmp);
@@ -270,7 +315,11 @@ fn distribution(sweep: &Sweep, rows: &[SweepRow]) -> Chart {
     let mut panels = vec![p];
     // One panel per controller: its own RMSE range, so that a narrow spread is visible.
     for (k, (name, _)) in sweep.laws.iter().enumerate() {
-        let mut q = Panel::new(name.clone(), "mean RMSE over the joints (deg)", "fraction");
+        let mut q = Panel::new(
+            name.clone(),
+            format!("mean RMSE over {}", over_joints(sweep)),
+            "fraction",
+        );
         q.y_range = Some((0.0, 1.0));
         if let Some(line) = panels[0].lines.get(k) {
             q.lines.push(Line {
@@ -314,7 +363,7 @@ fn stability_map(sweep: &Sweep, rows: &[SweepRow], ax: usize, ay: usize) -> Stab
                             let done: Vec<f64> = mine
                                 .iter()
                                 .filter(|r| r.status == "complete")
-                                .map(|r| r.rmse_mean_deg())
+                                .map(|r| r.rmse_mean())
                                 .collect();
                             let median = percentiles(done.clone()).map_or(f64::NAN, |p| p.1);
                             if mine.is_empty() {
@@ -336,8 +385,11 @@ fn stability_map(sweep: &Sweep, rows: &[SweepRow], ax: usize, ay: usize) -> Stab
     let count = panels.len().max(1) as u32;
     StabilityMap {
         title: format!(
-            "{}: stability and median RMSE (deg) over {} x {}",
-            sweep.name, sweep.axes[ax].key, sweep.axes[ay].key
+            "{}: stability and median RMSE ({}) over {} x {}",
+            sweep.name,
+            position_unit(headline_kind(&joint_kinds(sweep))),
+            sweep.axes[ax].key,
+            sweep.axes[ay].key
         ),
         x: (label(sweep, ax), xs),
         y: (label(sweep, ay), ys),

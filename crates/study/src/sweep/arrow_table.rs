@@ -55,7 +55,7 @@ pub fn rows_arrow(sweep: &Sweep, rows: &[SweepRow]) -> Result<Vec<u8>, ArrowErro
         Field::new(next(), DataType::Utf8, false),
         text(rows.iter().map(|r| Some(r.reason.as_str())).collect()),
     ));
-    for (_, series) in METRICS {
+    for (_, _, series) in METRICS {
         for j in 0..n {
             columns.push((
                 Field::new(next(), DataType::Float64, false),

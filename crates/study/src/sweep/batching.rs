@@ -33,7 +33,6 @@ impl GroupKey {
             step,
         })
     }
-
 }
 
 /// Keys of runs that may share a batch.

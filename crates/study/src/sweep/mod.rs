@@ -30,7 +30,7 @@ use crate::work::WorkEstimate;
 pub use arrow_table::rows_arrow;
 use batching::{Batching, GroupKey};
 pub use setting::{SETTING_KEYS, Setting};
-pub use table::{SweepRow, merge_rows, read_rows, rows_csv, summary_json};
+pub use table::{SweepRow, headline_kind, merge_rows, read_rows, rows_csv, summary_json};
 
 /// How an axis draws its values.
 #[derive(Clone, Debug, PartialEq)]
@@ -516,7 +516,7 @@ impl Sweep {
             rows.push(SweepRow::new(
                 &case,
                 &self.laws[law].0,
-                self.scenario.model.dof(),
+                &self.scenario.model,
             ));
             setups.push(self.setup(&case));
         }
@@ -593,7 +593,7 @@ impl Sweep {
         let case = self.case(index);
         let label = self.laws[law].0.clone();
         let started = Instant::now();
-        let row = SweepRow::new(&case, &label, self.scenario.model.dof());
+        let row = SweepRow::new(&case, &label, &self.scenario.model);
         let setup = match self.setup(&case) {
             Ok(s) => s,
             Err(e) => return row.invalid(e),

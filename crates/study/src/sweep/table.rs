@@ -3,10 +3,11 @@
 //! summary per grid axis value.
 
 use control::Run;
-use dynamics::Model;
+use dynamics::{JointKind, Model};
 
 use super::spread::{equal_count_bins, nearest_rank};
 use super::{AxisValues, Case, Sweep};
+use crate::units::{effort_column_unit, position_unit, to_position_units};
 
 /// One run of a sweep.
 #[derive(Clone, Debug, PartialEq)]
@@ -25,15 +26,19 @@ pub struct SweepRow {
     pub stop_joint: Option<String>,
     /// Why it stopped, or why the case is invalid.
     pub reason: String,
-    /// RMSE per joint over the samples run, deg (rad or m scaled alike for prismatic joints).
-    pub rmse_deg: Vec<f64>,
-    /// max |e| after the transient per joint, deg.
-    pub max_e_after_deg: Vec<f64>,
-    /// RMS torque per joint, N m.
+    /// The kind of each joint, which sets the units of its figures (not a CSV column: the
+    /// sweep's model says it).
+    pub kinds: Vec<JointKind>,
+    /// RMSE per joint over the samples run, in the joint's report unit: deg for a revolute
+    /// joint, mm for a prismatic one ([`crate::units`]; the CSV column names say which).
+    pub rmse: Vec<f64>,
+    /// max |e| after the transient per joint, deg or mm.
+    pub max_e_after: Vec<f64>,
+    /// RMS effort per joint, N m or N.
     pub rms_tau: Vec<f64>,
-    /// Peak |torque| per joint, N m.
+    /// Peak |effort| per joint, N m or N.
     pub max_tau: Vec<f64>,
-    /// Torque total variation per second, per joint, N m/s.
+    /// Effort total variation per second, per joint, N m/s or N/s.
     pub tv_tau: Vec<f64>,
     /// Reaching time of the sliding variable, s.
     pub reach_s: Option<f64>,
@@ -42,8 +47,10 @@ pub struct SweepRow {
 }
 
 impl SweepRow {
-    pub(crate) fn new(case: &Case, controller: &str, n: usize) -> Self {
+    pub(crate) fn new(case: &Case, controller: &str, model: &Model) -> Self {
+        let n = model.dof();
         Self {
+            kinds: joint_kinds(model),
             case: case.index,
             controller: controller.to_string(),
             values: case.values.clone(),
@@ -51,8 +58,8 @@ impl SweepRow {
             stop_t: None,
             stop_joint: None,
             reason: String::new(),
-            rmse_deg: vec![f64::NAN; n],
-            max_e_after_deg: vec![f64::NAN; n],
+            rmse: vec![f64::NAN; n],
+            max_e_after: vec![f64::NAN; n],
             rms_tau: vec![f64::NAN; n],
             max_tau: vec![f64::NAN; n],
             tv_tau: vec![f64::NAN; n],
@@ -69,8 +76,8 @@ impl SweepRow {
 
     pub(crate) fn with_run(mut self, run: &Run, model: &Model, wall_s: f64) -> Self {
         let m = &run.metrics;
-        self.rmse_deg = m.rmse_deg.clone();
-        self.max_e_after_deg = m.max_abs_e_after_deg.clone();
+        self.rmse = to_position_units(model, &m.rmse);
+        self.max_e_after = to_position_units(model, &m.max_abs_e_after);
         self.rms_tau = m.rms_tau.clone();
         self.max_tau = m.max_abs_tau.clone();
         self.tv_tau = m.torque_tv_per_s.clone();
@@ -94,9 +101,43 @@ impl SweepRow {
         self
     }
 
-    /// The mean RMSE over the joints, deg.
-    pub fn rmse_mean_deg(&self) -> f64 {
-        self.rmse_deg.iter().sum::<f64>() / self.rmse_deg.len().max(1) as f64
+    /// The mean RMSE over the joints of the headline kind ([`headline_kind`]), in its unit.
+    pub fn rmse_mean(&self) -> f64 {
+        let kind = headline_kind(&self.kinds);
+        let (sum, count) = self
+            .rmse
+            .iter()
+            .zip(&self.kinds)
+            .filter(|(_, k)| **k == kind)
+            .fold((0.0, 0usize), |(s, c), (x, _)| (s + x, c + 1));
+        sum / count.max(1) as f64
+    }
+
+    /// The largest max |e| after the transient over the joints of the headline kind, in its
+    /// unit.
+    pub fn max_e_after_max(&self) -> f64 {
+        let kind = headline_kind(&self.kinds);
+        self.max_e_after
+            .iter()
+            .zip(&self.kinds)
+            .filter(|(_, k)| **k == kind)
+            .fold(0.0, |m, (x, _)| f64::max(m, *x))
+    }
+}
+
+/// The kinds of `model`'s joints, in order.
+pub(crate) fn joint_kinds(model: &Model) -> Vec<JointKind> {
+    model.joints().iter().map(|j| j.kind).collect()
+}
+
+/// The joints a sweep's one-number figures (the mean RMSE, the largest error) are taken over:
+/// the revolute ones (in deg) when the model has any, else the prismatic ones (in mm), so that
+/// no figure mixes the two units.
+pub fn headline_kind(kinds: &[JointKind]) -> JointKind {
+    if kinds.is_empty() || kinds.contains(&JointKind::Revolute) {
+        JointKind::Revolute
+    } else {
+        JointKind::Prismatic
     }
 }
 
@@ -128,8 +169,19 @@ pub(crate) fn header(sweep: &Sweep) -> Vec<String> {
             .iter()
             .map(|s| s.to_string()),
     );
-    for (name, _) in METRICS {
-        h.extend((1..=n).map(|i| format!("{name}{i}")));
+    let kinds = joint_kinds(&sweep.scenario.model);
+    for (name, unit, _) in METRICS {
+        h.extend(kinds.iter().take(n).enumerate().map(|(i, &k)| {
+            let unit = match unit {
+                Unit::Position => position_unit(k),
+                Unit::Effort => effort_column_unit(k),
+                Unit::EffortRate => match k {
+                    JointKind::Revolute => "Nm_per_s",
+                    JointKind::Prismatic => "N_per_s",
+                },
+            };
+            format!("{name}_{unit}_{}", i + 1)
+        }));
     }
     h.push("reach_s".into());
     h.push("wall_s".into());
@@ -139,13 +191,22 @@ pub(crate) fn header(sweep: &Sweep) -> Vec<String> {
 /// A row's per-joint series.
 pub(crate) type Series = fn(&SweepRow) -> &Vec<f64>;
 
-/// The per-joint metrics, by column prefix.
-pub(crate) const METRICS: [(&str, Series); 5] = [
-    ("rmse_deg_", |r| &r.rmse_deg),
-    ("max_e_after_deg_", |r| &r.max_e_after_deg),
-    ("rms_tau_Nm_", |r| &r.rms_tau),
-    ("max_tau_Nm_", |r| &r.max_tau),
-    ("tv_tau_Nm_per_s_", |r| &r.tv_tau),
+/// What a per-joint metric's column names as its unit: the joint's position error unit (deg
+/// or mm), effort unit (Nm or N) or effort per second.
+#[derive(Clone, Copy)]
+pub(crate) enum Unit {
+    Position,
+    Effort,
+    EffortRate,
+}
+
+/// The per-joint metrics: column `{name}_{unit}_{joint}` (`rmse_deg_1`, `rms_tau_N_3`).
+pub(crate) const METRICS: [(&str, Unit, Series); 5] = [
+    ("rmse", Unit::Position, |r| &r.rmse),
+    ("max_e_after", Unit::Position, |r| &r.max_e_after),
+    ("rms_tau", Unit::Effort, |r| &r.rms_tau),
+    ("max_tau", Unit::Effort, |r| &r.max_tau),
+    ("tv_tau", Unit::EffortRate, |r| &r.tv_tau),
 ];
 
 /// The rows as CSV text, with the header.
@@ -159,7 +220,7 @@ pub fn rows_csv(sweep: &Sweep, rows: &[SweepRow]) -> String {
         f.push(optional(r.stop_t));
         f.push(text_field(r.stop_joint.as_deref().unwrap_or("")));
         f.push(text_field(&r.reason));
-        for (_, series) in METRICS {
+        for (_, _, series) in METRICS {
             f.extend(series(r).iter().map(|v| number(*v)));
         }
         f.push(optional(r.reach_s));
@@ -241,6 +302,7 @@ pub fn read_rows(sweep: &Sweep, text: &str) -> Result<Vec<SweepRow>, String> {
             f[start..start + n].iter().map(|s| num(s)).collect()
         };
         rows.push(SweepRow {
+            kinds: joint_kinds(&sweep.scenario.model),
             case,
             controller: f[1].clone(),
             values,
@@ -248,8 +310,8 @@ pub fn read_rows(sweep: &Sweep, text: &str) -> Result<Vec<SweepRow>, String> {
             stop_t: opt(&f[b + 1])?,
             stop_joint: (!f[b + 2].is_empty()).then(|| f[b + 2].clone()),
             reason: f[b + 3].clone(),
-            rmse_deg: series(0)?,
-            max_e_after_deg: series(1)?,
+            rmse: series(0)?,
+            max_e_after: series(1)?,
             rms_tau: series(2)?,
             max_tau: series(3)?,
             tv_tau: series(4)?,
@@ -305,8 +367,9 @@ fn stats(values: &mut [f64]) -> serde_json::Value {
     })
 }
 
-/// Per controller: runs, the fraction that completed, and the statistics of the mean RMSE
-/// (deg) of the completed ones.
+/// Per controller: runs, the fraction that completed, and the statistics of the mean RMSE and
+/// the largest error after the transient of the completed ones (over the headline joints, in
+/// their unit: `rmse_mean_deg`, or `rmse_mean_mm` for a model of prismatic joints only).
 fn group(sweep: &Sweep, rows: &[&SweepRow]) -> serde_json::Value {
     let mut out = serde_json::Map::new();
     for (label, _) in &sweep.laws {
@@ -316,18 +379,16 @@ fn group(sweep: &Sweep, rows: &[&SweepRow]) -> serde_json::Value {
             .copied()
             .filter(|r| r.status == "complete")
             .collect();
-        let mut rmse: Vec<f64> = complete.iter().map(|r| r.rmse_mean_deg()).collect();
-        let mut e_after: Vec<f64> = complete
-            .iter()
-            .map(|r| r.max_e_after_deg.iter().copied().fold(0.0, f64::max))
-            .collect();
+        let mut rmse: Vec<f64> = complete.iter().map(|r| r.rmse_mean()).collect();
+        let mut e_after: Vec<f64> = complete.iter().map(|r| r.max_e_after_max()).collect();
+        let unit = position_unit(headline_kind(&joint_kinds(&sweep.scenario.model)));
         out.insert(
             label.clone(),
             serde_json::json!({
                 "runs": mine.len(),
                 "stable_fraction": if mine.is_empty() { 0.0 } else { complete.len() as f64 / mine.len() as f64 },
-                "rmse_mean_deg": stats(&mut rmse),
-                "max_e_after_deg": stats(&mut e_after),
+                format!("rmse_mean_{unit}"): stats(&mut rmse),
+                format!("max_e_after_{unit}"): stats(&mut e_after),
             }),
         );
     }
