@@ -1,35 +1,44 @@
 //! The layout: the 3D view and the event log beside grouped plots, readable without clicking.
 
+use dynamics::{JointKind, Model};
 use rerun::blueprint::components::PanelState;
 use rerun::blueprint::{
     Blueprint, BlueprintPanel, ContainerLike, Grid, Horizontal, SelectionPanel, Spatial3DView,
     Tabs, TextLogView, TimePanel, TimeSeriesView, Vertical,
 };
 
-/// The blueprint for `n` joints and the runs of `controllers` (in logging order), with the
-/// steady-state window from `transient_end` (s) and V_s when `v_s` (it is logged only when the
-/// proposed law runs).
+/// The blueprint for `model`'s joints and the runs of `controllers` (in logging order), with
+/// the steady-state window from `transient_end` (s) and V_s when `v_s` (it is logged only when
+/// the proposed law runs). Each joint's plots name its unit: deg, or mm for a prismatic joint.
 pub(crate) fn blueprint(
-    n: usize,
+    model: &Model,
     controllers: &[&str],
     transient_end: f64,
     v_s: bool,
 ) -> Blueprint {
+    let n = model.dof();
+    let kinds: Vec<JointKind> = model.joints().iter().map(|j| j.kind).collect();
+    let unit = |i: usize| {
+        study::units::position_unit(kinds.get(i - 1).copied().unwrap_or(JointKind::Revolute))
+    };
     // Per joint, every controller in one plot: a row per quantity for up to 4 joints, a tab per
     // quantity (a square-ish grid of joints) beyond, so that no plot is a sliver.
     let per_joint_quantities = [
-        ("q", "q{i} and q_d{i} [deg]".to_string(), "q and q_d"),
-        ("e", "e{i} [deg]".to_string(), "e"),
+        ("q", "q{i} and q_d{i} [{unit}]".to_string(), "q and q_d"),
+        ("e", "e{i} [{unit}]".to_string(), "e"),
         (
             "e_steady",
-            format!("e{{i}} after t = {transient_end} s [deg]"),
+            format!("e{{i}} after t = {transient_end} s [{{unit}}]"),
             "e after the transient",
         ),
     ];
     let joint_views = |quantity: &str, title: &str| -> Vec<ContainerLike> {
         (1..=n)
             .map(|i| {
-                TimeSeriesView::new(title.replace("{i}", &i.to_string()))
+                let title = title
+                    .replace("{i}", &i.to_string())
+                    .replace("{unit}", unit(i));
+                TimeSeriesView::new(title)
                     .with_origin(format!("/plots/{quantity}/joint{i}"))
                     .into()
             })
@@ -53,12 +62,21 @@ pub(crate) fn blueprint(
     };
     // Per controller, every joint in one plot: each scaled to its own law. A row per quantity
     // for up to 3 controllers, a tab per quantity beyond.
+    let prismatic = kinds.contains(&JointKind::Prismatic);
+    let (rate, effort) = if prismatic {
+        (
+            "rad/s; m/s for a prismatic joint",
+            "N m; N for a prismatic joint",
+        )
+    } else {
+        ("rad/s", "N m")
+    };
     let mut quantities = vec![
-        ("s", "{c}: s / sigma [rad/s]", "s / sigma"),
-        ("tau", "{c}: tau [N m]", "tau"),
+        ("s", format!("{{c}}: s / sigma [{rate}]"), "s / sigma"),
+        ("tau", format!("{{c}}: tau [{effort}]"), "tau"),
     ];
     if v_s {
-        quantities.push(("V_s", "{c}: V_s of (15)", "V_s"));
+        quantities.push(("V_s", "{c}: V_s of (15)".to_string(), "V_s"));
     }
     let controller_views = |quantity: &str, title: &str| -> Vec<ContainerLike> {
         controllers
@@ -88,10 +106,10 @@ pub(crate) fn blueprint(
         .into()
     };
     let shared = Horizontal::new([
-        TimeSeriesView::new("perturbation tau_p [N m]")
+        TimeSeriesView::new(format!("perturbation tau_p [{effort}]"))
             .with_origin("/plots/tau_p")
             .into(),
-        TimeSeriesView::new("||s|| / ||sigma|| [rad/s]")
+        TimeSeriesView::new(format!("||s|| / ||sigma|| [{rate}]"))
             .with_origin("/plots/s_norm")
             .into(),
     ]);

@@ -3,7 +3,8 @@
 //! study reports are not flattened by the initial 10 deg). Per controller, every joint in the
 //! same plot: s (sigma for SFSSMC), tau and V_s of (15), so that one law's chatter (thousands of
 //! N m) does not flatten another's torques. Shared: tau_p and ||s||. Positions and errors in
-//! degrees (plots are reports), the rest in SI units.
+//! degrees, or millimetres for a prismatic joint (plots are reports, `study::units`), the rest
+//! in SI units.
 
 use anyhow::Result;
 use control::Run;
@@ -64,14 +65,14 @@ pub(crate) fn log_controller(
     let name = run.controller.as_str();
     let color = palette::controller(index);
     let sym = run.sliding_symbol;
-    let deg = 180.0 / std::f64::consts::PI;
     // The samples after the transient, for the steady-state error plots.
     let after = r.t.partition_point(|&t| t < run.metrics.transient_end);
     for i in 0..n {
+        let unit = position_scale(model, i);
         for (quantity, series) in [("q", &r.q), ("e", &r.e)] {
             let path = joint_path(quantity, i, name);
             style(rec, &path, name, color)?;
-            send_series(rec, &path, &r.t, r.joint(series, i).map(|v| v * deg))?;
+            send_series(rec, &path, &r.t, r.joint(series, i).map(unit))?;
         }
         if after > 0 && after < r.len() {
             let path = joint_path("e_steady", i, name);
@@ -80,7 +81,7 @@ pub(crate) fn log_controller(
                 rec,
                 &path,
                 &r.t[after..],
-                r.joint(&r.e, i).skip(after).map(|v| v * deg),
+                r.joint(&r.e, i).skip(after).map(unit),
             )?;
         }
         for (quantity, series, symbol) in [("s", &r.s, sym), ("tau", &r.tau, "tau")] {
@@ -121,13 +122,28 @@ pub(crate) fn log_controller(
     Ok(())
 }
 
+/// Joint `i`'s position (rad or m) in its plot unit: degrees, or millimetres for a prismatic
+/// joint.
+fn position_scale(model: &Model, i: usize) -> impl Fn(f64) -> f64 + Copy {
+    let kind = model
+        .joints()
+        .get(i)
+        .map_or(dynamics::JointKind::Revolute, |j| j.kind);
+    move |x| study::units::to_position_unit(kind, x)
+}
+
 /// Logs the series every controller shares: q_d and tau_p, from the longest run.
-pub(crate) fn log_shared(rec: &RecordingStream, run: &Run) -> Result<()> {
+pub(crate) fn log_shared(rec: &RecordingStream, model: &Model, run: &Run) -> Result<()> {
     let r = &run.recording;
     for i in 0..r.n {
         let path = joint_path("q", i, "desired");
         style(rec, &path, "desired", palette::desired())?;
-        send_series(rec, &path, &r.t, r.joint(&r.q_d, i).map(f64::to_degrees))?;
+        send_series(
+            rec,
+            &path,
+            &r.t,
+            r.joint(&r.q_d, i).map(position_scale(model, i)),
+        )?;
         let path = format!("plots/tau_p/joint{}", i + 1);
         style(rec, &path, &format!("tau_p{}", i + 1), palette::joint(i))?;
         send_series(rec, &path, &r.t, r.joint(&r.tau_p, i))?;

@@ -109,13 +109,8 @@ fn run() -> Result<()> {
     let warnings = log_all(&rec, &scenario, &runs, &sections, &args)?;
     let names: Vec<&str> = runs.iter().map(|r| r.controller.as_str()).collect();
     let v_s = runs.iter().any(|r| r.controller == "proposed");
-    blueprint::blueprint(
-        scenario.model.dof(),
-        &names,
-        scenario.config.transient_end,
-        v_s,
-    )
-    .send(&rec, rerun::blueprint::BlueprintActivation::default())?;
+    blueprint::blueprint(&scenario.model, &names, scenario.config.transient_end, v_s)
+        .send(&rec, rerun::blueprint::BlueprintActivation::default())?;
     rec.flush_blocking()?;
     let log_wall = log_start.elapsed().as_secs_f64();
     for w in &warnings {
@@ -247,7 +242,7 @@ fn log_all(
     log_scene::log_shared_meshes(rec, model, runs, extent, role, &mut meshes)?;
     warnings.extend(meshes.take_warnings());
     if let Some(longest) = runs.iter().max_by_key(|r| r.recording.len()) {
-        log_series::log_shared(rec, longest)?;
+        log_series::log_shared(rec, model, longest)?;
     }
     // Events: the runs' own (perturbation on, saturation, reaching, a stop), and Theorem 3.1.
     let mut events: Vec<(f64, String, &str)> = Vec::new();

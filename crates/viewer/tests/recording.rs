@@ -911,3 +911,58 @@ fn ctrl_c_stops_the_runs_and_saves_what_they_recorded() {
     assert!(leftovers.is_empty(), "{leftovers:?}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A prismatic joint's positions and errors are plotted in millimetres, a revolute joint's in
+/// degrees: the logged desired position of each joint is the starter scenario's reference in
+/// that unit.
+#[test]
+fn a_prismatic_joint_is_plotted_in_millimetres() {
+    let dir = temp_dir("prismatic");
+    let inertial = r#"<inertial><origin xyz="0 0 0.15"/><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.002"/></inertial>"#;
+    let urdf = format!(
+        r#"<robot name="turn_and_slide"><link name="base"/><link name="a">{inertial}</link><link name="b">{inertial}</link>
+        <joint name="turn" type="revolute"><parent link="base"/><child link="a"/><origin xyz="0 0 0.1"/><axis xyz="0 0 1"/><limit lower="-2" upper="2" velocity="2" effort="20"/></joint>
+        <joint name="slide" type="prismatic"><parent link="a"/><child link="b"/><origin xyz="0 0 0.3"/><axis xyz="1 0 0"/><limit lower="-0.2" upper="0.2" velocity="0.5" effort="100"/></joint>
+        </robot>"#
+    );
+    let urdf_path = dir.join("turn_and_slide.urdf");
+    std::fs::write(&urdf_path, urdf).unwrap();
+    let rrd = dir.join("slide.rrd");
+    let (out, _) = run(
+        &[
+            "--urdf",
+            urdf_path.to_str().unwrap(),
+            "--controller",
+            "pd_gravity",
+            "--duration",
+            "0.2",
+            "--save",
+            rrd.to_str().unwrap(),
+        ],
+        &dir,
+        None,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let (scalars, _) = decode_scalars(&rrd);
+    let (scenario, _) =
+        study::starter_scenario(&urdf_path, &[], &study::StarterOptions::default()).unwrap();
+    let mut reference = control::Reference::zeros(2);
+    for (joint, scale) in [(0, 180.0 / std::f64::consts::PI), (1, 1e3)] {
+        let (times, q_d) = &scalars[&format!("/plots/q/joint{}/desired", joint + 1)];
+        assert!(times.len() > 10);
+        for (t, plotted) in times.iter().zip(q_d) {
+            scenario.task.trajectory.sample(*t, &mut reference);
+            let expected = reference.q[joint] * scale;
+            assert!(
+                (plotted - expected).abs() <= 1e-9 * (1.0 + expected.abs()),
+                "joint {} at t = {t}: {plotted} against {expected}",
+                joint + 1
+            );
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
