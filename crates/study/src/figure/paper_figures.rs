@@ -24,12 +24,15 @@ use crate::error::StudyError;
 /// Points drawn per curve at most (twice the bins).
 const BINS: usize = 1200;
 
-/// The unit of joint i's position and its scale from SI.
+/// The unit of joint i's position and its scale from SI (degrees, or millimetres for a
+/// prismatic joint, as every report writes them: `crate::units`).
 fn position_unit(model: &Model, i: usize) -> (&'static str, f64) {
-    match model.joints()[i].kind {
-        JointKind::Revolute => ("deg", 180.0 / std::f64::consts::PI),
-        JointKind::Prismatic => ("m", 1.0),
-    }
+    let kind = model.joints()[i].kind;
+    let scale = match kind {
+        JointKind::Revolute => 180.0 / std::f64::consts::PI,
+        JointKind::Prismatic => 1e3,
+    };
+    (crate::units::position_unit(kind), scale)
 }
 
 fn effort_unit(model: &Model, i: usize) -> &'static str {
