@@ -35,9 +35,9 @@ struct Args {
     /// Worker threads (default: every core).
     #[arg(long)]
     threads: Option<usize>,
-    /// Runs advanced together in lock step on the analytic plant, 1 to 4 (1: each run alone).
+    /// Runs advanced together in lock step on the analytic plant, 1 to 8 (1: each run alone).
     /// The rows are the same bits either way; only the speed changes.
-    #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u8).range(1..=4))]
+    #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u8).range(1..=8))]
     lanes: u8,
     /// Run only shard K of N (1-based): the cases c with c mod N = K - 1.
     #[arg(long, value_name = "K/N", value_parser = shard)]

@@ -17,8 +17,14 @@ use dynamics::{ChainKernelLanes, ClosedFormLanes, FixedDynamicsLanes, Model};
 use crate::analytic_plant::Kernel;
 use crate::plant::{PlantError, check_state, substeps};
 
-/// The lanes of a batch: four f64 lanes fill the 256-bit registers of AVX2.
-pub const BATCH_LANES: usize = 4;
+/// The most lanes of a batch: eight f64 lanes, two 256-bit AVX2 registers per operation, whose
+/// independent chains of operations hide each other's latency (the 64-case throughput sweep on
+/// one thread, in one build: 3.89 s with four lanes, 3.56 s with eight, min of 4). A batch of
+/// at most four lanes computes four (one register), so that a small batch costs half as much.
+pub const BATCH_LANES: usize = 8;
+
+/// The lanes a batch of at most this many runs computes.
+const NARROW_LANES: usize = 4;
 
 /// Up to [`BATCH_LANES`] analytic plants of one structure ([`AnalyticBatch::set_model`] gives a
 /// lane its own model), integrated together by RK4 at a fixed substep no larger than
@@ -27,33 +33,57 @@ pub const BATCH_LANES: usize = 4;
 pub struct AnalyticBatch {
     /// Lane 0's model's kernel: the structure every lane shares.
     kernel: Box<Kernel>,
-    /// Every lane's constants, in lanes.
-    lanes_kernel: Box<LanesKernel>,
+    /// The lanes' kernel and states, four or eight lanes wide.
+    width: Width,
     model_name: String,
     dof: usize,
     max_step: f64,
-    s: Lanes,
+}
+
+/// The lanes a batch computes: four for at most four runs, else eight.
+#[derive(Clone, Debug)]
+enum Width {
+    Narrow(Box<Wide<NARROW_LANES>>),
+    Full(Box<Wide<BATCH_LANES>>),
+}
+
+/// The kernel and states of `W` lanes.
+#[derive(Clone, Debug)]
+struct Wide<const W: usize> {
+    /// Every lane's constants, in lanes.
+    kernel: LanesKernel<W>,
+    s: Lanes<W>,
+}
+
+/// `$body` with `$w` bound to the batch's lanes, whatever their width.
+macro_rules! on_width {
+    ($width:expr, $w:ident => $body:expr) => {
+        match $width {
+            Width::Narrow($w) => $body,
+            Width::Full($w) => $body,
+        }
+    };
 }
 
 /// The batch's fixed-size kernel over its lanes (each lane its own model's constants).
 #[derive(Clone, Debug)]
 #[allow(clippy::large_enum_variant)]
-enum LanesKernel {
-    F1(ClosedFormLanes<1, BATCH_LANES>),
-    F2(ClosedFormLanes<2, BATCH_LANES>),
-    F3(ClosedFormLanes<3, BATCH_LANES>),
-    F4(ClosedFormLanes<4, BATCH_LANES>),
-    C1(ChainKernelLanes<1, BATCH_LANES>),
-    C2(ChainKernelLanes<2, BATCH_LANES>),
-    C3(ChainKernelLanes<3, BATCH_LANES>),
-    C4(ChainKernelLanes<4, BATCH_LANES>),
-    C5(ChainKernelLanes<5, BATCH_LANES>),
-    C6(ChainKernelLanes<6, BATCH_LANES>),
-    C7(ChainKernelLanes<7, BATCH_LANES>),
-    C8(ChainKernelLanes<8, BATCH_LANES>),
+enum LanesKernel<const W: usize> {
+    F1(ClosedFormLanes<1, W>),
+    F2(ClosedFormLanes<2, W>),
+    F3(ClosedFormLanes<3, W>),
+    F4(ClosedFormLanes<4, W>),
+    C1(ChainKernelLanes<1, W>),
+    C2(ChainKernelLanes<2, W>),
+    C3(ChainKernelLanes<3, W>),
+    C4(ChainKernelLanes<4, W>),
+    C5(ChainKernelLanes<5, W>),
+    C6(ChainKernelLanes<6, W>),
+    C7(ChainKernelLanes<7, W>),
+    C8(ChainKernelLanes<8, W>),
 }
 
-impl LanesKernel {
+impl<const W: usize> LanesKernel<W> {
     /// Every lane `kernel`.
     fn of(kernel: &Kernel) -> Self {
         match kernel {
@@ -94,198 +124,38 @@ impl LanesKernel {
 
 /// The lanes' states, joint-major (`q[i][lane]`): the layout the batched kernel reads.
 #[derive(Clone, Debug)]
-struct Lanes {
+struct Lanes<const W: usize> {
     lanes: usize,
-    t: [f64; BATCH_LANES],
-    q: Vec<[f64; BATCH_LANES]>,
-    dq: Vec<[f64; BATCH_LANES]>,
-    tau_total: Vec<[f64; BATCH_LANES]>,
+    t: [f64; W],
+    q: Vec<[f64; W]>,
+    dq: Vec<[f64; W]>,
+    tau_total: Vec<[f64; W]>,
     /// One lane's q and dq, as slices for the callers.
-    q_out: [Vec<f64>; BATCH_LANES],
-    dq_out: [Vec<f64>; BATCH_LANES],
+    q_out: [Vec<f64>; W],
+    dq_out: [Vec<f64>; W],
     /// Lanes still running: set by `set_state`, cleared by a failure.
-    alive: [bool; BATCH_LANES],
+    alive: [bool; W],
 }
 
-impl AnalyticBatch {
-    /// `lanes` plants of `model` (1 to [`BATCH_LANES`]), at rest at q = 0 and not yet
-    /// running: [`AnalyticBatch::set_state`] starts a lane. Only models on which
-    /// [`crate::AnalyticPlant::new`] takes a fixed-size kernel can be batched (a closed form of
-    /// at most 4 joints, or a serial chain of at most 8 joints about coordinate axes); others
-    /// are [`PlantError::NotBatchable`].
-    pub fn new(model: &Model, max_step: f64, lanes: usize) -> Result<Self, PlantError> {
-        if !(max_step.is_finite() && max_step > 0.0) {
-            return Err(PlantError::BadStep {
-                what: "RK4 step",
-                value: max_step,
-            });
-        }
-        let not = |reason: String| PlantError::NotBatchable {
-            model: model.name().to_string(),
-            reason,
-        };
-        if !(1..=BATCH_LANES).contains(&lanes) {
-            return Err(not(format!(
-                "{lanes} lanes asked for, expected 1 to {BATCH_LANES}"
-            )));
-        }
-        let kernel = Kernel::of(model).ok_or_else(|| {
-            not(
-                "only models with a closed form (at most 4 joints) and serial chains of at most \
-                 8 joints about coordinate axes are"
-                    .to_string(),
-            )
-        })?;
-        let n = model.dof();
-        Ok(Self {
-            lanes_kernel: Box::new(LanesKernel::of(&kernel)),
-            kernel: Box::new(kernel),
-            model_name: model.name().to_string(),
-            dof: n,
-            max_step,
+impl<const W: usize> Wide<W> {
+    fn new(kernel: &Kernel, n: usize, lanes: usize) -> Box<Self> {
+        Box::new(Self {
+            kernel: LanesKernel::of(kernel),
             s: Lanes {
                 lanes,
-                t: [0.0; BATCH_LANES],
-                q: vec![[0.0; BATCH_LANES]; n],
-                dq: vec![[0.0; BATCH_LANES]; n],
-                tau_total: vec![[0.0; BATCH_LANES]; n],
+                t: [0.0; W],
+                q: vec![[0.0; W]; n],
+                dq: vec![[0.0; W]; n],
+                tau_total: vec![[0.0; W]; n],
                 q_out: std::array::from_fn(|_| vec![0.0; n]),
                 dq_out: std::array::from_fn(|_| vec![0.0; n]),
-                alive: [false; BATCH_LANES],
+                alive: [false; W],
             },
         })
     }
 
-    /// Whether a plant of `model` can take a lane of this batch ([`AnalyticBatch::set_model`]):
-    /// a model of the same structure, whatever its masses, inertias, armature and friction (for
-    /// a chain kernel: the same joints, axes, placements and gravity; for a closed form: the
-    /// same pattern of terms, which payloads and inertia errors usually keep).
-    pub fn accepts(&self, model: &Model) -> bool {
-        Kernel::of(model).is_some_and(|k| self.kernel.same_structure(&k))
-    }
-
-    /// Whether `other` batches models of this batch's structure.
-    pub fn same_structure(&self, other: &AnalyticBatch) -> bool {
-        self.kernel.same_structure(&other.kernel)
-    }
-
-    /// Lane `lane` integrates `model` from now on (the batch was built with one model for
-    /// every lane): its inertial constants may differ from the others', its structure may not.
-    pub fn set_model(&mut self, lane: usize, model: &Model) -> Result<(), PlantError> {
-        self.check_lane(lane)?;
-        let kernel = Kernel::of(model).filter(|k| self.kernel.same_structure(k));
-        if !kernel.is_some_and(|k| self.lanes_kernel.set_lane(lane, &k)) {
-            return Err(PlantError::NotBatchable {
-                model: model.name().to_string(),
-                reason: format!(
-                    "its joints, axes or placements differ from those of model {} in the batch",
-                    self.model_name
-                ),
-            });
-        }
-        Ok(())
-    }
-
-    /// Whether `model` can be batched at all.
-    pub fn supports(model: &Model) -> bool {
-        Kernel::of(model).is_some()
-    }
-
-    /// The lanes of this batch.
-    pub fn lanes(&self) -> usize {
-        self.s.lanes
-    }
-
-    /// The joint count.
-    pub fn dof(&self) -> usize {
-        self.dof
-    }
-
-    /// The largest RK4 substep, s.
-    pub fn max_step(&self) -> f64 {
-        self.max_step
-    }
-
-    /// Lane `lane`'s time, s.
-    pub fn time(&self, lane: usize) -> f64 {
-        self.s.t[lane]
-    }
-
-    /// Lane `lane`'s joint positions.
-    pub fn q(&self, lane: usize) -> &[f64] {
-        &self.s.q_out[lane]
-    }
-
-    /// Lane `lane`'s joint velocities.
-    pub fn dq(&self, lane: usize) -> &[f64] {
-        &self.s.dq_out[lane]
-    }
-
-    /// Whether lane `lane` is running (started and not failed or stopped).
-    pub fn is_running(&self, lane: usize) -> bool {
-        lane < self.s.lanes && self.s.alive[lane]
-    }
-
-    /// Sets lane `lane`'s state and starts it.
-    pub fn set_state(
-        &mut self,
-        lane: usize,
-        t: f64,
-        q: &[f64],
-        dq: &[f64],
-    ) -> Result<(), PlantError> {
-        check_state(self.dof, q, dq)?;
-        self.check_lane(lane)?;
-        self.s.t[lane] = t;
-        for i in 0..self.dof {
-            self.s.q[i][lane] = q[i];
-            self.s.dq[i][lane] = dq[i];
-        }
-        self.s.publish(lane);
-        self.s.alive[lane] = true;
-        Ok(())
-    }
-
-    /// Stops lane `lane` (its run ended): the other lanes go on without it.
-    pub fn stop(&mut self, lane: usize) {
-        if lane < BATCH_LANES {
-            self.s.alive[lane] = false;
-        }
-    }
-
-    /// Sets lane `lane`'s efforts for the next [`AnalyticBatch::step`]: the input `tau` plus
-    /// the perturbation `tau_p` (N m or N), held over the step.
-    pub fn set_torque(
-        &mut self,
-        lane: usize,
-        tau: &[f64],
-        tau_p: &[f64],
-    ) -> Result<(), PlantError> {
-        self.check_lane(lane)?;
-        crate::plant::check_step(self.dof, tau, tau_p, 1.0)?;
-        for i in 0..self.dof {
-            self.s.tau_total[i][lane] = tau[i] + tau_p[i];
-        }
-        Ok(())
-    }
-
-    fn check_lane(&self, lane: usize) -> Result<(), PlantError> {
-        if lane < self.s.lanes {
-            Ok(())
-        } else {
-            Err(PlantError::NotBatchable {
-                model: self.model_name.clone(),
-                reason: format!("lane {lane} asked for, the batch has {}", self.s.lanes),
-            })
-        }
-    }
-
-    /// Advances every running lane by `duration` (the substeps of [`crate::Plant::step`] of
-    /// [`crate::AnalyticPlant`]). A lane that fails stops, and its error is put in
-    /// `failed[lane]` (with its time and state left where the single plant leaves them); the
-    /// others go on. A bad duration, or one that takes too many substeps, fails every running
-    /// lane.
-    pub fn step(&mut self, duration: f64, failed: &mut [Option<PlantError>; BATCH_LANES]) {
+    /// See [`AnalyticBatch::step`]; `failed` holds this width's lanes.
+    fn step(&mut self, duration: f64, max_step: f64, failed: &mut [Option<PlantError>; W]) {
         let call = || -> Result<usize, PlantError> {
             if !(duration.is_finite() && duration > 0.0) {
                 return Err(PlantError::BadStep {
@@ -293,7 +163,7 @@ impl AnalyticBatch {
                     value: duration,
                 });
             }
-            substeps(duration, self.max_step)
+            substeps(duration, max_step)
         };
         let substeps = match call() {
             Ok(count) => count,
@@ -316,7 +186,7 @@ impl AnalyticBatch {
                     self.s.t[lane] = t_start[lane] + k as f64 * h;
                 }
             }
-            let finite = match &*self.lanes_kernel {
+            let finite = match &self.kernel {
                 LanesKernel::F1(kernel) => self.s.rk4(kernel, h, failed),
                 LanesKernel::F2(kernel) => self.s.rk4(kernel, h, failed),
                 LanesKernel::F3(kernel) => self.s.rk4(kernel, h, failed),
@@ -353,7 +223,205 @@ impl AnalyticBatch {
     }
 }
 
-impl Lanes {
+impl AnalyticBatch {
+    /// `lanes` plants of `model` (1 to [`BATCH_LANES`]), at rest at q = 0 and not yet
+    /// running: [`AnalyticBatch::set_state`] starts a lane. Only models on which
+    /// [`crate::AnalyticPlant::new`] takes a fixed-size kernel can be batched (a closed form of
+    /// at most 4 joints, or a serial chain of at most 8 joints about coordinate axes); others
+    /// are [`PlantError::NotBatchable`].
+    pub fn new(model: &Model, max_step: f64, lanes: usize) -> Result<Self, PlantError> {
+        if !(max_step.is_finite() && max_step > 0.0) {
+            return Err(PlantError::BadStep {
+                what: "RK4 step",
+                value: max_step,
+            });
+        }
+        let not = |reason: String| PlantError::NotBatchable {
+            model: model.name().to_string(),
+            reason,
+        };
+        if !(1..=BATCH_LANES).contains(&lanes) {
+            return Err(not(format!(
+                "{lanes} lanes asked for, expected 1 to {BATCH_LANES}"
+            )));
+        }
+        let kernel = Kernel::of(model).ok_or_else(|| {
+            not(
+                "only models with a closed form (at most 4 joints) and serial chains of at most \
+                 8 joints about coordinate axes are"
+                    .to_string(),
+            )
+        })?;
+        let n = model.dof();
+        let width = if lanes <= NARROW_LANES {
+            Width::Narrow(Wide::new(&kernel, n, lanes))
+        } else {
+            Width::Full(Wide::new(&kernel, n, lanes))
+        };
+        Ok(Self {
+            width,
+            kernel: Box::new(kernel),
+            model_name: model.name().to_string(),
+            dof: n,
+            max_step,
+        })
+    }
+
+    /// Whether a plant of `model` can take a lane of this batch ([`AnalyticBatch::set_model`]):
+    /// a model of the same structure, whatever its masses, inertias, armature and friction (for
+    /// a chain kernel: the same joints, axes, placements and gravity; for a closed form: the
+    /// same pattern of terms, which payloads and inertia errors usually keep).
+    pub fn accepts(&self, model: &Model) -> bool {
+        Kernel::of(model).is_some_and(|k| self.kernel.same_structure(&k))
+    }
+
+    /// Whether `other` batches models of this batch's structure.
+    pub fn same_structure(&self, other: &AnalyticBatch) -> bool {
+        self.kernel.same_structure(&other.kernel)
+    }
+
+    /// Lane `lane` integrates `model` from now on (the batch was built with one model for
+    /// every lane): its inertial constants may differ from the others', its structure may not.
+    pub fn set_model(&mut self, lane: usize, model: &Model) -> Result<(), PlantError> {
+        self.check_lane(lane)?;
+        let kernel = Kernel::of(model).filter(|k| self.kernel.same_structure(k));
+        let set =
+            kernel.is_some_and(|k| on_width!(&mut self.width, w => w.kernel.set_lane(lane, &k)));
+        if !set {
+            return Err(PlantError::NotBatchable {
+                model: model.name().to_string(),
+                reason: format!(
+                    "its joints, axes or placements differ from those of model {} in the batch",
+                    self.model_name
+                ),
+            });
+        }
+        Ok(())
+    }
+
+    /// Whether `model` can be batched at all.
+    pub fn supports(model: &Model) -> bool {
+        Kernel::of(model).is_some()
+    }
+
+    /// The lanes of this batch.
+    pub fn lanes(&self) -> usize {
+        on_width!(&self.width, w => w.s.lanes)
+    }
+
+    /// The joint count.
+    pub fn dof(&self) -> usize {
+        self.dof
+    }
+
+    /// The largest RK4 substep, s.
+    pub fn max_step(&self) -> f64 {
+        self.max_step
+    }
+
+    /// Lane `lane`'s time, s (0 for a lane beyond the batch's).
+    pub fn time(&self, lane: usize) -> f64 {
+        on_width!(&self.width, w => w.s.t.get(lane).copied().unwrap_or(0.0))
+    }
+
+    /// Lane `lane`'s joint positions (empty for a lane beyond the batch's).
+    pub fn q(&self, lane: usize) -> &[f64] {
+        on_width!(&self.width, w => w.s.q_out.get(lane).map_or(&[][..], |q| &q[..]))
+    }
+
+    /// Lane `lane`'s joint velocities (empty for a lane beyond the batch's).
+    pub fn dq(&self, lane: usize) -> &[f64] {
+        on_width!(&self.width, w => w.s.dq_out.get(lane).map_or(&[][..], |dq| &dq[..]))
+    }
+
+    /// Whether lane `lane` is running (started and not failed or stopped).
+    pub fn is_running(&self, lane: usize) -> bool {
+        on_width!(&self.width, w => lane < w.s.lanes && w.s.alive[lane])
+    }
+
+    /// Sets lane `lane`'s state and starts it.
+    pub fn set_state(
+        &mut self,
+        lane: usize,
+        t: f64,
+        q: &[f64],
+        dq: &[f64],
+    ) -> Result<(), PlantError> {
+        check_state(self.dof, q, dq)?;
+        self.check_lane(lane)?;
+        let n = self.dof;
+        on_width!(&mut self.width, w => {
+            w.s.t[lane] = t;
+            for i in 0..n {
+                w.s.q[i][lane] = q[i];
+                w.s.dq[i][lane] = dq[i];
+            }
+            w.s.publish(lane);
+            w.s.alive[lane] = true;
+        });
+        Ok(())
+    }
+
+    /// Stops lane `lane` (its run ended): the other lanes go on without it.
+    pub fn stop(&mut self, lane: usize) {
+        on_width!(&mut self.width, w => {
+            if let Some(alive) = w.s.alive.get_mut(lane) {
+                *alive = false;
+            }
+        });
+    }
+
+    /// Sets lane `lane`'s efforts for the next [`AnalyticBatch::step`]: the input `tau` plus
+    /// the perturbation `tau_p` (N m or N), held over the step.
+    pub fn set_torque(
+        &mut self,
+        lane: usize,
+        tau: &[f64],
+        tau_p: &[f64],
+    ) -> Result<(), PlantError> {
+        self.check_lane(lane)?;
+        crate::plant::check_step(self.dof, tau, tau_p, 1.0)?;
+        let n = self.dof;
+        on_width!(&mut self.width, w => {
+            for i in 0..n {
+                w.s.tau_total[i][lane] = tau[i] + tau_p[i];
+            }
+        });
+        Ok(())
+    }
+
+    fn check_lane(&self, lane: usize) -> Result<(), PlantError> {
+        let lanes = self.lanes();
+        if lane < lanes {
+            Ok(())
+        } else {
+            Err(PlantError::NotBatchable {
+                model: self.model_name.clone(),
+                reason: format!("lane {lane} asked for, the batch has {lanes}"),
+            })
+        }
+    }
+
+    /// Advances every running lane by `duration` (the substeps of [`crate::Plant::step`] of
+    /// [`crate::AnalyticPlant`]). A lane that fails stops, and its error is put in
+    /// `failed[lane]` (with its time and state left where the single plant leaves them); the
+    /// others go on. A bad duration, or one that takes too many substeps, fails every running
+    /// lane.
+    pub fn step(&mut self, duration: f64, failed: &mut [Option<PlantError>; BATCH_LANES]) {
+        let max_step = self.max_step;
+        match &mut self.width {
+            Width::Narrow(w) => {
+                let (narrow, _) = failed.split_at_mut(NARROW_LANES);
+                if let Ok(narrow) = <&mut [Option<PlantError>; NARROW_LANES]>::try_from(narrow) {
+                    w.step(duration, max_step, narrow);
+                }
+            }
+            Width::Full(w) => w.step(duration, max_step, failed),
+        }
+    }
+}
+
+impl<const W: usize> Lanes<W> {
     /// Copies lane `lane`'s state into its output slices.
     fn publish(&mut self, lane: usize) {
         for i in 0..self.q.len() {
@@ -370,12 +438,12 @@ impl Lanes {
     /// kernel's own AVX2 functions: with the end states' check done here, the batched
     /// `throughput_64` sweep took 3.71 -> 3.30 s on one thread. Without fused multiply-add, so
     /// every lane keeps the single plant's bits.
-    fn rk4<const N: usize, K: FixedDynamicsLanes<N, BATCH_LANES>>(
+    fn rk4<const N: usize, K: FixedDynamicsLanes<N, W>>(
         &mut self,
         kernel: &K,
         h: f64,
-        failed: &mut [Option<PlantError>; BATCH_LANES],
-    ) -> [bool; BATCH_LANES] {
+        failed: &mut [Option<PlantError>; W],
+    ) -> [bool; W] {
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the CPU supports AVX2, checked just above.
@@ -386,23 +454,22 @@ impl Lanes {
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
-    fn rk4_avx2<const N: usize, K: FixedDynamicsLanes<N, BATCH_LANES>>(
+    fn rk4_avx2<const N: usize, K: FixedDynamicsLanes<N, W>>(
         &mut self,
         kernel: &K,
         h: f64,
-        failed: &mut [Option<PlantError>; BATCH_LANES],
-    ) -> [bool; BATCH_LANES] {
+        failed: &mut [Option<PlantError>; W],
+    ) -> [bool; W] {
         self.rk4_body(kernel, h, failed)
     }
 
     #[inline(always)]
-    fn rk4_body<const N: usize, K: FixedDynamicsLanes<N, BATCH_LANES>>(
+    fn rk4_body<const N: usize, K: FixedDynamicsLanes<N, W>>(
         &mut self,
         kernel: &K,
         h: f64,
-        failed: &mut [Option<PlantError>; BATCH_LANES],
-    ) -> [bool; BATCH_LANES] {
-        const W: usize = BATCH_LANES;
+        failed: &mut [Option<PlantError>; W],
+    ) -> [bool; W] {
         // The first running lane, whose inputs the other lanes copy; none: nothing to do.
         let Some(source) = (0..self.lanes).find(|&l| self.alive[l]) else {
             return [true; W];

@@ -91,29 +91,29 @@ fn each_run_of_a_batch_equals_the_run_alone() {
     );
     assert!(!alone[0].contains("Stopped") && !alone[1].contains("Stopped"));
 
-    // All four together, then the first three in a batch of four lanes (one lane empty).
-    for count in [4, 3] {
-        let mut controllers: Vec<_> = cases[..count]
-            .iter()
-            .map(|&(name, _, _)| law(name).build(&model).unwrap())
+    // All four together, then the first three in a batch of four lanes (one lane empty); the
+    // same in a batch of eight lanes (computed eight wide), and the four cases twice over.
+    for (count, lanes) in [(4, 4), (3, 4), (4, 8), (3, 5), (8, 8)] {
+        let mut controllers: Vec<_> = (0..count)
+            .map(|k| law(cases[k % 4].0).build(&model).unwrap())
             .collect();
         let mut runs: Vec<BatchRun> = controllers
             .iter_mut()
-            .zip(tasks.iter().zip(&configs))
-            .map(|(c, (task, config))| BatchRun {
+            .enumerate()
+            .map(|(k, c)| BatchRun {
                 controller: c.as_mut(),
-                task,
-                config,
+                task: &tasks[k % 4],
+                config: &configs[k % 4],
             })
             .collect();
-        let mut batch = AnalyticBatch::new(&model, 25e-6, 4).unwrap();
+        let mut batch = AnalyticBatch::new(&model, 25e-6, lanes).unwrap();
         let results = simulate_batch(&mut batch, &mut runs, &AtomicBool::new(false)).unwrap();
         assert_eq!(results.len(), count);
         for (k, result) in results.into_iter().enumerate() {
             let run = result.unwrap();
             assert!(
-                fingerprint(&run) == alone[k],
-                "run {k} of a batch of {count} differs from the run alone"
+                fingerprint(&run) == alone[k % 4],
+                "run {k} of a batch of {count} on {lanes} lanes differs from the run alone"
             );
         }
     }
@@ -183,7 +183,8 @@ fn lanes_of_different_models_equal_their_runs_alone() {
 fn batches_refuse_what_they_cannot_run() {
     let model = dynamics::sample::crs_a465().unwrap();
     assert!(AnalyticBatch::supports(&model));
-    assert!(AnalyticBatch::new(&model, 25e-6, 5).is_err());
+    assert!(AnalyticBatch::new(&model, 25e-6, 9).is_err());
+    assert!(AnalyticBatch::new(&model, 25e-6, 0).is_err());
     assert!(AnalyticBatch::new(&model, 0.0, 4).is_err());
     let mut batch = AnalyticBatch::new(&model, 25e-6, 2).unwrap();
     assert!(batch.accepts(&model));
@@ -299,7 +300,7 @@ fn an_interrupted_batch_stops_every_run_as_alone() {
 
 /// A lane whose state overflows stops with the single plant's error, at its time and in its
 /// state, and the other lanes go on with the single plant's bits, over several steps of two
-/// substeps each.
+/// substeps each, on four lanes and on eight.
 #[test]
 fn a_lane_that_overflows_fails_as_the_plant_alone_and_the_others_go_on() {
     use control::Plant;
@@ -313,44 +314,47 @@ fn a_lane_that_overflows_fails_as_the_plant_alone_and_the_others_go_on() {
     let dq = [0.4, -0.5, 0.6];
     // Lane 2's torque makes its accelerations overflow in the first stage.
     let tau = |lane: usize| {
-        if lane == 2 {
+        if lane % 4 == 2 {
             [f64::MAX, 0.0, 0.0]
         } else {
-            [1.0, 2.0 - lane as f64, -1.0]
+            [1.0, 2.0 - (lane % 4) as f64, -1.0]
         }
     };
-    let mut batch = AnalyticBatch::new(&model, 25e-6, 4).unwrap();
-    let mut alone: Vec<AnalyticPlant> = (0..4)
-        .map(|lane| {
-            let mut plant = AnalyticPlant::new(model.clone(), 25e-6).unwrap();
-            plant.set_state(0.0, &q[lane], &dq).unwrap();
-            batch.set_state(lane, 0.0, &q[lane], &dq).unwrap();
-            plant
-        })
-        .collect();
-    for step in 0..3 {
-        let mut failed = Default::default();
-        for lane in 0..4 {
-            if batch.is_running(lane) {
-                batch.set_torque(lane, &tau(lane), &[0.0; 3]).unwrap();
+    // Four lanes (one register), then eight (two), lane 6 overflowing too.
+    for lanes in [4, 8] {
+        let mut batch = AnalyticBatch::new(&model, 25e-6, lanes).unwrap();
+        let mut alone: Vec<AnalyticPlant> = (0..lanes)
+            .map(|lane| {
+                let mut plant = AnalyticPlant::new(model.clone(), 25e-6).unwrap();
+                plant.set_state(0.0, &q[lane % 4], &dq).unwrap();
+                batch.set_state(lane, 0.0, &q[lane % 4], &dq).unwrap();
+                plant
+            })
+            .collect();
+        for step in 0..3 {
+            let mut failed = Default::default();
+            for lane in 0..lanes {
+                if batch.is_running(lane) {
+                    batch.set_torque(lane, &tau(lane), &[0.0; 3]).unwrap();
+                }
             }
-        }
-        batch.step(50e-6, &mut failed);
-        for lane in 0..4 {
-            if lane == 2 && step > 0 {
-                assert!(!batch.is_running(2) && failed[2].is_none());
-                continue;
+            batch.step(50e-6, &mut failed);
+            for lane in 0..lanes {
+                if lane % 4 == 2 && step > 0 {
+                    assert!(!batch.is_running(lane) && failed[lane].is_none());
+                    continue;
+                }
+                let single = alone[lane].step(&tau(lane), &[0.0; 3], 50e-6);
+                match (&single, &failed[lane]) {
+                    (Ok(()), None) => {}
+                    (Err(a), Some(b)) => assert_eq!(a.to_string(), b.to_string()),
+                    _ => panic!("lane {lane}, step {step}: alone {single:?}, batched {failed:?}"),
+                }
+                assert_eq!(single.is_err(), lane % 4 == 2, "lane {lane}");
+                assert_eq!(batch.time(lane).to_bits(), alone[lane].time().to_bits());
+                assert_eq!(batch.q(lane), alone[lane].q(), "lane {lane}, step {step}");
+                assert_eq!(batch.dq(lane), alone[lane].dq(), "lane {lane}, step {step}");
             }
-            let single = alone[lane].step(&tau(lane), &[0.0; 3], 50e-6);
-            match (&single, &failed[lane]) {
-                (Ok(()), None) => {}
-                (Err(a), Some(b)) => assert_eq!(a.to_string(), b.to_string()),
-                _ => panic!("lane {lane}, step {step}: alone {single:?}, batched {failed:?}"),
-            }
-            assert_eq!(single.is_err(), lane == 2, "lane {lane}");
-            assert_eq!(batch.time(lane).to_bits(), alone[lane].time().to_bits());
-            assert_eq!(batch.q(lane), alone[lane].q(), "lane {lane}, step {step}");
-            assert_eq!(batch.dq(lane), alone[lane].dq(), "lane {lane}, step {step}");
         }
     }
 }

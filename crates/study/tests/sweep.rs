@@ -144,7 +144,7 @@ fn rows_do_not_depend_on_threads_or_shards_and_read_back() {
     );
 }
 
-/// Cases that share the plant model run four to a batch, across cases; a batch's rows are the
+/// Cases that share the plant model run up to eight to a batch, across cases; a batch's rows are the
 /// rows of its runs alone, bit for bit, whatever the lanes, threads or shards, including runs
 /// that diverge beside runs that complete (initial offsets beyond the proposed law's basin).
 #[test]
@@ -185,7 +185,7 @@ uniform = [0.0, 2e-3]
         alone.contains("diverged") && alone.contains("complete"),
         "the draws were meant to mix divergence and completion:\n{alone}"
     );
-    for (lanes, threads) in [(4, 1), (4, 2), (3, 2), (2, 1)] {
+    for (lanes, threads) in [(8, 1), (8, 2), (5, 2), (4, 1), (3, 2), (2, 1)] {
         let batched = rows_csv(&s, &run(lanes, threads, (0, 1)));
         assert_eq!(
             no_wall(&alone),

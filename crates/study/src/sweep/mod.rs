@@ -350,8 +350,9 @@ pub struct SweepOptions {
     /// Confirms cases beyond the work estimate's limits.
     pub allow_long: bool,
     /// Runs advanced together in lock step on the analytic plant (1 to
-    /// [`control::BATCH_LANES`]; 1: every run alone). Consecutive runs of the same plant model,
-    /// control period and RK4 step share a batch; each gives the same row as alone, bit for
+    /// [`control::BATCH_LANES`]; 1: every run alone). Runs of the same plant structure, control
+    /// period and RK4 step share a batch, `lanes` cases at a time, controller by controller
+    /// (see `batching.rs`); each gives the same row as alone, bit for
     /// bit, so this changes only the speed (and the rows' wall time, which is the batch's
     /// shared equally between its runs).
     pub lanes: usize,
