@@ -354,6 +354,9 @@ fn bad_flags_and_scenarios_are_clear_errors() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// The links' inertial element of the tests' own URDFs.
+const INERTIAL: &str = r#"<inertial><origin xyz="0 0 0.15"/><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.002"/></inertial>"#;
+
 /// A binary STL box (12 triangles) of half-size `h`.
 fn stl_box(h: f32) -> Vec<u8> {
     let corner = |i: usize| -> [f32; 3] {
@@ -475,7 +478,7 @@ fn mesh_robots_are_drawn_and_a_missing_mesh_is_one_warning() {
         "v 0 0 0\nv 0.05 0 0\nv 0 0.05 0\nv 0 0 0.05\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n",
     )
     .unwrap();
-    let inertial = r#"<inertial><origin xyz="0 0 0.15"/><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.002"/></inertial>"#;
+    let inertial = INERTIAL;
     let file_uri = format!("file://{}", pkg.join("meshes/box.stl").display());
     let urdf = format!(
         r#"<robot name="two_link"><link name="base"><visual><geometry><mesh filename="../meshes/box.stl"/></geometry></visual></link>
@@ -918,7 +921,7 @@ fn ctrl_c_stops_the_runs_and_saves_what_they_recorded() {
 #[test]
 fn a_prismatic_joint_is_plotted_in_millimetres() {
     let dir = temp_dir("prismatic");
-    let inertial = r#"<inertial><origin xyz="0 0 0.15"/><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.002"/></inertial>"#;
+    let inertial = INERTIAL;
     let urdf = format!(
         r#"<robot name="turn_and_slide"><link name="base"/><link name="a">{inertial}</link><link name="b">{inertial}</link>
         <joint name="turn" type="revolute"><parent link="base"/><child link="a"/><origin xyz="0 0 0.1"/><axis xyz="0 0 1"/><limit lower="-2" upper="2" velocity="2" effort="20"/></joint>
