@@ -119,6 +119,46 @@ fn bench(c: &mut Criterion) {
             black_box(simulate_batch(&mut batch, &mut runs, &AtomicBool::new(false)).expect("runs"))
         })
     });
+    // Eight such runs (each law four times) as one batch of eight lanes, against the same
+    // eight alone.
+    let tasks8: Vec<TrackingTask> = [0.01, 0.02, -0.01, -0.02, 0.015, 0.025, -0.015, -0.025]
+        .iter()
+        .map(|&offset| task(offset))
+        .collect();
+    let mut laws8: Vec<_> = (0..8)
+        .map(|k| {
+            let law = if k < 4 { "proposed" } else { "sfssmc" };
+            LawSpec::default_for(law)
+                .expect("a law")
+                .check(3)
+                .expect("gains")
+                .build(&model)
+                .expect("controller")
+        })
+        .collect();
+    c.bench_function("eight_runs_0p2s_alone", |b| {
+        b.iter(|| {
+            for (law, task) in laws8.iter_mut().zip(&tasks8) {
+                let mut plant = AnalyticPlant::new(model.clone(), 25e-6).expect("plant");
+                black_box(simulate(&mut plant, law.as_mut(), task, &config).expect("run"));
+            }
+        })
+    });
+    c.bench_function("eight_runs_0p2s_batch", |b| {
+        b.iter(|| {
+            let mut runs: Vec<BatchRun> = laws8
+                .iter_mut()
+                .zip(&tasks8)
+                .map(|(law, task)| BatchRun {
+                    controller: law.as_mut(),
+                    task,
+                    config: &config,
+                })
+                .collect();
+            let mut batch = AnalyticBatch::new(&model, 25e-6, 8).expect("batch");
+            black_box(simulate_batch(&mut batch, &mut runs, &AtomicBool::new(false)).expect("runs"))
+        })
+    });
     let mut general = AnalyticPlant::new_general(model, 25e-6).expect("plant");
     general.set_state(0.0, &q, &dq).expect("state");
     c.bench_function("rk4_step_25us_general", |b| {
