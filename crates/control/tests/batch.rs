@@ -27,6 +27,25 @@ fn trajectory() -> Trajectory {
     }
 }
 
+/// A sinusoid switched on after the diverging run's stop and a step: runs of a batch share
+/// the first run's samples of it, and must show the bits they get alone.
+fn perturbation() -> control::Perturbation {
+    control::Perturbation {
+        terms: vec![
+            control::PerturbationTerm::Sinusoid {
+                start: 0.05,
+                amplitude: vec![3.0, 1.5, 0.5],
+                omega: vec![20.0, 31.0, 47.0],
+                phase: vec![0.0, 0.3, 0.6],
+            },
+            control::PerturbationTerm::Step {
+                start: 0.1,
+                value: vec![0.5, -0.2, 0.1],
+            },
+        ],
+    }
+}
+
 /// What must agree: everything a run reports except its wall time.
 fn fingerprint(run: &Run) -> String {
     format!(
@@ -60,7 +79,7 @@ fn each_run_of_a_batch_equals_the_run_alone() {
         .iter()
         .map(|&(_, offset, _)| TrackingTask {
             trajectory: trajectory(),
-            perturbation: Default::default(),
+            perturbation: perturbation(),
             q0: q_d0.iter().map(|q| q + offset).collect(),
             dq0: vec![0.0; 3],
         })
