@@ -4,7 +4,7 @@
 use control::{LawConfig, Metrics, Run};
 use dynamics::{JointKind, Model};
 
-use crate::units::to_position_unit;
+use crate::units::{joint_kinds, to_position_unit};
 
 /// How a run ended.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
@@ -201,8 +201,7 @@ impl RunReport {
                 reason: stop.to_string(),
             },
         };
-        let kinds: Vec<JointKind> = model.joints().iter().map(|j| j.kind).collect();
-        let reported = ReportedMetrics::of(&run.metrics, &kinds);
+        let reported = ReportedMetrics::of(&run.metrics, &joint_kinds(model));
         Self {
             controller: run.controller.clone(),
             plant: run.plant.clone(),

@@ -1,12 +1,11 @@
 //! The sampling-rate study: every controller of a scenario at each of several control rates.
 
-use dynamics::JointKind;
-
 use crate::error::StudyError;
 use crate::plant_kind::PlantKind;
 use crate::run_report::ReportedMetrics;
 use crate::runner::run_controllers;
 use crate::scenario::Scenario;
+use crate::units::joint_kinds;
 
 /// One cell of the sampling-rate study.
 #[derive(Clone, Debug, serde::Serialize)]
@@ -32,7 +31,7 @@ pub fn sampling_study(
     rates_hz: &[f64],
     plant: PlantKind,
 ) -> Result<Vec<RateResult>, StudyError> {
-    let kinds: Vec<JointKind> = scenario.model.joints().iter().map(|j| j.kind).collect();
+    let kinds = joint_kinds(&scenario.model);
     let mut out = Vec::new();
     for law in &scenario.controllers {
         for &rate in rates_hz {

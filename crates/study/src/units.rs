@@ -23,6 +23,11 @@ pub fn to_position_unit(kind: JointKind, x: f64) -> f64 {
     }
 }
 
+/// The kinds of `model`'s joints, in order: what sets each joint's units.
+pub fn joint_kinds(model: &Model) -> Vec<JointKind> {
+    model.joints().iter().map(|j| j.kind).collect()
+}
+
 /// The per-joint errors `x` (rad or m) of `model`'s joints in their report units.
 pub fn to_position_units(model: &Model, x: &[f64]) -> Vec<f64> {
     x.iter()

@@ -17,7 +17,7 @@ pub(crate) fn blueprint(
     v_s: bool,
 ) -> Blueprint {
     let n = model.dof();
-    let kinds: Vec<JointKind> = model.joints().iter().map(|j| j.kind).collect();
+    let kinds = study::units::joint_kinds(model);
     let unit = |i: usize| {
         study::units::position_unit(kinds.get(i - 1).copied().unwrap_or(JointKind::Revolute))
     };

@@ -25,14 +25,14 @@ use crate::error::StudyError;
 const BINS: usize = 1200;
 
 /// The unit of joint i's position and its scale from SI (degrees, or millimetres for a
-/// prismatic joint, as every report writes them: `crate::units`).
+/// prismatic joint, as every report writes them: `crate::units`; the factor of one unit is
+/// the constant each conversion multiplies by, so that x * scale is the same bits).
 fn position_unit(model: &Model, i: usize) -> (&'static str, f64) {
     let kind = model.joints()[i].kind;
-    let scale = match kind {
-        JointKind::Revolute => 180.0 / std::f64::consts::PI,
-        JointKind::Prismatic => 1e3,
-    };
-    (crate::units::position_unit(kind), scale)
+    (
+        crate::units::position_unit(kind),
+        crate::units::to_position_unit(kind, 1.0),
+    )
 }
 
 fn effort_unit(model: &Model, i: usize) -> &'static str {

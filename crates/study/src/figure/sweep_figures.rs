@@ -12,7 +12,7 @@ use super::{controller_color, write_figure};
 use crate::error::StudyError;
 use crate::sweep::spread::{equal_count_bins, grid_values, nearest_rank};
 use crate::sweep::{AxisValues, Sweep, SweepRow, headline_kind};
-use crate::units::position_unit;
+use crate::units::{joint_kinds, position_unit};
 use dynamics::JointKind;
 
 /// A metric of a row: (file-name tag, axis label, value).
@@ -21,7 +21,7 @@ type Metric = (&'static str, String, fn(&SweepRow) -> f64);
 /// The joints the position figures are taken over, and their unit: "the joints (deg)", or
 /// "the revolute joints (deg)" for a model with prismatic joints too, or "the joints (mm)".
 fn over_joints(sweep: &Sweep) -> String {
-    let kinds = joint_kinds(sweep);
+    let kinds = joint_kinds(&sweep.scenario.model);
     let kind = headline_kind(&kinds);
     let which = if kinds.iter().all(|&k| k == kind) {
         "the joints"
@@ -29,16 +29,6 @@ fn over_joints(sweep: &Sweep) -> String {
         "the revolute joints"
     };
     format!("{which} ({})", position_unit(kind))
-}
-
-fn joint_kinds(sweep: &Sweep) -> Vec<JointKind> {
-    sweep
-        .scenario
-        .model
-        .joints()
-        .iter()
-        .map(|j| j.kind)
-        .collect()
 }
 
 /// The unit of the largest effort over the joints: "N m", "N", or "N m or N".
@@ -387,7 +377,7 @@ fn stability_map(sweep: &Sweep, rows: &[SweepRow], ax: usize, ay: usize) -> Stab
         title: format!(
             "{}: stability and median RMSE ({}) over {} x {}",
             sweep.name,
-            position_unit(headline_kind(&joint_kinds(sweep))),
+            position_unit(headline_kind(&joint_kinds(&sweep.scenario.model))),
             sweep.axes[ax].key,
             sweep.axes[ay].key
         ),

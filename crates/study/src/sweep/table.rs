@@ -7,7 +7,7 @@ use dynamics::{JointKind, Model};
 
 use super::spread::{equal_count_bins, nearest_rank};
 use super::{AxisValues, Case, Sweep};
-use crate::units::{effort_column_unit, position_unit, to_position_units};
+use crate::units::{effort_column_unit, joint_kinds, position_unit, to_position_units};
 
 /// One run of a sweep.
 #[derive(Clone, Debug, PartialEq)]
@@ -125,11 +125,6 @@ impl SweepRow {
     }
 }
 
-/// The kinds of `model`'s joints, in order.
-pub(crate) fn joint_kinds(model: &Model) -> Vec<JointKind> {
-    model.joints().iter().map(|j| j.kind).collect()
-}
-
 /// The joints a sweep's one-number figures (the mean RMSE, the largest error) are taken over:
 /// the revolute ones (in deg) when the model has any, else the prismatic ones (in mm), so that
 /// no figure mixes the two units.
@@ -161,7 +156,6 @@ fn optional(x: Option<f64>) -> String {
 
 /// The CSV header of `sweep`'s rows: the axes' keys as written, units in the metric names.
 pub(crate) fn header(sweep: &Sweep) -> Vec<String> {
-    let n = sweep.scenario.model.dof();
     let mut h = vec!["case".to_string(), "controller".to_string()];
     h.extend(sweep.axes.iter().map(|a| a.key.clone()));
     h.extend(
@@ -171,16 +165,10 @@ pub(crate) fn header(sweep: &Sweep) -> Vec<String> {
     );
     let kinds = joint_kinds(&sweep.scenario.model);
     for (name, unit, _) in METRICS {
-        h.extend(kinds.iter().take(n).enumerate().map(|(i, &k)| {
-            let unit = match unit {
-                Unit::Position => position_unit(k),
-                Unit::Effort => effort_column_unit(k),
-                Unit::EffortRate => match k {
-                    JointKind::Revolute => "Nm_per_s",
-                    JointKind::Prismatic => "N_per_s",
-                },
-            };
-            format!("{name}_{unit}_{}", i + 1)
+        h.extend(kinds.iter().enumerate().map(|(i, &k)| match unit {
+            Unit::Position => format!("{name}_{}_{}", position_unit(k), i + 1),
+            Unit::Effort => format!("{name}_{}_{}", effort_column_unit(k), i + 1),
+            Unit::EffortRate => format!("{name}_{}_per_s_{}", effort_column_unit(k), i + 1),
         }));
     }
     h.push("reach_s".into());
@@ -272,6 +260,7 @@ pub fn read_rows(sweep: &Sweep, text: &str) -> Result<Vec<SweepRow>, String> {
     let a = sweep.axes.len();
     let width = 2 + a + 4 + 5 * n + 2;
     let mut rows = Vec::new();
+    let kinds = joint_kinds(&sweep.scenario.model);
     for (k, line) in lines.enumerate() {
         let f = split_line(line);
         let bad = |what: &str| format!("line {}: {what}", k + 2);
@@ -302,7 +291,7 @@ pub fn read_rows(sweep: &Sweep, text: &str) -> Result<Vec<SweepRow>, String> {
             f[start..start + n].iter().map(|s| num(s)).collect()
         };
         rows.push(SweepRow {
-            kinds: joint_kinds(&sweep.scenario.model),
+            kinds: kinds.clone(),
             case,
             controller: f[1].clone(),
             values,
