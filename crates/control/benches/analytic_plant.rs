@@ -5,7 +5,9 @@
 //! the paper's loop per law (`control_period_50us_<law>`: the law, then two RK4 steps).
 //! Batched: one RK4 step of four lanes (`rk4_step_25us_batch4`, four states per call), and four
 //! 0.2 s runs (two per law, 4 000 control periods each) one after another
-//! (`four_runs_0p2s_alone`) against the same four in one batch (`four_runs_0p2s_batch`).
+//! (`four_runs_0p2s_alone`) against the same four in one batch (`four_runs_0p2s_batch`), and
+//! the same for eight runs (each law four times) on a batch of eight lanes
+//! (`eight_runs_0p2s_alone`, `eight_runs_0p2s_batch`).
 #![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
 
 use std::hint::black_box;
@@ -85,84 +87,66 @@ fn bench(c: &mut Criterion) {
         record_every: 1_000_000,
         ..Default::default()
     };
+    let controller = |law: &str| {
+        LawSpec::default_for(law)
+            .expect("a law")
+            .check(3)
+            .expect("gains")
+            .build(&model)
+            .expect("controller")
+    };
     let mut laws: Vec<_> = ["proposed", "sfssmc", "proposed", "sfssmc"]
-        .iter()
-        .map(|law| {
-            LawSpec::default_for(law)
-                .expect("a law")
-                .check(3)
-                .expect("gains")
-                .build(&model)
-                .expect("controller")
-        })
-        .collect();
-    c.bench_function("four_runs_0p2s_alone", |b| {
-        b.iter(|| {
-            for (law, task) in laws.iter_mut().zip(&tasks) {
-                let mut plant = AnalyticPlant::new(model.clone(), 25e-6).expect("plant");
-                black_box(simulate(&mut plant, law.as_mut(), task, &config).expect("run"));
-            }
-        })
-    });
-    c.bench_function("four_runs_0p2s_batch", |b| {
-        b.iter(|| {
-            let mut batch = AnalyticBatch::new(&model, 25e-6, 4).expect("batch");
-            let mut runs: Vec<BatchRun> = laws
-                .iter_mut()
-                .zip(&tasks)
-                .map(|(law, task)| BatchRun {
-                    controller: law.as_mut(),
-                    task,
-                    config: &config,
-                })
-                .collect();
-            black_box(simulate_batch(&mut batch, &mut runs, &AtomicBool::new(false)).expect("runs"))
-        })
-    });
+        .map(controller)
+        .into();
+    runs_alone_and_batched(c, "four_runs_0p2s", &model, &mut laws, &tasks, &config);
     // Eight such runs (each law four times) as one batch of eight lanes, against the same
     // eight alone.
     let tasks8: Vec<TrackingTask> = [0.01, 0.02, -0.01, -0.02, 0.015, 0.025, -0.015, -0.025]
-        .iter()
-        .map(|&offset| task(offset))
-        .collect();
+        .map(task)
+        .into();
     let mut laws8: Vec<_> = (0..8)
-        .map(|k| {
-            let law = if k < 4 { "proposed" } else { "sfssmc" };
-            LawSpec::default_for(law)
-                .expect("a law")
-                .check(3)
-                .expect("gains")
-                .build(&model)
-                .expect("controller")
-        })
+        .map(|k| controller(if k < 4 { "proposed" } else { "sfssmc" }))
         .collect();
-    c.bench_function("eight_runs_0p2s_alone", |b| {
-        b.iter(|| {
-            for (law, task) in laws8.iter_mut().zip(&tasks8) {
-                let mut plant = AnalyticPlant::new(model.clone(), 25e-6).expect("plant");
-                black_box(simulate(&mut plant, law.as_mut(), task, &config).expect("run"));
-            }
-        })
-    });
-    c.bench_function("eight_runs_0p2s_batch", |b| {
-        b.iter(|| {
-            let mut runs: Vec<BatchRun> = laws8
-                .iter_mut()
-                .zip(&tasks8)
-                .map(|(law, task)| BatchRun {
-                    controller: law.as_mut(),
-                    task,
-                    config: &config,
-                })
-                .collect();
-            let mut batch = AnalyticBatch::new(&model, 25e-6, 8).expect("batch");
-            black_box(simulate_batch(&mut batch, &mut runs, &AtomicBool::new(false)).expect("runs"))
-        })
-    });
+    runs_alone_and_batched(c, "eight_runs_0p2s", &model, &mut laws8, &tasks8, &config);
     let mut general = AnalyticPlant::new_general(model, 25e-6).expect("plant");
     general.set_state(0.0, &q, &dq).expect("state");
     c.bench_function("rk4_step_25us_general", |b| {
         b.iter(|| general.step(black_box(&tau), black_box(&[0.0; 3]), 25e-6))
+    });
+}
+
+/// `{name}_alone`: each of `laws` (with its task of `tasks`) run alone on its own plant, one
+/// after another; `{name}_batch`: the same runs as one batch of as many lanes.
+fn runs_alone_and_batched(
+    c: &mut Criterion,
+    name: &str,
+    model: &dynamics::Model,
+    laws: &mut [Box<dyn control::Controller + Send>],
+    tasks: &[TrackingTask],
+    config: &SimulationConfig,
+) {
+    c.bench_function(&format!("{name}_alone"), |b| {
+        b.iter(|| {
+            for (law, task) in laws.iter_mut().zip(tasks) {
+                let mut plant = AnalyticPlant::new(model.clone(), 25e-6).expect("plant");
+                black_box(simulate(&mut plant, law.as_mut(), task, config).expect("run"));
+            }
+        })
+    });
+    c.bench_function(&format!("{name}_batch"), |b| {
+        b.iter(|| {
+            let mut batch = AnalyticBatch::new(model, 25e-6, laws.len()).expect("batch");
+            let mut runs: Vec<BatchRun> = laws
+                .iter_mut()
+                .zip(tasks)
+                .map(|(law, task)| BatchRun {
+                    controller: law.as_mut(),
+                    task,
+                    config,
+                })
+                .collect();
+            black_box(simulate_batch(&mut batch, &mut runs, &AtomicBool::new(false)).expect("runs"))
+        })
     });
 }
 
