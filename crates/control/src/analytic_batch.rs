@@ -24,7 +24,7 @@ use crate::plant::{PlantError, check_state, substeps};
 pub const BATCH_LANES: usize = 8;
 
 /// The lanes a batch of at most this many runs computes.
-const NARROW_LANES: usize = 4;
+pub(crate) const NARROW_LANES: usize = 4;
 
 /// Up to [`BATCH_LANES`] analytic plants of one structure ([`AnalyticBatch::set_model`] gives a
 /// lane its own model), integrated together by RK4 at a fixed substep no larger than

@@ -5,6 +5,7 @@ use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
 use crate::analytic_batch::{AnalyticBatch, BATCH_LANES};
+use crate::bias_lanes::BiasLanes;
 use crate::controller::Controller;
 use crate::plant::PlantError;
 use crate::simulation::{Run, RunState, SimulationConfig, SimulationError, TrackingTask};
@@ -20,8 +21,10 @@ pub struct BatchRun<'a> {
 }
 
 /// Runs each of `runs` on its lane of `plant`, in lock step: at every control sample each
-/// running lane computes its torque exactly as [`crate::simulate`] does (the same code), then
-/// the batch integrates every lane's period at once. Each run's result is the one
+/// running lane computes its torque exactly as [`crate::simulate`] does (the same code; the
+/// nominal C(q, dq) dq + g(q) of a law that names its model, [`Controller::nominal`], computed
+/// for all such lanes at once, to the bits each law computes alone), then the batch integrates
+/// every lane's period at once. Each run's result is the one
 /// [`crate::simulate_interruptible`] gives for it on a [`crate::AnalyticPlant`] of its lane's
 /// model and the batch's step, to the last bit (a run that stops early stops alone, the others go on),
 /// except [`Run::wall_s`], which is the batch's wall time shared equally between its runs.
@@ -109,29 +112,56 @@ pub fn simulate_batch<'a>(
             results[lane] = Some(Ok(run));
         }
     };
+    // The nominal terms of the model-based laws' runs (SFSSMC), computed for them all at once.
+    let mut bias = {
+        let controllers: Vec<&dyn Controller> = runs.iter().map(|r| &*r.controller).collect();
+        BiasLanes::new(&controllers, n, plant.lanes())
+    };
     for k in 0..steps {
+        // Each running lane's checks and measurement, then the nominal terms of those served,
+        // then each lane's torque: the steps of `RunState::control`, lane by lane.
         for lane in 0..states.len() {
-            // A leader is an earlier lane: its reference is read in place.
-            let (earlier, rest) = states.split_at_mut(lane);
-            let Some(state) = rest[0].as_mut() else {
+            let Some(state) = states[lane].as_mut() else {
                 continue;
             };
             if k >= state.steps {
                 end(lane, None, &mut states, runs, plant);
                 continue;
             }
+            if let Err(e) = state.measure(k, plant.q(lane), plant.dq(lane), interrupt) {
+                end(lane, Some(e), &mut states, runs, plant);
+                continue;
+            }
+            if let Some(bias) = bias.as_mut().filter(|b| b.serves(lane)) {
+                let (q, dq) = state.measured(plant.q(lane), plant.dq(lane));
+                bias.set_state(lane, q, dq);
+            }
+        }
+        if let Some(bias) = bias.as_mut() {
+            bias.compute();
+        }
+        for lane in 0..states.len() {
+            // A leader is an earlier lane: its reference is read in place.
+            let (earlier, rest) = states.split_at_mut(lane);
+            let Some(state) = rest[0].as_mut() else {
+                continue;
+            };
             let shared = leader[lane]
                 .filter(|&j| sampled_at[j] == Some(k))
                 .and_then(|j| earlier[j].as_ref())
                 .map(|leader| leader.reference());
+            let terms = bias
+                .as_ref()
+                .filter(|b| b.serves(lane))
+                .map(|b| b.terms(lane));
             let sampled = state
-                .control(
+                .act(
                     k,
                     runs[lane].controller,
                     plant.q(lane),
                     plant.dq(lane),
                     shared,
-                    interrupt,
+                    terms,
                 )
                 .and_then(|()| Ok(plant.set_torque(lane, &state.tau, &state.tau_p)?));
             // A leader's reference counts as sampled only when this sample's was taken (an

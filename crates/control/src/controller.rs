@@ -1,6 +1,7 @@
 //! The `Controller` trait for sampled tracking controllers, and its error.
 
 use crate::gain::GainError;
+use crate::laws::Nominal;
 use crate::trajectory::Reference;
 
 /// Why a controller could not be built or could not compute a torque.
@@ -88,6 +89,29 @@ pub trait Controller {
     /// What the sliding variable is called in plots ("s" or "sigma").
     fn sliding_symbol(&self) -> &'static str {
         "s"
+    }
+    /// The nominal model whose C(q, dq) dq + g(q) at the measured state this law adds to its
+    /// torque, for a law that does (SFSSMC); `None` (the default) for the others. A batch of
+    /// runs ([`crate::simulate_batch`]) computes those terms for all its runs at once, in
+    /// lanes, and gives each run its own through [`Controller::compute_with_bias`].
+    fn nominal(&self) -> Option<&Nominal> {
+        None
+    }
+    /// [`Controller::compute`] given `bias`, C(q, dq) dq + g(q) of [`Controller::nominal`] at
+    /// this `q` and `dq`, computed elsewhere to the bits the law itself would compute (a law
+    /// that takes it checks that it is finite, and computes its own otherwise). The default
+    /// ignores it.
+    fn compute_with_bias(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        dq: &[f64],
+        reference: &Reference,
+        bias: &[f64],
+        tau: &mut [f64],
+    ) -> Result<(), ControlError> {
+        let _ = bias;
+        self.compute(t, q, dq, reference, tau)
     }
 }
 

@@ -45,6 +45,7 @@
 mod analytic_batch;
 mod analytic_plant;
 mod batch_simulation;
+mod bias_lanes;
 mod controller;
 mod event;
 mod gain;

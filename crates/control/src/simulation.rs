@@ -412,7 +412,7 @@ impl<'a> RunState<'a> {
     /// `shared`, this run's reference at this sample computed by another run of the same
     /// trajectory and times), measure (with optional noise), compute and saturate the torque
     /// into `self.tau`, sample the perturbation into `self.tau_p`, take the metrics and record.
-    /// The caller then integrates the period.
+    /// The caller then integrates the period. [`RunState::measure`], then [`RunState::act`].
     pub(crate) fn control(
         &mut self,
         k: usize,
@@ -420,6 +420,21 @@ impl<'a> RunState<'a> {
         q: &[f64],
         dq: &[f64],
         shared: Option<&Reference>,
+        interrupt: &AtomicBool,
+    ) -> Result<(), SimulationError> {
+        self.measure(k, q, dq, interrupt)?;
+        self.act(k, controller, q, dq, shared, None)
+    }
+
+    /// The first part of control sample `k` in state (q, dq): the interrupt, the state's
+    /// checks and the measurement (with optional noise), which [`RunState::measured`] then
+    /// gives.
+    #[inline]
+    pub(crate) fn measure(
+        &mut self,
+        k: usize,
+        q: &[f64],
+        dq: &[f64],
         interrupt: &AtomicBool,
     ) -> Result<(), SimulationError> {
         let (n, config) = (self.n, self.config);
@@ -440,6 +455,43 @@ impl<'a> RunState<'a> {
                 dq: dq.to_vec(),
             });
         }
+        if let Some(noise_cfg) = &config.measurement_noise {
+            self.q_meas.copy_from_slice(q);
+            self.dq_meas.copy_from_slice(dq);
+            for i in 0..n {
+                self.q_meas[i] += noise_cfg.q * uniform_pm1(noise_cfg.seed, k as u64, 2 * i as u64);
+                self.dq_meas[i] +=
+                    noise_cfg.dq * uniform_pm1(noise_cfg.seed, k as u64, 2 * i as u64 + 1);
+            }
+        }
+        Ok(())
+    }
+
+    /// What the controller measures of the state (q, dq) at the last [`RunState::measure`]:
+    /// the state itself without noise.
+    pub(crate) fn measured<'s>(&'s self, q: &'s [f64], dq: &'s [f64]) -> (&'s [f64], &'s [f64]) {
+        match &self.config.measurement_noise {
+            Some(_) => (&self.q_meas, &self.dq_meas),
+            None => (q, dq),
+        }
+    }
+
+    /// The rest of control sample `k` after [`RunState::measure`] in the same state (q, dq):
+    /// the reference (or `shared`), the torque (given `bias`, the controller's nominal
+    /// C(q, dq) dq + g(q) at the measured state when a batch computed it, see
+    /// [`Controller::compute_with_bias`]), saturation, perturbation, metrics and recording.
+    #[inline]
+    pub(crate) fn act(
+        &mut self,
+        k: usize,
+        controller: &mut dyn Controller,
+        q: &[f64],
+        dq: &[f64],
+        shared: Option<&Reference>,
+        bias: Option<&[f64]>,
+    ) -> Result<(), SimulationError> {
+        let (n, config) = (self.n, self.config);
+        let t = config.t0 + k as f64 * config.control_period;
         // A shared reference is read where it is (not copied: a run that shares it never
         // publishes its own, and `finish` samples the reference again).
         let reference = match shared {
@@ -450,22 +502,16 @@ impl<'a> RunState<'a> {
                 &self.reference
             }
         };
-        // The measurement: the state itself without noise.
         let (q_meas, dq_meas) = match &config.measurement_noise {
-            Some(noise_cfg) => {
-                self.q_meas.copy_from_slice(q);
-                self.dq_meas.copy_from_slice(dq);
-                for i in 0..n {
-                    self.q_meas[i] +=
-                        noise_cfg.q * uniform_pm1(noise_cfg.seed, k as u64, 2 * i as u64);
-                    self.dq_meas[i] +=
-                        noise_cfg.dq * uniform_pm1(noise_cfg.seed, k as u64, 2 * i as u64 + 1);
-                }
-                (&self.q_meas[..], &self.dq_meas[..])
-            }
+            Some(_) => (&self.q_meas[..], &self.dq_meas[..]),
             None => (q, dq),
         };
-        controller.compute(t, q_meas, dq_meas, reference, &mut self.tau)?;
+        match bias {
+            Some(bias) => {
+                controller.compute_with_bias(t, q_meas, dq_meas, reference, bias, &mut self.tau)?
+            }
+            None => controller.compute(t, q_meas, dq_meas, reference, &mut self.tau)?,
+        }
         if let Some(limit) = &config.saturation {
             for i in 0..n {
                 if self.tau[i].abs() > limit[i] {

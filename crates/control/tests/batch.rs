@@ -198,6 +198,85 @@ fn lanes_of_different_models_equal_their_runs_alone() {
     }
 }
 
+/// SFSSMC laws on nominal models of their own (an inertia error, friction, a payload off the
+/// forearm's axis whose closed form has other terms) beside a law without a model, in one
+/// batch and with measurement noise: the batch computes the nominal C dq + g of the runs whose
+/// closed forms share a pattern in lanes, the others compute theirs alone, and every run gives
+/// the bits it gives alone.
+#[test]
+fn model_based_laws_on_their_own_nominal_models_equal_their_runs_alone() {
+    let model = dynamics::sample::crs_a465().unwrap();
+    let nominals = [
+        model.with_scaled_inertia(1.3).unwrap(),
+        model
+            .with_payload(2, 1.5, nalgebra::Vector3::new(0.1, 0.0, 0.0))
+            .unwrap(),
+        model.clone(),
+        model.with_scaled_damping(4.0).unwrap(),
+        model.clone(),
+    ];
+    let names = ["sfssmc", "sfssmc", "proposed", "sfssmc", "sfssmc"];
+    let task = TrackingTask {
+        trajectory: trajectory(),
+        perturbation: perturbation(),
+        q0: vec![0.05, 0.35, 0.95],
+        dq0: vec![0.0; 3],
+    };
+    let config = SimulationConfig {
+        duration: 0.3,
+        control_period: 50e-6,
+        record_every: 13,
+        measurement_noise: Some(control::MeasurementNoise {
+            q: 1e-4,
+            dq: 1e-3,
+            seed: 5,
+        }),
+        ..Default::default()
+    };
+    let law = |k: usize| {
+        LawSpec::default_for(names[k])
+            .unwrap()
+            .check(3)
+            .unwrap()
+            .build(&nominals[k])
+            .unwrap()
+    };
+    let alone: Vec<String> = (0..names.len())
+        .map(|k| {
+            let mut plant = AnalyticPlant::new(model.clone(), 25e-6).unwrap();
+            fingerprint(&simulate(&mut plant, law(k).as_mut(), &task, &config).unwrap())
+        })
+        .collect();
+    assert_ne!(
+        alone[0], alone[4],
+        "the nominal models were meant to differ"
+    );
+    assert_ne!(
+        alone[3], alone[4],
+        "the nominal models were meant to differ"
+    );
+    for lanes in [5, 8] {
+        let mut laws: Vec<_> = (0..names.len()).map(law).collect();
+        let mut runs: Vec<BatchRun> = laws
+            .iter_mut()
+            .map(|law| BatchRun {
+                controller: law.as_mut(),
+                task: &task,
+                config: &config,
+            })
+            .collect();
+        let mut batch = AnalyticBatch::new(&model, 25e-6, lanes).unwrap();
+        let results = simulate_batch(&mut batch, &mut runs, &AtomicBool::new(false)).unwrap();
+        for (k, result) in results.into_iter().enumerate() {
+            assert!(
+                fingerprint(&result.unwrap()) == alone[k],
+                "run {k} ({}) on {lanes} lanes differs from the run alone",
+                names[k]
+            );
+        }
+    }
+}
+
 #[test]
 fn batches_refuse_what_they_cannot_run() {
     let model = dynamics::sample::crs_a465().unwrap();

@@ -662,12 +662,30 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
         moved
     }
 
-    /// C(q, dq) dq + g(q) in every lane.
+    /// C(q, dq) dq + g(q) in every lane: lane k is bit for bit [`ClosedFormKernel::bias`] of
+    /// its model at state k (AVX2 code for several lanes where the CPU has it, without fused
+    /// multiply-add, as [`Self::forward_dynamics`]).
     #[inline]
     pub fn bias(&self, q: &[[f64; W]; N], dq: &[[f64; W]; N]) -> [[f64; W]; N] {
+        #[cfg(target_arch = "x86_64")]
+        if W > 1 && crate::simd::has_avx2() {
+            // SAFETY: the CPU supports AVX2, checked just above.
+            return unsafe { self.bias_avx2(q, dq) };
+        }
+        self.bias_body(q, dq)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn bias_avx2(&self, q: &[[f64; W]; N], dq: &[[f64; W]; N]) -> [[f64; W]; N] {
+        self.bias_body(q, dq)
+    }
+
+    #[inline(always)]
+    fn bias_body(&self, q: &[[f64; W]; N], dq: &[[f64; W]; N]) -> [[f64; W]; N] {
         let mut out = [[0.0; W]; MAX_OUTPUTS];
         let nh = N * (N + 1) / 2;
-        self.outputs(&self.angles(q), q, dq, nh, &mut out);
+        self.outputs(&self.angles_body(q), q, dq, nh, &mut out);
         std::array::from_fn(|i| out[nh + i])
     }
 

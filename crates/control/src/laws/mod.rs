@@ -38,19 +38,27 @@ pub trait Law: Controller + Sized + Send + 'static {
     fn new(gains: Self::Gains, model: &Model) -> Result<Self, ControlError>;
 }
 
-/// The nominal model of a model-based law, with its memory.
+/// The nominal model of a model-based law, with its memory: the model, its fixed-size kernel
+/// (the one the analytic plant would pick) and the last C(q, dq) dq + g(q) computed. A law that
+/// adds those terms shows it through [`Controller::nominal`], so that a batch of runs can
+/// compute them for all its runs at once ([`crate::simulate_batch`]).
 #[derive(Clone, Debug)]
-pub(crate) struct Nominal {
+pub struct Nominal {
     pub(crate) model: Model,
     pub(crate) data: Data,
     /// The fixed-size kernel the analytic plant would pick (closed form or chain kernel), for
     /// the bias.
-    kernel: Option<Box<Kernel>>,
+    pub(crate) kernel: Option<Box<Kernel>>,
     /// The last [`Nominal::bias`].
     pub(crate) bias: Vec<f64>,
 }
 
 impl Nominal {
+    /// The nominal model.
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
     pub(crate) fn new(model: &Model) -> Self {
         Self {
             model: model.clone(),
@@ -88,6 +96,23 @@ impl Nominal {
         let bias = self.model.bias(&mut self.data, q, dq)?;
         self.bias.copy_from_slice(bias);
         Ok(())
+    }
+
+    /// [`Nominal::bias`] given `given`, these terms at (q, dq) computed elsewhere to the same
+    /// bits (by a batch, [`Controller::compute_with_bias`]): taken when it has one finite value
+    /// per joint, else computed here (where a non-finite value goes on to the general path and
+    /// its errors, as in [`Nominal::bias`]).
+    pub(crate) fn bias_given(
+        &mut self,
+        q: &[f64],
+        dq: &[f64],
+        given: &[f64],
+    ) -> Result<(), dynamics::ModelError> {
+        if given.len() == self.bias.len() && given.iter().all(|v| v.is_finite()) {
+            self.bias.copy_from_slice(given);
+            return Ok(());
+        }
+        self.bias(q, dq)
     }
 }
 

@@ -260,13 +260,6 @@ impl Law for Sfssmc {
     }
 }
 
-impl Sfssmc {
-    /// The law's parameters.
-    pub fn gains(&self) -> &SfssmcGains {
-        &self.gains
-    }
-}
-
 impl Controller for Sfssmc {
     fn name(&self) -> &'static str {
         Self::NAME
@@ -282,6 +275,51 @@ impl Controller for Sfssmc {
         q: &[f64],
         dq: &[f64],
         reference: &Reference,
+        tau: &mut [f64],
+    ) -> Result<(), ControlError> {
+        self.torque(t, q, dq, reference, None, tau)
+    }
+
+    fn compute_with_bias(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        dq: &[f64],
+        reference: &Reference,
+        bias: &[f64],
+        tau: &mut [f64],
+    ) -> Result<(), ControlError> {
+        self.torque(t, q, dq, reference, Some(bias), tau)
+    }
+
+    fn nominal(&self) -> Option<&Nominal> {
+        Some(&self.nominal)
+    }
+
+    fn sliding(&self) -> &[f64] {
+        &self.sigma
+    }
+
+    fn sliding_symbol(&self) -> &'static str {
+        "sigma"
+    }
+}
+
+impl Sfssmc {
+    /// The law's parameters.
+    pub fn gains(&self) -> &SfssmcGains {
+        &self.gains
+    }
+
+    /// The law's torque (see the type's doc), with C(q, dq) dq + g(q) given (by a batch,
+    /// [`Controller::compute_with_bias`]) or computed here.
+    fn torque(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        dq: &[f64],
+        reference: &Reference,
+        given: Option<&[f64]>,
         tau: &mut [f64],
     ) -> Result<(), ControlError> {
         let n = self.sigma.len();
@@ -327,22 +365,16 @@ impl Controller for Sfssmc {
                 - rho * sign_s;
         }
         // C(q, dq) dq + g(q): the RNEA at zero acceleration.
-        self.nominal
-            .bias(q, dq)
-            .map_err(ControlError::model(Self::NAME))?;
+        match given {
+            Some(bias) => self.nominal.bias_given(q, dq, bias),
+            None => self.nominal.bias(q, dq),
+        }
+        .map_err(ControlError::model(Self::NAME))?;
         let h0 = g.h0();
         let (bias, joints) = (&self.nominal.bias, self.nominal.model.joints());
         for i in 0..n {
             tau[i] = h0 * self.v[i] + bias[i] + joints[i].damping * dq[i];
         }
         check_torque(Self::NAME, t, tau, &self.sigma)
-    }
-
-    fn sliding(&self) -> &[f64] {
-        &self.sigma
-    }
-
-    fn sliding_symbol(&self) -> &'static str {
-        "sigma"
     }
 }
