@@ -68,7 +68,7 @@ macro_rules! on_width {
 /// The batch's fixed-size kernel over its lanes (each lane its own model's constants).
 #[derive(Clone, Debug)]
 #[allow(clippy::large_enum_variant)]
-enum LanesKernel<const W: usize> {
+pub(crate) enum LanesKernel<const W: usize> {
     F1(ClosedFormLanes<1, W>),
     F2(ClosedFormLanes<2, W>),
     F3(ClosedFormLanes<3, W>),
@@ -85,7 +85,7 @@ enum LanesKernel<const W: usize> {
 
 impl<const W: usize> LanesKernel<W> {
     /// Every lane `kernel`.
-    fn of(kernel: &Kernel) -> Self {
+    pub(crate) fn of(kernel: &Kernel) -> Self {
         match kernel {
             Kernel::F1(k) => LanesKernel::F1(ClosedFormLanes::new(k)),
             Kernel::F2(k) => LanesKernel::F2(ClosedFormLanes::new(k)),
@@ -103,7 +103,7 @@ impl<const W: usize> LanesKernel<W> {
     }
 
     /// Lane `lane` takes `kernel`'s constants; `false` for another size, kind or structure.
-    fn set_lane(&mut self, lane: usize, kernel: &Kernel) -> bool {
+    pub(crate) fn set_lane(&mut self, lane: usize, kernel: &Kernel) -> bool {
         match (self, kernel) {
             (LanesKernel::F1(l), Kernel::F1(k)) => l.set_lane(lane, k),
             (LanesKernel::F2(l), Kernel::F2(k)) => l.set_lane(lane, k),

@@ -10,7 +10,7 @@
 
 use dynamics::ClosedFormLanes;
 
-use crate::analytic_batch::{BATCH_LANES, NARROW_LANES};
+use crate::analytic_batch::{BATCH_LANES, LanesKernel, NARROW_LANES};
 use crate::analytic_plant::Kernel;
 use crate::controller::Controller;
 
@@ -39,21 +39,13 @@ macro_rules! on_width {
 
 /// The closed forms of `W` lanes, their inputs and outputs.
 struct Wide<const W: usize> {
-    forms: Forms<W>,
+    /// The lanes' closed form (never a chain kernel, see [`Wide::new`]).
+    forms: LanesKernel<W>,
     /// The measured states, joint-major (`q[i][lane]`).
     q: Vec<[f64; W]>,
     dq: Vec<[f64; W]>,
     /// Each lane's terms, as a slice for its law.
     out: [Vec<f64>; W],
-}
-
-/// The lanes' closed form, by joint count.
-#[allow(clippy::large_enum_variant)]
-enum Forms<const W: usize> {
-    F1(ClosedFormLanes<1, W>),
-    F2(ClosedFormLanes<2, W>),
-    F3(ClosedFormLanes<3, W>),
-    F4(ClosedFormLanes<4, W>),
 }
 
 impl<const W: usize> Wide<W> {
@@ -66,21 +58,12 @@ impl<const W: usize> Wide<W> {
         n: usize,
         served: &mut [bool; BATCH_LANES],
     ) -> Option<Box<Self>> {
-        let mut forms = match first {
-            Kernel::F1(k) => Forms::F1(ClosedFormLanes::new(k)),
-            Kernel::F2(k) => Forms::F2(ClosedFormLanes::new(k)),
-            Kernel::F3(k) => Forms::F3(ClosedFormLanes::new(k)),
-            Kernel::F4(k) => Forms::F4(ClosedFormLanes::new(k)),
-            _ => return None,
-        };
+        if !first.is_closed_form() {
+            return None;
+        }
+        let mut forms = LanesKernel::of(first);
         for (lane, kernel) in kernels.iter().enumerate().take(W) {
-            served[lane] = match (&mut forms, kernel) {
-                (Forms::F1(l), Some(Kernel::F1(k))) => l.set_lane(lane, k),
-                (Forms::F2(l), Some(Kernel::F2(k))) => l.set_lane(lane, k),
-                (Forms::F3(l), Some(Kernel::F3(k))) => l.set_lane(lane, k),
-                (Forms::F4(l), Some(Kernel::F4(k))) => l.set_lane(lane, k),
-                _ => false,
-            };
+            served[lane] = kernel.is_some_and(|k| forms.set_lane(lane, k));
         }
         Some(Box::new(Self {
             forms,
@@ -113,10 +96,12 @@ impl<const W: usize> Wide<W> {
         }
         let (q, dq, out) = (&self.q, &self.dq, &mut self.out);
         match &self.forms {
-            Forms::F1(form) => lanes(form, q, dq, out),
-            Forms::F2(form) => lanes(form, q, dq, out),
-            Forms::F3(form) => lanes(form, q, dq, out),
-            Forms::F4(form) => lanes(form, q, dq, out),
+            LanesKernel::F1(form) => lanes(form, q, dq, out),
+            LanesKernel::F2(form) => lanes(form, q, dq, out),
+            LanesKernel::F3(form) => lanes(form, q, dq, out),
+            LanesKernel::F4(form) => lanes(form, q, dq, out),
+            // Not built (the chain kernel has no batched bias).
+            _ => {}
         }
     }
 }
