@@ -4,8 +4,8 @@
 //! ([`dynamics::ClosedFormKernel::bias`]), so that a batched run still equals its run alone.
 //!
 //! A lane is served when its controller names a nominal model ([`Controller::nominal`]) whose
-//! closed form has the pattern of the first such lane's (masses, inertias and friction may
-//! differ); the others compute their terms themselves. Models without a closed form (more than
+//! closed form has the pattern of the first lane's nominal closed form (masses, inertias and
+//! friction may differ); the others compute their terms themselves. Models without a closed form (more than
 //! four joints) are never served: the chain kernel has no batched bias.
 
 use dynamics::ClosedFormLanes;
@@ -49,28 +49,24 @@ struct Wide<const W: usize> {
 }
 
 impl<const W: usize> Wide<W> {
-    /// Lanes of the closed form in `first`, with each of `kernels` set into its lane when it
-    /// has the same pattern (`served[lane]` says which were); `None` when `first` is not a
-    /// closed form.
+    /// Lanes of the closed form `first`, with each of `kernels` set into its lane when it has
+    /// the same pattern (`served[lane]` says which were).
     fn new(
         first: &Kernel,
         kernels: &[Option<&Kernel>],
         n: usize,
         served: &mut [bool; BATCH_LANES],
-    ) -> Option<Box<Self>> {
-        if !first.is_closed_form() {
-            return None;
-        }
+    ) -> Box<Self> {
         let mut forms = LanesKernel::of(first);
         for (lane, kernel) in kernels.iter().enumerate().take(W) {
             served[lane] = kernel.is_some_and(|k| forms.set_lane(lane, k));
         }
-        Some(Box::new(Self {
+        Box::new(Self {
             forms,
             q: vec![[0.0; W]; n],
             dq: vec![[0.0; W]; n],
             out: std::array::from_fn(|_| vec![0.0; n]),
-        }))
+        })
     }
 
     /// Every lane's terms at its state, into `out`.
@@ -108,7 +104,7 @@ impl<const W: usize> Wide<W> {
 
 impl BiasLanes {
     /// The nominal terms of the runs of `controllers` (lane by lane) on `lanes` lanes of `n`
-    /// joints, or `None` when no lane would be served.
+    /// joints, or `None` when no lane would be served (no nominal model with a closed form).
     pub(crate) fn new(controllers: &[&dyn Controller], n: usize, lanes: usize) -> Option<Self> {
         let kernels: Vec<Option<&Kernel>> = controllers
             .iter()
@@ -118,12 +114,12 @@ impl BiasLanes {
                     .and_then(|nominal| nominal.kernel.as_deref())
             })
             .collect();
-        let first = kernels.iter().flatten().next()?;
+        let first = kernels.iter().flatten().find(|k| k.is_closed_form())?;
         let mut served = [false; BATCH_LANES];
         let width = if lanes <= NARROW_LANES {
-            Width::Narrow(Wide::new(first, &kernels, n, &mut served)?)
+            Width::Narrow(Wide::new(first, &kernels, n, &mut served))
         } else {
-            Width::Full(Wide::new(first, &kernels, n, &mut served)?)
+            Width::Full(Wide::new(first, &kernels, n, &mut served))
         };
         Some(Self { width, served })
     }

@@ -346,6 +346,23 @@ pub(crate) struct RunState<'a> {
     tail: Tail,
 }
 
+/// What a run's controller measures of the state (q, dq): the noisy copies `q_meas` and
+/// `dq_meas` that [`RunState::measure`] wrote when the run has measurement noise, else the
+/// state itself. (Over the fields, so that [`RunState::act`] can hold it while it writes the
+/// torque.)
+fn measured_state<'s>(
+    config: &SimulationConfig,
+    q_meas: &'s [f64],
+    dq_meas: &'s [f64],
+    q: &'s [f64],
+    dq: &'s [f64],
+) -> (&'s [f64], &'s [f64]) {
+    match &config.measurement_noise {
+        Some(_) => (q_meas, dq_meas),
+        None => (q, dq),
+    }
+}
+
 impl<'a> RunState<'a> {
     /// Checks the settings and dimensions (a plant of `n` joints) and resets the controller:
     /// the run's state before its first sample. The caller sets the plant's initial state.
@@ -470,10 +487,7 @@ impl<'a> RunState<'a> {
     /// What the controller measures of the state (q, dq) at the last [`RunState::measure`]:
     /// the state itself without noise.
     pub(crate) fn measured<'s>(&'s self, q: &'s [f64], dq: &'s [f64]) -> (&'s [f64], &'s [f64]) {
-        match &self.config.measurement_noise {
-            Some(_) => (&self.q_meas, &self.dq_meas),
-            None => (q, dq),
-        }
+        measured_state(self.config, &self.q_meas, &self.dq_meas, q, dq)
     }
 
     /// The rest of control sample `k` after [`RunState::measure`] in the same state (q, dq):
@@ -502,10 +516,7 @@ impl<'a> RunState<'a> {
                 &self.reference
             }
         };
-        let (q_meas, dq_meas) = match &config.measurement_noise {
-            Some(_) => (&self.q_meas[..], &self.dq_meas[..]),
-            None => (q, dq),
-        };
+        let (q_meas, dq_meas) = measured_state(config, &self.q_meas, &self.dq_meas, q, dq);
         match bias {
             Some(bias) => {
                 controller.compute_with_bias(t, q_meas, dq_meas, reference, bias, &mut self.tau)?
