@@ -2,7 +2,9 @@
 //! `cargo bench -p control --bench analytic_plant`. One RK4 step of 25 us is four
 //! forward-dynamics evaluations, by the fixed-size chain kernel
 //! (`rk4_step_25us`) and by the general path (`rk4_step_25us_general`); one control period of
-//! the paper's loop per law (`control_period_50us_<law>`: the law, then two RK4 steps).
+//! the paper's loop per law (`control_period_50us_<law>`: the law, then two RK4 steps; SFSSMC
+//! given the plant's first-stage C dq + g as `simulate` gives it, and computing its own in
+//! `control_period_50us_sfssmc_unshared`).
 //! Batched: one RK4 step of four lanes (`rk4_step_25us_batch4`, four states per call), and four
 //! 0.2 s runs (two per law, 4 000 control periods each) one after another
 //! (`four_runs_0p2s_alone`) against the same four in one batch (`four_runs_0p2s_batch`), and
@@ -37,7 +39,10 @@ fn bench(c: &mut Criterion) {
         dq: vec![0.2, -0.1, 0.3],
         ddq: vec![0.5, 0.4, -0.2],
     };
-    for law in ["proposed", "sfssmc"] {
+    // As `simulate` runs it: a law on the plant's own model (SFSSMC) takes its C dq + g from the
+    // terms the plant's next step computes anyway (`Plant::prepare_bias`); `_unshared`, the
+    // law computing them itself, as on a plant that does not share them.
+    for (law, may_share) in [("proposed", true), ("sfssmc", true), ("sfssmc", false)] {
         let mut controller = LawSpec::default_for(law)
             .expect("a law")
             .check(3)
@@ -45,13 +50,26 @@ fn bench(c: &mut Criterion) {
             .build(&model)
             .expect("controller");
         let mut plant = AnalyticPlant::new(model.clone(), 25e-6).expect("plant");
+        let share = may_share
+            && controller
+                .nominal()
+                .is_some_and(|n| plant.shares_bias_with(n));
         let mut torque = [0.0; 3];
-        c.bench_function(&format!("control_period_50us_{law}"), |b| {
+        let mut bias = [0.0; 3];
+        let name = match may_share {
+            true => format!("control_period_50us_{law}"),
+            false => format!("control_period_50us_{law}_unshared"),
+        };
+        c.bench_function(&name, |b| {
             b.iter(|| {
                 plant.set_state(0.0, &q, &dq).expect("state");
-                controller
-                    .compute(0.0, &q, &dq, black_box(&reference), &mut torque)
-                    .expect("torque");
+                let reference = black_box(&reference);
+                if share && plant.prepare_bias(&mut bias) {
+                    controller.compute_with_bias(0.0, &q, &dq, reference, &bias, &mut torque)
+                } else {
+                    controller.compute(0.0, &q, &dq, reference, &mut torque)
+                }
+                .expect("torque");
                 plant.step(&torque, &[0.0; 3], 50e-6)
             })
         });

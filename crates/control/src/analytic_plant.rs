@@ -1,8 +1,9 @@
 //! The analytic plant: the model's forward dynamics integrated by fixed-step classical RK4.
 
-use dynamics::{ChainKernel, ClosedFormKernel, Data, FixedDynamics, Model};
+use dynamics::{ChainKernel, ClosedFormKernel, Data, FixedDynamics, Model, StateTerms};
 use serde::{Deserialize, Serialize};
 
+use crate::laws::Nominal;
 use crate::plant::{Plant, PlantError, check_state, check_step, substeps};
 
 /// The analytic plant's settings, the `[plant.analytic]` table of a scenario file.
@@ -38,6 +39,11 @@ pub struct AnalyticPlant {
     /// The fixed-size kernel (closed form or chain kernel; same model, computed on the stack);
     /// `None`: the general path.
     kernel: Option<Box<Kernel>>,
+    /// The closed form's terms at the current state, computed by [`Plant::prepare_bias`] for
+    /// the first stage of the next step when `is_prepared` (held in place, not as an `Option`,
+    /// so that taking them copies nothing).
+    prepared: StateTerms,
+    is_prepared: bool,
 }
 
 /// A fixed-size kernel of the model's size: the closed form of a model of at most 4 joints
@@ -138,6 +144,18 @@ impl Kernel {
         })
     }
 
+    /// Whether both are closed forms of one size computing the same H and C dq + g to the bit
+    /// ([`ClosedFormKernel::same_terms`]).
+    pub(crate) fn same_terms(&self, other: &Kernel) -> bool {
+        match (self, other) {
+            (Kernel::F1(a), Kernel::F1(b)) => a.same_terms(b),
+            (Kernel::F2(a), Kernel::F2(b)) => a.same_terms(b),
+            (Kernel::F3(a), Kernel::F3(b)) => a.same_terms(b),
+            (Kernel::F4(a), Kernel::F4(b)) => a.same_terms(b),
+            _ => false,
+        }
+    }
+
     /// Whether this is a closed form (else a chain kernel).
     pub(crate) fn is_closed_form(&self) -> bool {
         matches!(
@@ -147,16 +165,36 @@ impl Kernel {
     }
 }
 
-/// One classical RK4 step of `h` on the stack: the same stages, weights and order of
-/// operations as [`AnalyticPlant`]'s general path, with a fixed-size kernel's forward dynamics.
+/// The kernel's terms at the state (q, dq) into `terms` ([`FixedDynamics::state_terms`]);
+/// `false` for a kernel without them or a state of another size.
 #[inline]
-fn rk4_fixed<const N: usize, K: FixedDynamics<N>>(
+fn state_terms<const N: usize, K: FixedDynamics<N>>(
+    kernel: &K,
+    q: &[f64],
+    dq: &[f64],
+    terms: &mut StateTerms,
+) -> bool {
+    let (Ok(q), Ok(dq)) = (<&[f64; N]>::try_from(q), <&[f64; N]>::try_from(dq)) else {
+        return false;
+    };
+    kernel.state_terms(q, dq, terms)
+}
+
+/// One classical RK4 step of `h` on the stack: the same stages, weights and order of
+/// operations as [`AnalyticPlant`]'s general path, with a fixed-size kernel's forward dynamics;
+/// with `FROM_TERMS`, the first stage finished from `first`, the kernel's terms at (q, dq)
+/// (a constant, so that the step without them compiles as if the option did not exist: the
+/// forward dynamics inlined once, into the loop).
+#[inline]
+#[allow(clippy::too_many_arguments)]
+fn rk4_fixed<const N: usize, K: FixedDynamics<N>, const FROM_TERMS: bool>(
     kernel: &K,
     q: &mut [f64],
     dq: &mut [f64],
     tau: &[f64],
     h: f64,
     t: f64,
+    first: &StateTerms,
 ) -> Result<(), PlantError> {
     let (Ok(q0), Ok(dq0), Ok(tau)) = (
         <[f64; N]>::try_from(&*q),
@@ -193,17 +231,21 @@ fn rk4_fixed<const N: usize, K: FixedDynamics<N>>(
         }
         // The first stage's angles (a closed form's sines and cosines), carried to the later
         // stages by angle addition.
-        let angles = match &base {
-            None => *base.insert(kernel.angles(&qs)),
-            Some(base) => kernel.angles_moved(base, &delta, &qs),
+        let ddq = if FROM_TERMS && s == 0 {
+            base = Some(kernel.terms_angles(first));
+            kernel.forward_dynamics_from(first, &qs, &dqs, &tau)
+        } else {
+            let angles = match &base {
+                None => *base.insert(kernel.angles(&qs)),
+                Some(base) => kernel.angles_moved(base, &delta, &qs),
+            };
+            kernel.forward_dynamics_at(&angles, &qs, &dqs, &tau)
         };
-        k_dq[s] = kernel
-            .forward_dynamics_at(&angles, &qs, &dqs, &tau)
-            .map_err(|(pivot, value)| dynamics::ModelError::NotPositiveDefinite {
-                q: qs.to_vec(),
-                pivot,
-                value,
-            })?;
+        k_dq[s] = ddq.map_err(|(pivot, value)| dynamics::ModelError::NotPositiveDefinite {
+            q: qs.to_vec(),
+            pivot,
+            value,
+        })?;
         k_q[s] = dqs;
     }
     let h6 = h / 6.0;
@@ -275,6 +317,8 @@ impl AnalyticPlant {
             k_dq: std::array::from_fn(|_| vec![0.0; n]),
             tau_total: vec![0.0; n],
             kernel,
+            prepared: StateTerms::default(),
+            is_prepared: false,
         })
     }
 
@@ -288,11 +332,21 @@ impl AnalyticPlant {
         self.max_step
     }
 
-    /// One RK4 step of length `h` with the total torque in `self.tau_total`.
-    fn rk4(&mut self, h: f64) -> Result<(), PlantError> {
+    /// One RK4 step of length `h` with the total torque in `self.tau_total`, its first stage
+    /// finished from `self.prepared` (the kernel's terms at the current state) when
+    /// `from_prepared`.
+    fn rk4(&mut self, h: f64, from_prepared: bool) -> Result<(), PlantError> {
         let (q, dq, tau, t) = (&mut self.q, &mut self.dq, &self.tau_total, self.t);
         if let Some(kernel) = self.kernel.as_deref() {
-            return on_kernel!(kernel, k => rk4_fixed(k, q, dq, tau, h, t));
+            let first = &self.prepared;
+            return match from_prepared {
+                true => {
+                    on_kernel!(kernel, k => rk4_fixed::<_, _, true>(k, q, dq, tau, h, t, first))
+                }
+                false => {
+                    on_kernel!(kernel, k => rk4_fixed::<_, _, false>(k, q, dq, tau, h, t, first))
+                }
+            };
         }
         let n = self.q.len();
         let stages = [0.0, 0.5, 0.5, 1.0];
@@ -356,6 +410,7 @@ impl Plant for AnalyticPlant {
 
     fn set_state(&mut self, t: f64, q: &[f64], dq: &[f64]) -> Result<(), PlantError> {
         check_state(self.dof(), q, dq)?;
+        self.is_prepared = false;
         self.t = t;
         self.q.copy_from_slice(q);
         self.dq.copy_from_slice(dq);
@@ -363,6 +418,8 @@ impl Plant for AnalyticPlant {
     }
 
     fn step(&mut self, tau: &[f64], tau_p: &[f64], duration: f64) -> Result<(), PlantError> {
+        // What `prepare_bias` kept is at the current state: for this step's first stage only.
+        let mut first = std::mem::take(&mut self.is_prepared);
         check_step(self.dof(), tau, tau_p, duration)?;
         for i in 0..tau.len() {
             self.tau_total[i] = tau[i] + tau_p[i];
@@ -372,7 +429,7 @@ impl Plant for AnalyticPlant {
         let t_start = self.t;
         for k in 0..substeps {
             self.t = t_start + k as f64 * h;
-            self.rk4(h)?;
+            self.rk4(h, std::mem::take(&mut first))?;
             if self.q.iter().chain(&self.dq).any(|v| !v.is_finite()) {
                 return Err(PlantError::NonFinite {
                     t: self.t + h,
@@ -387,5 +444,31 @@ impl Plant for AnalyticPlant {
 
     fn name(&self) -> &str {
         "analytic"
+    }
+
+    /// On a closed form with `nominal`'s terms ([`ClosedFormKernel::same_terms`]).
+    fn shares_bias_with(&self, nominal: &Nominal) -> bool {
+        match (self.kernel.as_deref(), nominal.kernel.as_deref()) {
+            (Some(plant), Some(nominal)) => plant.same_terms(nominal),
+            _ => false,
+        }
+    }
+
+    /// The closed form's terms at the current state ([`ClosedFormKernel::state_terms`]); the
+    /// chain kernel and the general path have none.
+    fn prepare_bias(&mut self, bias: &mut [f64]) -> bool {
+        self.is_prepared = false;
+        let Some(kernel) = self.kernel.as_deref() else {
+            return false;
+        };
+        let (q, dq, terms) = (&self.q, &self.dq, &mut self.prepared);
+        if !on_kernel!(kernel, k => state_terms(k, q, dq, terms))
+            || terms.bias().len() != bias.len()
+        {
+            return false;
+        }
+        bias.copy_from_slice(terms.bias());
+        self.is_prepared = true;
+        true
     }
 }

@@ -119,7 +119,7 @@ pub fn simulate_batch<'a>(
     };
     for k in 0..steps {
         // Each running lane's checks and measurement, then the nominal terms of those served,
-        // then each lane's torque: the steps of `RunState::control`, lane by lane.
+        // then each lane's torque: the steps of a run alone (`RunState::measure`, then `RunState::act`), lane by lane.
         for lane in 0..states.len() {
             let Some(state) = states[lane].as_mut() else {
                 continue;

@@ -1,5 +1,7 @@
 //! The `Plant` trait: anything that takes joint torques and advances time.
 
+use crate::laws::Nominal;
+
 /// Why a plant could not advance.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
@@ -89,6 +91,26 @@ pub trait Plant {
     fn step(&mut self, tau: &[f64], tau_p: &[f64], duration: f64) -> Result<(), PlantError>;
     /// A short name for reports ("analytic", "rapier").
     fn name(&self) -> &str;
+
+    /// Whether [`Plant::prepare_bias`] gives, to the bit, the C(q, dq) dq + g(q) that
+    /// `nominal` computes at the plant's state: the analytic plant on a closed form with the
+    /// terms of `nominal`'s (a model-based law on the plant's own model). A run asks once,
+    /// before its first sample, and only when its controller measures the state without noise.
+    /// Default: `false`.
+    fn shares_bias_with(&self, nominal: &Nominal) -> bool {
+        let _ = nominal;
+        false
+    }
+
+    /// Computes, at the current state, what the first stage of the next [`Plant::step`]
+    /// computes before it takes the torques into account, and keeps it for that step (which
+    /// then does not compute it again: the same bits either way); writes its C(q, dq) dq + g(q)
+    /// (friction aside) into `bias`. `false`, with nothing written or kept, for a plant without
+    /// such terms (the default). [`Plant::set_state`] drops what was kept.
+    fn prepare_bias(&mut self, bias: &mut [f64]) -> bool {
+        let _ = bias;
+        false
+    }
 }
 
 /// Checks the arguments of [`Plant::step`] for a plant of `n` joints: one torque and one

@@ -300,9 +300,18 @@ pub fn simulate_interruptible(
 ) -> Result<Run, SimulationError> {
     let mut run = RunState::new(plant.dof(), controller, task, config)?;
     plant.set_state(config.t0, &task.q0, &task.dq0)?;
+    // A law on the plant's own model, measuring the state itself, takes its C dq + g from the
+    // terms the plant's next step computes anyway (the same bits: see `Plant::prepare_bias`).
+    let share_bias = config.measurement_noise.is_none()
+        && controller
+            .nominal()
+            .is_some_and(|nominal| plant.shares_bias_with(nominal));
+    let mut bias = vec![0.0; plant.dof()];
     let mut run_loop = || -> Result<(), SimulationError> {
         for k in 0..run.steps {
-            run.control(k, controller, plant.q(), plant.dq(), None, interrupt)?;
+            run.measure(k, plant.q(), plant.dq(), interrupt)?;
+            let given = (share_bias && plant.prepare_bias(&mut bias)).then_some(&bias[..]);
+            run.act(k, controller, plant.q(), plant.dq(), None, given)?;
             plant.step(&run.tau, &run.tau_p, config.control_period)?;
         }
         Ok(())
@@ -425,27 +434,10 @@ impl<'a> RunState<'a> {
         })
     }
 
-    /// Control sample `k` with the plant in state (q, dq): sample the reference (or take
-    /// `shared`, this run's reference at this sample computed by another run of the same
-    /// trajectory and times), measure (with optional noise), compute and saturate the torque
-    /// into `self.tau`, sample the perturbation into `self.tau_p`, take the metrics and record.
-    /// The caller then integrates the period. [`RunState::measure`], then [`RunState::act`].
-    pub(crate) fn control(
-        &mut self,
-        k: usize,
-        controller: &mut dyn Controller,
-        q: &[f64],
-        dq: &[f64],
-        shared: Option<&Reference>,
-        interrupt: &AtomicBool,
-    ) -> Result<(), SimulationError> {
-        self.measure(k, q, dq, interrupt)?;
-        self.act(k, controller, q, dq, shared, None)
-    }
-
-    /// The first part of control sample `k` in state (q, dq): the interrupt, the state's
-    /// checks and the measurement (with optional noise), which [`RunState::measured`] then
-    /// gives.
+    /// The first part of control sample `k` with the plant in state (q, dq): the interrupt, the
+    /// state's checks and the measurement (with optional noise), which [`RunState::measured`]
+    /// then gives. The caller then computes the torque and the rest ([`RunState::act`]) and
+    /// integrates the period.
     #[inline]
     pub(crate) fn measure(
         &mut self,

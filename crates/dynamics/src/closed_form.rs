@@ -144,6 +144,55 @@ impl<const N: usize, const W: usize> Angles<N, W> {
     }
 }
 
+/// What the closed form computes at one state (q, dq) before it takes the efforts into
+/// account: the sines and cosines of the angles its terms depend on, H's lower triangle
+/// (armature aside) and C(q, dq) dq + g(q) (friction aside). Made by
+/// [`ClosedFormKernel::state_terms`] and finished by [`ClosedFormKernel::forward_dynamics_from`]
+/// (the same bits as [`ClosedFormKernel::forward_dynamics`] at that state), so that a caller
+/// that needs the bias at a state before it knows the efforts there (a model-based law on the
+/// plant's own model) gets it from the plant's next forward dynamics instead of computing it a
+/// second time. Sized for [`MAX_CLOSED_FORM`] joints whatever the kernel's, so that one type
+/// serves kernels of every size.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StateTerms {
+    dof: usize,
+    sin: [f64; MAX_CLOSED_FORM],
+    cos: [f64; MAX_CLOSED_FORM],
+    outputs: [[f64; 1]; MAX_OUTPUTS],
+}
+
+impl Default for StateTerms {
+    /// No terms (zero joints): what a holder starts from before [`ClosedFormKernel::state_terms`]
+    /// writes into it.
+    fn default() -> Self {
+        Self {
+            dof: 0,
+            sin: [0.0; MAX_CLOSED_FORM],
+            cos: [1.0; MAX_CLOSED_FORM],
+            outputs: [[0.0]; MAX_OUTPUTS],
+        }
+    }
+}
+
+impl StateTerms {
+    /// The number of joints of the kernel that made these terms.
+    pub fn dof(&self) -> usize {
+        self.dof
+    }
+
+    /// C(q, dq) dq + g(q) at the state, friction aside: bit for bit
+    /// [`ClosedFormKernel::bias`] there.
+    pub fn bias(&self) -> &[f64] {
+        let nh = self.dof * (self.dof + 1) / 2;
+        self.outputs[nh..nh + self.dof].as_flattened()
+    }
+
+    /// H_ij (either order) at the state, armature aside; `None` beyond the joint count.
+    pub fn mass_matrix_entry(&self, i: usize, j: usize) -> Option<f64> {
+        (i < self.dof && j < self.dof).then(|| self.outputs[lower(i, j)][0])
+    }
+}
+
 /// The closed-form forward dynamics of one model of `N` joints (see the module doc).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ClosedFormKernel<const N: usize> {
@@ -392,6 +441,82 @@ impl<const N: usize> ClosedFormKernel<N> {
         self.lanes.pattern == other.lanes.pattern
     }
 
+    /// Whether `other` computes the same H and C(q, dq) dq + g(q) to the bit: the same pattern
+    /// and the same coefficients (friction may differ: it is in neither; an armature changes
+    /// the fit's rounding, so a model with one has other coefficients). Then
+    /// [`StateTerms::bias`] of either kernel is the other's [`ClosedFormKernel::bias`] at the
+    /// same state.
+    pub fn same_terms(&self, other: &ClosedFormKernel<N>) -> bool {
+        let (a, b) = (&self.lanes, &other.lanes);
+        a.pattern == b.pattern
+            && a.coefficients.len() == b.coefficients.len()
+            && a.coefficients
+                .iter()
+                .zip(b.coefficients.iter())
+                .all(|(x, y)| x[0].to_bits() == y[0].to_bits())
+    }
+
+    /// The terms at the state (q, dq) that [`Self::forward_dynamics`] computes before it takes
+    /// the efforts into account, into `terms` (written in place: a holder keeps them where they
+    /// are, with no copy).
+    #[inline]
+    pub fn state_terms(&self, q: &[f64; N], dq: &[f64; N], terms: &mut StateTerms) {
+        let angles = self.angles(q);
+        let (q1, dq1) = (q.map(|x| [x]), dq.map(|x| [x]));
+        self.lanes
+            .outputs(&angles, &q1, &dq1, 0, &mut terms.outputs);
+        terms.dof = N;
+        for k in 0..N.min(MAX_CLOSED_FORM) {
+            terms.sin[k] = angles.sin[k][0];
+            terms.cos[k] = angles.cos[k][0];
+        }
+    }
+
+    /// The angles of the state that `terms` were computed at, as [`Self::angles`] gives them
+    /// there (for [`Self::angles_moved`]).
+    #[inline]
+    pub fn terms_angles(&self, terms: &StateTerms) -> Angles<N, 1> {
+        Angles {
+            sin: std::array::from_fn(|k| [terms.sin[k.min(MAX_CLOSED_FORM - 1)]]),
+            cos: std::array::from_fn(|k| [terms.cos[k.min(MAX_CLOSED_FORM - 1)]]),
+        }
+    }
+
+    /// [`Self::forward_dynamics`] at the state (q, dq) that `terms` were computed at (by
+    /// [`Self::state_terms`] of this kernel), finished from them: the same bits, without
+    /// computing the terms again. Terms of a kernel of another size are computed anew at
+    /// (q, dq).
+    #[inline]
+    pub fn forward_dynamics_from(
+        &self,
+        terms: &StateTerms,
+        q: &[f64; N],
+        dq: &[f64; N],
+        tau: &[f64; N],
+    ) -> Result<[f64; N], (usize, f64)> {
+        if terms.dof != N {
+            return self.forward_dynamics_cold(q, dq, tau);
+        }
+        let (dq, tau) = (dq.map(|x| [x]), tau.map(|x| [x]));
+        self.lanes
+            .solve_body(&terms.outputs, &dq, &tau)
+            .map(|ddq| ddq.map(|[x]| x))
+            .map_err(|(_, pivot, value)| (pivot, value))
+    }
+
+    /// [`Self::forward_dynamics`] out of line, for the misuse of terms of another kernel (so
+    /// that the callers' code is as without the check).
+    #[cold]
+    #[inline(never)]
+    fn forward_dynamics_cold(
+        &self,
+        q: &[f64; N],
+        dq: &[f64; N],
+        tau: &[f64; N],
+    ) -> Result<[f64; N], (usize, f64)> {
+        self.forward_dynamics(q, dq, tau)
+    }
+
     /// Joint accelerations under the joint efforts `tau` (N m or N), with the model's viscous
     /// friction; `Err((pivot, value))` when H is not positive definite (the LDL^T pivot, or
     /// the ratio of leading minors that fails for the adjugate solve).
@@ -419,13 +544,13 @@ impl<const N: usize> ClosedFormKernel<N> {
 
     /// The sines and cosines of the angles the terms depend on, at `q`
     /// ([`ClosedFormLanes::angles`]).
-    #[inline]
+    #[inline(always)]
     pub fn angles(&self, q: &[f64; N]) -> Angles<N, 1> {
         self.lanes.angles(&q.map(|x| [x]))
     }
 
     /// `base` moved by `delta` to `q` ([`ClosedFormLanes::angles_moved`]).
-    #[inline]
+    #[inline(always)]
     pub fn angles_moved(
         &self,
         base: &Angles<N, 1>,
@@ -438,7 +563,7 @@ impl<const N: usize> ClosedFormKernel<N> {
 
     /// [`Self::forward_dynamics`] at a state whose angles are `angles`
     /// ([`ClosedFormLanes::forward_dynamics_at`]).
-    #[inline]
+    #[inline(always)]
     pub fn forward_dynamics_at(
         &self,
         angles: &Angles<N, 1>,
@@ -534,7 +659,7 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
     /// [`Self::forward_dynamics`] at a state whose angles' sines and cosines are `angles`
     /// (from [`Self::angles`] or [`Self::angles_moved`]): the RK4 stages after the first
     /// carry the first stage's by angle addition instead of computing them anew.
-    #[inline]
+    #[inline(always)]
     pub fn forward_dynamics_at(
         &self,
         angles: &Angles<N, W>,
@@ -568,7 +693,7 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
     }
 
     /// The sines and cosines of the angles the terms depend on, at `q`.
-    #[inline]
+    #[inline(always)]
     pub fn angles(&self, q: &[[f64; W]; N]) -> Angles<N, W> {
         #[cfg(target_arch = "x86_64")]
         if W > 1 && crate::simd::has_avx2() {
@@ -601,7 +726,7 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
     /// The angles of `base` moved by `delta` (the state `q` = base + delta): by angle addition
     /// where |delta| <= 1e-3 rad (sin and cos of delta by their series to the first neglected
     /// term below 1e-17 absolute), by `sin_cos(q)` elsewhere, lane by lane.
-    #[inline]
+    #[inline(always)]
     pub fn angles_moved(
         &self,
         base: &Angles<N, W>,
@@ -857,6 +982,18 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
     ) -> Result<[[f64; W]; N], (usize, usize, f64)> {
         let mut out = [[0.0; W]; MAX_OUTPUTS];
         self.outputs(angles, q, dq, 0, &mut out);
+        self.solve_body(&out, dq, tau)
+    }
+
+    /// The forward dynamics from the outputs (H's lower triangle, then the bias) at a state of
+    /// velocities `dq`: H ddq = tau - bias - D dq, with the armature on H's diagonal.
+    #[inline(always)]
+    fn solve_body(
+        &self,
+        out: &[[f64; W]; MAX_OUTPUTS],
+        dq: &[[f64; W]; N],
+        tau: &[[f64; W]; N],
+    ) -> Result<[[f64; W]; N], (usize, usize, f64)> {
         let nh = N * (N + 1) / 2;
         let mut rhs = [[0.0; W]; N];
         for i in 0..N {

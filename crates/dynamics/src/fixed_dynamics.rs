@@ -4,7 +4,7 @@
 
 use crate::chain_kernel::ChainKernel;
 use crate::chain_kernel_lanes::ChainKernelLanes;
-use crate::closed_form::{Angles, ClosedFormKernel, ClosedFormLanes};
+use crate::closed_form::{Angles, ClosedFormKernel, ClosedFormLanes, StateTerms};
 
 /// The forward dynamics of a model of `N` joints, on the stack.
 pub trait FixedDynamics<const N: usize> {
@@ -39,6 +39,25 @@ pub trait FixedDynamics<const N: usize> {
 
     /// C(q, dq) dq + g(q), friction aside.
     fn bias(&self, q: &[f64; N], dq: &[f64; N]) -> [f64; N];
+
+    /// What the forward dynamics computes at (q, dq) before it takes the efforts into account
+    /// ([`StateTerms`]), into `terms`, for a later [`FixedDynamics::forward_dynamics_from`] at
+    /// the same state; `false` (and `terms` as it was) for a kernel without that split (the
+    /// chain kernel).
+    fn state_terms(&self, q: &[f64; N], dq: &[f64; N], terms: &mut StateTerms) -> bool;
+
+    /// The angles' part of the state that `terms` were computed at.
+    fn terms_angles(&self, terms: &StateTerms) -> Self::Angles;
+
+    /// [`FixedDynamics::forward_dynamics`] at the state (q, dq) that `terms` were computed at,
+    /// finished from them (the same bits).
+    fn forward_dynamics_from(
+        &self,
+        terms: &StateTerms,
+        q: &[f64; N],
+        dq: &[f64; N],
+        tau: &[f64; N],
+    ) -> Result<[f64; N], (usize, f64)>;
 }
 
 /// The forward dynamics of `W` states at once (`q[i][lane]`), each lane its own model's bits.
@@ -119,22 +138,44 @@ impl<const N: usize> FixedDynamics<N> for ChainKernel<N> {
     fn bias(&self, q: &[f64; N], dq: &[f64; N]) -> [f64; N] {
         ChainKernel::bias(self, q, dq)
     }
+
+    #[inline]
+    fn state_terms(&self, _q: &[f64; N], _dq: &[f64; N], _terms: &mut StateTerms) -> bool {
+        false
+    }
+
+    #[inline]
+    fn terms_angles(&self, _terms: &StateTerms) {}
+
+    /// The whole forward dynamics at (q, dq): the chain kernel keeps no terms (and is never
+    /// given any: out of line, so that the callers' code is as without this method).
+    #[cold]
+    #[inline(never)]
+    fn forward_dynamics_from(
+        &self,
+        _terms: &StateTerms,
+        q: &[f64; N],
+        dq: &[f64; N],
+        tau: &[f64; N],
+    ) -> Result<[f64; N], (usize, f64)> {
+        ChainKernel::forward_dynamics(self, q, dq, tau)
+    }
 }
 
 impl<const N: usize> FixedDynamics<N> for ClosedFormKernel<N> {
     type Angles = Angles<N, 1>;
 
-    #[inline]
+    #[inline(always)]
     fn angles(&self, q: &[f64; N]) -> Angles<N, 1> {
         ClosedFormKernel::angles(self, q)
     }
 
-    #[inline]
+    #[inline(always)]
     fn angles_moved(&self, base: &Angles<N, 1>, delta: &[f64; N], q: &[f64; N]) -> Angles<N, 1> {
         ClosedFormKernel::angles_moved(self, base, delta, q)
     }
 
-    #[inline]
+    #[inline(always)]
     fn forward_dynamics_at(
         &self,
         angles: &Angles<N, 1>,
@@ -158,6 +199,28 @@ impl<const N: usize> FixedDynamics<N> for ClosedFormKernel<N> {
     #[inline]
     fn bias(&self, q: &[f64; N], dq: &[f64; N]) -> [f64; N] {
         ClosedFormKernel::bias(self, q, dq)
+    }
+
+    #[inline]
+    fn state_terms(&self, q: &[f64; N], dq: &[f64; N], terms: &mut StateTerms) -> bool {
+        ClosedFormKernel::state_terms(self, q, dq, terms);
+        true
+    }
+
+    #[inline]
+    fn terms_angles(&self, terms: &StateTerms) -> Angles<N, 1> {
+        ClosedFormKernel::terms_angles(self, terms)
+    }
+
+    #[inline]
+    fn forward_dynamics_from(
+        &self,
+        terms: &StateTerms,
+        q: &[f64; N],
+        dq: &[f64; N],
+        tau: &[f64; N],
+    ) -> Result<[f64; N], (usize, f64)> {
+        ClosedFormKernel::forward_dynamics_from(self, terms, q, dq, tau)
     }
 }
 

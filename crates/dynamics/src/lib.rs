@@ -65,7 +65,7 @@ pub use chain_kernel::{ChainKernel, MAX_CHAIN_KERNEL};
 pub use chain_kernel_lanes::ChainKernelLanes;
 pub use closed_form::{
     Angles, ClosedFormKernel, ClosedFormLanes, MAX_CLOSED_FORM, MAX_CLOSED_FORM_TERMS,
-    MAX_CLOSED_FORM_USED,
+    MAX_CLOSED_FORM_USED, StateTerms,
 };
 pub use data::{BodyKinematics, Data};
 pub use error::ModelError;

@@ -273,3 +273,92 @@ fn carried_angles_in_lanes_give_each_lanes_bits() {
         }
     }
 }
+
+/// The terms at a state (`state_terms`), finished later (`forward_dynamics_from`), are the
+/// forward dynamics' bits there, and their bias is `bias`'s bits; their H is the CRBA's to
+/// rounding; on models of one to four joints (the A465, two of its joints, the tree's four
+/// with a prismatic joint).
+#[test]
+fn state_terms_finish_to_the_forward_dynamics_bits() {
+    fn check<const N: usize>(model: &Model, seed: u64) {
+        let kernel = ClosedFormKernel::<N>::with_max_terms(model, 5000).expect("a closed form");
+        let mut data = Data::new(model);
+        let mut rng = Rng::new(seed);
+        for _ in 0..200 {
+            let q: [f64; N] = q_in_range(model, &mut rng, (-3.0, 3.0)).try_into().unwrap();
+            let dq: [f64; N] = std::array::from_fn(|_| rng.uniform(-3.0, 3.0));
+            let tau: [f64; N] = std::array::from_fn(|_| rng.uniform(-20.0, 20.0));
+            let mut terms = dynamics::StateTerms::default();
+            kernel.state_terms(&q, &dq, &mut terms);
+            assert_eq!(terms.dof(), N);
+            let from = kernel.forward_dynamics_from(&terms, &q, &dq, &tau).unwrap();
+            let whole = kernel.forward_dynamics(&q, &dq, &tau).unwrap();
+            assert_eq!(
+                from.map(f64::to_bits),
+                whole.map(f64::to_bits),
+                "{}",
+                model.name()
+            );
+            let bias = kernel.bias(&q, &dq);
+            assert_eq!(terms.bias(), &bias[..]);
+            assert_eq!(kernel.terms_angles(&terms), kernel.angles(&q));
+            let h = model.crba(&mut data, &q).unwrap();
+            let scale = (0..N).fold(1.0_f64, |m, i| m.max(h[(i, i)].abs()));
+            for i in 0..N {
+                for j in 0..N {
+                    let entry = terms.mass_matrix_entry(i, j).unwrap();
+                    // The CRBA's H includes the armature; the terms' does not.
+                    let expected = h[(i, j)]
+                        - if i == j {
+                            model.joints()[i].armature
+                        } else {
+                            0.0
+                        };
+                    assert!((entry - expected).abs() <= 1e-12 * scale, "H[{i}][{j}]");
+                }
+            }
+            assert_eq!(terms.mass_matrix_entry(N, 0), None);
+        }
+    }
+    let a465 = dynamics::sample::crs_a465().unwrap();
+    check::<3>(&a465, 40);
+    let mut with_armature = a465.clone();
+    with_armature.set_armature(&[0.2, 0.1, 0.05]).unwrap();
+    check::<3>(&with_armature, 41);
+    check::<2>(&a465.locked(&[("waist", 0.4)]).unwrap(), 42);
+    check::<1>(
+        &a465.locked(&[("waist", 0.4), ("shoulder", -0.3)]).unwrap(),
+        43,
+    );
+    let tree = Model::from_urdf_str(&robots::branching_tree()).unwrap();
+    let keep = ["lift", "left_yaw", "left_pitch", "left_elbow"];
+    let lock: Vec<(String, f64)> = tree
+        .joints()
+        .iter()
+        .filter(|j| !keep.contains(&j.name.as_str()))
+        .map(|j| (j.name.clone(), 0.1))
+        .collect();
+    check::<4>(&tree.locked(&lock).unwrap(), 44);
+}
+
+/// `same_terms`: kernels of one model, or of models that differ only in friction (which is
+/// in neither H's terms nor the bias), compute the same terms; a payload changes them.
+#[test]
+fn same_terms_tells_models_with_the_same_bias_apart() {
+    let a465 = dynamics::sample::crs_a465().unwrap();
+    let kernel = ClosedFormKernel::<3>::new(&a465).unwrap();
+    assert!(kernel.same_terms(&ClosedFormKernel::<3>::new(&a465.clone()).unwrap()));
+    let friction = ClosedFormKernel::<3>::new(&a465.with_scaled_damping(3.0).unwrap()).unwrap();
+    assert!(kernel.same_terms(&friction));
+    assert_ne!(
+        kernel, friction,
+        "the friction is in the kernel, not in its terms"
+    );
+    let payload = a465
+        .with_payload(2, 0.5, nalgebra::Vector3::new(0.0, 0.0, 0.1))
+        .unwrap();
+    let payload = ClosedFormKernel::<3>::new(&payload).unwrap();
+    assert!(!kernel.same_terms(&payload));
+    let (q, dq) = ([0.1, 0.2, 0.3], [0.4, -0.5, 0.6]);
+    assert_ne!(kernel.bias(&q, &dq), payload.bias(&q, &dq));
+}
