@@ -44,6 +44,20 @@ fn worst_difference<const N: usize>(model: &Model, seed: u64) -> f64 {
     worst
 }
 
+/// The branching test robot's lift and left arm (a prismatic joint under a branch), its other
+/// joints locked at 0.1.
+fn tree_branch() -> Model {
+    let tree = Model::from_urdf_str(&robots::branching_tree()).unwrap();
+    let keep = ["lift", "left_yaw", "left_pitch", "left_elbow"];
+    let lock: Vec<(String, f64)> = tree
+        .joints()
+        .iter()
+        .filter(|j| !keep.contains(&j.name.as_str()))
+        .map(|j| (j.name.clone(), 0.1))
+        .collect();
+    tree.locked(&lock).unwrap()
+}
+
 fn seven_joint_arm() -> Model {
     Model::from_urdf_str(&robots::seven_joint_arm()).unwrap()
 }
@@ -88,15 +102,7 @@ fn the_closed_form_agrees_with_the_general_forward_dynamics() {
     let worst = worst_difference::<3>(&three, 4);
     assert!(worst < 1e-11, "j2, j3, j7 of the 7-joint arm: {worst:e}");
     // A tree: the branching robot's lift and left arm (a prismatic joint under a branch).
-    let tree = Model::from_urdf_str(&robots::branching_tree()).unwrap();
-    let keep = ["lift", "left_yaw", "left_pitch", "left_elbow"];
-    let lock: Vec<(String, f64)> = tree
-        .joints()
-        .iter()
-        .filter(|j| !keep.contains(&j.name.as_str()))
-        .map(|j| (j.name.clone(), 0.1))
-        .collect();
-    let branch = tree.locked(&lock).unwrap();
+    let branch = tree_branch();
     assert_eq!(branch.dof(), 4);
     let worst = worst_difference::<4>(&branch, 5);
     assert!(worst < 1e-11, "four joints of the tree: {worst:e}");
@@ -330,15 +336,7 @@ fn state_terms_finish_to_the_forward_dynamics_bits() {
         &a465.locked(&[("waist", 0.4), ("shoulder", -0.3)]).unwrap(),
         43,
     );
-    let tree = Model::from_urdf_str(&robots::branching_tree()).unwrap();
-    let keep = ["lift", "left_yaw", "left_pitch", "left_elbow"];
-    let lock: Vec<(String, f64)> = tree
-        .joints()
-        .iter()
-        .filter(|j| !keep.contains(&j.name.as_str()))
-        .map(|j| (j.name.clone(), 0.1))
-        .collect();
-    check::<4>(&tree.locked(&lock).unwrap(), 44);
+    check::<4>(&tree_branch(), 44);
 }
 
 /// `same_terms`: kernels of one model, or of models that differ only in friction (which is
