@@ -205,9 +205,20 @@ pub struct ClosedFormKernel<const N: usize> {
 #[derive(Clone, Debug, PartialEq)]
 pub struct ClosedFormLanes<const N: usize, const W: usize> {
     pattern: Pattern<N>,
-    coefficients: Box<[[f64; W]]>,
+    /// The pattern's terms in its order, each with its coefficients.
+    terms: Box<[Term<W>]>,
     armature: [[f64; W]; N],
     damping: [[f64; W]; N],
+}
+
+/// One term as the sums read it: its coefficient in every lane beside the pattern's indices of
+/// its product of basis functions and of its velocity monomial, so that an output's terms are
+/// one slice (one bounds check per output, none per term).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Term<const W: usize> {
+    coefficient: [f64; W],
+    product: u8,
+    monomial: u8,
 }
 
 /// A small deterministic generator for the build-time check (no dependency, same states on
@@ -360,7 +371,7 @@ impl<const N: usize> ClosedFormKernel<N> {
         if used.len() > MAX_CLOSED_FORM_USED {
             return None;
         }
-        let product = terms
+        let product: Box<[u8]> = terms
             .digits
             .iter()
             .map(|d| used.iter().rev().fold(0, |p, &k| p * BASIS + d[k]) as u8)
@@ -370,6 +381,15 @@ impl<const N: usize> ClosedFormKernel<N> {
             coefficients,
             ..
         } = terms;
+        let terms = coefficients
+            .iter()
+            .zip(product.iter().zip(&monomial))
+            .map(|(&coefficient, (&product, &monomial))| Term {
+                coefficient,
+                product,
+                monomial,
+            })
+            .collect();
         let kernel = Self {
             lanes: ClosedFormLanes {
                 pattern: Pattern {
@@ -379,7 +399,7 @@ impl<const N: usize> ClosedFormKernel<N> {
                     monomial: monomial.into(),
                     ends,
                 },
-                coefficients: coefficients.into(),
+                terms,
                 armature: armature.map(|a| [a]),
                 damping: damping.map(|d| [d]),
             },
@@ -432,7 +452,7 @@ impl<const N: usize> ClosedFormKernel<N> {
 
     /// The number of terms kept (H, C dq and g together).
     pub fn terms(&self) -> usize {
-        self.lanes.coefficients.len()
+        self.lanes.terms.len()
     }
 
     /// Whether `other` has this kernel's pattern of terms, so that both can share a batch
@@ -449,11 +469,11 @@ impl<const N: usize> ClosedFormKernel<N> {
     pub fn same_terms(&self, other: &ClosedFormKernel<N>) -> bool {
         let (a, b) = (&self.lanes, &other.lanes);
         a.pattern == b.pattern
-            && a.coefficients.len() == b.coefficients.len()
-            && a.coefficients
+            && a.terms.len() == b.terms.len()
+            && a.terms
                 .iter()
-                .zip(b.coefficients.iter())
-                .all(|(x, y)| x[0].to_bits() == y[0].to_bits())
+                .zip(b.terms.iter())
+                .all(|(x, y)| x.coefficient[0].to_bits() == y.coefficient[0].to_bits())
     }
 
     /// The terms at the state (q, dq) that [`Self::forward_dynamics`] computes before it takes
@@ -615,7 +635,15 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
         let one = &kernel.lanes;
         Self {
             pattern: one.pattern.clone(),
-            coefficients: one.coefficients.iter().map(|&[c]| [c; W]).collect(),
+            terms: one
+                .terms
+                .iter()
+                .map(|t| Term {
+                    coefficient: [t.coefficient[0]; W],
+                    product: t.product,
+                    monomial: t.monomial,
+                })
+                .collect(),
             armature: one.armature.map(|[a]| [a; W]),
             damping: one.damping.map(|[d]| [d; W]),
         }
@@ -628,8 +656,8 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
         if lane >= W || self.pattern != one.pattern {
             return false;
         }
-        for (c, &[k]) in self.coefficients.iter_mut().zip(one.coefficients.iter()) {
-            c[lane] = k;
+        for (t, k) in self.terms.iter_mut().zip(one.terms.iter()) {
+            t.coefficient[lane] = k.coefficient[0];
         }
         for i in 0..N {
             self.armature[i][lane] = one.armature[i][0];
@@ -921,44 +949,39 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
         };
         for o in first..outputs.min(MAX_OUTPUTS) {
             let end = p.ends[o] as usize;
-            let coefficients = &self.coefficients[start..end];
-            let (monomials, products_of) = (&p.monomial[start..end], &p.product[start..end]);
+            let terms = self.terms.get(start..end).unwrap_or_default();
             // H's terms (and gravity's) have the monomial 1, whose product c 1 = c is exact:
             // H's outputs skip it (the same bits, a load and a multiplication fewer per term).
             let (mut s0, mut s1, mut s2, mut s3) = ([0.0; W], [0.0; W], [0.0; W], [0.0; W]);
-            let count = coefficients
-                .len()
-                .min(monomials.len())
-                .min(products_of.len());
+            // The terms four at a time as fixed-size chunks (no bounds check per term), the
+            // last one to three into the first sums, as term t goes to sum t mod 4.
+            let (fours, rest) = terms.as_chunks::<4>();
             macro_rules! sum_terms {
                 ($term:expr) => {{
                     let term = $term;
-                    let mut t = 0;
-                    while t + 4 <= count {
-                        term(t, &mut s0);
-                        term(t + 1, &mut s1);
-                        term(t + 2, &mut s2);
-                        term(t + 3, &mut s3);
-                        t += 4;
+                    for [t0, t1, t2, t3] in fours {
+                        term(t0, &mut s0);
+                        term(t1, &mut s1);
+                        term(t2, &mut s2);
+                        term(t3, &mut s3);
                     }
-                    for (t, sum) in (t..count).zip([&mut s0, &mut s1, &mut s2]) {
+                    for (t, sum) in rest.iter().zip([&mut s0, &mut s1, &mut s2]) {
                         term(t, sum);
                     }
                 }};
             }
             if o < nh {
-                sum_terms!(|t: usize, sum: &mut [f64; W]| {
-                    let f = &products[products_of[t] as usize & (SIZE - 1)];
-                    let c = &coefficients[t];
+                sum_terms!(|t: &Term<W>, sum: &mut [f64; W]| {
+                    let (c, f) = (&t.coefficient, &products[t.product as usize & (SIZE - 1)]);
                     for l in 0..W {
                         sum[l] += c[l] * f[l];
                     }
                 });
             } else {
-                sum_terms!(|t: usize, sum: &mut [f64; W]| {
-                    let m = &monomial[monomials[t] as usize & 15];
-                    let f = &products[products_of[t] as usize & (SIZE - 1)];
-                    let c = &coefficients[t];
+                sum_terms!(|t: &Term<W>, sum: &mut [f64; W]| {
+                    let c = &t.coefficient;
+                    let m = &monomial[t.monomial as usize & 15];
+                    let f = &products[t.product as usize & (SIZE - 1)];
                     for l in 0..W {
                         sum[l] += (c[l] * m[l]) * f[l];
                     }
