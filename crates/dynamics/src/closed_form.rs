@@ -939,59 +939,41 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
                 }
             }
         }
-        // Each output's terms in four partial sums (term t into sum t mod 4), so that the
-        // additions form four short chains instead of one long one.
         let nh = N * (N + 1) / 2;
-        let outputs = nh + N;
-        let mut start = match first {
-            0 => 0,
-            f => p.ends[f - 1] as usize,
+        let outputs = (nh + N).min(MAX_OUTPUTS);
+        let terms_of = |o: usize| {
+            let start = o.checked_sub(1).map_or(0, |before| p.ends[before] as usize);
+            self.terms
+                .get(start..p.ends[o] as usize)
+                .unwrap_or_default()
         };
-        for o in first..outputs.min(MAX_OUTPUTS) {
-            let end = p.ends[o] as usize;
-            let terms = self.terms.get(start..end).unwrap_or_default();
-            // H's terms (and gravity's) have the monomial 1, whose product c 1 = c is exact:
-            // H's outputs skip it (the same bits, a load and a multiplication fewer per term).
-            let (mut s0, mut s1, mut s2, mut s3) = ([0.0; W], [0.0; W], [0.0; W], [0.0; W]);
-            // The terms four at a time as fixed-size chunks (no bounds check per term), the
-            // last one to three into the first sums, as term t goes to sum t mod 4.
-            let (fours, rest) = terms.as_chunks::<4>();
-            macro_rules! sum_terms {
-                ($term:expr) => {{
-                    let term = $term;
-                    for [t0, t1, t2, t3] in fours {
-                        term(t0, &mut s0);
-                        term(t1, &mut s1);
-                        term(t2, &mut s2);
-                        term(t3, &mut s3);
-                    }
-                    for (t, sum) in rest.iter().zip([&mut s0, &mut s1, &mut s2]) {
-                        term(t, sum);
-                    }
-                }};
-            }
-            if o < nh {
-                sum_terms!(|t: &Term<W>, sum: &mut [f64; W]| {
+        // H's terms have the monomial 1, whose product c 1 = c is exact: H's outputs skip it
+        // (the same bits, a load and a multiplication fewer per term).
+        for o in first..nh.min(outputs) {
+            sum_terms(
+                terms_of(o),
+                |t, sum| {
                     let (c, f) = (&t.coefficient, &products[t.product as usize & (SIZE - 1)]);
                     for l in 0..W {
                         sum[l] += c[l] * f[l];
                     }
-                });
-            } else {
-                sum_terms!(|t: &Term<W>, sum: &mut [f64; W]| {
+                },
+                &mut out[o],
+            );
+        }
+        for o in first.max(nh)..outputs {
+            sum_terms(
+                terms_of(o),
+                |t, sum| {
                     let c = &t.coefficient;
                     let m = &monomial[t.monomial as usize & 15];
                     let f = &products[t.product as usize & (SIZE - 1)];
                     for l in 0..W {
                         sum[l] += (c[l] * m[l]) * f[l];
                     }
-                });
-            }
-            let sums = [s0, s1, s2, s3];
-            for l in 0..W {
-                out[o][l] = (sums[0][l] + sums[1][l]) + (sums[2][l] + sums[3][l]);
-            }
-            start = end;
+                },
+                &mut out[o],
+            );
         }
     }
 
@@ -1083,6 +1065,42 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
             }
         }
         Ok(rhs)
+    }
+}
+
+/// One output's terms summed into `out`, `term` adding one term into a partial sum: four
+/// partial sums (term t into sum t mod 4, so that the additions form four short chains instead
+/// of one long one), read four terms at a time as fixed-size chunks (no bounds check per term),
+/// the last one to three into the first sums; out = (s0 + s1) + (s2 + s3).
+#[inline(always)]
+fn sum_terms<const W: usize>(
+    terms: &[Term<W>],
+    term: impl Fn(&Term<W>, &mut [f64; W]),
+    out: &mut [f64; W],
+) {
+    let (mut s0, mut s1, mut s2, mut s3) = ([0.0; W], [0.0; W], [0.0; W], [0.0; W]);
+    let (fours, rest) = terms.as_chunks::<4>();
+    for [t0, t1, t2, t3] in fours {
+        term(t0, &mut s0);
+        term(t1, &mut s1);
+        term(t2, &mut s2);
+        term(t3, &mut s3);
+    }
+    match rest {
+        [t0, t1, t2, ..] => {
+            term(t0, &mut s0);
+            term(t1, &mut s1);
+            term(t2, &mut s2);
+        }
+        [t0, t1] => {
+            term(t0, &mut s0);
+            term(t1, &mut s1);
+        }
+        [t0] => term(t0, &mut s0),
+        [] => {}
+    }
+    for l in 0..W {
+        out[l] = (s0[l] + s1[l]) + (s2[l] + s3[l]);
     }
 }
 
