@@ -75,4 +75,5 @@ pub use mesh_path::{MeshPathError, PackagePaths};
 pub use model::{Joint, JointKind, JointLimits, LinkFrame, Model, STANDARD_GRAVITY};
 pub use rigid_body::RigidBodyInertia;
 pub use trig::{sin_cos, sin_cos4};
+pub use urdf_import::UrdfOptions;
 pub use warning::ModelWarning;

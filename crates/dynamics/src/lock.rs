@@ -9,6 +9,7 @@ use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 
 use crate::error::ModelError;
 use crate::model::{Joint, JointKind, LinkFrame, Model};
+use crate::warning::ModelWarning;
 
 /// The motion of joint `joint` at position `q`, in the joint frame.
 fn joint_motion(joint: &Joint, q: f64) -> Isometry3<f64> {
@@ -105,8 +106,9 @@ impl Model {
                 },
             })
             .collect();
-        // Model::new checks the result and recomputes the warnings of the joints left.
-        Model::new(
+        // Model::new checks the result and recomputes the warnings of the joints left; the
+        // loader's own (balanced inertias) stay.
+        let mut model = Model::new(
             self.name(),
             origin,
             self.base_link(),
@@ -114,6 +116,12 @@ impl Model {
             links,
             self.shapes().to_vec(),
             self.world_gravity(),
-        )
+        )?;
+        for w in self.warnings() {
+            if !matches!(w, ModelWarning::EmptyRange { .. }) {
+                model.add_warning(w.clone());
+            }
+        }
+        Ok(model)
     }
 }

@@ -382,9 +382,14 @@ impl Model {
         self.gravity
     }
 
-    /// What the model accepted but a user should hear about (empty ranges).
+    /// What the model accepted but a user should hear about (empty ranges, balanced inertias).
     pub fn warnings(&self) -> &[ModelWarning] {
         &self.warnings
+    }
+
+    /// Adds a warning that [`Model::new`] cannot see from the joints (the URDF loader's).
+    pub(crate) fn add_warning(&mut self, warning: ModelWarning) {
+        self.warnings.push(warning);
     }
 
     /// The number of moving joints.

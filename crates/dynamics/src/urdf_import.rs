@@ -24,17 +24,37 @@ use crate::geometry::{Geometry, LinkShape, ShapeRole};
 use crate::model::{Joint, JointKind, JointLimits, LinkFrame, Model, STANDARD_GRAVITY};
 use crate::physical_range::{MAX_DAMPING, MAX_INERTIA, MAX_LENGTH, MAX_MASS, MAX_POSITION, within};
 use crate::rigid_body::RigidBodyInertia;
+use crate::warning::ModelWarning;
 use crate::xml_depth;
+
+/// What the URDF loader may repair, beyond what it always accepts. The default repairs
+/// nothing: every doubtful value is an error or a warning.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct UrdfOptions {
+    /// A moving link whose inertia's principal moments violate the triangle inequality (no
+    /// rigid body has them: a hand-written or exported value) loads with every principal
+    /// moment set to their mean, and a [`crate::ModelWarning::BalancedInertia`], instead of
+    /// being an error; MuJoCo's `balanceinertia`. Negative moments stay an error.
+    pub balance_inertia: bool,
+}
 
 impl Model {
     /// Loads a URDF file.
     pub fn from_urdf_file(path: impl AsRef<Path>) -> Result<Self, ModelError> {
+        Self::from_urdf_file_with(path, &UrdfOptions::default())
+    }
+
+    /// Loads a URDF file with `options`.
+    pub fn from_urdf_file_with(
+        path: impl AsRef<Path>,
+        options: &UrdfOptions,
+    ) -> Result<Self, ModelError> {
         let path = path.as_ref();
         let text = std::fs::read_to_string(path).map_err(|source| ModelError::Read {
             path: path.to_path_buf(),
             source,
         })?;
-        Self::from_urdf_str_with_origin(&text, &path.display().to_string())
+        Self::from_urdf_str_with_options(&text, &path.display().to_string(), options)
     }
 
     /// Parses URDF text.
@@ -44,6 +64,15 @@ impl Model {
 
     /// Parses URDF text; `origin` names it in error messages.
     pub fn from_urdf_str_with_origin(text: &str, origin: &str) -> Result<Self, ModelError> {
+        Self::from_urdf_str_with_options(text, origin, &UrdfOptions::default())
+    }
+
+    /// Parses URDF text with `options`; `origin` names it in error messages.
+    pub fn from_urdf_str_with_options(
+        text: &str,
+        origin: &str,
+        options: &UrdfOptions,
+    ) -> Result<Self, ModelError> {
         if let Some((depth, line)) = xml_depth::too_deep(text, xml_depth::MAX_DEPTH) {
             return Err(ModelError::TooDeep {
                 origin: origin.to_string(),
@@ -56,7 +85,7 @@ impl Model {
             origin: origin.to_string(),
             source,
         })?;
-        from_robot(&robot, origin)
+        from_robot(&robot, origin, options)
     }
 }
 
@@ -73,7 +102,18 @@ fn finite(values: &[f64]) -> bool {
     values.iter().all(|v| v.is_finite())
 }
 
-fn link_inertia(link: &urdf_rs::Link, origin: &str) -> Result<RigidBodyInertia, ModelError> {
+/// A link's inertia about its origin, checked: finite, within the physical ranges, and (for a
+/// link that moves: `moves`) principal moments that a rigid body can have, or balanced to their
+/// mean with `options.balance_inertia` (the warning returned beside). A link fixed to the world
+/// (the root, and links fixed to it) never moves: its inertia takes no part in the dynamics, so
+/// that its principal moments are not checked (public descriptions often give such a link a
+/// placeholder, as ANYmal's `base` with moments (3e-6, 0, 0)).
+fn link_inertia(
+    link: &urdf_rs::Link,
+    origin: &str,
+    moves: bool,
+    options: &UrdfOptions,
+) -> Result<(RigidBodyInertia, Option<ModelWarning>), ModelError> {
     let inertial = &link.inertial;
     let bad = |what: String| ModelError::BadInertial {
         origin: origin.to_string(),
@@ -118,29 +158,48 @@ fn link_inertia(link: &urdf_rs::Link, origin: &str) -> Result<RigidBodyInertia, 
             "origin coordinate {v:e} m, expected a magnitude of at most {MAX_LENGTH:e} m"
         )));
     }
-    let inertia = Matrix3::new(
+    let mut inertia = Matrix3::new(
         i.ixx, i.ixy, i.ixz, //
         i.ixy, i.iyy, i.iyz, //
         i.ixz, i.iyz, i.izz,
     );
-    if m > 0.0 {
+    let mut warning = None;
+    if m > 0.0 && moves {
         let eig = inertia.symmetric_eigenvalues();
-        let (a, b, c) = (eig[0], eig[1], eig[2]);
+        let mut moments = [eig[0], eig[1], eig[2]];
+        moments.sort_by(f64::total_cmp);
+        let [a, b, c] = moments;
         let tol = 1e-12 * (a.abs() + b.abs() + c.abs());
-        if eig.iter().any(|&e| e < -tol) || a + b < c - tol || a + c < b - tol || b + c < a - tol {
-            return Err(bad(format!(
-                "inertia principal moments {eig:?} kg m^2 are not those of a physical body (expected >= 0 and satisfying the triangle inequality)",
-                eig = [a, b, c]
-            )));
+        let negative = a < -tol;
+        if negative || a + b < c - tol {
+            let mean = (a + b + c) / 3.0;
+            if negative || !options.balance_inertia {
+                return Err(bad(format!(
+                    "inertia principal moments {moments:?} kg m^2 are not those of a physical body (expected >= 0 and satisfying the triangle inequality{hint})",
+                    hint = if negative {
+                        ""
+                    } else {
+                        "; `balance_inertia = true` in a scenario's [model] table, or --balance-inertia, loads it with every moment set to their mean, as MuJoCo's balanceinertia does"
+                    }
+                )));
+            }
+            inertia = Matrix3::from_diagonal_element(mean);
+            warning = Some(ModelWarning::BalancedInertia {
+                origin: origin.to_string(),
+                link: link.name.clone(),
+                moments,
+                mean,
+            });
         }
     }
     let link_from_inertial = pose_to_isometry(&inertial.origin);
-    Ok(RigidBodyInertia {
+    let inertia = RigidBodyInertia {
         mass: m,
         com: Vector3::zeros(),
         inertia_com: inertia,
     }
-    .transformed(&link_from_inertial))
+    .transformed(&link_from_inertial);
+    Ok((inertia, warning))
 }
 
 fn joint_type_name(t: &JointType) -> String {
@@ -170,7 +229,11 @@ fn convert_geometry(g: &urdf_rs::Geometry) -> Geometry {
     }
 }
 
-fn from_robot(robot: &urdf_rs::Robot, origin: &str) -> Result<Model, ModelError> {
+fn from_robot(
+    robot: &urdf_rs::Robot,
+    origin: &str,
+    options: &UrdfOptions,
+) -> Result<Model, ModelError> {
     let org = || origin.to_string();
     let link_index: HashMap<&str, usize> = robot
         .links
@@ -290,9 +353,11 @@ fn from_robot(robot: &urdf_rs::Robot, origin: &str) -> Result<Model, ModelError>
     // Merge the inertia of every link into its body.
     let mut links = Vec::with_capacity(robot.links.len());
     let mut shapes = Vec::new();
+    let mut warnings = Vec::new();
     for (li, link) in robot.links.iter().enumerate() {
         let body = link_body[li].flatten();
-        let inertia = link_inertia(link, origin)?;
+        let (inertia, warning) = link_inertia(link, origin, body.is_some(), options)?;
+        warnings.extend(warning);
         if let Some(k) = body {
             let merged = inertia.transformed(&body_from_link[li]);
             joints[k].inertia = joints[k].inertia.combined(&merged);
@@ -329,7 +394,7 @@ fn from_robot(robot: &urdf_rs::Robot, origin: &str) -> Result<Model, ModelError>
             });
         }
     }
-    Model::new(
+    let mut model = Model::new(
         robot.name.clone(),
         org(),
         robot.links[root].name.clone(),
@@ -337,7 +402,11 @@ fn from_robot(robot: &urdf_rs::Robot, origin: &str) -> Result<Model, ModelError>
         links,
         shapes,
         Vector3::new(0.0, 0.0, -STANDARD_GRAVITY),
-    )
+    )?;
+    for w in warnings {
+        model.add_warning(w);
+    }
+    Ok(model)
 }
 
 fn bad_joint(

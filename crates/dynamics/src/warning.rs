@@ -22,4 +22,20 @@ pub enum ModelWarning {
         /// "rad" or "m".
         unit: &'static str,
     },
+    /// A link's inertia violated the triangle inequality of principal moments (no rigid body
+    /// has it) and was balanced on request ([`crate::UrdfOptions::balance_inertia`]): every
+    /// principal moment set to their mean, as MuJoCo's `balanceinertia` does.
+    #[error(
+        "{origin}: link `{link}` has the inertia principal moments {moments:?} kg m^2, which no rigid body has (triangle inequality); balanced to {mean:e} kg m^2 about every axis (balance_inertia)"
+    )]
+    BalancedInertia {
+        /// Where the model came from.
+        origin: String,
+        /// The link's name.
+        link: String,
+        /// The URDF's principal moments, kg m^2, ascending.
+        moments: [f64; 3],
+        /// The moment about every axis after balancing: the mean of `moments`, kg m^2.
+        mean: f64,
+    },
 }

@@ -389,3 +389,118 @@ fn values_whose_products_overflow_are_refused_where_they_are_read() {
         assert!(e.contains(expected), "{to}: {e}");
     }
 }
+
+/// A two-joint arm whose links' inertial blocks are given (the base's, then the two links').
+fn two_link_arm(base_inertial: &str, a_inertial: &str) -> String {
+    robot(&format!(
+        r#"<link name="base">{base_inertial}</link>
+           <link name="a">{a_inertial}</link>
+           <link name="b"><inertial><origin xyz="0.3 0 0"/><mass value="2"/><inertia ixx="0.02" ixy="0" ixz="0" iyy="0.03" iyz="0" izz="0.04"/></inertial></link>
+           <joint name="ja" type="revolute"><parent link="base"/><child link="a"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" velocity="1" effort="1"/></joint>
+           <joint name="jb" type="revolute"><parent link="a"/><child link="b"/><origin xyz="0.5 0 0"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" velocity="1" effort="1"/></joint>"#
+    ))
+}
+
+fn mass_matrix_and_gravity(model: &Model, q: &[f64]) -> (nalgebra::DMatrix<f64>, Vec<f64>) {
+    let mut data = dynamics::Data::new(model);
+    let h = model.crba(&mut data, q).unwrap().clone();
+    let g = model.gravity(&mut data, q).unwrap().to_vec();
+    (h, g)
+}
+
+/// A link fixed to the world never moves, so that its inertia is no part of the dynamics:
+/// a placeholder no rigid body has (ANYmal's `base` gives the principal moments (3e-6, 0, 0))
+/// loads, and the model is the same as with a physical one there.
+#[test]
+fn the_inertia_of_a_link_fixed_to_the_world_is_not_checked() {
+    let a = r#"<inertial><origin xyz="0.25 0 0"/><mass value="3"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.05" iyz="0" izz="0.05"/></inertial>"#;
+    let placeholder = r#"<inertial><mass value="5"/><inertia ixx="3e-6" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial>"#;
+    let physical = r#"<inertial><mass value="5"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>"#;
+    let with_placeholder = Model::from_urdf_str(&two_link_arm(placeholder, a)).unwrap();
+    let with_physical = Model::from_urdf_str(&two_link_arm(physical, a)).unwrap();
+    assert!(with_placeholder.warnings().is_empty());
+    for q in [[0.0, 0.0], [0.7, -1.2], [-1.5, 0.4]] {
+        assert_eq!(
+            mass_matrix_and_gravity(&with_placeholder, &q),
+            mass_matrix_and_gravity(&with_physical, &q)
+        );
+    }
+    // A link fixed to the base by a fixed joint is fixed to the world too.
+    let text = two_link_arm("", a).replace(
+        "</robot>",
+        &format!(
+            r#"<link name="camera">{placeholder}</link><joint name="mount" type="fixed"><parent link="base"/><child link="camera"/></joint></robot>"#
+        ),
+    );
+    assert!(Model::from_urdf_str(&text).is_ok());
+    // The same placeholder on a moving link is an error that names the link.
+    let e = Model::from_urdf_str(&two_link_arm("", placeholder)).unwrap_err();
+    assert!(
+        matches!(&e, ModelError::BadInertial { link, .. } if link == "a"),
+        "{e}"
+    );
+}
+
+/// A moving link's inertia that violates the triangle inequality (the Allegro hand's
+/// `link_11.0` gives the principal moments (2.30, 3.49, 7.27) x 1e-6 kg m^2) is an error that
+/// names the remedy; with `balance_inertia` it loads with every moment set to their mean, and
+/// the model is the one whose URDF gives that isotropic inertia.
+#[test]
+fn an_unphysical_inertia_loads_balanced_on_request() {
+    // Principal moments (0.01, 0.02, 0.06) about axes rotated by the inertial origin's rpy.
+    let bad = r#"<inertial><origin xyz="0.25 0 0.05" rpy="0.3 -0.2 0.5"/><mass value="3"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.06"/></inertial>"#;
+    let text = two_link_arm("", bad);
+    let e = Model::from_urdf_str(&text).unwrap_err();
+    assert!(
+        matches!(&e, ModelError::BadInertial { link, .. } if link == "a"),
+        "{e}"
+    );
+    assert!(e.to_string().contains("balance_inertia"), "{e}");
+
+    let options = dynamics::UrdfOptions {
+        balance_inertia: true,
+    };
+    let balanced = Model::from_urdf_str_with_options(&text, "arm.urdf", &options).unwrap();
+    let [w] = balanced.warnings() else {
+        panic!("one warning expected: {:?}", balanced.warnings());
+    };
+    let dynamics::ModelWarning::BalancedInertia {
+        link,
+        moments,
+        mean,
+        ..
+    } = w
+    else {
+        panic!("{w}");
+    };
+    assert_eq!(link, "a");
+    for (m, expected) in moments.iter().zip([0.01, 0.02, 0.06]) {
+        assert!((m - expected).abs() < 1e-14, "{moments:?}");
+    }
+    assert!((mean - 0.03).abs() < 1e-14, "{mean}");
+    assert!(w.to_string().contains("`a`"), "{w}");
+
+    let isotropic = r#"<inertial><origin xyz="0.25 0 0.05"/><mass value="3"/><inertia ixx="0.03" ixy="0" ixz="0" iyy="0.03" iyz="0" izz="0.03"/></inertial>"#;
+    let expected = Model::from_urdf_str(&two_link_arm("", isotropic)).unwrap();
+    for q in [[0.0, 0.0], [0.7, -1.2], [-1.5, 0.4]] {
+        let (h, g) = mass_matrix_and_gravity(&balanced, &q);
+        let (h_ref, g_ref) = mass_matrix_and_gravity(&expected, &q);
+        assert!((&h - &h_ref).abs().max() < 1e-13, "{h} {h_ref}");
+        for (x, y) in g.iter().zip(&g_ref) {
+            assert!((x - y).abs() < 1e-12, "{g:?} {g_ref:?}");
+        }
+    }
+    // The warning survives locking a joint.
+    let locked = balanced.locked(&[("jb", 0.3)]).unwrap();
+    assert_eq!(locked.warnings(), balanced.warnings());
+
+    // A negative principal moment is no rounding of a body: an error, balanced or not.
+    let negative = r#"<inertial><mass value="3"/><inertia ixx="0.05" ixy="0" ixz="0" iyy="0.05" iyz="0" izz="-0.01"/></inertial>"#;
+    let e = Model::from_urdf_str_with_options(&two_link_arm("", negative), "arm.urdf", &options)
+        .unwrap_err();
+    assert!(
+        matches!(&e, ModelError::BadInertial { link, .. } if link == "a"),
+        "{e}"
+    );
+    assert!(!e.to_string().contains("balance_inertia"), "{e}");
+}
