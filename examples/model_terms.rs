@@ -3,7 +3,7 @@
 //! the model bounds of Properties 2.1-2.4 with how many states they rest on.
 //!
 //! cargo run --release --example model_terms -- --urdf PATH [--q=0.1,0.2,...] [--dq=...]
-//!     [--lock NAME=VALUE ...] [--bounds]
+//!     [--lock NAME=VALUE ...] [--balance-inertia] [--bounds]
 
 use std::io::Write;
 use std::time::Instant;
@@ -30,6 +30,10 @@ struct Args {
     /// Lock a joint at a position, `NAME=VALUE` (rad or m); repeat for several joints.
     #[arg(long = "lock", value_name = "NAME=VALUE")]
     lock: Vec<String>,
+    /// Load links whose inertia no rigid body has (triangle inequality) with every principal
+    /// moment set to their mean, with a warning (MuJoCo's balanceinertia).
+    #[arg(long)]
+    balance_inertia: bool,
     /// Also estimate the model bounds lambda_h, lambda_H, k_c, k_g over the joint ranges.
     #[arg(long)]
     bounds: bool,
@@ -70,7 +74,10 @@ fn main() -> std::process::ExitCode {
 
 fn run() -> Result<()> {
     let args = Args::parse();
-    let mut model = Model::from_urdf_file(&args.urdf)?;
+    let options = dynamics::UrdfOptions {
+        balance_inertia: args.balance_inertia,
+    };
+    let mut model = Model::from_urdf_file_with(&args.urdf, &options)?;
     let lock = args
         .lock
         .iter()

@@ -4,7 +4,8 @@
 //! and the others are still reported; the exit code is non-zero only when no run completed, or
 //! with `--strict` when any diverged.
 //!
-//! cargo run --release --example paper_table -- [--scenario PATH | --urdf PATH [--lock J=V]...]
+//! cargo run --release --example paper_table -- [--scenario PATH | --urdf PATH [--lock J=V]...
+//!     [--balance-inertia]]
 //!     [--plant analytic|rapier] [--json] [--csv DIR] [--figures DIR] [--sampling-study] [--strict]
 //!     [--allow-long]
 //!     [--write-scenario OUT.toml]
@@ -36,6 +37,10 @@ struct Args {
     #[arg(long = "lock", value_name = "NAME=VALUE", requires = "urdf",
           value_parser = |s: &str| study::scenario::settings::joint_lock(s).map_err(|e| e.to_string()))]
     lock: Vec<(String, f64)>,
+    /// With --urdf: load links whose inertia no rigid body has (triangle inequality) with
+    /// every principal moment set to their mean, with a warning (MuJoCo's balanceinertia).
+    #[arg(long, requires = "urdf")]
+    balance_inertia: bool,
     /// With --urdf: write the starter scenario to this file (which must not exist) and exit.
     #[arg(long, value_name = "OUT.toml", requires = "urdf")]
     write_scenario: Option<PathBuf>,
@@ -84,10 +89,14 @@ fn main() -> std::process::ExitCode {
 
 fn run() -> Result<()> {
     let args = Args::parse();
+    let starter_options = StarterOptions {
+        balance_inertia: args.balance_inertia,
+        ..StarterOptions::default()
+    };
     let mut scenario = match &args.urdf {
         Some(urdf) => {
             if let Some(out) = &args.write_scenario {
-                study::write_starter_scenario(urdf, &args.lock, &StarterOptions::default(), out)?;
+                study::write_starter_scenario(urdf, &args.lock, &starter_options, out)?;
                 emit(&format!(
                     "wrote {}: the starter scenario of {}; run it with --scenario {}\n",
                     out.display(),
@@ -96,7 +105,7 @@ fn run() -> Result<()> {
                 ))?;
                 return Ok(());
             }
-            study::starter_scenario(urdf, &args.lock, &StarterOptions::default())?.0
+            study::starter_scenario(urdf, &args.lock, &starter_options)?.0
         }
         None => Scenario::load(&args.scenario)?,
     };

@@ -11,7 +11,10 @@
 //! Modelling assumptions: URDF `<dynamics friction>` (Coulomb) is not modelled; `damping` is
 //! the viscous coefficient of D; `<mimic>` is ignored (a mimic joint is an independent joint);
 //! gravity is 9.81 m/s^2 along the root's -z. A joint whose range is empty (`lower = upper`)
-//! loads with a warning ([`crate::ModelWarning`]); its range then counts as unknown.
+//! loads with a warning ([`crate::ModelWarning`]); its range then counts as unknown. A link
+//! fixed to the world takes no part in the dynamics: its inertia is not checked for a physical
+//! body. A moving link's inertia that no rigid body has is an error, or balanced with a warning
+//! on request ([`UrdfOptions::balance_inertia`]).
 
 use std::collections::HashMap;
 use std::path::Path;

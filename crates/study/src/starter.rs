@@ -45,14 +45,18 @@ pub struct StarterOptions {
     pub control_rate: f64,
     /// Duration, s.
     pub duration: f64,
+    /// Load the URDF with its unphysical inertias balanced ([`dynamics::UrdfOptions`]), and
+    /// write `balance_inertia = true` into the scenario.
+    pub balance_inertia: bool,
 }
 
 impl Default for StarterOptions {
-    /// 2 kHz for 6 s.
+    /// 2 kHz for 6 s, the URDF as it is.
     fn default() -> Self {
         Self {
             control_rate: 2000.0,
             duration: 6.0,
+            balance_inertia: false,
         }
     }
 }
@@ -614,7 +618,10 @@ fn starter_text(
         path: urdf.to_path_buf(),
         source,
     };
-    let mut model = Model::from_urdf_file(urdf).map_err(scenario_err)?;
+    let urdf_options = dynamics::UrdfOptions {
+        balance_inertia: options.balance_inertia,
+    };
+    let mut model = Model::from_urdf_file_with(urdf, &urdf_options).map_err(scenario_err)?;
     if !lock.is_empty() {
         model = model.locked(lock).map_err(scenario_err)?;
     }
@@ -631,6 +638,13 @@ fn starter_text(
         text = text.replacen(
             "[model]\n",
             &format!("[model]\nlock = {{ {} }}\n", entries.join(", ")),
+            1,
+        );
+    }
+    if options.balance_inertia {
+        text = text.replacen(
+            "[model]\n",
+            "[model]\n# Links whose inertia no rigid body has: every principal moment set to their mean.\nbalance_inertia = true\n",
             1,
         );
     }

@@ -149,3 +149,60 @@ fn baseline_computed_torque_is_critically_damped_at_the_stated_bandwidth() {
         assert!(spec.check(3).is_ok(), "{law}");
     }
 }
+
+/// A URDF with a moving link whose inertia no rigid body has is refused, naming the link and
+/// the remedy; the starter with `balance_inertia` writes the key into the scenario, which then
+/// loads from its file with the same balanced model and the warning.
+#[test]
+fn a_starter_with_balanced_inertia_writes_the_key_and_reloads_the_same_model() {
+    let dir = std::env::temp_dir().join(format!("smc_arm_starter_balance_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../assets/crs_a465/crs_a465.urdf"
+    ))
+    .unwrap();
+    // The forearm's moments (0.001, 0.001, 0.01): 0.001 + 0.001 < 0.01.
+    let original =
+        r#"<inertia ixx="0.0011491" ixy="0" ixz="0" iyy="0.0013629" iyz="0" izz="0.0011924"/>"#;
+    assert!(text.contains(original));
+    let bad = text.replace(
+        original,
+        r#"<inertia ixx="0.001" ixy="0" ixz="0" iyy="0.001" iyz="0" izz="0.01"/>"#,
+    );
+    let urdf = dir.join("unphysical_forearm.urdf");
+    std::fs::write(&urdf, bad).unwrap();
+
+    let e = starter_scenario(&urdf, &[], &StarterOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("`forearm`") && e.contains("balance_inertia"),
+        "{e}"
+    );
+
+    let options = StarterOptions {
+        balance_inertia: true,
+        ..StarterOptions::default()
+    };
+    let (scenario, text) = starter_scenario(&urdf, &[], &options).unwrap();
+    assert!(text.contains("\nbalance_inertia = true\n"), "{text}");
+    let [warning] = scenario.model.warnings() else {
+        panic!("{:?}", scenario.model.warnings());
+    };
+    assert!(warning.to_string().contains("`forearm`"), "{warning}");
+    let out = dir.join("balanced_starter.toml");
+    let _ = std::fs::remove_file(&out);
+    study::write_starter_scenario(&urdf, &[], &options, &out).unwrap();
+    let reloaded = study::Scenario::load(&out).unwrap();
+    assert_eq!(reloaded.model.warnings(), scenario.model.warnings());
+    let (mut a, mut b) = (
+        dynamics::Data::new(&scenario.model),
+        dynamics::Data::new(&reloaded.model),
+    );
+    let q = [0.3, -0.4, 0.9];
+    assert_eq!(
+        scenario.model.crba(&mut a, &q).unwrap(),
+        reloaded.model.crba(&mut b, &q).unwrap()
+    );
+}

@@ -27,6 +27,10 @@ pub(crate) struct Args {
     #[arg(long = "lock", value_name = "NAME=VALUE", requires = "urdf",
           value_parser = |s: &str| study::scenario::settings::joint_lock(s).map_err(|e| e.to_string()))]
     pub(crate) lock: Vec<(String, f64)>,
+    /// With --urdf: load links whose inertia no rigid body has (triangle inequality) with
+    /// every principal moment set to their mean, with a warning (MuJoCo's balanceinertia).
+    #[arg(long, requires = "urdf")]
+    pub(crate) balance_inertia: bool,
     /// With --urdf: write the starter scenario to this file (which must not exist), to edit
     /// and run with --scenario, and exit.
     #[arg(long, value_name = "OUT.toml", requires = "urdf")]

@@ -59,7 +59,10 @@ fn run() -> Result<()> {
     }
     let mut scenario = match &args.urdf {
         Some(urdf) => {
-            let options = study::StarterOptions::default();
+            let options = study::StarterOptions {
+                balance_inertia: args.balance_inertia,
+                ..study::StarterOptions::default()
+            };
             if let Some(out) = &args.write_scenario {
                 study::write_starter_scenario(urdf, &args.lock, &options, out)?;
                 // The file is written: a closed stdout loses only this notice.

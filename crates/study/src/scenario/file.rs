@@ -41,6 +41,10 @@ pub(crate) struct ModelSection {
     /// Where `package://NAME` meshes are: NAME = folder, relative to the scenario file.
     #[serde(default)]
     pub(crate) package_paths: std::collections::BTreeMap<String, PathBuf>,
+    /// Load a moving link whose inertia no rigid body has (triangle inequality) with every
+    /// principal moment set to their mean, with a warning ([`dynamics::UrdfOptions`]).
+    #[serde(default)]
+    pub(crate) balance_inertia: bool,
 }
 
 /// `[initial_state]`: q(t0) = q_d(t0) + q_offset_deg (degrees) and dq(t0) = dq_d(t0) +

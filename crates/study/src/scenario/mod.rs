@@ -296,7 +296,10 @@ fn load_model(file: &ScenarioFile, urdf: &Path, path: &Path) -> Result<Model, Sc
         path: path.to_path_buf(),
         source,
     };
-    let mut model = Model::from_urdf_file(urdf).map_err(model_err)?;
+    let options = dynamics::UrdfOptions {
+        balance_inertia: file.model.balance_inertia,
+    };
+    let mut model = Model::from_urdf_file_with(urdf, &options).map_err(model_err)?;
     if !file.model.lock.is_empty() {
         let lock: Vec<(&str, f64)> = file
             .model
