@@ -5,8 +5,8 @@
 //! inertia, so that no term of the dynamics can vanish by symmetry.
 #![allow(dead_code, unreachable_pub)]
 
-/// The models the cross-checks run on: the bundled 3-joint arm, the 7-joint arm and the
-/// branching tree.
+/// The models the cross-checks run on: the bundled 3-joint arm, the 7-joint arm, the
+/// branching tree and a leg whose hip is three revolute joints joined by massless links.
 pub fn test_models() -> Vec<(&'static str, dynamics::Model)> {
     let load = |text: String| dynamics::Model::from_urdf_str(&text).expect("a test robot loads");
     vec![
@@ -16,6 +16,7 @@ pub fn test_models() -> Vec<(&'static str, dynamics::Model)> {
         ),
         ("seven_joint_arm", load(seven_joint_arm())),
         ("branching_tree", load(branching_tree())),
+        ("massless_hip", load(massless_hip())),
     ]
 }
 
@@ -376,6 +377,72 @@ pub fn branching_tree() -> String {
         [0.0, 0.0, 0.2],
         [0.0, 0.0, 1.0],
         Some((-1.0, 1.0)),
+    );
+    s += "</robot>\n";
+    s
+}
+
+/// A leg hung from a hip decomposed into three revolute joints (yaw, roll, pitch) joined by
+/// massless links, as humanoid descriptions write a ball joint, then a knee: 4 moving joints,
+/// two of whose bodies have no mass (the mass below them turns with every hip joint).
+pub fn massless_hip() -> String {
+    let mut s = String::from("<robot name=\"massless_hip\">\n");
+    s += &link("pelvis", 10.0, [0.0, 0.0, 0.1], [0.0; 3], [0.1, 0.1, 0.08]);
+    s += &bare_link("hip_yaw_link");
+    s += &bare_link("hip_roll_link");
+    s += &link(
+        "thigh",
+        4.0,
+        [0.01, 0.02, -0.2],
+        [0.1, -0.05, 0.2],
+        [0.05, 0.048, 0.008],
+    );
+    s += &link(
+        "shin",
+        2.5,
+        [0.0, -0.01, -0.18],
+        [0.0, 0.1, 0.0],
+        [0.03, 0.028, 0.004],
+    );
+    s += &joint(
+        "hip_yaw",
+        "revolute",
+        "pelvis",
+        "hip_yaw_link",
+        [0.0, 0.1, -0.05],
+        [0.0; 3],
+        [0.0, 0.0, 1.0],
+        Some((-0.8, 0.8)),
+    );
+    s += &joint(
+        "hip_roll",
+        "revolute",
+        "hip_yaw_link",
+        "hip_roll_link",
+        [0.0; 3],
+        [0.0; 3],
+        [1.0, 0.0, 0.0],
+        Some((-0.5, 0.7)),
+    );
+    s += &joint(
+        "hip_pitch",
+        "revolute",
+        "hip_roll_link",
+        "thigh",
+        [0.0; 3],
+        [0.0; 3],
+        [0.0, 1.0, 0.0],
+        Some((-1.5, 0.6)),
+    );
+    s += &joint(
+        "knee",
+        "revolute",
+        "thigh",
+        "shin",
+        [0.0, 0.0, -0.4],
+        [0.0; 3],
+        [0.0, 1.0, 0.0],
+        Some((0.0, 2.2)),
     );
     s += "</robot>\n";
     s

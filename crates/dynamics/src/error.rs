@@ -61,7 +61,8 @@ pub enum ModelError {
         link: String,
     },
     #[error(
-        "URDF {origin}: expected exactly one root link (a link that is no joint's child), found {roots:?}"
+        "URDF {origin}: expected exactly one root link (a link that is no joint's child), found {}",
+        if roots.is_empty() { "none (the URDF defines no link, or its joints form a loop)".to_string() } else { format!("{roots:?}") }
     )]
     /// Not exactly one root link.
     Root {
@@ -91,9 +92,10 @@ pub enum ModelError {
         links: Vec<String>,
     },
     #[error(
-        "URDF {origin}: the body moved by joint `{joint}` (link `{link}` and the links fixed to it) has no inertial: its total mass is {mass} kg, expected > 0"
+        "URDF {origin}: the body moved by joint `{joint}` (link `{link}` and the links fixed to it) and every body below it have no inertial: their total mass is {mass} kg, expected > 0 (lock the joint if it only carries frames or massless fingers)"
     )]
-    /// A moving body without mass.
+    /// A moving body without mass, and no mass below it either (a negative or non-finite
+    /// mass is reported here too).
     MissingInertial {
         /// Where the model came from (a file path or `"<string>"`).
         origin: String,

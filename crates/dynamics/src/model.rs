@@ -256,7 +256,7 @@ impl Model {
                 ));
             }
             let i = &joint.inertia;
-            if !(i.mass.is_finite() && i.mass > 0.0) {
+            if !(i.mass.is_finite() && i.mass >= 0.0) {
                 return Err(ModelError::MissingInertial {
                     origin: origin.clone(),
                     joint: joint.name.clone(),
@@ -284,6 +284,24 @@ impl Model {
                     ));
                 }
             }
+        }
+        // A massless body is accepted when something below it has mass (the virtual links of a
+        // hip or wrist decomposed into revolute joints, as humanoid descriptions give them): H
+        // stays positive definite whenever the mass below turns with each joint. A joint with
+        // no mass at or below it would give H a zero row.
+        let mut subtree_mass: Vec<f64> = joints.iter().map(|j| j.inertia.mass).collect();
+        for k in (0..joints.len()).rev() {
+            if let Some(parent) = joints[k].parent {
+                subtree_mass[parent] += subtree_mass[k];
+            }
+        }
+        if let Some(k) = (0..joints.len()).find(|&k| !(subtree_mass[k] > 0.0)) {
+            return Err(ModelError::MissingInertial {
+                origin: origin.clone(),
+                joint: joints[k].name.clone(),
+                link: joints[k].link.clone(),
+                mass: subtree_mass[k],
+            });
         }
         for link in &links {
             if let Some(b) = link.body

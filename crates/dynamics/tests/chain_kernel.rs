@@ -15,7 +15,7 @@ fn check<const N: usize>(model: &Model, seed: u64) {
     let kernel = ChainKernel::<N>::new(model).expect("a chain of N joints");
     assert_eq!(
         kernel.is_axis_aligned(),
-        model.name() == "crs_a465",
+        matches!(model.name(), "crs_a465" | "massless_hip"),
         "{}",
         model.name()
     );
@@ -68,19 +68,20 @@ fn the_kernel_agrees_with_the_general_forward_dynamics() {
     with_armature.set_armature(&[0.2, 0.1, 0.05]).unwrap();
     check::<3>(&with_armature, 2);
     // Every chain among the test robots (the 7-joint arm: rotated frames, a general axis, a
-    // continuous and a prismatic joint, damping).
+    // continuous and a prismatic joint, damping; the leg: two massless hip links).
     let mut chains = 0;
     for (name, model) in test_models() {
         if model.is_chain() {
             chains += 1;
             match model.dof() {
                 3 => check::<3>(&model, 3),
+                4 => check::<4>(&model, 5),
                 7 => check::<7>(&model, 4),
                 n => panic!("{name}: a chain of {n} joints has no case here"),
             }
         }
     }
-    assert_eq!(chains, 2);
+    assert_eq!(chains, 3);
 }
 
 #[test]

@@ -234,6 +234,13 @@ fn bad_urdfs_give_named_errors() {
     assert!(
         matches!(load(&two_roots).unwrap_err(), ModelError::Root { roots, .. } if roots.len() == 2)
     );
+    // No link at all (an empty `<robot>`, as example-robot-data's ur3.urdf is).
+    let e = Model::from_urdf_str(&robot("")).unwrap_err();
+    assert!(
+        matches!(&e, ModelError::Root { roots, .. } if roots.is_empty()),
+        "{e}"
+    );
+    assert!(e.to_string().contains("defines no link"), "{e}");
     // No moving joint.
     assert!(matches!(
         load(base).unwrap_err(),
