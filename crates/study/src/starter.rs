@@ -25,6 +25,10 @@
 //! C1 = C2 = 0.3 w, K1 = K2 = 0.5 w (the paper's 3 and 5 at w = 10), rho = a0 with
 //! a0 = 1.5 max_t max_i (|((H - H0 I) ddq_d)_i| + p_i) / H0 (the acceleration its constant H0
 //! cannot supply), a1 = 0 (C is the model's), and the paper's exponents.
+//!
+//! The analytic plant's RK4 step is a quarter of the control period, or finer where the joint
+//! damping is stiff: h lambda_max(H^-1 D) <= 2 along the reference (`RK4_DAMPING_STEP`;
+//! RK4 is stable on the negative real axis up to about 2.79).
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -129,6 +133,9 @@ struct ModelStats {
     tau: Vec<f64>,
     lambda_min: f64,
     lambda_max: f64,
+    /// max_t lambda_max(H^-1 D), 1/s: the fastest decay the joint damping gives a motion, which
+    /// RK4 follows stably only at steps below about 2.8 over it.
+    damping_rate: f64,
     /// H, H^-1 (when H is invertible) and ddq_d at every sample of the reference, for the
     /// SFSSMC's missing acceleration and the switching terms' step.
     samples: Vec<ReferenceSample>,
@@ -155,6 +162,7 @@ fn model_stats(
         tau: vec![0.0; n],
         lambda_min: f64::INFINITY,
         lambda_max: 0.0,
+        damping_rate: 0.0,
         samples: Vec::with_capacity(SAMPLES + 1),
     };
     let damping = model.damping();
@@ -183,6 +191,12 @@ fn model_stats(
     for inverse in stats.samples.iter().filter_map(|s| s.h_inverse.as_ref()) {
         let scaled = DMatrix::from_fn(n, n, |i, j| root[i] * inverse[(i, j)] * root[j]);
         stats.kappa = stats.kappa.max(scaled.symmetric_eigenvalues().max());
+    }
+    // lambda_max(H^-1 D) = lambda_max(D^1/2 H^-1 D^1/2), symmetric (D diagonal, >= 0).
+    let root = DVector::from_iterator(n, damping.iter().map(|d| d.sqrt()));
+    for inverse in stats.samples.iter().filter_map(|s| s.h_inverse.as_ref()) {
+        let scaled = DMatrix::from_fn(n, n, |i, j| root[i] * inverse[(i, j)] * root[j]);
+        stats.damping_rate = stats.damping_rate.max(scaled.symmetric_eigenvalues().max());
     }
     Ok(stats)
 }
@@ -234,6 +248,9 @@ const FASTER_RATES: [f64; 3] = [5e3, 10e3, 20e3];
 /// The largest velocity change a switching term may make in one control period, rad/s: well
 /// below |s| = 1, past which the proposed law's gain grows like |s|^(lambda_s / mu_s).
 const SWITCH_STEP: f64 = 0.1;
+/// The largest h lambda_max(H^-1 D) the starter gives RK4 (stable up to about 2.79 on the
+/// negative real axis; the controllers' velocity feedback adds to the joint damping).
+const RK4_DAMPING_STEP: f64 = 2.0;
 
 /// The starter scenario of `model` as TOML text; `urdf` is written as the file's `urdf` key.
 /// The control rate is `options.control_rate`, or the first of 5, 10 and 20 kHz at which the
@@ -444,10 +461,27 @@ fn render(
         (duration - 2.0).max(0.0),
         round((0.25 * s0).max(1e-3)),
     );
+    // RK4 at a quarter of the control period, or finer where the joint damping is stiffer:
+    // h lambda_max(H^-1 D) <= 2 (RK4 is stable on the negative real axis up to about 2.79).
+    let substeps = (period * stats.damping_rate / RK4_DAMPING_STEP)
+        .ceil()
+        .max(4.0);
+    let analytic_step = if substeps > 4.0 {
+        format!(
+            "{}              # RK4: {substeps} steps a control period, so that h lambda_max(H^-1 D) <= {RK4_DAMPING_STEP}\n\
+             # (the joint damping: lambda_max(H^-1 D) = {} 1/s along the reference)",
+            round(period / substeps),
+            round(stats.damping_rate)
+        )
+    } else {
+        format!(
+            "{}              # RK4, a quarter of the control period",
+            round(period / 4.0)
+        )
+    };
     let _ = writeln!(
         s,
-        "[plant.analytic]\nstep = {}              # RK4, a quarter of the control period\n\n[plant.rapier]\nstep = {}              # first order: at most 50 us\n",
-        round(period / 4.0),
+        "[plant.analytic]\nstep = {analytic_step}\n\n[plant.rapier]\nstep = {}              # first order: at most 50 us\n",
         round(period.min(50e-6)),
     );
     let _ = writeln!(

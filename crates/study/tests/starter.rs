@@ -206,3 +206,67 @@ fn a_starter_with_balanced_inertia_writes_the_key_and_reloads_the_same_model() {
         reloaded.model.crba(&mut b, &q).unwrap()
     );
 }
+
+/// A light link under heavy joint damping is a stiff system: D / H = 2.5e5 1/s here, so that
+/// RK4 at a quarter of the control period (h lambda >= 3 at 20 kHz, 31 at 2 kHz) diverges. The starter integrates
+/// it with h lambda_max(H^-1 D) <= 2, inside RK4's stability interval (2.79 on the negative
+/// real axis), and every controller completes; the A465 keeps a quarter of the period.
+#[test]
+fn the_starter_integrates_stiff_joint_damping_stably() {
+    let dir = std::env::temp_dir().join(format!("smc_arm_starter_stiff_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let urdf = dir.join("stiff_pendulum.urdf");
+    std::fs::write(
+        &urdf,
+        r#"<robot name="stiff_pendulum"><link name="base"/>
+  <link name="rod"><inertial><origin xyz="0.1 0 0"/><mass value="0.1"/>
+    <inertia ixx="1e-6" ixy="0" ixz="0" iyy="1e-6" iyz="0" izz="1e-6"/></inertial></link>
+  <joint name="swing" type="revolute"><parent link="base"/><child link="rod"/>
+    <axis xyz="0 1 0"/><limit lower="-1.5" upper="1.5" velocity="3" effort="500"/>
+    <dynamics damping="250"/></joint></robot>"#,
+    )
+    .unwrap();
+    // H = I_yy + m 0.1^2 = 1.001e-3 kg m^2, D = 250 N m s/rad: lambda = 2.4975e5 1/s.
+    let lambda = 250.0 / (1e-6 + 0.1 * 0.01);
+    let options = StarterOptions {
+        duration: 3.0,
+        ..StarterOptions::default()
+    };
+    let (scenario, text) = starter_scenario(&urdf, &[], &options).unwrap();
+    let step = scenario.plants.analytic.step;
+    let period = scenario.config.control_period;
+    assert!(step * lambda <= 2.0 + 1e-9, "{step} {lambda}\n{text}");
+    assert!(step < period / 4.0, "{step} {period}");
+    assert!(text.contains("lambda_max(H^-1 D)"), "{text}");
+    let runs = study::run_controllers(
+        &scenario,
+        &scenario.controllers,
+        PlantKind::Analytic,
+        &scenario.config,
+    )
+    .unwrap();
+    for run in &runs {
+        assert!(run.is_complete(), "{}: {:?}", run.controller, run.stop);
+    }
+    // The same scenario at a quarter of the period diverges: the finer step is needed.
+    let mut coarse = scenario.clone();
+    coarse.plants.analytic.step = period / 4.0;
+    let diverged = study::run_controllers(
+        &coarse,
+        &coarse.controllers[..1],
+        PlantKind::Analytic,
+        &coarse.config,
+    )
+    .unwrap();
+    assert!(!diverged[0].is_complete());
+
+    let a465 = PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../assets/crs_a465/crs_a465.urdf"
+    ));
+    let (scenario, _) = starter_scenario(&a465, &[], &StarterOptions::default()).unwrap();
+    assert_eq!(
+        scenario.plants.analytic.step,
+        scenario.config.control_period / 4.0
+    );
+}
