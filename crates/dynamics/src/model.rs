@@ -198,8 +198,8 @@ impl Model {
     /// path, or `"<string>"`). The joints are in topological order: a joint's `parent` is the
     /// base or an earlier joint. Every link names its body by joint index.
     ///
-    /// Checks: at least one joint; parents before children; every body has a positive finite
-    /// mass and a finite inertia; finite placements and a finite non-zero axis (normalised by `Unit`); damping
+    /// Checks: at least one joint; parents before children; every body has a finite mass >= 0
+    /// and a finite inertia, and some mass at or below every joint; finite placements and a finite non-zero axis (normalised by `Unit`); damping
     /// and armature in [0, [`MAX_DAMPING`]], joint placements within [`MAX_LENGTH`]; links and shapes name existing bodies and links; gravity
     /// finite.
     pub fn new(

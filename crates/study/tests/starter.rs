@@ -33,6 +33,11 @@ fn test_urdfs(tag: &str) -> Vec<(&'static str, PathBuf)> {
     out
 }
 
+/// `laws` of `scenario` run on the analytic plant.
+fn run_on_analytic(scenario: &study::Scenario, laws: &[control::LawConfig]) -> Vec<control::Run> {
+    study::run_controllers(scenario, laws, PlantKind::Analytic, &scenario.config).unwrap()
+}
+
 #[test]
 fn starter_scenarios_run_every_controller_without_divergence() {
     for (name, urdf) in test_urdfs("run") {
@@ -47,13 +52,7 @@ fn starter_scenarios_run_every_controller_without_divergence() {
             control::LAW_NAMES.len(),
             "{text}"
         );
-        let runs = study::run_controllers(
-            &scenario,
-            &scenario.controllers,
-            PlantKind::Analytic,
-            &scenario.config,
-        )
-        .unwrap();
+        let runs = run_on_analytic(&scenario, &scenario.controllers);
         for run in &runs {
             eprintln!(
                 "{name} {}: RMSE {:?} (rad or m), max |e| after transient {:?}, stop {:?}",
@@ -130,8 +129,7 @@ fn baseline_computed_torque_is_critically_damped_at_the_stated_bandwidth() {
             .is_none()
     );
     let law = spec.check(3).unwrap();
-    let runs =
-        study::run_controllers(&scenario, &[law], PlantKind::Analytic, &scenario.config).unwrap();
+    let runs = run_on_analytic(&scenario, &[law]);
     let r = &runs[0].recording;
     let e0 = -10f64.to_radians();
     let mut worst: f64 = 0.0;
@@ -238,26 +236,13 @@ fn the_starter_integrates_stiff_joint_damping_stably() {
     assert!(step * lambda <= 2.0 + 1e-9, "{step} {lambda}\n{text}");
     assert!(step < period / 4.0, "{step} {period}");
     assert!(text.contains("lambda_max(H^-1 D)"), "{text}");
-    let runs = study::run_controllers(
-        &scenario,
-        &scenario.controllers,
-        PlantKind::Analytic,
-        &scenario.config,
-    )
-    .unwrap();
-    for run in &runs {
+    for run in &run_on_analytic(&scenario, &scenario.controllers) {
         assert!(run.is_complete(), "{}: {:?}", run.controller, run.stop);
     }
     // The same scenario at a quarter of the period diverges: the finer step is needed.
     let mut coarse = scenario.clone();
     coarse.plants.analytic.step = period / 4.0;
-    let diverged = study::run_controllers(
-        &coarse,
-        &coarse.controllers[..1],
-        PlantKind::Analytic,
-        &coarse.config,
-    )
-    .unwrap();
+    let diverged = run_on_analytic(&coarse, &coarse.controllers[..1]);
     assert!(!diverged[0].is_complete());
 
     let a465 = PathBuf::from(concat!(
