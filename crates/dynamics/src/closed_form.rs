@@ -108,18 +108,13 @@ const fn lower(i: usize, j: usize) -> usize {
     i * (i + 1) / 2 + j
 }
 
-/// The terms' shape, shared by every model of one structure: which product of basis functions
-/// and which monomial each term multiplies, and where each output's terms end.
+/// The terms' shape apart from each term's indices (in its [`Term`]), shared by every model of
+/// one structure: the coordinates, the joints used, and where each output's terms end.
 #[derive(Clone, Debug, PartialEq)]
 struct Pattern<const N: usize> {
     coordinates: [Coordinate; N],
     /// The joints some term depends on (their basis functions are computed), in order.
     used: Box<[usize]>,
-    /// Per term, its product of the used joints' basis functions: sum over the used joints u of
-    /// a_u 5^u, an index into the table of all such products.
-    product: Box<[u8]>,
-    /// Per term, its velocity monomial (0: the constant 1).
-    monomial: Box<[u8]>,
     /// The end of each output's terms (H's lower triangle, then the bias).
     ends: [u16; MAX_OUTPUTS],
 }
@@ -217,8 +212,25 @@ pub struct ClosedFormLanes<const N: usize, const W: usize> {
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Term<const W: usize> {
     coefficient: [f64; W],
+    /// Its product of the used joints' basis functions: sum over the used joints u of a_u 5^u,
+    /// an index into the table of all such products.
     product: u8,
+    /// Its velocity monomial (0: the constant 1).
     monomial: u8,
+}
+
+/// Whether `a` and `b` have one pattern of terms (the same shape and, term by term, the same
+/// product and monomial), whatever their coefficients and lanes.
+fn same_pattern<const N: usize, const A: usize, const B: usize>(
+    a: &ClosedFormLanes<N, A>,
+    b: &ClosedFormLanes<N, B>,
+) -> bool {
+    a.pattern == b.pattern
+        && a.terms.len() == b.terms.len()
+        && a.terms
+            .iter()
+            .zip(b.terms.iter())
+            .all(|(x, y)| (x.product, x.monomial) == (y.product, y.monomial))
 }
 
 /// A small deterministic generator for the build-time check (no dependency, same states on
@@ -371,22 +383,13 @@ impl<const N: usize> ClosedFormKernel<N> {
         if used.len() > MAX_CLOSED_FORM_USED {
             return None;
         }
-        let product: Box<[u8]> = terms
-            .digits
+        let terms = terms
+            .coefficients
             .iter()
-            .map(|d| used.iter().rev().fold(0, |p, &k| p * BASIS + d[k]) as u8)
-            .collect();
-        let Terms {
-            monomial,
-            coefficients,
-            ..
-        } = terms;
-        let terms = coefficients
-            .iter()
-            .zip(product.iter().zip(&monomial))
-            .map(|(&coefficient, (&product, &monomial))| Term {
+            .zip(terms.digits.iter().zip(&terms.monomial))
+            .map(|(&coefficient, (d, &monomial))| Term {
                 coefficient,
-                product,
+                product: used.iter().rev().fold(0, |p, &k| p * BASIS + d[k]) as u8,
                 monomial,
             })
             .collect();
@@ -395,8 +398,6 @@ impl<const N: usize> ClosedFormKernel<N> {
                 pattern: Pattern {
                     coordinates,
                     used: used.into(),
-                    product,
-                    monomial: monomial.into(),
                     ends,
                 },
                 terms,
@@ -458,7 +459,7 @@ impl<const N: usize> ClosedFormKernel<N> {
     /// Whether `other` has this kernel's pattern of terms, so that both can share a batch
     /// ([`ClosedFormLanes::set_lane`]); their coefficients may differ.
     pub fn same_structure(&self, other: &ClosedFormKernel<N>) -> bool {
-        self.lanes.pattern == other.lanes.pattern
+        same_pattern(&self.lanes, &other.lanes)
     }
 
     /// Whether `other` computes the same H and C(q, dq) dq + g(q) to the bit: the same pattern
@@ -468,8 +469,7 @@ impl<const N: usize> ClosedFormKernel<N> {
     /// same state.
     pub fn same_terms(&self, other: &ClosedFormKernel<N>) -> bool {
         let (a, b) = (&self.lanes, &other.lanes);
-        a.pattern == b.pattern
-            && a.terms.len() == b.terms.len()
+        same_pattern(a, b)
             && a.terms
                 .iter()
                 .zip(b.terms.iter())
@@ -653,7 +653,7 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
     /// `kernel` has another pattern or the lane is out of range.
     pub fn set_lane(&mut self, lane: usize, kernel: &ClosedFormKernel<N>) -> bool {
         let one = &kernel.lanes;
-        if lane >= W || self.pattern != one.pattern {
+        if lane >= W || !same_pattern(self, one) {
             return false;
         }
         for (t, k) in self.terms.iter_mut().zip(one.terms.iter()) {
