@@ -186,19 +186,28 @@ fn model_stats(
             ddq: r.ddq.clone(),
         });
     }
-    // kappa = max_t lambda_max(H^-1 M) = max_t lambda_max(M^1/2 H^-1 M^1/2), symmetric.
-    let root = DVector::from_iterator(n, stats.m.iter().map(|m| m.sqrt()));
-    for inverse in stats.samples.iter().filter_map(|s| s.h_inverse.as_ref()) {
-        let scaled = DMatrix::from_fn(n, n, |i, j| root[i] * inverse[(i, j)] * root[j]);
-        stats.kappa = stats.kappa.max(scaled.symmetric_eigenvalues().max());
-    }
-    // lambda_max(H^-1 D) = lambda_max(D^1/2 H^-1 D^1/2), symmetric (D diagonal, >= 0).
-    let root = DVector::from_iterator(n, damping.iter().map(|d| d.sqrt()));
-    for inverse in stats.samples.iter().filter_map(|s| s.h_inverse.as_ref()) {
-        let scaled = DMatrix::from_fn(n, n, |i, j| root[i] * inverse[(i, j)] * root[j]);
-        stats.damping_rate = stats.damping_rate.max(scaled.symmetric_eigenvalues().max());
-    }
+    // kappa = max_t lambda_max(H^-1 M), at least 1; lambda_max(H^-1 D) (D diagonal, >= 0).
+    stats.kappa = stats
+        .kappa
+        .max(max_eigenvalue_of_inverse_times(&stats.samples, &stats.m));
+    stats.damping_rate = max_eigenvalue_of_inverse_times(&stats.samples, &damping);
     Ok(stats)
+}
+
+/// max over the samples of lambda_max(H^-1 diag(d)) for d >= 0: lambda_max(R H^-1 R) with
+/// R = diag(d)^1/2, a symmetric matrix; 0 when no sample's H is invertible.
+fn max_eigenvalue_of_inverse_times(samples: &[ReferenceSample], d: &[f64]) -> f64 {
+    let n = d.len();
+    let root = DVector::from_iterator(n, d.iter().map(|x| x.sqrt()));
+    samples
+        .iter()
+        .filter_map(|s| s.h_inverse.as_ref())
+        .map(|inverse| {
+            DMatrix::from_fn(n, n, |i, j| root[i] * inverse[(i, j)] * root[j])
+                .symmetric_eigenvalues()
+                .max()
+        })
+        .fold(0.0, f64::max)
 }
 
 /// The reference of the starter and what the model does along it: the same at every
