@@ -391,11 +391,17 @@ fn seed_inputs(target: &str) -> Result<Vec<String>> {
                 study::starter_toml(&model, &urdf_path, &study::StarterOptions::default())?;
             vec![paper, starter]
         }
-        "urdf" => vec![
-            read(&urdf_path)?,
-            robots::seven_joint_arm(),
-            robots::branching_tree(),
-        ],
+        "urdf" => {
+            let crs_a465 = read(&urdf_path)?;
+            // Materials with file-less textures, which the loader blanks out before parsing.
+            let textured = crs_a465.replace("\"/></material>", "\"/><texture /></material>");
+            vec![
+                crs_a465,
+                textured,
+                robots::seven_joint_arm(),
+                robots::branching_tree(),
+            ]
+        }
         "controllers" => vec![String::new()],
         "sweep" => {
             let mut seeds = [

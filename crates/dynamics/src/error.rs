@@ -24,6 +24,20 @@ pub enum ModelError {
         #[source]
         source: urdf_rs::UrdfError,
     },
+    /// The text is not well-formed XML, at a place the XML checker could name (found when the
+    /// URDF parser, which names none, has refused the text).
+    #[error("cannot parse URDF {origin}: line {line}, column {column}: {source}")]
+    Xml {
+        /// Where the model came from (a file path or `"<string>"`).
+        origin: String,
+        /// The line, 1-based.
+        line: u32,
+        /// The column, 1-based.
+        column: u32,
+        /// The XML checker's error (its text ends with the position as line:column).
+        #[source]
+        source: roxmltree::Error,
+    },
     /// The XML nests deeper than any URDF (and than the XML parser's stack allows).
     #[error(
         "cannot parse URDF {origin}: elements nest {depth} deep at line {line}; expected at most {limit} (a URDF nests about six deep)"

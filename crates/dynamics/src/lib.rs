@@ -55,10 +55,12 @@ mod rigid_body;
 mod rnea;
 pub mod sample;
 mod simd;
+mod texture_repair;
 mod trig;
 mod urdf_import;
 mod warning;
 mod xml_depth;
+mod xml_scan;
 
 pub use bounds::{BoundsSearch, ModelBounds};
 pub use chain_kernel::{ChainKernel, MAX_CHAIN_KERNEL};

@@ -28,7 +28,7 @@ use crate::model::{Joint, JointKind, JointLimits, LinkFrame, Model, STANDARD_GRA
 use crate::physical_range::{MAX_DAMPING, MAX_INERTIA, MAX_LENGTH, MAX_MASS, MAX_POSITION, within};
 use crate::rigid_body::RigidBodyInertia;
 use crate::warning::ModelWarning;
-use crate::xml_depth;
+use crate::{texture_repair, xml_depth};
 
 /// What the URDF loader may repair, beyond what it always accepts. The default repairs
 /// nothing: every doubtful value is an error or a warning.
@@ -84,9 +84,27 @@ impl Model {
                 limit: xml_depth::MAX_DEPTH,
             });
         }
-        let robot = urdf_rs::read_from_string(text).map_err(|source| ModelError::Parse {
-            origin: origin.to_string(),
-            source,
+        let text = texture_repair::without_unnamed_textures(text);
+        let robot = urdf_rs::read_from_string(&text).map_err(|source| {
+            // urdf-rs names no place in the text; where the XML itself is broken, a second
+            // parser that keeps positions names the line (it runs only on this error path,
+            // so no file it would be stricter about is refused).
+            let options = roxmltree::ParsingOptions {
+                allow_dtd: true,
+                ..Default::default()
+            };
+            match roxmltree::Document::parse_with_options(&text, options) {
+                Err(xml) => ModelError::Xml {
+                    origin: origin.to_string(),
+                    line: xml.pos().row,
+                    column: xml.pos().col,
+                    source: xml,
+                },
+                Ok(_) => ModelError::Parse {
+                    origin: origin.to_string(),
+                    source,
+                },
+            }
         })?;
         from_robot(&robot, origin, options)
     }
@@ -104,6 +122,15 @@ fn pose_to_isometry(pose: &urdf_rs::Pose) -> Isometry3<f64> {
 fn finite(values: &[f64]) -> bool {
     values.iter().all(|v| v.is_finite())
 }
+
+/// A joint range bound of at least this magnitude is no bound (SDFormat's "no limit" is
+/// +-1e16), rad or m.
+const NO_LIMIT: f64 = 1e15;
+
+/// A body's principal moments within m r^2 of the physical limits (>= 0, the triangle
+/// inequality), with r this radius of gyration, m: count as on them (a body of 1 um is a point
+/// mass; a 1 g, 1 mm link has moments of 1e-10 kg m^2, six orders above its m r^2).
+const POINT_MASS_RADIUS: f64 = 1e-6;
 
 /// A link's inertia about its origin, checked: finite, within the physical ranges, and (for a
 /// link that moves: `moves`) principal moments that a rigid body can have, or balanced to their
@@ -172,7 +199,10 @@ fn link_inertia(
         let mut moments = [eig[0], eig[1], eig[2]];
         moments.sort_by(f64::total_cmp);
         let [a, b, c] = moments;
-        let tol = 1e-12 * (a.abs() + b.abs() + c.abs());
+        // Rounding of the file's digits, relative to the moments, and the moment of the body's
+        // mass at POINT_MASS_RADIUS, for exported zeros that carry rounding noise: iCub gives
+        // point masses moments such as ixx = iyy = -5.4e-20 kg m^2 or only ixz = 2.4e-35.
+        let tol = 1e-12 * (a.abs() + b.abs() + c.abs()) + m * POINT_MASS_RADIUS.powi(2);
         let negative = a < -tol;
         if negative || a + b < c - tol {
             let mean = (a + b + c) / 3.0;
@@ -464,16 +494,32 @@ fn build_joint(
     let (lower, upper) = if joint.joint_type == JointType::Continuous {
         (f64::NEG_INFINITY, f64::INFINITY)
     } else {
-        if !(within(l.lower, MAX_POSITION) && within(l.upper, MAX_POSITION) && l.lower <= l.upper) {
+        // SDFormat writes "no limit" as +-1e16 (its default), and URDFs converted from SDF
+        // carry it (the rotors of example-robot-data's `iris.urdf`): a bound of magnitude
+        // NO_LIMIT or more is no bound on that side.
+        let lower = if l.lower <= -NO_LIMIT {
+            f64::NEG_INFINITY
+        } else {
+            l.lower
+        };
+        let upper = if l.upper >= NO_LIMIT {
+            f64::INFINITY
+        } else {
+            l.upper
+        };
+        let bounded = |v: f64| v.is_infinite() || within(v, MAX_POSITION);
+        if !(bounded(lower) && bounded(upper) && l.lower <= l.upper) {
             return Err(bad_joint(
                 origin,
                 joint,
                 "limit lower/upper",
                 format!("[{:e}, {:e}]", l.lower, l.upper),
-                format!("numbers of magnitude at most {MAX_POSITION:e} with lower <= upper"),
+                format!(
+                    "numbers of magnitude at most {MAX_POSITION:e} with lower <= upper (or beyond {NO_LIMIT:e} for no limit)"
+                ),
             ));
         }
-        (l.lower, l.upper)
+        (lower, upper)
     };
     for (field, v) in [("limit velocity", l.velocity), ("limit effort", l.effort)] {
         if v.is_nan() || v < 0.0 {

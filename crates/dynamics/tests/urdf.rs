@@ -283,13 +283,61 @@ fn bad_urdfs_give_named_errors() {
         w.contains("`ja`") && w.contains("empty range [0, 0] rad"),
         "{w}"
     );
-    // Not XML; missing file.
+    // Not XML (the place named); XML that is no URDF; missing file.
+    let e = Model::from_urdf_str("<robot name=\"r\">\n  <link name=\"a\">\n</robot>").unwrap_err();
+    assert!(
+        matches!(
+            e,
+            ModelError::Xml {
+                line: 3,
+                column: 1,
+                ..
+            }
+        ),
+        "{e:?}"
+    );
     assert!(matches!(
-        Model::from_urdf_str("<robot").unwrap_err(),
+        Model::from_urdf_str("<robot name=\"r\"><link/></robot>").unwrap_err(),
         ModelError::Parse { .. }
     ));
     let e = Model::from_urdf_file("/nonexistent/arm.urdf").unwrap_err();
     assert!(e.to_string().contains("/nonexistent/arm.urdf"), "{e}");
+}
+
+/// SDFormat's "no limit", +-1e16, which URDFs converted from SDF carry (`iris.urdf`'s rotors),
+/// is no bound on that side: a revolute joint with both is the continuous joint, a prismatic
+/// one keeps its finite side; a bound between the physical range (1e6) and that is an error.
+#[test]
+fn sdf_no_limit_bounds_are_no_bounds() {
+    let with_range = |kind: &str, lower: &str, upper: &str| {
+        load(&format!(
+            "{}{}{}",
+            link("base"),
+            link("a"),
+            revolute("ja", "base", "a")
+                .replace("revolute", kind)
+                .replace(
+                    r#"lower="-1" upper="1""#,
+                    &format!(r#"lower="{lower}" upper="{upper}""#)
+                )
+        ))
+    };
+    let rotor = with_range("revolute", "-1e16", "1e16").unwrap();
+    let continuous = with_range("continuous", "-1", "1").unwrap();
+    assert_eq!(
+        format!("{:?}", rotor.joints()),
+        format!("{:?}", continuous.joints())
+    );
+    assert!(!rotor.joints()[0].limits.has_finite_range());
+    let slide = with_range("prismatic", "0", "1e16").unwrap();
+    let limits = &slide.joints()[0].limits;
+    assert_eq!((limits.lower, limits.upper), (0.0, f64::INFINITY));
+    let e = with_range("revolute", "-1e10", "1").unwrap_err();
+    assert!(
+        matches!(&e, ModelError::BadJointValue { field, .. } if field.contains("limit")),
+        "{e}"
+    );
+    assert!(with_range("revolute", "1e16", "-1e16").is_err());
 }
 
 #[test]
@@ -510,4 +558,81 @@ fn an_unphysical_inertia_loads_balanced_on_request() {
         "{e}"
     );
     assert!(!e.to_string().contains("balance_inertia"), "{e}");
+}
+
+/// An exported zero inertia that carries rounding noise (iCub's head: a 1.34 kg point mass
+/// whose only moment is ixz = 2.4e-35, principal moments (-2.4e-35, 0, 2.4e-35); its
+/// `l_ankle_2` has ixx = iyy = -5.4e-20) is a point mass, not an unphysical body: the model is
+/// the one with the zeros. A negative moment beyond m (1 um)^2 stays an error.
+#[test]
+fn rounding_noise_on_a_zero_inertia_is_a_point_mass() {
+    let point = |ixz: &str| {
+        format!(
+            r#"<inertial><origin xyz="0.0185 -0.1108 6.78454e-18"/><mass value="1.33687"/><inertia ixx="0" ixy="0" ixz="{ixz}" iyy="0" iyz="0" izz="0"/></inertial>"#
+        )
+    };
+    let noisy = Model::from_urdf_str(&two_link_arm("", &point("2.40741e-35"))).unwrap();
+    let zero = Model::from_urdf_str(&two_link_arm("", &point("0"))).unwrap();
+    for q in [[0.0, 0.0], [0.7, -1.2], [-1.5, 0.4]] {
+        let (h, g) = mass_matrix_and_gravity(&noisy, &q);
+        let (h_ref, g_ref) = mass_matrix_and_gravity(&zero, &q);
+        assert!((&h - &h_ref).abs().max() < 1e-30, "{h} {h_ref}");
+        assert_eq!(g, g_ref);
+    }
+    let diagonal = |ixx: &str| {
+        point("0").replace(
+            r#"ixx="0" ixy="0" ixz="0" iyy="0""#,
+            &format!(r#"ixx="{ixx}" ixy="0" ixz="0" iyy="{ixx}""#),
+        )
+    };
+    assert!(Model::from_urdf_str(&two_link_arm("", &diagonal("-5.42101e-20"))).is_ok());
+    // m (1 um)^2 = 1.34e-12 kg m^2.
+    let real = diagonal("-2e-12");
+    assert!(matches!(
+        Model::from_urdf_str(&two_link_arm("", &real)),
+        Err(ModelError::BadInertial { .. })
+    ));
+}
+
+/// A `<texture/>` without a `filename` (iCub's and Romeo's descriptions give every material
+/// one; ROS's parser ignores it, urdf-rs refused the file with "missing field `filename`")
+/// loads as if it were absent: the same joints, bodies and visual shapes; blanking it keeps
+/// the lines, so that a broken tag after it is reported at its line in the file.
+#[test]
+fn a_texture_without_a_file_is_ignored() {
+    let text = crs_a465_text();
+    let plain = Model::from_urdf_str(&text).unwrap();
+    let with_textures = text
+        .replace("\"/></material>", "\"/><texture /></material>")
+        .replacen(
+            "<material name=\"crs_grey\"/>",
+            "<material name=\"crs_grey\"><texture>\n</texture></material>",
+            1,
+        );
+    assert!(with_textures.matches("<texture").count() >= 4);
+    assert!(matches!(
+        urdf_rs::read_from_string(&with_textures),
+        Err(e) if e.to_string().contains("filename")
+    ));
+    let model = Model::from_urdf_str(&with_textures).unwrap();
+    assert_eq!(
+        format!("{:?}", model.joints()),
+        format!("{:?}", plain.joints())
+    );
+    assert_eq!(
+        format!("{:?}", model.links()),
+        format!("{:?}", plain.links())
+    );
+    assert_eq!(
+        format!("{:?}", model.shapes()),
+        format!("{:?}", plain.shapes())
+    );
+    assert!(model.warnings().is_empty());
+    let first_link_end = with_textures.find("</link>").unwrap();
+    let line = 1 + with_textures[..first_link_end].matches('\n').count();
+    let broken = with_textures.replacen("</link>", "</lnk>", 1);
+    match Model::from_urdf_str(&broken) {
+        Err(ModelError::Xml { line: at, .. }) => assert_eq!(at as usize, line),
+        other => panic!("expected an XML error at line {line}, got {other:?}"),
+    }
 }
