@@ -129,7 +129,17 @@ fn run() -> Result<()> {
     let dof = scenario.model.dof();
     let runs = scenario.controllers.len();
     WorkEstimate::new(&scenario.config, args.plant, &scenario.plants, dof, runs)
-        .check(args.allow_long)?;
+        .check(args.allow_long)
+        .with_context(|| match &args.urdf {
+            // The starter chose the step; its file says why (stiff joint damping, and which
+            // joints).
+            Some(urdf) => format!(
+                "the starter scenario of {} (its plant steps, and why, are in the file \
+                 --write-scenario writes)",
+                urdf.display()
+            ),
+            None => format!("scenario {}", scenario.path.display()),
+        })?;
     if args.sampling_study {
         for rate in RATES_HZ {
             let mut config = scenario.config.clone();
@@ -164,17 +174,26 @@ fn run() -> Result<()> {
     }
     let results: Vec<Run> = runs.into_iter().filter(Run::is_complete).collect();
     // The model bounds only serve Theorem 3.1, which needs the proposed law.
+    // A Ctrl-C during the bounds or the sampling study drops that part, and the program
+    // reports the complete runs.
     let theorem = match scenario.controller("proposed") {
         Some(_) => {
             let started = std::time::Instant::now();
-            let bounds = study::model_bounds(&scenario)?;
+            let bounds = study::model_bounds_interruptible(&scenario, &INTERRUPTED)?;
             let seconds = started.elapsed().as_secs_f64();
-            study::theorem_report(&scenario, &bounds).map(|t| (t, seconds))
+            if bounds.is_none() {
+                eprintln!("interrupted: Theorem 3.1 left out (its model bounds were not done)");
+            }
+            bounds.and_then(|b| study::theorem_report(&scenario, &b).map(|t| (t, seconds)))
         }
         None => None,
     };
-    let rates = if args.sampling_study {
-        Some(study::sampling_study(&scenario, &RATES_HZ, args.plant)?)
+    let rates = if args.sampling_study && !INTERRUPTED.load(Ordering::SeqCst) {
+        let rates = study::sampling_study(&scenario, &RATES_HZ, args.plant, &INTERRUPTED)?;
+        if rates.is_none() {
+            eprintln!("interrupted: the sampling study left out");
+        }
+        rates
     } else {
         None
     };

@@ -19,6 +19,8 @@
 //! are estimates of the true inf/sup, not guaranteed bounds; [`ModelBounds::states`] says how
 //! many states they rest on.
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use nalgebra::{DMatrix, DVector};
 
 use crate::data::Data;
@@ -462,6 +464,20 @@ impl Model {
     /// Estimates the model bounds of Properties 2.1, 2.3 and 2.4 over the joint ranges (see the
     /// module documentation for the method and what the figures mean).
     pub fn bounds(&self, search: &BoundsSearch) -> Result<ModelBounds, ModelError> {
+        let never = AtomicBool::new(false);
+        let bounds = self.bounds_interruptible(search, &never)?;
+        // `never` is never set, so that the search ran to its end.
+        Ok(bounds.unwrap_or_else(|| unreachable!("the search stopped without an interrupt")))
+    }
+
+    /// [`Model::bounds`], stopping at the next evaluated state once `interrupt` is set (a
+    /// Ctrl-C: on a robot of some tens of joints the search takes minutes): `None` then.
+    pub fn bounds_interruptible(
+        &self,
+        search: &BoundsSearch,
+        interrupt: &AtomicBool,
+    ) -> Result<Option<ModelBounds>, ModelError> {
+        let stopped = || interrupt.load(Ordering::Relaxed);
         let n = self.dof();
         let space = search_space(self);
         let d = space.joints.len();
@@ -481,6 +497,9 @@ impl Model {
         let starts = search.refine_starts.max(1);
         let mut leaders: [Vec<(f64, Vec<f64>)>; OBJECTIVES] = std::array::from_fn(|_| Vec::new());
         for unit in unit_samples(d, search) {
+            if stopped() {
+                return Ok(None);
+            }
             let q = q_at(&unit);
             let v = evaluator.eval(&q, None)?;
             for (m, list) in leaders.iter_mut().enumerate() {
@@ -520,6 +539,9 @@ impl Model {
                             if spent >= budget {
                                 break 'sweeps;
                             }
+                            if stopped() {
+                                return Ok(None);
+                            }
                             spent += 1;
                             let mut trial = q.clone();
                             trial[k] = (trial[k] + dir * step[slot]).clamp(lo, hi);
@@ -543,7 +565,7 @@ impl Model {
                 }
             }
         }
-        Ok(ModelBounds {
+        Ok(Some(ModelBounds {
             lambda_h: best[0],
             lambda_big_h: best[1],
             k_c: best[2],
@@ -551,6 +573,6 @@ impl Model {
             states: evaluator.states,
             skipped: space.skipped,
             held: space.held,
-        })
+        }))
     }
 }

@@ -129,6 +129,27 @@ fn min_max_eig_and_gravity(model: &Model, q: &[f64]) -> (f64, f64, f64) {
     )
 }
 
+/// The interruptible search: an interrupt stops it before its next state (`None`); without
+/// one it gives the plain search's figures, bit for bit.
+#[test]
+fn an_interrupt_stops_the_bounds_search() {
+    use std::sync::atomic::AtomicBool;
+    let model = crs_a465();
+    let search = BoundsSearch::default();
+    let plain = model.bounds(&search).unwrap();
+    let unset = model
+        .bounds_interruptible(&search, &AtomicBool::new(false))
+        .unwrap()
+        .unwrap();
+    assert_eq!(format!("{plain:?}"), format!("{unset:?}"));
+    assert!(
+        model
+            .bounds_interruptible(&search, &AtomicBool::new(true))
+            .unwrap()
+            .is_none()
+    );
+}
+
 /// On a 7-joint arm and a branching tree the search stays within its budget, and no random
 /// state inside the ranges beats its estimates by more than a few per cent (they are estimates
 /// from inside; a random state that beat them by much would mean the search missed a region).

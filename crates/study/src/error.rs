@@ -103,6 +103,27 @@ pub enum StudyError {
         /// Whether a confirmation (`allow_long`) lifts the limit.
         allowable: bool,
     },
+    /// The mass matrix is singular (to rounding) at a state of the reference: a motion of
+    /// some joints moves no inertia, so that the forward dynamics are undefined there.
+    #[error(
+        "{origin}: the mass matrix H is singular along the reference: at t = {t:.3} s its smallest eigenvalue is {smallest:e} against a largest of {largest:e} (expected a ratio above {ratio:e}); the motion {} moves no inertia (a point mass on the joint axes, or massless links): lock one of these joints (--lock NAME=VALUE, or `lock` in the scenario's [model] table) or give the links an inertia",
+        mode.iter().map(|(joint, weight)| format!("{joint} {weight:.2}")).collect::<Vec<_>>().join(", ")
+    )]
+    SingularInertia {
+        /// Where the model came from.
+        origin: String,
+        /// The time of the reference sample, s.
+        t: f64,
+        /// H's smallest eigenvalue there.
+        smallest: f64,
+        /// H's largest eigenvalue there.
+        largest: f64,
+        /// The smallest ratio accepted.
+        ratio: f64,
+        /// The joints of the smallest eigenvalue's eigenvector, with their components (those of
+        /// magnitude at least 0.1, largest first).
+        mode: Vec<(String, f64)>,
+    },
     /// A file could not be written.
     #[error("cannot write {path}: {source}")]
     Write {

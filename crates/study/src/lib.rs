@@ -58,5 +58,5 @@ pub use starter::{
     BASELINE_BANDWIDTH, StarterOptions, baseline_gains, starter_scenario, starter_toml,
     write_starter_scenario,
 };
-pub use theorem_report::{TheoremReport, model_bounds, theorem_report};
+pub use theorem_report::{TheoremReport, model_bounds, model_bounds_interruptible, theorem_report};
 pub use work::WorkEstimate;

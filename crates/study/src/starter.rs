@@ -136,6 +136,8 @@ struct ModelStats {
     /// max_t lambda_max(H^-1 D), 1/s: the fastest decay the joint damping gives a motion, which
     /// RK4 follows stably only at steps below about 2.8 over it.
     damping_rate: f64,
+    /// The joints of the motion that decays at `damping_rate`, with their components.
+    damping_mode: Vec<(String, f64)>,
     /// H, H^-1 (when H is invertible) and ddq_d at every sample of the reference, for the
     /// SFSSMC's missing acceleration and the switching terms' step.
     samples: Vec<ReferenceSample>,
@@ -163,6 +165,7 @@ fn model_stats(
         lambda_min: f64::INFINITY,
         lambda_max: 0.0,
         damping_rate: 0.0,
+        damping_mode: Vec::new(),
         samples: Vec::with_capacity(SAMPLES + 1),
     };
     let damping = model.damping();
@@ -178,6 +181,11 @@ fn model_stats(
         for i in 0..n {
             stats.m[i] = stats.m[i].max(h[(i, i)]);
         }
+        // (A NaN eigenvalue, which a finite model never gives, would fail the test too.)
+        let regular = e.min() > SINGULAR_RATIO * e.max();
+        if !regular {
+            return Err(singular_inertia(model, &h, t));
+        }
         stats.lambda_min = stats.lambda_min.min(e.min());
         stats.lambda_max = stats.lambda_max.max(e.max());
         stats.samples.push(ReferenceSample {
@@ -190,24 +198,86 @@ fn model_stats(
     stats.kappa = stats
         .kappa
         .max(max_eigenvalue_of_inverse_times(&stats.samples, &stats.m));
-    stats.damping_rate = max_eigenvalue_of_inverse_times(&stats.samples, &damping);
+    if let Some((rate, x)) = fastest_mode(&stats.samples, &damping) {
+        stats.damping_rate = rate;
+        stats.damping_mode = mode_joints(model, &x);
+    }
     Ok(stats)
+}
+
+/// The smallest ratio of H's extreme eigenvalues a reference sample may have: below it the
+/// forward dynamics lose twelve of their sixteen digits (and the gains and the RK4 step built
+/// on H^-1 become absurd: the full iCub's point-mass head on a three-axis neck gives 4e-18).
+const SINGULAR_RATIO: f64 = 1e-12;
+
+/// The error for a reference sample at `t` whose mass matrix `h` is singular, naming the
+/// joints of its null motion.
+fn singular_inertia(model: &Model, h: &DMatrix<f64>, t: f64) -> StudyError {
+    let eigen = h.clone().symmetric_eigen();
+    let (smallest_at, smallest) = eigen.eigenvalues.argmin();
+    let mode = mode_joints(model, &eigen.eigenvectors.column(smallest_at).into_owned());
+    StudyError::SingularInertia {
+        origin: model.origin().to_string(),
+        t,
+        smallest,
+        largest: eigen.eigenvalues.max(),
+        ratio: SINGULAR_RATIO,
+        mode,
+    }
 }
 
 /// max over the samples of lambda_max(H^-1 diag(d)) for d >= 0: lambda_max(R H^-1 R) with
 /// R = diag(d)^1/2, a symmetric matrix; 0 when no sample's H is invertible.
 fn max_eigenvalue_of_inverse_times(samples: &[ReferenceSample], d: &[f64]) -> f64 {
+    fastest_mode(samples, d).map_or(0.0, |(lambda, _)| lambda)
+}
+
+/// The largest eigenvalue of H^-1 diag(d) over the samples (d >= 0) and its eigenvector x
+/// (unit length), the motion it belongs to: with R = diag(d)^1/2 and R H^-1 R y = lambda y,
+/// x is along H^-1 R y (then H^-1 diag(d) x = H^-1 R (R H^-1 R y) = lambda x). `None` when no
+/// sample's H is invertible.
+fn fastest_mode(samples: &[ReferenceSample], d: &[f64]) -> Option<(f64, DVector<f64>)> {
     let n = d.len();
     let root = DVector::from_iterator(n, d.iter().map(|x| x.sqrt()));
-    samples
+    let mut best: Option<(f64, DVector<f64>)> = None;
+    for inverse in samples.iter().filter_map(|s| s.h_inverse.as_ref()) {
+        let eigen =
+            DMatrix::from_fn(n, n, |i, j| root[i] * inverse[(i, j)] * root[j]).symmetric_eigen();
+        let (k, &lambda) = eigen
+            .eigenvalues
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.total_cmp(b.1))?;
+        if best.as_ref().is_none_or(|(b, _)| lambda > *b) {
+            let y = eigen.eigenvectors.column(k);
+            let x = inverse * root.component_mul(&y);
+            let norm = x.norm();
+            best = Some((lambda, if norm > 0.0 { x / norm } else { x }));
+        }
+    }
+    best
+}
+
+/// The joints of a motion `x` (unit length) with their components of magnitude at least 0.1,
+/// largest first.
+fn mode_joints(model: &Model, x: &DVector<f64>) -> Vec<(String, f64)> {
+    let mut mode: Vec<(String, f64)> = model
+        .joints()
         .iter()
-        .filter_map(|s| s.h_inverse.as_ref())
-        .map(|inverse| {
-            DMatrix::from_fn(n, n, |i, j| root[i] * inverse[(i, j)] * root[j])
-                .symmetric_eigenvalues()
-                .max()
-        })
-        .fold(0.0, f64::max)
+        .zip(x.iter())
+        .filter(|(_, w)| w.abs() >= 0.1)
+        .map(|(joint, &w)| (joint.name.clone(), w))
+        .collect();
+    mode.sort_by(|a, b| b.1.abs().total_cmp(&a.1.abs()));
+    mode
+}
+
+/// `joint weight, ...` of a motion.
+fn mode_text(mode: &[(String, f64)]) -> String {
+    mode.iter()
+        .map(|(joint, w)| format!("{joint} {w:.2}"))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// The reference of the starter and what the model does along it: the same at every
@@ -260,6 +330,10 @@ const SWITCH_STEP: f64 = 0.1;
 /// The largest h lambda_max(H^-1 D) the starter gives RK4 (stable up to about 2.79 on the
 /// negative real axis; the controllers' velocity feedback adds to the joint damping).
 const RK4_DAMPING_STEP: f64 = 2.0;
+
+/// RK4 steps a control period beyond which the starter's file says which joints make the
+/// damping stiff and how to run faster.
+const STIFF_SUBSTEPS: f64 = 1000.0;
 
 /// The starter scenario of `model` as TOML text; `urdf` is written as the file's `urdf` key.
 /// The control rate is `options.control_rate`, or the first of 5, 10 and 20 kHz at which the
@@ -478,9 +552,17 @@ fn render(
     let analytic_step = if substeps > 4.0 {
         format!(
             "{}              # RK4: {substeps} steps a control period, so that h lambda_max(H^-1 D) <= {RK4_DAMPING_STEP}\n\
-             # (the joint damping: lambda_max(H^-1 D) = {} 1/s along the reference)",
+             # (the joint damping: lambda_max(H^-1 D) = {} 1/s along the reference, the motion\n\
+             # {}){}",
             round(period / substeps),
-            round(stats.damping_rate)
+            round(stats.damping_rate),
+            mode_text(&stats.damping_mode),
+            if substeps > STIFF_SUBSTEPS {
+                "\n# That damping acts on almost no inertia: locking these joints (--lock) or\n\
+                 # lowering their damping runs the study faster."
+            } else {
+                ""
+            }
         )
     } else {
         format!(

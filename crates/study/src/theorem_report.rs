@@ -1,6 +1,8 @@
 //! Theorem 3.1's figures for a scenario's proposed law, from the model bounds, the trajectory's
 //! bounds, the initial error and the perturbation bound.
 
+use std::sync::atomic::AtomicBool;
+
 use control::Reference;
 use control::laws::proposed::theorem::{TheoremFigures, TheoremInputs, theorem_3_1};
 use dynamics::{BoundsSearch, ModelBounds};
@@ -49,4 +51,14 @@ pub fn theorem_report(scenario: &Scenario, bounds: &ModelBounds) -> Option<Theor
 /// The model bounds of the scenario's model, with the default search.
 pub fn model_bounds(scenario: &Scenario) -> Result<ModelBounds, StudyError> {
     Ok(scenario.model.bounds(&BoundsSearch::default())?)
+}
+
+/// [`model_bounds`], or `None` when `interrupt` is set before the search ends.
+pub fn model_bounds_interruptible(
+    scenario: &Scenario,
+    interrupt: &AtomicBool,
+) -> Result<Option<ModelBounds>, StudyError> {
+    Ok(scenario
+        .model
+        .bounds_interruptible(&BoundsSearch::default(), interrupt)?)
 }

@@ -236,6 +236,20 @@ fn the_starter_integrates_stiff_joint_damping_stably() {
     assert!(step * lambda <= 2.0 + 1e-9, "{step} {lambda}\n{text}");
     assert!(step < period / 4.0, "{step} {period}");
     assert!(text.contains("lambda_max(H^-1 D)"), "{text}");
+    // The file names the joints of the stiff motion (the one joint here).
+    assert!(text.contains("the motion\n# swing "), "{text}");
+    assert!(!text.contains("locking these joints"), "{text}");
+    // At 1e5 N m s/rad, 2 500 steps a period: the file says how to run faster.
+    let stiffer = dir.join("stiffer_pendulum.urdf");
+    std::fs::write(
+        &stiffer,
+        std::fs::read_to_string(&urdf)
+            .unwrap()
+            .replace(r#"damping="250""#, r#"damping="1e5""#),
+    )
+    .unwrap();
+    let (_, text) = starter_scenario(&stiffer, &[], &options).unwrap();
+    assert!(text.contains("locking these joints (--lock)"), "{text}");
     for run in &run_on_analytic(&scenario, &scenario.controllers) {
         assert!(run.is_complete(), "{}: {:?}", run.controller, run.stop);
     }
@@ -254,4 +268,56 @@ fn the_starter_integrates_stiff_joint_damping_stably() {
         scenario.plants.analytic.step,
         scenario.config.control_period / 4.0
     );
+}
+
+/// A point mass turned by three concurrent revolute joints (the full iCub's head on its neck)
+/// has a motion that moves no inertia: the rotation about the line through the joints'
+/// common point and the mass, whatever q. The starter refuses such a model with an error that
+/// names the joints of that motion and the remedy; with one of them locked, or with a head of
+/// real inertia, it builds the scenario.
+#[test]
+fn a_singular_mass_matrix_is_refused_with_the_joints_to_lock() {
+    let dir = std::env::temp_dir().join(format!("smc_arm_starter_singular_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let urdf = |head_moment: &str| {
+        format!(
+            r#"<robot name="neck"><link name="base"/>
+  <link name="torso"><inertial><origin xyz="0 0 0.2"/><mass value="5"/>
+    <inertia ixx="0.05" ixy="0" ixz="0" iyy="0.05" iyz="0" izz="0.02"/></inertial></link>
+  <link name="neck_1"/><link name="neck_2"/>
+  <link name="head"><inertial><origin xyz="0.03 0.02 0.1"/><mass value="1.3"/>
+    <inertia ixx="{head_moment}" ixy="0" ixz="0" iyy="{head_moment}" iyz="0" izz="{head_moment}"/></inertial></link>
+  <joint name="waist" type="revolute"><parent link="base"/><child link="torso"/>
+    <axis xyz="0 0 1"/><limit lower="-1" upper="1" velocity="2" effort="200"/></joint>
+  <joint name="neck_pitch" type="revolute"><parent link="torso"/><child link="neck_1"/>
+    <origin xyz="0 0 0.4"/><axis xyz="0 1 0"/><limit lower="-0.7" upper="0.5" velocity="2" effort="20"/></joint>
+  <joint name="neck_roll" type="revolute"><parent link="neck_1"/><child link="neck_2"/>
+    <axis xyz="1 0 0"/><limit lower="-0.7" upper="0.7" velocity="2" effort="20"/></joint>
+  <joint name="neck_yaw" type="revolute"><parent link="neck_2"/><child link="head"/>
+    <axis xyz="0 0 1"/><limit lower="-0.9" upper="0.9" velocity="2" effort="20"/></joint>
+</robot>"#
+        )
+    };
+    let point_head = dir.join("point_head.urdf");
+    std::fs::write(&point_head, urdf("0")).unwrap();
+    let e = starter_scenario(&point_head, &[], &StarterOptions::default()).unwrap_err();
+    let study::StudyError::SingularInertia { mode, .. } = &e else {
+        panic!("{e}");
+    };
+    let joints: Vec<&str> = mode.iter().map(|(j, _)| j.as_str()).collect();
+    assert!(
+        joints.len() >= 2 && joints.iter().all(|j| j.starts_with("neck_")),
+        "{e}"
+    );
+    assert!(e.to_string().contains("--lock"), "{e}");
+
+    let locked = starter_scenario(
+        &point_head,
+        &[("neck_roll".to_string(), 0.0)],
+        &StarterOptions::default(),
+    );
+    assert!(locked.is_ok(), "{:?}", locked.err());
+    let real_head = dir.join("real_head.urdf");
+    std::fs::write(&real_head, urdf("0.004")).unwrap();
+    assert!(starter_scenario(&real_head, &[], &StarterOptions::default()).is_ok());
 }

@@ -203,13 +203,17 @@ fn log_all(
     // every controller beside it) and Theorem 3.1: computed only when that law runs.
     let bounds = if runs.iter().any(|r| r.controller == "proposed") {
         let started = Instant::now();
-        let bounds = study::model_bounds(scenario).context("model bounds")?;
-        eprintln!(
-            "model bounds (Theorem 3.1): {} states, {:.2} s",
-            bounds.states,
-            started.elapsed().as_secs_f64()
-        );
-        Some(bounds)
+        let bounds =
+            study::model_bounds_interruptible(scenario, &INTERRUPTED).context("model bounds")?;
+        match &bounds {
+            Some(b) => eprintln!(
+                "model bounds (Theorem 3.1): {} states, {:.2} s",
+                b.states,
+                started.elapsed().as_secs_f64()
+            ),
+            None => eprintln!("interrupted: V_s and Theorem 3.1 left out (no model bounds)"),
+        }
+        bounds
     } else {
         None
     };
