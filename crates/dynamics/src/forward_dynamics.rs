@@ -46,8 +46,88 @@ pub(crate) fn forward_dynamics_unchecked(
     for (i, j) in model.constants().iter().enumerate() {
         s.rhs[i] = tau[i] - data.tau[i] - j.damping * dq[i];
     }
-    cholesky_solve(&data.h, &mut s.chol, &mut s.rhs)?;
+    if model.is_chain() {
+        cholesky_solve(&data.h, &mut s.chol, &mut s.rhs)?;
+    } else {
+        let joints = model.constants();
+        tree_solve(&data.h, &mut s.chol, &mut s.rhs, |i| joints[i].parent)?;
+    }
     data.ddq.copy_from(&s.rhs);
+    Ok(())
+}
+
+/// Solves `a x = b` for the mass matrix `a` of a branching tree, in place in `b`, by
+/// Featherstone's sparse factorisation a = L^T L (Rigid Body Dynamics Algorithms, section 6.5):
+/// a_ij is zero unless one of joints i and j supports the other, and factoring from the last
+/// joint to the first (every joint's parent has a lower index) keeps L within that pattern, so
+/// that the work is the sum over joints of their depth squared instead of n^3 / 6 (on a humanoid
+/// of 29 joints in five branches, about a sixth). `parent(i)` is joint i's parent joint
+/// (lower than i). `l` receives L (row k holds L_kk and L_ki for
+/// the joints i that support k). `Err((joint, value))` when a pivot is not positive.
+pub(crate) fn tree_solve(
+    a: &nalgebra::DMatrix<f64>,
+    l: &mut nalgebra::DMatrix<f64>,
+    b: &mut nalgebra::DVector<f64>,
+    parent: impl Fn(usize) -> Option<usize>,
+) -> Result<(), (usize, f64)> {
+    let n = a.nrows();
+    let a = a.as_slice();
+    let l = l.as_mut_slice();
+    let b = b.as_mut_slice();
+    let at = |i: usize, j: usize| j * n + i;
+    for k in 0..n {
+        l[at(k, k)] = a[at(k, k)];
+        let mut i = parent(k);
+        while let Some(p) = i {
+            l[at(k, p)] = a[at(k, p)];
+            i = parent(p);
+        }
+    }
+    for k in (0..n).rev() {
+        let d = l[at(k, k)];
+        if !(d > 0.0) {
+            return Err((k, d));
+        }
+        let d = d.sqrt();
+        l[at(k, k)] = d;
+        let inv = 1.0 / d;
+        let mut i = parent(k);
+        while let Some(p) = i {
+            l[at(k, p)] *= inv;
+            i = parent(p);
+        }
+        // a_ij -= L_ki L_kj for every pair of joints i, j that support k, j supporting i.
+        let mut i = parent(k);
+        while let Some(p) = i {
+            let lki = l[at(k, p)];
+            let mut j = Some(p);
+            while let Some(r) = j {
+                l[at(p, r)] -= lki * l[at(k, r)];
+                j = parent(r);
+            }
+            i = parent(p);
+        }
+    }
+    // L^T y = b, from the last joint up: y_k = b_k / L_kk, then b_i -= L_ki y_k below k.
+    for k in (0..n).rev() {
+        let y = b[k] / l[at(k, k)];
+        b[k] = y;
+        let mut i = parent(k);
+        while let Some(p) = i {
+            b[p] -= l[at(k, p)] * y;
+            i = parent(p);
+        }
+    }
+    // L x = y, from the first joint down: x_k = (y_k - sum over i supporting k of L_ki x_i) / L_kk.
+    for k in 0..n {
+        let mut s = b[k];
+        let mut i = parent(k);
+        while let Some(p) = i {
+            s -= l[at(k, p)] * b[p];
+            i = parent(p);
+        }
+        b[k] = s / l[at(k, k)];
+    }
     Ok(())
 }
 
@@ -99,4 +179,60 @@ pub(crate) fn cholesky_solve(
         b[i] = s / l[at(i, i)];
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{DMatrix, DVector};
+
+    /// On a matrix with a tree's pattern (a = J^T J + I from a random J with that pattern is
+    /// positive definite and keeps it), the sparse factorisation solves as the dense one does.
+    #[test]
+    fn the_tree_solve_agrees_with_the_dense_cholesky() {
+        // Two branches on a trunk: 0 - 1 - {2 - 3, 4 - 5 - 6}.
+        let parents = [None, Some(0), Some(1), Some(2), Some(1), Some(4), Some(5)];
+        let parent = |i: usize| parents[i];
+        let n = parents.len();
+        let supports = |i: usize, k: usize| {
+            let mut x = Some(k);
+            while let Some(y) = x {
+                if y == i {
+                    return true;
+                }
+                x = parents[y];
+            }
+            false
+        };
+        let mut seed = 7u64;
+        let mut next = || {
+            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        // J's row k has entries only at k and the joints supporting it, so that J^T J has
+        // entries only between joints of which one supports the other.
+        let j = DMatrix::from_fn(n, n, |k, i| if supports(i, k) { next() } else { 0.0 });
+        let a = j.transpose() * &j + DMatrix::identity(n, n);
+        for r in 0..n {
+            for c in 0..n {
+                if !(supports(r, c) || supports(c, r)) {
+                    assert_eq!(a[(r, c)], 0.0);
+                }
+            }
+        }
+        let b = DVector::from_fn(n, |_, _| next());
+        let mut dense = b.clone();
+        cholesky_solve(&a, &mut DMatrix::zeros(n, n), &mut dense).unwrap();
+        let mut sparse = b.clone();
+        tree_solve(&a, &mut DMatrix::zeros(n, n), &mut sparse, parent).unwrap();
+        assert!((&dense - &sparse).amax() < 1e-13, "{dense} {sparse}");
+        assert!((&a * &sparse - &b).amax() < 1e-13);
+        // Not positive definite: the pivot is named.
+        let mut bad = a.clone();
+        bad[(6, 6)] = -1.0;
+        assert!(matches!(
+            tree_solve(&bad, &mut DMatrix::zeros(n, n), &mut b.clone(), parent),
+            Err((6, v)) if v < 0.0
+        ));
+    }
 }
