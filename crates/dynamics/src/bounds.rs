@@ -183,6 +183,10 @@ pub(crate) struct TensorScratch {
     n: usize,
     /// Gamma_ijk at index (k * n + j) * n + i.
     gamma: Vec<f64>,
+    /// The columns (j, k) of Gamma with a non-zero entry, as (j, k, index of Gamma_0jk), in
+    /// the order k, then j: on a tree Gamma_ijk vanishes unless the joints lie on one path, so
+    /// that most columns are zero, and skipping them changes no sum (they add exact zeros).
+    columns: Vec<(usize, usize, usize)>,
     /// Candidate start directions x (the coordinate axes and well-spread others), flattened.
     starts: Vec<f64>,
     u: DVector<f64>,
@@ -220,6 +224,7 @@ impl TensorScratch {
         Self {
             n,
             gamma: vec![0.0; n * n * n],
+            columns: Vec::with_capacity(n * n),
             starts,
             u: DVector::zeros(n),
             v: DVector::zeros(n),
@@ -245,6 +250,15 @@ impl TensorScratch {
                 }
             }
         }
+        self.columns.clear();
+        for k in 0..n {
+            for j in 0..n {
+                let base = self.at(0, j, k);
+                if self.gamma[base..base + n].iter().any(|&g| g != 0.0) {
+                    self.columns.push((j, k, base));
+                }
+            }
+        }
     }
 
     /// ||C(q, x)||_2 for the current `x` by a few power steps on C^T C; leaves the dominant
@@ -252,16 +266,13 @@ impl TensorScratch {
     fn matrix_norm_estimate(&mut self, steps: usize) -> f64 {
         let n = self.n;
         self.matrix.fill(0.0);
-        for k in 0..n {
+        for &(j, k, base) in &self.columns {
             let xk = self.x[k];
             if xk == 0.0 {
                 continue;
             }
-            for j in 0..n {
-                let base = self.at(0, j, k);
-                for i in 0..n {
-                    self.matrix[(i, j)] += self.gamma[base + i] * xk;
-                }
+            for i in 0..n {
+                self.matrix[(i, j)] += self.gamma[base + i] * xk;
             }
         }
         self.v.fill(1.0 / (n as f64).sqrt());
@@ -326,16 +337,13 @@ impl TensorScratch {
     fn update_u(&mut self) {
         let n = self.n;
         self.next.fill(0.0);
-        for k in 0..n {
-            for j in 0..n {
-                let w = self.v[j] * self.x[k];
-                if w == 0.0 {
-                    continue;
-                }
-                let base = self.at(0, j, k);
-                for i in 0..n {
-                    self.next[i] += self.gamma[base + i] * w;
-                }
+        for &(j, k, base) in &self.columns {
+            let w = self.v[j] * self.x[k];
+            if w == 0.0 {
+                continue;
+            }
+            for i in 0..n {
+                self.next[i] += self.gamma[base + i] * w;
             }
         }
         Self::normalise(&mut self.next, &mut self.u);
@@ -343,35 +351,26 @@ impl TensorScratch {
 
     fn update_v(&mut self) {
         let n = self.n;
-        for k in 0..n {
-            for j in 0..n {
-                let base = self.at(0, j, k);
-                let mut s = 0.0;
-                for i in 0..n {
-                    s += self.gamma[base + i] * self.u[i];
-                }
-                if k == 0 {
-                    self.next[j] = 0.0;
-                }
-                self.next[j] += s * self.x[k];
+        self.next.fill(0.0);
+        for &(j, k, base) in &self.columns {
+            let mut s = 0.0;
+            for i in 0..n {
+                s += self.gamma[base + i] * self.u[i];
             }
+            self.next[j] += s * self.x[k];
         }
         Self::normalise(&mut self.next, &mut self.v);
     }
 
     fn update_x(&mut self) {
         let n = self.n;
-        for k in 0..n {
-            let mut s = 0.0;
-            for j in 0..n {
-                let base = self.at(0, j, k);
-                let mut t = 0.0;
-                for i in 0..n {
-                    t += self.gamma[base + i] * self.u[i];
-                }
-                s += t * self.v[j];
+        self.next.fill(0.0);
+        for &(j, k, base) in &self.columns {
+            let mut t = 0.0;
+            for i in 0..n {
+                t += self.gamma[base + i] * self.u[i];
             }
-            self.next[k] = s;
+            self.next[k] += t * self.v[j];
         }
         Self::normalise(&mut self.next, &mut self.x);
     }
@@ -379,13 +378,10 @@ impl TensorScratch {
     fn form(&self) -> f64 {
         let n = self.n;
         let mut s = 0.0;
-        for k in 0..n {
-            for j in 0..n {
-                let base = self.at(0, j, k);
-                let w = self.v[j] * self.x[k];
-                for i in 0..n {
-                    s += self.gamma[base + i] * self.u[i] * w;
-                }
+        for &(j, k, base) in &self.columns {
+            let w = self.v[j] * self.x[k];
+            for i in 0..n {
+                s += self.gamma[base + i] * self.u[i] * w;
             }
         }
         s.abs()
