@@ -183,10 +183,11 @@ pub(crate) struct TensorScratch {
     n: usize,
     /// Gamma_ijk at index (k * n + j) * n + i.
     gamma: Vec<f64>,
-    /// The columns (j, k) of Gamma with a non-zero entry, as (j, k, index of Gamma_0jk), in
-    /// the order k, then j: on a tree Gamma_ijk vanishes unless the joints lie on one path, so
-    /// that most columns are zero, and skipping them changes no sum (they add exact zeros).
-    columns: Vec<(usize, usize, usize)>,
+    /// The columns (j, k) of Gamma with a non-zero entry, in the order k, then j: on a tree
+    /// Gamma_ijk vanishes unless the joints lie on one path, so that most columns are zero,
+    /// and skipping them, or a column's zeros before its first and after its last non-zero
+    /// entry, changes no sum (they add exact zeros).
+    columns: Vec<Column>,
     /// Candidate start directions x (the coordinate axes and well-spread others), flattened.
     starts: Vec<f64>,
     u: DVector<f64>,
@@ -194,6 +195,15 @@ pub(crate) struct TensorScratch {
     x: DVector<f64>,
     next: DVector<f64>,
     matrix: DMatrix<f64>,
+}
+
+/// A column (j, k) of the Christoffel tensor: its entries i in `rows` are at `base + i`.
+#[derive(Clone, Debug)]
+struct Column {
+    j: usize,
+    k: usize,
+    base: usize,
+    rows: std::ops::Range<usize>,
 }
 
 /// How many of the candidate directions the power method is run from.
@@ -254,8 +264,15 @@ impl TensorScratch {
         for k in 0..n {
             for j in 0..n {
                 let base = self.at(0, j, k);
-                if self.gamma[base..base + n].iter().any(|&g| g != 0.0) {
-                    self.columns.push((j, k, base));
+                let entries = &self.gamma[base..base + n];
+                if let Some(first) = entries.iter().position(|&g| g != 0.0) {
+                    let last = entries.iter().rposition(|&g| g != 0.0).unwrap_or(first);
+                    self.columns.push(Column {
+                        j,
+                        k,
+                        base,
+                        rows: first..last + 1,
+                    });
                 }
             }
         }
@@ -266,12 +283,18 @@ impl TensorScratch {
     fn matrix_norm_estimate(&mut self, steps: usize) -> f64 {
         let n = self.n;
         self.matrix.fill(0.0);
-        for &(j, k, base) in &self.columns {
+        for &Column {
+            j,
+            k,
+            base,
+            ref rows,
+        } in &self.columns
+        {
             let xk = self.x[k];
             if xk == 0.0 {
                 continue;
             }
-            for i in 0..n {
+            for i in rows.clone() {
                 self.matrix[(i, j)] += self.gamma[base + i] * xk;
             }
         }
@@ -335,14 +358,19 @@ impl TensorScratch {
     }
 
     fn update_u(&mut self) {
-        let n = self.n;
         self.next.fill(0.0);
-        for &(j, k, base) in &self.columns {
+        for &Column {
+            j,
+            k,
+            base,
+            ref rows,
+        } in &self.columns
+        {
             let w = self.v[j] * self.x[k];
             if w == 0.0 {
                 continue;
             }
-            for i in 0..n {
+            for i in rows.clone() {
                 self.next[i] += self.gamma[base + i] * w;
             }
         }
@@ -350,11 +378,16 @@ impl TensorScratch {
     }
 
     fn update_v(&mut self) {
-        let n = self.n;
         self.next.fill(0.0);
-        for &(j, k, base) in &self.columns {
+        for &Column {
+            j,
+            k,
+            base,
+            ref rows,
+        } in &self.columns
+        {
             let mut s = 0.0;
-            for i in 0..n {
+            for i in rows.clone() {
                 s += self.gamma[base + i] * self.u[i];
             }
             self.next[j] += s * self.x[k];
@@ -363,11 +396,16 @@ impl TensorScratch {
     }
 
     fn update_x(&mut self) {
-        let n = self.n;
         self.next.fill(0.0);
-        for &(j, k, base) in &self.columns {
+        for &Column {
+            j,
+            k,
+            base,
+            ref rows,
+        } in &self.columns
+        {
             let mut t = 0.0;
-            for i in 0..n {
+            for i in rows.clone() {
                 t += self.gamma[base + i] * self.u[i];
             }
             self.next[k] += t * self.v[j];
@@ -376,11 +414,16 @@ impl TensorScratch {
     }
 
     fn form(&self) -> f64 {
-        let n = self.n;
         let mut s = 0.0;
-        for &(j, k, base) in &self.columns {
+        for &Column {
+            j,
+            k,
+            base,
+            ref rows,
+        } in &self.columns
+        {
             let w = self.v[j] * self.x[k];
-            for i in 0..n {
+            for i in rows.clone() {
                 s += self.gamma[base + i] * self.u[i] * w;
             }
         }
