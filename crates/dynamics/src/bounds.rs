@@ -204,6 +204,9 @@ struct Column {
     k: usize,
     base: usize,
     rows: std::ops::Range<usize>,
+    /// sum over i of Gamma_ijk u_i for the current u (set by `update_v`, read by `update_x`:
+    /// u does not change between them).
+    dot_u: f64,
 }
 
 /// How many of the candidate directions the power method is run from.
@@ -272,6 +275,7 @@ impl TensorScratch {
                         k,
                         base,
                         rows: first..last + 1,
+                        dot_u: 0.0,
                     });
                 }
             }
@@ -288,14 +292,17 @@ impl TensorScratch {
             k,
             base,
             ref rows,
+            ..
         } in &self.columns
         {
             let xk = self.x[k];
             if xk == 0.0 {
                 continue;
             }
-            for i in rows.clone() {
-                self.matrix[(i, j)] += self.gamma[base + i] * xk;
+            let column = &mut self.matrix.column_mut(j);
+            let gamma = &self.gamma[base + rows.start..base + rows.end];
+            for (m, g) in column.as_mut_slice()[rows.clone()].iter_mut().zip(gamma) {
+                *m += g * xk;
             }
         }
         self.v.fill(1.0 / (n as f64).sqrt());
@@ -364,14 +371,16 @@ impl TensorScratch {
             k,
             base,
             ref rows,
+            ..
         } in &self.columns
         {
             let w = self.v[j] * self.x[k];
             if w == 0.0 {
                 continue;
             }
-            for i in rows.clone() {
-                self.next[i] += self.gamma[base + i] * w;
+            let gamma = &self.gamma[base + rows.start..base + rows.end];
+            for (next, g) in self.next.as_mut_slice()[rows.clone()].iter_mut().zip(gamma) {
+                *next += g * w;
             }
         }
         Self::normalise(&mut self.next, &mut self.u);
@@ -379,36 +388,25 @@ impl TensorScratch {
 
     fn update_v(&mut self) {
         self.next.fill(0.0);
-        for &Column {
-            j,
-            k,
-            base,
-            ref rows,
-        } in &self.columns
-        {
+        let u = self.u.as_slice();
+        for column in &mut self.columns {
+            let rows = column.rows.clone();
+            let gamma = &self.gamma[column.base + rows.start..column.base + rows.end];
             let mut s = 0.0;
-            for i in rows.clone() {
-                s += self.gamma[base + i] * self.u[i];
+            for (g, u) in gamma.iter().zip(&u[rows]) {
+                s += g * u;
             }
-            self.next[j] += s * self.x[k];
+            column.dot_u = s;
+            self.next[column.j] += s * self.x[column.k];
         }
         Self::normalise(&mut self.next, &mut self.v);
     }
 
+    /// x from u and v; `update_v` must have run since u last changed (its sums are reused).
     fn update_x(&mut self) {
         self.next.fill(0.0);
-        for &Column {
-            j,
-            k,
-            base,
-            ref rows,
-        } in &self.columns
-        {
-            let mut t = 0.0;
-            for i in rows.clone() {
-                t += self.gamma[base + i] * self.u[i];
-            }
-            self.next[k] += t * self.v[j];
+        for column in &self.columns {
+            self.next[column.k] += column.dot_u * self.v[column.j];
         }
         Self::normalise(&mut self.next, &mut self.x);
     }
@@ -420,11 +418,13 @@ impl TensorScratch {
             k,
             base,
             ref rows,
+            ..
         } in &self.columns
         {
             let w = self.v[j] * self.x[k];
-            for i in rows.clone() {
-                s += self.gamma[base + i] * self.u[i] * w;
+            let gamma = &self.gamma[base + rows.start..base + rows.end];
+            for (g, u) in gamma.iter().zip(&self.u.as_slice()[rows.clone()]) {
+                s += g * u * w;
             }
         }
         s.abs()
