@@ -327,6 +327,10 @@ const FASTER_RATES: [f64; 3] = [5e3, 10e3, 20e3];
 /// The largest velocity change a switching term may make in one control period, rad/s: well
 /// below |s| = 1, past which the proposed law's gain grows like |s|^(lambda_s / mu_s).
 const SWITCH_STEP: f64 = 0.1;
+/// The velocity change per period beyond which the starter warns that the sliding-mode laws
+/// may fail, rad/s: half of |s| = 1 (the 7-joint test arm runs every law at 0.105; iCub's
+/// proposed law diverges in 0.04 s at 1.52).
+const SWITCH_WARNING: f64 = 0.5;
 /// The largest h lambda_max(H^-1 D) the starter gives RK4 (stable up to about 2.79 on the
 /// negative real axis; the controllers' velocity feedback adds to the joint damping).
 const RK4_DAMPING_STEP: f64 = 2.0;
@@ -344,6 +348,36 @@ pub fn starter_toml(
     urdf: &Path,
     options: &StarterOptions,
 ) -> Result<String, StudyError> {
+    Ok(starter_toml_checked(model, urdf, options)?.0)
+}
+
+/// Where the starter's fastest rate left the switching terms' velocity change per period above
+/// [`SWITCH_WARNING`].
+struct SwitchLimit {
+    /// The control rate taken, Hz.
+    rate: f64,
+    /// The velocity change per period there, rad/s.
+    step: f64,
+}
+
+impl SwitchLimit {
+    /// What the user of the starter scenario should hear.
+    fn warning(&self) -> String {
+        format!(
+            "the starter's sliding-mode gains change a joint's velocity by up to {:.3} rad/s in one control period at {} kHz (the starter aims at {SWITCH_STEP} rad/s and raises the rate up to {} kHz for it; a light joint coupled to heavy ones asks for more): the proposed law and SFSSMC may chatter or diverge; a faster control_rate, or smaller kv (proposed) and a0 (SFSSMC), bring it down",
+            self.step,
+            self.rate / 1e3,
+            FASTER_RATES[FASTER_RATES.len() - 1] / 1e3,
+        )
+    }
+}
+
+/// [`starter_toml`], and the limit the rate left when it stays above [`SWITCH_WARNING`].
+fn starter_toml_checked(
+    model: &Model,
+    urdf: &Path,
+    options: &StarterOptions,
+) -> Result<(String, Option<SwitchLimit>), StudyError> {
     let rates: Vec<f64> = std::iter::once(options.control_rate)
         .chain(
             FASTER_RATES
@@ -353,14 +387,20 @@ pub fn starter_toml(
         .collect();
     let basis = Basis::new(model, options.duration)?;
     let mut text = String::new();
+    let mut limit = None;
     for rate in rates {
         let (rendered, switch_step) = render(model, urdf, options, &basis, rate)?;
         text = rendered;
         if switch_step <= SWITCH_STEP {
+            limit = None;
             break;
         }
+        limit = (switch_step > SWITCH_WARNING).then_some(SwitchLimit {
+            rate,
+            step: switch_step,
+        });
     }
-    Ok(text)
+    Ok((text, limit))
 }
 
 /// The scenario at control rate `rate`, and the largest velocity change per period of the
@@ -705,9 +745,12 @@ pub fn starter_scenario(
     lock: &[(String, f64)],
     options: &StarterOptions,
 ) -> Result<(Scenario, String), StudyError> {
-    let text = starter_text(urdf, lock, options, None)?;
+    let (text, limit) = starter_text(urdf, lock, options, None)?;
     let virtual_path = urdf.with_extension("starter.toml");
-    let scenario = Scenario::from_toml(&text, &virtual_path)?;
+    let mut scenario = Scenario::from_toml(&text, &virtual_path)?;
+    if let Some(limit) = limit {
+        scenario.warnings.push(limit.warning());
+    }
     Ok((scenario, text))
 }
 
@@ -723,7 +766,7 @@ pub fn write_starter_scenario(
         path: urdf.to_path_buf(),
         source,
     })?;
-    let text = starter_text(urdf, lock, options, Some(&absolute))?;
+    let (text, _) = starter_text(urdf, lock, options, Some(&absolute))?;
     // Check that it loads before writing it.
     Scenario::from_toml(&text, out)?;
     crate::atomic_file::write_new(out, text.as_bytes()).map_err(|source| StudyError::Write {
@@ -738,7 +781,7 @@ fn starter_text(
     lock: &[(String, f64)],
     options: &StarterOptions,
     urdf_key: Option<&Path>,
-) -> Result<String, StudyError> {
+) -> Result<(String, Option<SwitchLimit>), StudyError> {
     let scenario_err = |source| ScenarioError::Model {
         path: urdf.to_path_buf(),
         source,
@@ -754,7 +797,7 @@ fn starter_text(
         Some(k) => k.to_path_buf(),
         None => PathBuf::from(urdf.file_name().unwrap_or(urdf.as_os_str())),
     };
-    let mut text = starter_toml(&model, &key, options)?;
+    let (mut text, limit) = starter_toml_checked(&model, &key, options)?;
     if !lock.is_empty() {
         let entries: Vec<String> = lock
             .iter()
@@ -773,5 +816,8 @@ fn starter_text(
             1,
         );
     }
-    Ok(text)
+    if let Some(limit) = &limit {
+        text = format!("# Warning: {}.\n{text}", limit.warning());
+    }
+    Ok((text, limit))
 }

@@ -321,3 +321,44 @@ fn a_singular_mass_matrix_is_refused_with_the_joints_to_lock() {
     std::fs::write(&real_head, urdf("0.004")).unwrap();
     assert!(starter_scenario(&real_head, &[], &StarterOptions::default()).is_ok());
 }
+
+/// A light link on a heavy one needs a faster loop than the starter's fastest rate: the
+/// scenario then carries a warning with the velocity change per period (which the scenario's
+/// own comment gives too) and the remedies; the A465's starter has none.
+#[test]
+fn a_rate_that_cannot_tame_the_switching_terms_is_a_warning() {
+    let dir = std::env::temp_dir().join(format!("smc_arm_starter_switch_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let urdf = dir.join("light_wrist.urdf");
+    std::fs::write(
+        &urdf,
+        r#"<robot name="light_wrist"><link name="base"/>
+  <link name="arm"><inertial><origin xyz="0.5 0 0"/><mass value="20"/>
+    <inertia ixx="0.1" ixy="0" ixz="0" iyy="1.5" iyz="0" izz="1.5"/></inertial></link>
+  <link name="hand"><inertial><origin xyz="0.01 0 0"/><mass value="0.01"/>
+    <inertia ixx="1e-7" ixy="0" ixz="0" iyy="1e-7" iyz="0" izz="1e-7"/></inertial></link>
+  <joint name="shoulder" type="revolute"><parent link="base"/><child link="arm"/>
+    <axis xyz="0 1 0"/><limit lower="-1.5" upper="1.5" velocity="2" effort="500"/></joint>
+  <joint name="wrist" type="revolute"><parent link="arm"/><child link="hand"/>
+    <origin xyz="1 0 0"/><axis xyz="0 1 0"/><limit lower="-1.5" upper="1.5" velocity="2" effort="5"/></joint>
+</robot>"#,
+    )
+    .unwrap();
+    let (scenario, text) = starter_scenario(&urdf, &[], &StarterOptions::default()).unwrap();
+    let warning = scenario
+        .warnings
+        .iter()
+        .find(|w| w.contains("in one control period"))
+        .unwrap_or_else(|| panic!("{:?}\n{text}", scenario.warnings));
+    assert!(
+        warning.contains("20 kHz") && warning.contains("control_rate"),
+        "{warning}"
+    );
+    assert!(text.starts_with("# Warning: "), "{text}");
+    let a465 = PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../assets/crs_a465/crs_a465.urdf"
+    ));
+    let (scenario, _) = starter_scenario(&a465, &[], &StarterOptions::default()).unwrap();
+    assert!(scenario.warnings.is_empty(), "{:?}", scenario.warnings);
+}
