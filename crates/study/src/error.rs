@@ -87,6 +87,10 @@ pub enum StudyError {
     /// The model bounds could not be computed.
     #[error("model bounds: {0}")]
     Model(#[from] dynamics::ModelError),
+    /// The URDF given for a starter scenario did not load, or a joint to lock was refused (the
+    /// model's error names the file).
+    #[error(transparent)]
+    StarterModel(dynamics::ModelError),
     /// A scenario could not be made or read.
     #[error(transparent)]
     Scenario(#[from] ScenarioError),

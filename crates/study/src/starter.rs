@@ -782,16 +782,13 @@ fn starter_text(
     options: &StarterOptions,
     urdf_key: Option<&Path>,
 ) -> Result<(String, Option<SwitchLimit>), StudyError> {
-    let scenario_err = |source| ScenarioError::Model {
-        path: urdf.to_path_buf(),
-        source,
-    };
     let urdf_options = dynamics::UrdfOptions {
         balance_inertia: options.balance_inertia,
     };
-    let mut model = Model::from_urdf_file_with(urdf, &urdf_options).map_err(scenario_err)?;
+    let mut model =
+        Model::from_urdf_file_with(urdf, &urdf_options).map_err(StudyError::StarterModel)?;
     if !lock.is_empty() {
-        model = model.locked(lock).map_err(scenario_err)?;
+        model = model.locked(lock).map_err(StudyError::StarterModel)?;
     }
     let key: PathBuf = match urdf_key {
         Some(k) => k.to_path_buf(),
