@@ -10,11 +10,16 @@ use std::path::PathBuf;
 
 use study::{PlantKind, StarterOptions, starter_scenario};
 
-/// The test robots' URDFs, written to a folder of the test's own (`tag`): tests run in
-/// parallel.
-fn test_urdfs(tag: &str) -> Vec<(&'static str, PathBuf)> {
+/// A folder of the test's own (`tag`): tests run in parallel.
+fn test_dir(tag: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("smc_arm_starter_{tag}_{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// The test robots' URDFs, written to a folder of the test's own (`tag`).
+fn test_urdfs(tag: &str) -> Vec<(&'static str, PathBuf)> {
+    let dir = test_dir(tag);
     let mut out = vec![(
         "crs_a465",
         PathBuf::from(concat!(
@@ -153,8 +158,7 @@ fn baseline_computed_torque_is_critically_damped_at_the_stated_bandwidth() {
 /// loads from its file with the same balanced model and the warning.
 #[test]
 fn a_starter_with_balanced_inertia_writes_the_key_and_reloads_the_same_model() {
-    let dir = std::env::temp_dir().join(format!("smc_arm_starter_balance_{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = test_dir("balance");
     let text = std::fs::read_to_string(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../assets/crs_a465/crs_a465.urdf"
@@ -211,8 +215,7 @@ fn a_starter_with_balanced_inertia_writes_the_key_and_reloads_the_same_model() {
 /// real axis), and every controller completes; the A465 keeps a quarter of the period.
 #[test]
 fn the_starter_integrates_stiff_joint_damping_stably() {
-    let dir = std::env::temp_dir().join(format!("smc_arm_starter_stiff_{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = test_dir("stiff");
     let urdf = dir.join("stiff_pendulum.urdf");
     std::fs::write(
         &urdf,
@@ -277,8 +280,7 @@ fn the_starter_integrates_stiff_joint_damping_stably() {
 /// real inertia, it builds the scenario.
 #[test]
 fn a_singular_mass_matrix_is_refused_with_the_joints_to_lock() {
-    let dir = std::env::temp_dir().join(format!("smc_arm_starter_singular_{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = test_dir("singular");
     let urdf = |head_moment: &str| {
         format!(
             r#"<robot name="neck"><link name="base"/>
@@ -327,8 +329,7 @@ fn a_singular_mass_matrix_is_refused_with_the_joints_to_lock() {
 /// own comment gives too) and the remedies; the A465's starter has none.
 #[test]
 fn a_rate_that_cannot_tame_the_switching_terms_is_a_warning() {
-    let dir = std::env::temp_dir().join(format!("smc_arm_starter_switch_{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = test_dir("switch");
     let urdf = dir.join("light_wrist.urdf");
     std::fs::write(
         &urdf,
