@@ -38,6 +38,23 @@ pub enum ModelError {
         #[source]
         source: roxmltree::Error,
     },
+    /// The text is XML that urdf-rs cannot read, at a place found by the rules it reads by (a
+    /// required attribute or child missing, a value that is not a number or a vector of the
+    /// right length).
+    #[error("cannot parse URDF {origin}: line {line}, column {column}: {what} ({source})")]
+    UrdfDefect {
+        /// Where the model came from (a file path or `"<string>"`).
+        origin: String,
+        /// The line, 1-based.
+        line: u32,
+        /// The column, 1-based.
+        column: u32,
+        /// What is wrong there, naming the element and the attribute or child.
+        what: String,
+        /// urdf-rs's error.
+        #[source]
+        source: urdf_rs::UrdfError,
+    },
     /// The XML nests deeper than any URDF (and than the XML parser's stack allows).
     #[error(
         "cannot parse URDF {origin}: elements nest {depth} deep at line {line}; expected at most {limit} (a URDF nests about six deep)"

@@ -58,6 +58,7 @@ mod simd;
 mod texture_repair;
 mod trig;
 mod urdf_import;
+mod urdf_locate;
 mod warning;
 mod xml_depth;
 mod xml_scan;

@@ -28,7 +28,7 @@ use crate::model::{Joint, JointKind, JointLimits, LinkFrame, Model, STANDARD_GRA
 use crate::physical_range::{MAX_DAMPING, MAX_INERTIA, MAX_LENGTH, MAX_MASS, MAX_POSITION, within};
 use crate::rigid_body::RigidBodyInertia;
 use crate::warning::ModelWarning;
-use crate::{texture_repair, xml_depth};
+use crate::{texture_repair, urdf_locate, xml_depth};
 
 /// What the URDF loader may repair, beyond what it always accepts. The default repairs
 /// nothing: every doubtful value is an error or a warning.
@@ -87,8 +87,10 @@ impl Model {
         let text = texture_repair::without_unnamed_textures(text);
         let robot = urdf_rs::read_from_string(&text).map_err(|source| {
             // urdf-rs names no place in the text; where the XML itself is broken, a second
-            // parser that keeps positions names the line (it runs only on this error path,
-            // so no file it would be stricter about is refused).
+            // parser that keeps positions names the line, and where an element lacks what
+            // urdf-rs requires or holds a value it cannot read, `urdf_locate` finds it (both
+            // run only on this error path, so no file they would be stricter about is
+            // refused).
             let options = roxmltree::ParsingOptions {
                 allow_dtd: true,
                 ..Default::default()
@@ -100,9 +102,18 @@ impl Model {
                     column: xml.pos().col,
                     source: xml,
                 },
-                Ok(_) => ModelError::Parse {
-                    origin: origin.to_string(),
-                    source,
+                Ok(_) => match urdf_locate::locate(&text, &source.to_string()) {
+                    Some(defect) => ModelError::UrdfDefect {
+                        origin: origin.to_string(),
+                        line: defect.line,
+                        column: defect.column,
+                        what: defect.what,
+                        source,
+                    },
+                    None => ModelError::Parse {
+                        origin: origin.to_string(),
+                        source,
+                    },
                 },
             }
         })?;

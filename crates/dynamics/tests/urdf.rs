@@ -317,8 +317,20 @@ fn bad_urdfs_give_named_errors() {
         ),
         "{e:?}"
     );
+    let e = Model::from_urdf_str("<robot name=\"r\">\n<link/></robot>").unwrap_err();
+    assert!(
+        matches!(&e, ModelError::UrdfDefect { line: 2, column: 1, what, .. } if what.contains("<link> has no `name`")),
+        "{e:?}"
+    );
+    // What the locator has no rule for keeps urdf-rs's own message.
+    let hinge = robot(&format!(
+        "{}{}{}",
+        link("base"),
+        link("a"),
+        revolute("ja", "base", "a").replace("revolute", "hinge")
+    ));
     assert!(matches!(
-        Model::from_urdf_str("<robot name=\"r\"><link/></robot>").unwrap_err(),
+        Model::from_urdf_str(&hinge).unwrap_err(),
         ModelError::Parse { .. }
     ));
     let e = Model::from_urdf_file("/nonexistent/arm.urdf").unwrap_err();
@@ -655,5 +667,54 @@ fn a_texture_without_a_file_is_ignored() {
     match Model::from_urdf_str(&broken) {
         Err(ModelError::Xml { line: at, .. }) => assert_eq!(at as usize, line),
         other => panic!("expected an XML error at line {line}, got {other:?}"),
+    }
+}
+
+/// urdf-rs's errors that name no place ("missing field `inertia`", "invalid float literal",
+/// a vector of the wrong length) come with the line of the element at fault: for a missing
+/// child, the element that lacks it.
+#[test]
+fn urdf_errors_name_the_line_of_the_element() {
+    let text = crs_a465_text();
+    let line_at = |t: &str, offset: usize| 1 + t[..offset].matches('\n').count();
+    // The first <inertia> loses its name: its <inertial> lacks the child.
+    let inertia = text.find("<inertia ").unwrap();
+    let inertial = text[..inertia].rfind("<inertial>").unwrap();
+    let no_inertia = text.replacen("<inertia ", "<inertiaa ", 1);
+    // The first <mass> gets a decimal comma.
+    let mass = text.find("<mass value=\"").unwrap();
+    let value_end = mass + 13 + text[mass + 13..].find('"').unwrap();
+    let comma = format!("{}1,5{}", &text[..mass + 13], &text[value_end..]);
+    // The first xyz gets two numbers.
+    let xyz = text.find("xyz=\"").unwrap();
+    let xyz_end = xyz + 5 + text[xyz + 5..].find('"').unwrap();
+    let short = format!("{}1 2{}", &text[..xyz + 5], &text[xyz_end..]);
+    for (broken, line, expected) in [
+        (
+            &no_inertia,
+            line_at(&text, inertial),
+            "<inertial> has no `inertia`",
+        ),
+        (
+            &comma,
+            line_at(&text, mass),
+            "value = \"1,5\" is not a number",
+        ),
+        (
+            &short,
+            line_at(&text, xyz),
+            "= \"1 2\" has 2 numbers, expected 3",
+        ),
+    ] {
+        let e = Model::from_urdf_str(broken).unwrap_err();
+        let ModelError::UrdfDefect { line: at, what, .. } = &e else {
+            panic!("{e:?}");
+        };
+        assert_eq!(*at as usize, line, "{e}");
+        assert!(what.contains(expected), "{e}");
+        assert!(
+            e.to_string().contains(&format!("line {line}, column ")),
+            "{e}"
+        );
     }
 }
