@@ -206,8 +206,10 @@ fn model_stats(
 }
 
 /// The smallest ratio of H's extreme eigenvalues a reference sample may have: below it the
-/// forward dynamics lose twelve of their sixteen digits (and the gains and the RK4 step built
-/// on H^-1 become absurd: the full iCub's point-mass head on a three-axis neck gives 4e-18).
+/// forward dynamics lose twelve of their sixteen digits, and the gains and the RK4 step built
+/// on H^-1 become absurd. (The full iCub's point-mass head on a three-axis neck gives 4e-18 at
+/// q = 0; along the starter's reference its smallest eigenvalue is 4.5e-10 kg m^2, which is
+/// accepted and makes the joint damping stiff instead: see [`STIFF_SUBSTEPS`].)
 const SINGULAR_RATIO: f64 = 1e-12;
 
 /// The error for a reference sample at `t` whose mass matrix `h` is singular, naming the
