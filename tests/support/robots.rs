@@ -447,3 +447,121 @@ pub fn massless_hip() -> String {
     s += "</robot>\n";
     s
 }
+
+/// A humanoid-sized tree of 31 joints in five branches, written by loops: a three-joint
+/// waist, two seven-joint arms and a two-joint head on the chest, two six-joint legs on the
+/// pelvis (the shape of iCub's or Talos's descriptions, without meshes). Axes cycle through
+/// x, y and z, every link has the off-centre, rotated inertia of [`link`].
+pub fn humanoid() -> String {
+    let mut s = String::from("<robot name=\"humanoid\">\n");
+    s += &bare_link("world");
+    s += &link(
+        "pelvis",
+        10.0,
+        [0.0, 0.0, 0.05],
+        [0.0; 3],
+        [0.1, 0.08, 0.06],
+    );
+    s += &joint(
+        "pelvis_mount",
+        "fixed",
+        "world",
+        "pelvis",
+        [0.0, 0.0, 1.0],
+        [0.0; 3],
+        [0.0; 3],
+        None,
+    );
+    let axes = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+    // A branch of `count` joints from `root`, each link `length` along `direction`.
+    let mut branch = |s: &mut String,
+                      name: &str,
+                      root: &str,
+                      count: usize,
+                      offset: [f64; 3],
+                      length: [f64; 3],
+                      mass: f64| {
+        let mut parent = root.to_string();
+        for k in 0..count {
+            let child = format!("{name}_{k}");
+            let scale = 1.0 - 0.08 * k as f64;
+            let m = mass * scale;
+            *s += &link(
+                &child,
+                m,
+                [0.5 * length[0], 0.5 * length[1] + 0.01, 0.5 * length[2]],
+                [0.1 * k as f64, -0.05, 0.02 * k as f64],
+                [0.02 * m, 0.018 * m, 0.012 * m],
+            );
+            let xyz = if k == 0 { offset } else { length };
+            *s += &joint(
+                &format!("{name}_j{k}"),
+                "revolute",
+                &parent,
+                &child,
+                xyz,
+                [0.0, 0.0, 0.05 * k as f64],
+                axes[(k + name.len()) % 3],
+                Some((-1.5, 1.5)),
+            );
+            parent = child;
+        }
+        parent
+    };
+    let chest = branch(
+        &mut s,
+        "waist",
+        "pelvis",
+        3,
+        [0.0, 0.0, 0.1],
+        [0.0, 0.0, 0.1],
+        6.0,
+    );
+    branch(
+        &mut s,
+        "left_arm",
+        &chest,
+        7,
+        [0.0, 0.2, 0.3],
+        [0.0, 0.05, -0.12],
+        1.5,
+    );
+    branch(
+        &mut s,
+        "right_arm",
+        &chest,
+        7,
+        [0.0, -0.2, 0.3],
+        [0.0, -0.05, -0.12],
+        1.5,
+    );
+    branch(
+        &mut s,
+        "head",
+        &chest,
+        2,
+        [0.0, 0.0, 0.4],
+        [0.0, 0.0, 0.05],
+        1.0,
+    );
+    branch(
+        &mut s,
+        "left_leg",
+        "pelvis",
+        6,
+        [0.0, 0.1, -0.1],
+        [0.0, 0.0, -0.16],
+        3.0,
+    );
+    branch(
+        &mut s,
+        "right_leg",
+        "pelvis",
+        6,
+        [0.0, -0.1, -0.1],
+        [0.0, 0.0, -0.16],
+        3.0,
+    );
+    s += "</robot>\n";
+    s
+}

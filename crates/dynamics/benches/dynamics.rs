@@ -172,6 +172,26 @@ fn bench(c: &mut Criterion) {
                 .map(|a| a[0])
         })
     });
+    // A humanoid-sized tree (31 joints, five branches): the general path's tree solve, and
+    // one state of the model bounds' k_c (the Christoffel tensor's power method).
+    let humanoid = dynamics::Model::from_urdf_str(&robots::humanoid()).unwrap();
+    let mut data31 = Data::new(&humanoid);
+    let (q31, dq31, tau31) = (vec![0.1; 31], vec![0.2; 31], vec![1.0; 31]);
+    c.bench_function("forward_dynamics_humanoid_31", |b| {
+        b.iter(|| {
+            humanoid
+                .forward_dynamics(
+                    &mut data31,
+                    black_box(&q31),
+                    black_box(&dq31),
+                    black_box(&tau31),
+                )
+                .map(|a| a[0])
+        })
+    });
+    c.bench_function("coriolis_norm_humanoid_31", |b| {
+        b.iter(|| humanoid.coriolis_norm(&mut data31, black_box(&q31)))
+    });
     c.bench_function("coriolis_matrix", |b| {
         b.iter(|| {
             model
