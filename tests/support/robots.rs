@@ -474,13 +474,13 @@ pub fn humanoid() -> String {
     );
     let axes = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
     // A branch of `count` joints from `root`, each link `length` along `direction`.
-    let mut branch = |s: &mut String,
-                      name: &str,
-                      root: &str,
-                      count: usize,
-                      offset: [f64; 3],
-                      length: [f64; 3],
-                      mass: f64| {
+    let branch = |s: &mut String,
+                  name: &str,
+                  root: &str,
+                  count: usize,
+                  offset: [f64; 3],
+                  length: [f64; 3],
+                  mass: f64| {
         let mut parent = root.to_string();
         for k in 0..count {
             let child = format!("{name}_{k}");
