@@ -5,9 +5,10 @@
 //! joints are merged into their parent body, as Pinocchio does: the body moved by a joint is its
 //! child link plus every link fixed to it, with the composite mass, centre of mass and inertia
 //! (parallel-axis theorem). A continuous joint is a revolute joint without range limits. The
-//! moving joints are numbered depth first from the root, children in file order, as Pinocchio
-//! numbers them. The root link is fixed to the world at the identity: floating and planar
-//! joints (a mobile or legged base) are out of scope and refused.
+//! moving joints are numbered depth first from the root, each link's children in the order of
+//! their joints' names, as Pinocchio numbers them (urdfdom keeps the joints by name). The root
+//! link is fixed to the world at the identity: floating and planar joints (a mobile or legged
+//! base) are out of scope and refused.
 //! Modelling assumptions: URDF `<dynamics friction>` (Coulomb) is not modelled; `damping` is
 //! the viscous coefficient of D; `<mimic>` is ignored (a mimic joint is an independent joint);
 //! gravity is 9.81 m/s^2 along the root's -z. A joint whose range is empty (`lower = upper`)
@@ -346,8 +347,14 @@ fn from_robot(
         });
     }
     let root = roots[0];
+    // Each link's child joints in the order of their names (byte by byte), fixed joints
+    // included: the order urdfdom gives them (it keeps the joints in a map by name), so that
+    // the moving joints are numbered as Pinocchio numbers them.
+    for list in &mut children {
+        list.sort_by(|&a, &b| robot.joints[a].name.cmp(&robot.joints[b].name));
+    }
 
-    // Walk the tree depth first from the root, children in file order; every link gets its
+    // Walk the tree depth first from the root, children by joint name; every link gets its
     // body and its pose in that body, every moving joint its index when it is reached (so a
     // joint's parent body always has a smaller index). An explicit stack, not recursion, so
     // that a long chain cannot overflow the call stack.

@@ -418,6 +418,10 @@ fn lock_errors_name_the_joint_and_the_range() {
     assert!(e.to_string().contains("no moving joint"), "{e}");
 }
 
+/// Joints are numbered depth first, each link's children in the order of their joints'
+/// names, fixed joints included (urdfdom's, hence Pinocchio's, order: the torso's children are
+/// `left_yaw`, `neck_mount` (fixed, carrying the head) and `right_yaw`, written in the file as
+/// left, right, head).
 #[test]
 fn trees_are_numbered_depth_first_with_their_parents() {
     let (_, tree) = test_models().into_iter().nth(2).unwrap();
@@ -429,10 +433,10 @@ fn trees_are_numbered_depth_first_with_their_parents() {
             "left_yaw",
             "left_pitch",
             "left_elbow",
+            "head_yaw",
             "right_yaw",
             "right_roll",
-            "right_slide",
-            "head_yaw"
+            "right_slide"
         ]
     );
     let parents: Vec<Option<usize>> = tree.joints().iter().map(|j| j.parent).collect();
@@ -444,18 +448,18 @@ fn trees_are_numbered_depth_first_with_their_parents() {
             Some(1),
             Some(2),
             Some(0),
-            Some(4),
+            Some(0),
             Some(5),
-            Some(0)
+            Some(6)
         ]
     );
     assert!(!tree.is_chain());
-    assert_eq!(tree.support(6), &[0, 4, 5, 6]);
+    assert_eq!(tree.support(7), &[0, 5, 6, 7]);
     // The two arms do not couple in H.
     let mut data = Data::new(&tree);
     let h = tree.crba(&mut data, &[0.1; 8]).unwrap();
-    assert_eq!(h[(2, 5)], 0.0);
-    assert_ne!(h[(0, 5)], 0.0);
+    assert_eq!(h[(2, 6)], 0.0);
+    assert_ne!(h[(0, 6)], 0.0);
 }
 
 #[test]
