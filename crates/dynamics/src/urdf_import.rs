@@ -87,34 +87,27 @@ impl Model {
         }
         let text = texture_repair::without_unnamed_textures(text);
         let robot = urdf_rs::read_from_string(&text).map_err(|source| {
-            // urdf-rs names no place in the text; where the XML itself is broken, a second
-            // parser that keeps positions names the line, and where an element lacks what
-            // urdf-rs requires or holds a value it cannot read, `urdf_locate` finds it (both
-            // run only on this error path, so no file they would be stricter about is
-            // refused).
-            let options = roxmltree::ParsingOptions {
-                allow_dtd: true,
-                ..Default::default()
-            };
-            match roxmltree::Document::parse_with_options(&text, options) {
+            // urdf-rs names no place in the text: `urdf_locate` parses it once more with a
+            // parser that keeps positions, for the line of broken XML or of the element that
+            // lacks what urdf-rs requires or holds a value it cannot read (only on this error
+            // path, so no file it would be stricter about is refused).
+            match urdf_locate::locate(&text, &source.to_string()) {
                 Err(xml) => ModelError::Xml {
                     origin: origin.to_string(),
                     line: xml.pos().row,
                     column: xml.pos().col,
                     source: xml,
                 },
-                Ok(_) => match urdf_locate::locate(&text, &source.to_string()) {
-                    Some(defect) => ModelError::UrdfDefect {
-                        origin: origin.to_string(),
-                        line: defect.line,
-                        column: defect.column,
-                        what: defect.what,
-                        source,
-                    },
-                    None => ModelError::Parse {
-                        origin: origin.to_string(),
-                        source,
-                    },
+                Ok(Some(defect)) => ModelError::UrdfDefect {
+                    origin: origin.to_string(),
+                    line: defect.line,
+                    column: defect.column,
+                    what: defect.what,
+                    source,
+                },
+                Ok(None) => ModelError::Parse {
+                    origin: origin.to_string(),
+                    source,
                 },
             }
         })?;

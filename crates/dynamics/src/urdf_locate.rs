@@ -2,8 +2,9 @@
 //! `filename`", "invalid float literal", "Wrong vector element count"): a second pass over the
 //! text, with an XML parser that keeps positions, looks for the element that urdf-rs cannot
 //! read, by the rules urdf-rs reads by (which attributes and children it requires, which
-//! values are numbers or vectors of three or four). It runs only after urdf-rs has refused a
-//! text, so that it can never refuse a file urdf-rs accepts.
+//! values are numbers or vectors of three or four); where the text is not even well-formed
+//! XML, that parser's error gives the place. It runs only after urdf-rs has refused a text, so
+//! that it can never refuse a file urdf-rs accepts.
 
 /// A defect found in the text, at a place.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -83,15 +84,20 @@ const VECTORS: &[(&str, &str, usize)] = &[
     ("color", "rgba", 4),
 ];
 
-/// The first defect of `text` of the kind urdf-rs's `message` reports, in document order;
-/// `None` when the message is of another kind, the text is not well-formed XML, or nothing
-/// of that kind is found.
-pub(crate) fn locate(text: &str, message: &str) -> Option<Defect> {
+/// The first defect of `text` of the kind urdf-rs's `message` reports, in document order
+/// (`None` when the message is of another kind, or nothing of that kind is found), or the XML
+/// parser's error, with its position, when `text` is not well-formed XML.
+pub(crate) fn locate(text: &str, message: &str) -> Result<Option<Defect>, roxmltree::Error> {
     let options = roxmltree::ParsingOptions {
         allow_dtd: true,
         ..Default::default()
     };
-    let document = roxmltree::Document::parse_with_options(text, options).ok()?;
+    let document = roxmltree::Document::parse_with_options(text, options)?;
+    Ok(find(&document, message))
+}
+
+/// [`locate`] in a parsed document.
+fn find(document: &roxmltree::Document<'_>, message: &str) -> Option<Defect> {
     let missing = message
         .split_once("missing field `")
         .and_then(|(_, rest)| rest.split_once('`'))
@@ -168,19 +174,20 @@ mod tests {
     #[test]
     fn finds_the_element_of_each_kind_of_message() {
         let text = "<robot name=\"r\">\n  <link name=\"a\">\n    <visual><geometry><mesh/></geometry></visual>\n  </link>\n  <link name=\"b\"><inertial><mass value=\"1,5\"/></inertial></link>\n  <joint name=\"j\" type=\"fixed\"><origin xyz=\"1 2\"/></joint>\n</robot>";
-        let defect = locate(text, "missing field `filename`").unwrap();
+        let defect = locate(text, "missing field `filename`").unwrap().unwrap();
         assert_eq!((defect.line, defect.column), (3, 23));
         assert!(
             defect.what.contains("<mesh> has no `filename`"),
             "{defect:?}"
         );
-        let defect = locate(text, "invalid float literal").unwrap();
+        let defect = locate(text, "invalid float literal").unwrap().unwrap();
         assert_eq!(defect.line, 5);
         assert!(defect.what.contains("value = \"1,5\""), "{defect:?}");
         let defect = locate(
             text,
             "Wrong vector element count, expected 3 found 2 for [1 2]",
         )
+        .unwrap()
         .unwrap();
         assert_eq!(defect.line, 6);
         assert!(
@@ -188,9 +195,10 @@ mod tests {
             "{defect:?}"
         );
         // The joint lacks its parent and child too, but a message of another kind finds none.
-        assert_eq!(locate(text, "unknown variant `hinge`"), None);
-        let defect = locate(text, "missing field `parent`").unwrap();
+        assert!(matches!(locate(text, "unknown variant `hinge`"), Ok(None)));
+        let defect = locate(text, "missing field `parent`").unwrap().unwrap();
         assert_eq!(defect.line, 6);
-        assert_eq!(locate("<robot", "missing field `name`"), None);
+        // Not XML: the parser's error, with its position.
+        assert!(locate("<robot", "missing field `name`").is_err());
     }
 }
