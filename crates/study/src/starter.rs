@@ -231,33 +231,45 @@ fn singular_inertia(model: &Model, h: &DMatrix<f64>, t: f64) -> StudyError {
 /// max over the samples of lambda_max(H^-1 diag(d)) for d >= 0: lambda_max(R H^-1 R) with
 /// R = diag(d)^1/2, a symmetric matrix; 0 when no sample's H is invertible.
 fn max_eigenvalue_of_inverse_times(samples: &[ReferenceSample], d: &[f64]) -> f64 {
-    fastest_mode(samples, d).map_or(0.0, |(lambda, _)| lambda)
+    largest_of_inverse_times(samples, d).map_or(0.0, |(lambda, _)| lambda)
 }
 
-/// The largest eigenvalue of H^-1 diag(d) over the samples (d >= 0) and its eigenvector x
-/// (unit length), the motion it belongs to: with R = diag(d)^1/2 and R H^-1 R y = lambda y,
-/// x is along H^-1 R y (then H^-1 diag(d) x = H^-1 R (R H^-1 R y) = lambda x). `None` when no
-/// sample's H is invertible.
-fn fastest_mode(samples: &[ReferenceSample], d: &[f64]) -> Option<(f64, DVector<f64>)> {
-    let n = d.len();
-    let root = DVector::from_iterator(n, d.iter().map(|x| x.sqrt()));
-    let mut best: Option<(f64, DVector<f64>)> = None;
+/// R H^-1 R for a sample's H^-1, R = diag(d)^1/2 given as `root`.
+fn scaled_inverse(inverse: &DMatrix<f64>, root: &DVector<f64>) -> DMatrix<f64> {
+    let n = root.len();
+    DMatrix::from_fn(n, n, |i, j| root[i] * inverse[(i, j)] * root[j])
+}
+
+/// The largest lambda_max(H^-1 diag(d)) over the samples, when positive, and the sample's
+/// H^-1 (eigenvalues only: the motion is computed once, for that sample, by
+/// [`fastest_mode`]).
+fn largest_of_inverse_times<'s>(
+    samples: &'s [ReferenceSample],
+    d: &[f64],
+) -> Option<(f64, &'s DMatrix<f64>)> {
+    let root = DVector::from_iterator(d.len(), d.iter().map(|x| x.sqrt()));
+    let mut best: Option<(f64, &DMatrix<f64>)> = None;
     for inverse in samples.iter().filter_map(|s| s.h_inverse.as_ref()) {
-        let eigen =
-            DMatrix::from_fn(n, n, |i, j| root[i] * inverse[(i, j)] * root[j]).symmetric_eigen();
-        let (k, &lambda) = eigen
-            .eigenvalues
-            .iter()
-            .enumerate()
-            .max_by(|a, b| a.1.total_cmp(b.1))?;
-        if best.as_ref().is_none_or(|(b, _)| lambda > *b) {
-            let y = eigen.eigenvectors.column(k);
-            let x = inverse * root.component_mul(&y);
-            let norm = x.norm();
-            best = Some((lambda, if norm > 0.0 { x / norm } else { x }));
+        let lambda = scaled_inverse(inverse, &root).symmetric_eigenvalues().max();
+        if lambda > best.map_or(0.0, |(b, _)| b) {
+            best = Some((lambda, inverse));
         }
     }
     best
+}
+
+/// The largest eigenvalue of H^-1 diag(d) over the samples (d >= 0), when positive, and its
+/// eigenvector x (unit length), the motion it belongs to: with R = diag(d)^1/2 and
+/// R H^-1 R y = lambda y, x is along H^-1 R y (then H^-1 diag(d) x = H^-1 R (R H^-1 R y) =
+/// lambda x).
+fn fastest_mode(samples: &[ReferenceSample], d: &[f64]) -> Option<(f64, DVector<f64>)> {
+    let (lambda, inverse) = largest_of_inverse_times(samples, d)?;
+    let root = DVector::from_iterator(d.len(), d.iter().map(|x| x.sqrt()));
+    let eigen = scaled_inverse(inverse, &root).symmetric_eigen();
+    let (k, _) = eigen.eigenvalues.argmax();
+    let x = inverse * root.component_mul(&eigen.eigenvectors.column(k));
+    let norm = x.norm();
+    Some((lambda, if norm > 0.0 { x / norm } else { x }))
 }
 
 /// The joints of a motion `x` (unit length) with their components of magnitude at least 0.1,
