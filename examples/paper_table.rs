@@ -67,7 +67,7 @@ struct Args {
     /// Also run every controller at 1, 2, 5, 10, 20 and 50 kHz.
     #[arg(long)]
     sampling_study: bool,
-    /// Run even when the estimated work is beyond 2e8 plant steps or 4.3 GB of recordings.
+    /// Run even when the estimated work is beyond 6e8 joint steps (plant steps x joints: 2e8 steps of a 3-joint arm) or 4.3 GB of recordings.
     #[arg(long)]
     allow_long: bool,
 }

@@ -45,7 +45,7 @@ struct Args {
     /// Keep the rows already in the output file and run only the missing ones.
     #[arg(long)]
     resume: bool,
-    /// Run even when the estimated work is beyond 2e8 plant steps.
+    /// Run even when the estimated work is beyond 6e8 joint steps (plant steps x joints: 2e8 steps of a 3-joint arm).
     #[arg(long)]
     allow_long: bool,
     /// Write the sweep's figures (PNG and SVG) to DIR once every run is in.

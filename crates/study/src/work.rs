@@ -1,8 +1,9 @@
 //! The work a study asks for, estimated from its settings before anything runs: control
-//! samples, plant steps and recorded memory. Above [`WorkEstimate::LONG_PLANT_STEPS`] plant steps
-//! or [`WorkEstimate::LONG_RECORD_BYTES`] of recordings a run is refused unless the user confirms
-//! it (`--allow-long`), so that a slip of the keyboard (`duration = 1e9`, `step = 1e-300`) is an
-//! error with the figures in it, not a process that never returns.
+//! samples, plant steps (weighted by the model's joints) and recorded memory. Above
+//! [`WorkEstimate::LONG_JOINT_STEPS`] joint steps or [`WorkEstimate::LONG_RECORD_BYTES`] of
+//! recordings a run is refused unless the user confirms it (`--allow-long`), so that a slip of
+//! the keyboard (`duration = 1e9`, `step = 1e-300`) is an error with the figures in it, not a
+//! process that never returns.
 
 use control::{MAX_CONTROL_SAMPLES, MAX_SUBSTEPS, SimulationConfig};
 
@@ -20,6 +21,10 @@ pub struct WorkEstimate {
     pub substeps: f64,
     /// Plant steps of all runs together.
     pub plant_steps: f64,
+    /// Plant steps times the joints of their model, of all runs together: what a step costs
+    /// grows with the joints (the recursions are linear in them on a chain, the tree solve with
+    /// the sum of the joints' depths squared), so the long-work limit counts joint steps.
+    pub joint_steps: f64,
     /// Recorded samples of all runs together.
     pub recorded_samples: f64,
     /// Memory the recordings of all runs take, bytes.
@@ -27,10 +32,11 @@ pub struct WorkEstimate {
 }
 
 impl WorkEstimate {
-    /// Plant steps above which a study asks for confirmation: 2 x 10^8, a few minutes of a
-    /// 3-joint arm on the analytic plant here (the paper's 10 s run is 4 x 10^5 steps per
-    /// controller) and longer for larger robots or the rapier plant.
-    pub const LONG_PLANT_STEPS: f64 = 2e8;
+    /// Joint steps (plant steps x joints) above which a study asks for confirmation: 6 x 10^8,
+    /// 2 x 10^8 plant steps of the 3-joint CRS A465 (about a minute on the analytic plant
+    /// here; the paper's 10 s run is 4 x 10^5 steps per controller), 2 x 10^7 steps of the
+    /// 29-joint iCub (about six minutes: a step is 17.5 us there), longer on the rapier plant.
+    pub const LONG_JOINT_STEPS: f64 = 6e8;
     /// Recording memory above which a study asks for confirmation: 4 GiB.
     pub const LONG_RECORD_BYTES: f64 = 4.0 * 1024.0 * 1024.0 * 1024.0;
 
@@ -49,11 +55,13 @@ impl WorkEstimate {
         let recorded_samples = config.recorded_samples() * runs as f64;
         // t and nine per-joint series (see control::Recording), f64 each.
         let bytes_per_sample = 8.0 * (1.0 + 9.0 * dof as f64);
+        let plant_steps = control_samples * substeps * runs as f64;
         Self {
             runs,
             control_samples,
             substeps,
-            plant_steps: control_samples * substeps * runs as f64,
+            plant_steps,
+            joint_steps: plant_steps * dof.max(1) as f64,
             recorded_samples,
             record_bytes: recorded_samples * bytes_per_sample,
         }
@@ -61,19 +69,20 @@ impl WorkEstimate {
 
     /// Whether the work is beyond the limits that ask for confirmation.
     pub fn is_long(&self) -> bool {
-        !(self.plant_steps <= Self::LONG_PLANT_STEPS
+        !(self.joint_steps <= Self::LONG_JOINT_STEPS
             && self.record_bytes <= Self::LONG_RECORD_BYTES)
     }
 
     /// The estimate in words.
     pub fn describe(&self) -> String {
         format!(
-            "{} run{} x {} control samples x {} plant substeps = {} plant steps, and {} recorded samples ({} GB)",
+            "{} run{} x {} control samples x {} plant substeps = {} plant steps ({} joint steps), and {} recorded samples ({} GB)",
             self.runs,
             if self.runs == 1 { "" } else { "s" },
             count(self.control_samples),
             count(self.substeps),
             count(self.plant_steps),
+            count(self.joint_steps),
             count(self.recorded_samples),
             count_3(self.record_bytes / 1e9)
         )
@@ -96,8 +105,8 @@ impl WorkEstimate {
             return Err(StudyError::TooMuchWork {
                 estimate: self.describe(),
                 limit: format!(
-                    "{:e} plant steps and {:.1} GB of recordings",
-                    Self::LONG_PLANT_STEPS,
+                    "{:e} joint steps (plant steps x the model's joints) and {:.1} GB of recordings",
+                    Self::LONG_JOINT_STEPS,
                     Self::LONG_RECORD_BYTES / 1e9
                 ),
                 allowable: true,
@@ -157,6 +166,7 @@ mod tests {
         assert_eq!(w.control_samples, 200_000.0);
         assert_eq!(w.substeps, 2.0);
         assert_eq!(w.plant_steps, 800_000.0);
+        assert_eq!(w.joint_steps, 2_400_000.0);
         assert_eq!(w.recorded_samples, 2.0 * 10_001.0);
         assert!(!w.is_long());
         assert!(w.check(false).is_ok());
@@ -190,5 +200,29 @@ mod tests {
         assert!(w.is_long());
         assert!(w.check(false).is_err());
         assert!(w.check(true).is_ok());
+    }
+
+    #[test]
+    fn the_limit_counts_joints_so_a_large_robot_is_long_sooner() {
+        let settings = PlantSettings::default();
+        // 2000 s at 20 kHz with 25 us RK4 steps: 8 x 10^7 plant steps per run.
+        let of = |dof| {
+            WorkEstimate::new(
+                &config(2000.0, 20_000.0),
+                PlantKind::Analytic,
+                &settings,
+                dof,
+                1,
+            )
+        };
+        let (arm, humanoid) = (of(3), of(29));
+        assert_eq!(arm.plant_steps, humanoid.plant_steps);
+        assert!(!arm.is_long(), "{}", arm.describe());
+        assert!(humanoid.is_long(), "{}", humanoid.describe());
+        let e = humanoid.check(false).unwrap_err().to_string();
+        assert!(
+            e.contains("2.320e9 joint steps") && e.contains("--allow-long"),
+            "{e}"
+        );
     }
 }

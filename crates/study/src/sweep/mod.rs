@@ -397,11 +397,13 @@ pub fn run_sweep(
         control_samples: 0.0,
         substeps: 0.0,
         plant_steps: 0.0,
+        joint_steps: 0.0,
         recorded_samples: 0.0,
         record_bytes: 0.0,
     };
-    // (case, plant steps of one run of it): the controllers of a case share its settings.
-    let mut last: Option<(usize, f64)> = None;
+    // (case, plant steps and joint steps of one run of it): the controllers of a case share
+    // its settings.
+    let mut last: Option<(usize, (f64, f64))> = None;
     // Groups of jobs that can run in one batch, built in the same pass.
     let lanes = options.lanes.clamp(1, BATCH_LANES);
     let mut batching = Batching::new(lanes);
@@ -409,7 +411,8 @@ pub fn run_sweep(
         if let Some((case, steps)) = last
             && case == c
         {
-            total.plant_steps += steps;
+            total.plant_steps += steps.0;
+            total.joint_steps += steps.1;
             batching.job(k, law);
             continue;
         }
@@ -425,12 +428,16 @@ pub fn run_sweep(
                 one.check(true)?;
                 total.control_samples = total.control_samples.max(one.control_samples);
                 total.substeps = total.substeps.max(one.substeps);
-                (one.plant_steps, GroupKey::of(sweep.plant, &setup, lanes))
+                (
+                    (one.plant_steps, one.joint_steps),
+                    GroupKey::of(sweep.plant, &setup, lanes),
+                )
             }
             // A case whose settings cannot apply is a row saying so, at no cost.
-            Err(_) => (0.0, None),
+            Err(_) => ((0.0, 0.0), None),
         };
-        total.plant_steps += steps;
+        total.plant_steps += steps.0;
+        total.joint_steps += steps.1;
         last = Some((c, steps));
         batching.case(key);
         batching.job(k, law);
