@@ -38,6 +38,12 @@ int main(int argc, char** argv) {
   pinocchio::Model model;
   pinocchio::urdf::buildModel(argv[1], model);
   model.gravity.linear() << 0.0, 0.0, -9.81;
+  if (model.nq != model.nv) {
+    // The states below are drawn as n angles; a continuous joint is (cos, sin) in Pinocchio.
+    std::fprintf(stderr, "pinocchio_calls: %s has joints with nq != nv (continuous or floating: nq %d, nv %d); only revolute and prismatic joints are timed\n",
+                 argv[1], int(model.nq), int(model.nv));
+    return 3;
+  }
   pinocchio::Data data(model);
   const int n = model.nv;
   uint64_t x = 12345;

@@ -13,38 +13,15 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 ROUNDS="${1:-5}"
-OUT=target/compare
-VENV=target/compare-venv
-mkdir -p "$OUT"
-if [ ! -x "$VENV/bin/python" ]; then
-  python3 -m venv "$VENV"
-fi
-"$VENV/bin/pip" install --quiet pin==4.1.0 mujoco==4.0.1 cmeel-eigen cmeel-urdfdom-headers
-SITE=$("$VENV/bin/python" -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')
-PIN="$SITE/cmeel.prefix"
-MJ="$SITE/mujoco"
 URDF=assets/crs_a465/crs_a465.urdf
+# shellcheck source=benches/compare/setup.sh
+. benches/compare/setup.sh
 
 cargo build --release --quiet --example compare_calls --example model_terms --example paper_table
 "$VENV/bin/python" benches/compare/check_models.py "$URDF" target/release/examples/model_terms
 
-# Pinocchio header-only at -O3 (its algorithms compiled here, not the wheel's instantiations),
-# linked to the wheel's URDF parser; the definitions are those of Pinocchio's CMake config.
-pinocchio_build() {
-  g++ -O3 -DNDEBUG -std=c++17 \
-    -DBOOST_MPL_LIMIT_LIST_SIZE=30 -DBOOST_MPL_LIMIT_VECTOR_SIZE=30 \
-    -DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS -DBOOST_FUSION_INVOKE_MAX_ARITY=12 \
-    -DPINOCCHIO_WITH_URDFDOM -DPINOCCHIO_URDFDOM_HEADERS_MAJOR_VERSION=3 \
-    -DPINOCCHIO_URDFDOM_HEADERS_MINOR_VERSION=0 -DPINOCCHIO_URDFDOM_HEADERS_PATCH_VERSION=0 \
-    -I"$PIN/include" -I"$PIN/include/eigen3" -I"$PIN/include/urdfdom_headers" -I"$PIN/include/urdfdom" \
-    "benches/compare/$1.cpp" -o "$OUT/$1" \
-    -L"$PIN/lib" -lpinocchio_parsers -lpinocchio_default -lurdfdom_model -Wl,-rpath,"$PIN/lib"
-}
 for program in pinocchio_calls pinocchio_paper; do
-  if [ ! -x "$OUT/$program" ] || [ "benches/compare/$program.cpp" -nt "$OUT/$program" ] \
-     || [ benches/compare/paper_loop.hpp -nt "$OUT/$program" ]; then
-    pinocchio_build "$program"
-  fi
+  pinocchio_build "$program"
 done
 gcc -O3 -std=c11 -I"$MJ/include" benches/compare/mujoco_calls.c -o "$OUT/mujoco_calls" \
   "$MJ"/libmujoco.so.* -Wl,-rpath,"$MJ"

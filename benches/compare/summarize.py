@@ -36,6 +36,14 @@ def cpu():
     return platform.processor() or "unknown CPU"
 
 
+def today():
+    return time.strftime("%Y-%m-%d")
+
+
+def cpu_and_cores():
+    return f"{cpu()}, {os.cpu_count()} cores"
+
+
 def main():
     everything = [json.loads(line) for line in open(sys.argv[1]) if line.strip()]
     rows = [r for r in everything if "call" in r]
@@ -44,7 +52,7 @@ def main():
     for r in rows:
         times.setdefault((r["lib"], r["call"]), {})[r["round"]] = r["ns"]
     rounds = sorted({r["round"] for r in rows})
-    print(f"Measured {time.strftime('%Y-%m-%d')} on {cpu()}, {os.cpu_count()} cores, "
+    print(f"Measured {today()} on {cpu_and_cores()}, "
           f"{len(rounds)} interleaved rounds, by `benches/compare/run.sh`; ns per call, "
           "min / median over the rounds; the ratio is the other library's time over this "
           "project's for the same call (median of the per-round ratios).\n")
