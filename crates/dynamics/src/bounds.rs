@@ -286,7 +286,7 @@ impl TensorScratch {
     /// right singular vector estimate in `v`.
     fn matrix_norm_estimate(&mut self, steps: usize) -> f64 {
         let n = self.n;
-        self.matrix.fill(0.0);
+        self.matrix.as_mut_slice().fill(0.0);
         for &Column {
             j,
             k,
@@ -305,7 +305,7 @@ impl TensorScratch {
                 *m += g * xk;
             }
         }
-        self.v.fill(1.0 / (n as f64).sqrt());
+        self.v.as_mut_slice().fill(1.0 / (n as f64).sqrt());
         let mut sigma = 0.0;
         for _ in 0..steps {
             let cv = &self.matrix * &self.v;
@@ -365,7 +365,7 @@ impl TensorScratch {
     }
 
     fn update_u(&mut self) {
-        self.next.fill(0.0);
+        self.next.as_mut_slice().fill(0.0);
         for &Column {
             j,
             k,
@@ -387,7 +387,7 @@ impl TensorScratch {
     }
 
     fn update_v(&mut self) {
-        self.next.fill(0.0);
+        self.next.as_mut_slice().fill(0.0);
         let u = self.u.as_slice();
         for column in &mut self.columns {
             let rows = column.rows.clone();
@@ -404,7 +404,7 @@ impl TensorScratch {
 
     /// x from u and v; `update_v` must have run since u last changed (its sums are reused).
     fn update_x(&mut self) {
-        self.next.fill(0.0);
+        self.next.as_mut_slice().fill(0.0);
         for column in &self.columns {
             self.next[column.k] += column.dot_u * self.v[column.j];
         }

@@ -64,7 +64,7 @@ fn inertia_derivatives_unchecked(model: &Model, data: &mut Data) {
     let dynamics = &mut data.scratch.dynamics;
     let bodies = &data.bodies;
     for d in data.dh_dq.iter_mut() {
-        d.fill(0.0);
+        d.as_mut_slice().fill(0.0);
     }
     let zero = nalgebra::Vector3::zeros();
     for b in 0..n {

@@ -100,7 +100,7 @@ fn crba_tree<const CHAIN: bool>(model: &Model, data: &mut Data) {
         }
     }
     if !CHAIN {
-        data.h.fill(0.0);
+        data.h.as_mut_slice().fill(0.0);
     }
     for i in 0..n {
         let z = data.bodies[i].world_axis;

@@ -49,8 +49,7 @@ pub(crate) fn forward_dynamics_unchecked(
     if model.is_chain() {
         cholesky_solve(&data.h, &mut s.chol, &mut s.rhs)?;
     } else {
-        let joints = model.constants();
-        tree_solve(&data.h, &mut s.chol, &mut s.rhs, |i| joints[i].parent)?;
+        tree_solve(&data.h, &mut s.chol, &mut s.rhs, |i| model.support(i))?;
     }
     data.ddq.copy_from(&s.rhs);
     Ok(())
@@ -61,26 +60,31 @@ pub(crate) fn forward_dynamics_unchecked(
 /// a_ij is zero unless one of joints i and j supports the other, and factoring from the last
 /// joint to the first (every joint's parent has a lower index) keeps L within that pattern, so
 /// that the work is the sum over joints of their depth squared instead of n^3 / 6 (on a humanoid
-/// of 29 joints in five branches, about a sixth). `parent(i)` is joint i's parent joint
-/// (lower than i). `l` receives L (row k holds L_kk and L_ki for
-/// the joints i that support k). `Err((joint, value))` when a pivot is not positive.
-pub(crate) fn tree_solve(
+/// of 29 joints in five branches, about a sixth). `support(i)` lists the joints that support
+/// joint i, ascending, i itself last ([`Model::support`]): the loops walk them from i's parent
+/// down to the root.
+/// `l` receives L (row k holds L_kk and L_ki for the joints i that support k).
+/// `Err((joint, value))` when a pivot is not positive.
+pub(crate) fn tree_solve<'s>(
     a: &nalgebra::DMatrix<f64>,
     l: &mut nalgebra::DMatrix<f64>,
     b: &mut nalgebra::DVector<f64>,
-    parent: impl Fn(usize) -> Option<usize>,
+    support: impl Fn(usize) -> &'s [usize],
 ) -> Result<(), (usize, f64)> {
     let n = a.nrows();
     let a = a.as_slice();
     let l = l.as_mut_slice();
     let b = b.as_mut_slice();
     let at = |i: usize, j: usize| j * n + i;
+    // The joints that support k, from its parent down to the root.
+    let ancestors = |k: usize| {
+        let s = support(k);
+        s[..s.len().saturating_sub(1)].iter().rev().copied()
+    };
     for k in 0..n {
         l[at(k, k)] = a[at(k, k)];
-        let mut i = parent(k);
-        while let Some(p) = i {
+        for p in ancestors(k) {
             l[at(k, p)] = a[at(k, p)];
-            i = parent(p);
         }
     }
     for k in (0..n).rev() {
@@ -91,40 +95,28 @@ pub(crate) fn tree_solve(
         let d = d.sqrt();
         l[at(k, k)] = d;
         let inv = 1.0 / d;
-        let mut i = parent(k);
-        while let Some(p) = i {
+        for p in ancestors(k) {
             l[at(k, p)] *= inv;
-            i = parent(p);
         }
-        // a_ij -= L_ki L_kj for every pair of joints i, j that support k, j supporting i.
-        let mut i = parent(k);
-        while let Some(p) = i {
+        for p in ancestors(k) {
             let lki = l[at(k, p)];
-            let mut j = Some(p);
-            while let Some(r) = j {
-                l[at(p, r)] -= lki * l[at(k, r)];
-                j = parent(r);
+            // p itself, then the joints that support it.
+            for r in support(p).iter().rev() {
+                l[at(p, *r)] -= lki * l[at(k, *r)];
             }
-            i = parent(p);
         }
     }
-    // L^T y = b, from the last joint up: y_k = b_k / L_kk, then b_i -= L_ki y_k below k.
     for k in (0..n).rev() {
         let y = b[k] / l[at(k, k)];
         b[k] = y;
-        let mut i = parent(k);
-        while let Some(p) = i {
+        for p in ancestors(k) {
             b[p] -= l[at(k, p)] * y;
-            i = parent(p);
         }
     }
-    // L x = y, from the first joint down: x_k = (y_k - sum over i supporting k of L_ki x_i) / L_kk.
     for k in 0..n {
         let mut s = b[k];
-        let mut i = parent(k);
-        while let Some(p) = i {
+        for p in ancestors(k) {
             s -= l[at(k, p)] * b[p];
-            i = parent(p);
         }
         b[k] = s / l[at(k, k)];
     }
@@ -192,8 +184,20 @@ mod tests {
     fn the_tree_solve_agrees_with_the_dense_cholesky() {
         // Two branches on a trunk: 0 - 1 - {2 - 3, 4 - 5 - 6}.
         let parents = [None, Some(0), Some(1), Some(2), Some(1), Some(4), Some(5)];
-        let parent = |i: usize| parents[i];
         let n = parents.len();
+        // Each joint's support, ascending, itself last.
+        let lists: Vec<Vec<usize>> = (0..n)
+            .map(|k| {
+                let mut s = vec![k];
+                let mut x = parents[k];
+                while let Some(y) = x {
+                    s.insert(0, y);
+                    x = parents[y];
+                }
+                s
+            })
+            .collect();
+        let support = |k: usize| lists[k].as_slice();
         let supports = |i: usize, k: usize| {
             let mut x = Some(k);
             while let Some(y) = x {
@@ -224,14 +228,14 @@ mod tests {
         let mut dense = b.clone();
         cholesky_solve(&a, &mut DMatrix::zeros(n, n), &mut dense).unwrap();
         let mut sparse = b.clone();
-        tree_solve(&a, &mut DMatrix::zeros(n, n), &mut sparse, parent).unwrap();
+        tree_solve(&a, &mut DMatrix::zeros(n, n), &mut sparse, support).unwrap();
         assert!((&dense - &sparse).amax() < 1e-13, "{dense} {sparse}");
         assert!((&a * &sparse - &b).amax() < 1e-13);
         // Not positive definite: the pivot is named.
         let mut bad = a.clone();
         bad[(6, 6)] = -1.0;
         assert!(matches!(
-            tree_solve(&bad, &mut DMatrix::zeros(n, n), &mut b.clone(), parent),
+            tree_solve(&bad, &mut DMatrix::zeros(n, n), &mut b.clone(), support),
             Err((6, v)) if v < 0.0
         ));
     }
