@@ -98,6 +98,7 @@ pub(crate) fn tree_solve<'s>(
         for p in ancestors(k) {
             l[at(k, p)] *= inv;
         }
+        // a_ij -= L_ki L_kj for every pair of joints i, j that support k, j supporting i.
         for p in ancestors(k) {
             let lki = l[at(k, p)];
             // p itself, then the joints that support it.
@@ -106,6 +107,7 @@ pub(crate) fn tree_solve<'s>(
             }
         }
     }
+    // L^T y = b, from the last joint up: y_k = b_k / L_kk, then b_i -= L_ki y_k below k.
     for k in (0..n).rev() {
         let y = b[k] / l[at(k, k)];
         b[k] = y;
@@ -113,6 +115,7 @@ pub(crate) fn tree_solve<'s>(
             b[p] -= l[at(k, p)] * y;
         }
     }
+    // L x = y, from the first joint down: x_k = (y_k - sum over i supporting k of L_ki x_i) / L_kk.
     for k in 0..n {
         let mut s = b[k];
         for p in ancestors(k) {
