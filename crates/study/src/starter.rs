@@ -356,7 +356,9 @@ const STIFF_SUBSTEPS: f64 = 1000.0;
 /// The starter scenario of `model` as TOML text; `urdf` is written as the file's `urdf` key.
 /// The control rate is `options.control_rate`, or the first of 5, 10 and 20 kHz at which the
 /// switching terms of the sliding-mode laws change the velocity of any joint by at most
-/// 0.1 rad/s per period (a light joint coupled to heavy ones needs a faster loop).
+/// 0.1 rad/s per period (a light joint coupled to heavy ones needs a faster loop); when even
+/// 20 kHz leaves it above 0.5 rad/s, the text starts with a `# Warning:` line saying so and
+/// what brings it down.
 pub fn starter_toml(
     model: &Model,
     urdf: &Path,
@@ -386,7 +388,8 @@ impl SwitchLimit {
     }
 }
 
-/// [`starter_toml`], and the limit the rate left when it stays above [`SWITCH_WARNING`].
+/// [`starter_toml`] (headed by the warning when the rate stays above [`SWITCH_WARNING`]), and
+/// that limit.
 fn starter_toml_checked(
     model: &Model,
     urdf: &Path,
@@ -413,6 +416,9 @@ fn starter_toml_checked(
             rate,
             step: switch_step,
         });
+    }
+    if let Some(limit) = &limit {
+        text = format!("# Warning: {}.\n{text}", limit.warning());
     }
     Ok((text, limit))
 }
@@ -826,9 +832,6 @@ fn starter_text(
             "[model]\n# Links whose inertia no rigid body has: every principal moment set to their mean.\nbalance_inertia = true\n",
             1,
         );
-    }
-    if let Some(limit) = &limit {
-        text = format!("# Warning: {}.\n{text}", limit.warning());
     }
     Ok((text, limit))
 }

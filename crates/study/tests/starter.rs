@@ -356,6 +356,10 @@ fn a_rate_that_cannot_tame_the_switching_terms_is_a_warning() {
         "{warning}"
     );
     assert!(text.starts_with("# Warning: "), "{text}");
+    // The text of the model alone carries the same header.
+    let model = dynamics::Model::from_urdf_file(&urdf).unwrap();
+    let toml = study::starter_toml(&model, &urdf, &StarterOptions::default()).unwrap();
+    assert!(toml.starts_with("# Warning: "), "{toml}");
     let a465 = PathBuf::from(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../assets/crs_a465/crs_a465.urdf"
