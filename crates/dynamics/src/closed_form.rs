@@ -42,6 +42,8 @@
 //! ([`ClosedFormLanes`], runs in lock step, each lane its own coefficients); the single kernel
 //! is one lane of it, compiled without AVX2, which made it slower here.
 
+mod compiled;
+
 use nalgebra::SMatrix;
 
 use crate::data::Data;
@@ -202,6 +204,9 @@ pub struct ClosedFormLanes<const N: usize, const W: usize> {
     pattern: Pattern<N>,
     /// The pattern's terms in its order, each with its coefficients.
     terms: Box<[Term<W>]>,
+    /// The pattern's evaluation compiled in, where there is one ([`compiled`]): the same
+    /// operations with constant indices.
+    compiled: Option<compiled::Compiled>,
     armature: [[f64; W]; N],
     damping: [[f64; W]; N],
 }
@@ -383,7 +388,7 @@ impl<const N: usize> ClosedFormKernel<N> {
         if used.len() > MAX_CLOSED_FORM_USED {
             return None;
         }
-        let terms = terms
+        let terms: Box<[Term<1>]> = terms
             .coefficients
             .iter()
             .zip(terms.digits.iter().zip(&terms.monomial))
@@ -393,13 +398,15 @@ impl<const N: usize> ClosedFormKernel<N> {
                 monomial,
             })
             .collect();
+        let pattern = Pattern {
+            coordinates,
+            used: used.into(),
+            ends,
+        };
         let kernel = Self {
             lanes: ClosedFormLanes {
-                pattern: Pattern {
-                    coordinates,
-                    used: used.into(),
-                    ends,
-                },
+                compiled: compiled::Compiled::find(&pattern, &terms),
+                pattern,
                 terms,
                 armature: armature.map(|a| [a]),
                 damping: damping.map(|d| [d]),
@@ -454,6 +461,22 @@ impl<const N: usize> ClosedFormKernel<N> {
     /// The number of terms kept (H, C dq and g together).
     pub fn terms(&self) -> usize {
         self.lanes.terms.len()
+    }
+
+    /// Whether this kernel's pattern of terms has its evaluation compiled in (the CRS A465's:
+    /// the same bits as the interpreted terms, in about half their time); every other pattern
+    /// is interpreted.
+    pub fn is_compiled(&self) -> bool {
+        self.lanes.compiled.is_some()
+    }
+
+    /// The Rust source of this kernel's pattern compiled in, as the crate's file for the
+    /// CRS A465 holds it (`origin` names the model in its header): the sums of its terms in
+    /// their order with constant indices. The `closed_form_source` example prints it for a
+    /// URDF; compiling a pattern in takes a module and a variant in the crate besides (see
+    /// docs/model.md).
+    pub fn evaluation_source(&self, origin: &str) -> String {
+        compiled::source(&self.lanes, origin)
     }
 
     /// Whether `other` has this kernel's pattern of terms, so that both can share a batch
@@ -635,6 +658,7 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
         let one = &kernel.lanes;
         Self {
             pattern: one.pattern.clone(),
+            compiled: one.compiled,
             terms: one
                 .terms
                 .iter()
@@ -856,6 +880,15 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
         first: usize,
         out: &mut [[f64; W]; MAX_OUTPUTS],
     ) {
+        let nh = N * (N + 1) / 2;
+        if let Some(compiled) = self.compiled
+            && (first == 0 || first == nh)
+        {
+            let basis = std::array::from_fn(|u| self.basis(u, angles, q));
+            if compiled.outputs(&self.terms, &basis, &monomials(dq), first == 0, out) {
+                return;
+            }
+        }
         match self.pattern.used.len() {
             0 => self.outputs_with::<1>(angles, q, dq, first, out),
             1 => self.outputs_with::<8>(angles, q, dq, first, out),
@@ -873,39 +906,13 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
         first: usize,
         out: &mut [[f64; W]; MAX_OUTPUTS],
     ) {
-        let p = &self.pattern;
         // Each used joint's basis functions, by value (in registers), then their products
         // with constant indices: a table built entry by entry from earlier entries made the
         // compiler read pairs of entries just written one by one, a stalled store forwarding
         // that cost a tenth of an RK4 step. Entry a + 5 b + 25 c is f_0[a] f_1[b] f_2[c],
         // multiplied in that order (f[0] = 1).
-        let basis = |u: usize| -> [[f64; W]; BASIS] {
-            let mut f = [[1.0; W]; BASIS];
-            let Some(&k) = p.used.get(u) else {
-                return f;
-            };
-            match p.coordinates[k] {
-                Coordinate::Angle => {
-                    let (sin, cos) = (&angles.sin[k], &angles.cos[k]);
-                    for l in 0..W {
-                        let (s, c) = (sin[l], cos[l]);
-                        (f[1][l], f[2][l]) = (c, s);
-                        f[3][l] = c * c - s * s;
-                        f[4][l] = 2.0 * (s * c);
-                    }
-                }
-                Coordinate::Offset => {
-                    for l in 0..W {
-                        let x = q[k][l];
-                        f[1][l] = x;
-                        f[2][l] = x * x;
-                        f[3][l] = f[2][l] * x;
-                        f[4][l] = f[2][l] * f[2][l];
-                    }
-                }
-            }
-            f
-        };
+        let p = &self.pattern;
+        let basis = |u: usize| self.basis(u, angles, q);
         let mul = |a: &[f64; W], b: &[f64; W]| -> [f64; W] { std::array::from_fn(|l| a[l] * b[l]) };
         let mut products = [[1.0; W]; SIZE];
         match SIZE {
@@ -931,14 +938,7 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
                 }
             }
         }
-        let mut monomial = [[1.0; W]; 16];
-        for j in 0..N {
-            for k in 0..=j {
-                for l in 0..W {
-                    monomial[1 + lower(j, k)][l] = dq[j][l] * dq[k][l];
-                }
-            }
-        }
+        let monomial = monomials(dq);
         let nh = N * (N + 1) / 2;
         let outputs = (nh + N).min(MAX_OUTPUTS);
         let terms_of = |o: usize| {
@@ -975,6 +975,37 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
                 &mut out[o],
             );
         }
+    }
+
+    /// The basis functions of used joint `u` (all 1 beyond the used joints), in every lane.
+    #[inline(always)]
+    fn basis(&self, u: usize, angles: &Angles<N, W>, q: &[[f64; W]; N]) -> [[f64; W]; BASIS] {
+        let p = &self.pattern;
+        let mut f = [[1.0; W]; BASIS];
+        let Some(&k) = p.used.get(u) else {
+            return f;
+        };
+        match p.coordinates[k] {
+            Coordinate::Angle => {
+                let (sin, cos) = (&angles.sin[k], &angles.cos[k]);
+                for l in 0..W {
+                    let (s, c) = (sin[l], cos[l]);
+                    (f[1][l], f[2][l]) = (c, s);
+                    f[3][l] = c * c - s * s;
+                    f[4][l] = 2.0 * (s * c);
+                }
+            }
+            Coordinate::Offset => {
+                for l in 0..W {
+                    let x = q[k][l];
+                    f[1][l] = x;
+                    f[2][l] = x * x;
+                    f[3][l] = f[2][l] * x;
+                    f[4][l] = f[2][l] * f[2][l];
+                }
+            }
+        }
+        f
     }
 
     #[inline(always)]
@@ -1066,6 +1097,21 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
         }
         Ok(rhs)
     }
+}
+
+/// The velocity monomials in every lane: entry 1 + lower(j, k) is dq_j dq_k, entry 0 (the
+/// monomial of gravity's terms) is 1, and the rest is unused.
+#[inline(always)]
+fn monomials<const N: usize, const W: usize>(dq: &[[f64; W]; N]) -> [[f64; W]; 16] {
+    let mut monomial = [[1.0; W]; 16];
+    for j in 0..N {
+        for k in 0..=j {
+            for l in 0..W {
+                monomial[1 + lower(j, k)][l] = dq[j][l] * dq[k][l];
+            }
+        }
+    }
+    monomial
 }
 
 /// One output's terms summed into `out`, `term` adding one term into a partial sum: four

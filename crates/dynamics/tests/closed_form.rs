@@ -360,3 +360,21 @@ fn same_terms_tells_models_with_the_same_bias_apart() {
     let (q, dq) = ([0.1, 0.2, 0.3], [0.4, -0.5, 0.6]);
     assert_ne!(kernel.bias(&q, &dq), payload.bias(&q, &dq));
 }
+
+/// The compiled-in evaluation of the bundled arm's pattern is what the generator writes for
+/// that arm now (a change to the fit or to the generator that would make it stale fails here).
+#[test]
+fn compiled_patterns_are_current() {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
+    let model = Model::from_urdf_file(format!("{root}/assets/crs_a465/crs_a465.urdf")).unwrap();
+    let kernel = ClosedFormKernel::<3>::new(&model).unwrap();
+    assert!(kernel.is_compiled());
+    let source = kernel.evaluation_source("`assets/crs_a465/crs_a465.urdf`");
+    let file = include_str!("../src/closed_form/compiled/crs_a465.rs");
+    assert!(
+        source == file,
+        "src/closed_form/compiled/crs_a465.rs is stale; write it again: cargo run --release \
+         --example closed_form_source -- assets/crs_a465/crs_a465.urdf > \
+         crates/dynamics/src/closed_form/compiled/crs_a465.rs"
+    );
+}
