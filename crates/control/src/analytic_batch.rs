@@ -509,13 +509,16 @@ impl<const W: usize> Lanes<W> {
                     }
                 }
             }
-            // Every lane's check at once (no branch per joint), then the lanes that fail.
-            let mut finite = [true; W];
+            // Every lane's check at once (no branch per joint), then the lanes that fail: x 0
+            // is 0 for a finite x and NaN otherwise, so a lane's sum of them is 0 exactly when
+            // its stage state is finite (in vector registers, unlike a test per entry).
+            let mut zero = [0.0; W];
             for i in 0..N {
                 for lane in 0..W {
-                    finite[lane] &= qs[i][lane].is_finite() & dqs[i][lane].is_finite();
+                    zero[lane] += qs[i][lane] * 0.0 + dqs[i][lane] * 0.0;
                 }
             }
+            let finite: [bool; W] = std::array::from_fn(|lane| zero[lane] == 0.0);
             for lane in 0..W {
                 if alive[lane] && !finite[lane] {
                     failed[lane] = Some(PlantError::NonFinite {

@@ -884,7 +884,12 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
         if let Some(compiled) = self.compiled
             && (first == 0 || first == nh)
         {
-            let basis = std::array::from_fn(|u| self.basis(u, angles, q));
+            // By an array expression, not `from_fn`: built in place (960 bytes for 8 lanes).
+            let basis = [
+                self.basis(0, angles, q),
+                self.basis(1, angles, q),
+                self.basis(2, angles, q),
+            ];
             if compiled.outputs(&self.terms, &basis, &monomials(dq), first == 0, out) {
                 return;
             }
@@ -1193,6 +1198,16 @@ fn solve_by_cofactors<const N: usize, const W: usize>(
                 x[N - 1][l] = ((c02 * b0 + c12 * b1) + c22 * b2) * inv;
             }
         }
+    }
+    // One test over every lane and minor (no branch per entry), then the first that fails.
+    let mut all_positive = true;
+    for minor in minors.iter().take(N.min(3)) {
+        for &m in minor {
+            all_positive &= m > 0.0;
+        }
+    }
+    if all_positive {
+        return Ok(x);
     }
     for l in 0..W {
         for c in 0..N.min(3) {

@@ -117,14 +117,22 @@ impl<const W: usize> Sums<W> {
     #[inline(always)]
     pub(super) fn total(&self) -> [f64; W] {
         let s = &self.0;
-        std::array::from_fn(|l| (s[0][l] + s[1][l]) + (s[2][l] + s[3][l]))
+        let mut total = [0.0; W];
+        for l in 0..W {
+            total[l] = (s[0][l] + s[1][l]) + (s[2][l] + s[3][l]);
+        }
+        total
     }
 }
 
-/// Lane-wise a b.
+/// Lane-wise a b (by a loop: `from_fn` kept eight lanes out of vector registers).
 #[inline(always)]
 pub(super) fn mul<const W: usize>(a: &[f64; W], b: &[f64; W]) -> [f64; W] {
-    std::array::from_fn(|l| a[l] * b[l])
+    let mut product = [0.0; W];
+    for l in 0..W {
+        product[l] = a[l] * b[l];
+    }
+    product
 }
 
 /// The Rust source of a compiled file for the pattern of `lanes` (see the module doc);
