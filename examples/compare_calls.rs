@@ -6,7 +6,9 @@
 //! congruential sequence (q in [-1, 1] rad, dq in [-1, 1] rad/s, tau in [-5, 5] N m), each call
 //! made `REPS` times cycling through them, the best of three such passes, in ns per call.
 //!
-//! cargo run --release --example compare_calls -- assets/crs_a465/crs_a465.urdf
+//! cargo run --release --example compare_calls -- assets/crs_a465/crs_a465.urdf [--no-rapier]
+//!
+//! `--no-rapier` leaves out the rapier plant's step (most of the run's time on a large model).
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -56,10 +58,14 @@ fn emit(call: &str, ns: f64) {
 }
 
 fn main() -> Result<()> {
-    let urdf = std::env::args()
-        .nth(1)
-        .context("usage: compare_calls URDF")?;
-    let model = Model::from_urdf_file(&urdf).with_context(|| format!("cannot load {urdf}"))?;
+    let usage = "usage: compare_calls URDF [--no-rapier]";
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let (urdf, with_rapier) = match &args[..] {
+        [urdf] => (urdf, true),
+        [urdf, flag] if flag == "--no-rapier" => (urdf, false),
+        _ => anyhow::bail!("{usage} (got {args:?})"),
+    };
+    let model = Model::from_urdf_file(urdf).with_context(|| format!("cannot load {urdf}"))?;
     let n = model.dof();
     let states = states(n);
     let mut data = Data::new(&model);
@@ -138,16 +144,18 @@ fn main() -> Result<()> {
     );
     // One first-order step of 50 us of the rapier multibody plant, continuing its motion (a
     // rapier state cannot be set as cheaply as an array: it is stepped on from one state).
-    let mut rapier = plant::RapierPlant::new(&model, 50e-6)?;
-    rapier.set_state(0.0, &states[0].0, &states[0].1)?;
-    emit(
-        "rapier_step_50us",
-        time(|k| {
-            if rapier.step(black_box(&states[k].2), &zeros, 50e-6).is_ok() {
-                sum += rapier.q()[0];
-            }
-        }),
-    );
+    if with_rapier {
+        let mut rapier = plant::RapierPlant::new(&model, 50e-6)?;
+        rapier.set_state(0.0, &states[0].0, &states[0].1)?;
+        emit(
+            "rapier_step_50us",
+            time(|k| {
+                if rapier.step(black_box(&states[k].2), &zeros, 50e-6).is_ok() {
+                    sum += rapier.q()[0];
+                }
+            }),
+        );
+    }
     eprintln!("checksum {sum:e}");
     Ok(())
 }

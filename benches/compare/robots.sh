@@ -49,8 +49,14 @@ print(json.dumps({"urdf": sys.argv[1], "dof": len(json.load(sys.stdin)["joints"]
 done
 for round in $(seq 1 "$ROUNDS"); do
   for urdf in "${URDFS[@]}"; do
-    for program in target/release/examples/compare_calls "$OUT/pinocchio_calls"; do
-      "$program" "$urdf" 2>/dev/null \
+    # Our side without the rapier step, which the table does not show.
+    for program in compare pinocchio; do
+      if [[ $program == compare ]]; then
+        cmd=(target/release/examples/compare_calls "$urdf" --no-rapier)
+      else
+        cmd=("$OUT/pinocchio_calls" "$urdf")
+      fi
+      "${cmd[@]}" 2>/dev/null \
         | sed "s|}\$|, \"urdf\": \"$(basename "$urdf" .urdf)\", \"round\": $round}|" >> "$RAW"
     done
   done

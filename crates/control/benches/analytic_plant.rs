@@ -29,8 +29,20 @@ fn bench(c: &mut Criterion) {
     let tau = [1.0, 2.0, -1.0];
     let mut plant = AnalyticPlant::new(model.clone(), 25e-6).expect("plant");
     plant.set_state(0.0, &q, &dq).expect("state");
+    // Back to the start state every 1 000 steps (25 ms of motion), so that every sample of the
+    // bench steps from the same states: left to itself the arm swings under gravity and the
+    // constant torque for the bench's millions of steps, and the figure moved from run to run
+    // (331-432 ns, 2026-12-19, against 277 ns from compare_calls' fixed states).
+    let mut steps = 0u32;
     c.bench_function("rk4_step_25us", |b| {
-        b.iter(|| plant.step(black_box(&tau), black_box(&[0.0; 3]), 25e-6))
+        b.iter(|| {
+            steps += 1;
+            if steps == 1000 {
+                steps = 0;
+                plant.set_state(0.0, &q, &dq).expect("state");
+            }
+            plant.step(black_box(&tau), black_box(&[0.0; 3]), 25e-6)
+        })
     });
     // One control period of the paper's loop: the law at the sample, then the plant over 50 us
     // (two RK4 steps of 25 us) with the torque held.
