@@ -156,6 +156,18 @@ impl Kernel {
         }
     }
 
+    /// Whether this is a closed form whose pattern of terms is compiled in
+    /// ([`ClosedFormKernel::is_compiled`]).
+    pub(crate) fn is_compiled_closed_form(&self) -> bool {
+        match self {
+            Kernel::F1(k) => k.is_compiled(),
+            Kernel::F2(k) => k.is_compiled(),
+            Kernel::F3(k) => k.is_compiled(),
+            Kernel::F4(k) => k.is_compiled(),
+            _ => false,
+        }
+    }
+
     /// Whether this is a closed form (else a chain kernel).
     pub(crate) fn is_closed_form(&self) -> bool {
         matches!(
@@ -292,6 +304,14 @@ impl AnalyticPlant {
     /// ([`dynamics::ClosedFormKernel`]; the CRS A465 does).
     pub fn uses_closed_form(&self) -> bool {
         self.kernel.as_deref().is_some_and(Kernel::is_closed_form)
+    }
+
+    /// Whether this plant's closed form has its pattern of terms compiled in (the CRS A465's
+    /// and any model of that pattern; the same bits as the interpreted terms, faster).
+    pub fn uses_compiled_closed_form(&self) -> bool {
+        self.kernel
+            .as_deref()
+            .is_some_and(Kernel::is_compiled_closed_form)
     }
 
     fn build(model: Model, max_step: f64, kernel: Option<Kernel>) -> Result<Self, PlantError> {

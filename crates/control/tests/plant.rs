@@ -128,6 +128,8 @@ fn the_fixed_size_plants_follow_the_general_plant() {
     let mut chain = AnalyticPlant::new_chain_kernel(model.clone(), 25e-6).unwrap();
     let mut general = AnalyticPlant::new_general(model, 25e-6).unwrap();
     assert!(closed.uses_closed_form() && !closed.uses_chain_kernel());
+    // The arm's pattern is compiled in: this test follows the compiled sums.
+    assert!(closed.uses_compiled_closed_form() && !chain.uses_compiled_closed_form());
     assert!(chain.uses_chain_kernel() && !chain.uses_closed_form());
     assert!(!general.uses_chain_kernel() && !general.uses_closed_form());
     let (q0, dq0) = ([0.3, -0.4, 0.9], [1.0, -0.5, 0.2]);
