@@ -41,6 +41,10 @@
 //! angle addition ([`ClosedFormLanes::angles_moved`]). Written once over `W` lanes
 //! ([`ClosedFormLanes`], runs in lock step, each lane its own coefficients); the single kernel
 //! is one lane of it, compiled without AVX2, which made it slower here.
+//!
+//! A pattern of terms known when the crate is built (the CRS A465's) has those sums compiled
+//! in with constant indices ([`ClosedFormKernel::is_compiled`], module `compiled`): the same
+//! operations in the same order, so the same bits, without reading an index per term.
 
 mod compiled;
 

@@ -1,8 +1,8 @@
 //! Patterns of terms whose evaluation is compiled in: the same sums as the closed form's
 //! interpreted loop over its terms, in the same order (so the same bits), with every index a
 //! constant, so that the products and monomials stay in registers and the terms cost no
-//! loads of indices. On the CRS A465 the outputs take about 20 ns instead of 40 (one RK4 step
-//! 277 -> 200 ns, see the README's Speed section).
+//! loads of indices. On the CRS A465 a forward dynamics took 59 -> 37 ns and an RK4 step
+//! 257 -> 177 ns (`compare_calls`, 2026-12-20; the README's Speed section).
 //!
 //! A pattern is the structure of a model's closed form (which terms remain, with which product
 //! of basis functions and which velocity monomial), not its coefficients: a payload, a changed
