@@ -922,7 +922,6 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
         // multiplied in that order (f[0] = 1).
         let p = &self.pattern;
         let basis = |u: usize| self.basis(u, angles, q);
-        let mul = |a: &[f64; W], b: &[f64; W]| -> [f64; W] { std::array::from_fn(|l| a[l] * b[l]) };
         let mut products = [[1.0; W]; SIZE];
         match SIZE {
             1 => {}
@@ -961,25 +960,16 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
         for o in first..nh.min(outputs) {
             sum_terms(
                 terms_of(o),
-                |t, sum| {
-                    let (c, f) = (&t.coefficient, &products[t.product as usize & (SIZE - 1)]);
-                    for l in 0..W {
-                        sum[l] += c[l] * f[l];
-                    }
-                },
+                |sums, k, t| sums.add(k, t, &products[t.product as usize & (SIZE - 1)]),
                 &mut out[o],
             );
         }
         for o in first.max(nh)..outputs {
             sum_terms(
                 terms_of(o),
-                |t, sum| {
-                    let c = &t.coefficient;
+                |sums, k, t| {
                     let m = &monomial[t.monomial as usize & 15];
-                    let f = &products[t.product as usize & (SIZE - 1)];
-                    for l in 0..W {
-                        sum[l] += (c[l] * m[l]) * f[l];
-                    }
+                    sums.add_m(k, t, m, &products[t.product as usize & (SIZE - 1)]);
                 },
                 &mut out[o],
             );
@@ -1123,40 +1113,85 @@ fn monomials<const N: usize, const W: usize>(dq: &[[f64; W]; N]) -> [[f64; W]; 1
     monomial
 }
 
-/// One output's terms summed into `out`, `term` adding one term into a partial sum: four
-/// partial sums (term t into sum t mod 4, so that the additions form four short chains instead
-/// of one long one), read four terms at a time as fixed-size chunks (no bounds check per term),
-/// the last one to three into the first sums; out = (s0 + s1) + (s2 + s3).
+/// One output's terms summed into `out`, `term` adding one term into partial sum `k` of
+/// [`Sums`] (term t into sum t mod 4, so that the additions form four short chains instead of
+/// one long one), read four terms at a time as fixed-size chunks (no bounds check per term),
+/// the last one to three into the first sums. The compiled patterns make the same calls with
+/// constant indices ([`compiled`]), so the two give the same bits.
 #[inline(always)]
 fn sum_terms<const W: usize>(
     terms: &[Term<W>],
-    term: impl Fn(&Term<W>, &mut [f64; W]),
+    term: impl Fn(&mut Sums<W>, usize, &Term<W>),
     out: &mut [f64; W],
 ) {
-    let (mut s0, mut s1, mut s2, mut s3) = ([0.0; W], [0.0; W], [0.0; W], [0.0; W]);
+    let mut sums = Sums::ZERO;
     let (fours, rest) = terms.as_chunks::<4>();
     for [t0, t1, t2, t3] in fours {
-        term(t0, &mut s0);
-        term(t1, &mut s1);
-        term(t2, &mut s2);
-        term(t3, &mut s3);
+        term(&mut sums, 0, t0);
+        term(&mut sums, 1, t1);
+        term(&mut sums, 2, t2);
+        term(&mut sums, 3, t3);
     }
     match rest {
         [t0, t1, t2, ..] => {
-            term(t0, &mut s0);
-            term(t1, &mut s1);
-            term(t2, &mut s2);
+            term(&mut sums, 0, t0);
+            term(&mut sums, 1, t1);
+            term(&mut sums, 2, t2);
         }
         [t0, t1] => {
-            term(t0, &mut s0);
-            term(t1, &mut s1);
+            term(&mut sums, 0, t0);
+            term(&mut sums, 1, t1);
         }
-        [t0] => term(t0, &mut s0),
+        [t0] => term(&mut sums, 0, t0),
         [] => {}
     }
-    for l in 0..W {
-        out[l] = (s0[l] + s1[l]) + (s2[l] + s3[l]);
+    *out = sums.total();
+}
+
+/// The four partial sums of one output: term t goes into sum t mod 4, the total is
+/// (s0 + s1) + (s2 + s3). The one definition of that order, for the interpreted terms
+/// ([`sum_terms`]) and the compiled ones.
+struct Sums<const W: usize>([[f64; W]; 4]);
+
+impl<const W: usize> Sums<W> {
+    const ZERO: Self = Self([[0.0; W]; 4]);
+
+    /// Sum `k` += c f (a term of H, whose monomial is 1).
+    #[inline(always)]
+    fn add(&mut self, k: usize, t: &Term<W>, f: &[f64; W]) {
+        for l in 0..W {
+            self.0[k][l] += t.coefficient[l] * f[l];
+        }
     }
+
+    /// Sum `k` += (c m) f (a term of the bias).
+    #[inline(always)]
+    fn add_m(&mut self, k: usize, t: &Term<W>, m: &[f64; W], f: &[f64; W]) {
+        for l in 0..W {
+            self.0[k][l] += (t.coefficient[l] * m[l]) * f[l];
+        }
+    }
+
+    #[inline(always)]
+    fn total(&self) -> [f64; W] {
+        let s = &self.0;
+        let mut total = [0.0; W];
+        for l in 0..W {
+            total[l] = (s[0][l] + s[1][l]) + (s[2][l] + s[3][l]);
+        }
+        total
+    }
+}
+
+/// Lane-wise a b, the products of basis functions (by a loop: `std::array::from_fn` kept eight
+/// lanes out of vector registers).
+#[inline(always)]
+fn mul<const W: usize>(a: &[f64; W], b: &[f64; W]) -> [f64; W] {
+    let mut product = [0.0; W];
+    for l in 0..W {
+        product[l] = a[l] * b[l];
+    }
+    product
 }
 
 /// H ddq = rhs for N <= 3 by the adjugate, in every lane: ddq = adj(H) rhs / det H, whose

@@ -17,7 +17,9 @@
 
 use std::fmt::Write;
 
+// `Sums` and `mul` are the interpreted loop's own; the generated files name them from here.
 use super::{BASIS, ClosedFormLanes, Coordinate, MAX_CLOSED_FORM_USED, MAX_OUTPUTS, Pattern, Term};
+use super::{Sums, mul};
 
 // Written by `source`, as it writes them (not in rustfmt's layout).
 #[rustfmt::skip]
@@ -89,50 +91,6 @@ impl Compiled {
         }
         true
     }
-}
-
-/// The four partial sums of one output, as [`super::sum_terms`] keeps them: term t into sum
-/// t mod 4, the total (s0 + s1) + (s2 + s3).
-pub(super) struct Sums<const W: usize>([[f64; W]; 4]);
-
-impl<const W: usize> Sums<W> {
-    pub(super) const ZERO: Self = Self([[0.0; W]; 4]);
-
-    /// Sum `k` += c f (a term of H, whose monomial is 1).
-    #[inline(always)]
-    pub(super) fn add(&mut self, k: usize, t: &Term<W>, f: &[f64; W]) {
-        for l in 0..W {
-            self.0[k][l] += t.coefficient[l] * f[l];
-        }
-    }
-
-    /// Sum `k` += (c m) f (a term of the bias).
-    #[inline(always)]
-    pub(super) fn add_m(&mut self, k: usize, t: &Term<W>, m: &[f64; W], f: &[f64; W]) {
-        for l in 0..W {
-            self.0[k][l] += (t.coefficient[l] * m[l]) * f[l];
-        }
-    }
-
-    #[inline(always)]
-    pub(super) fn total(&self) -> [f64; W] {
-        let s = &self.0;
-        let mut total = [0.0; W];
-        for l in 0..W {
-            total[l] = (s[0][l] + s[1][l]) + (s[2][l] + s[3][l]);
-        }
-        total
-    }
-}
-
-/// Lane-wise a b (by a loop: `from_fn` kept eight lanes out of vector registers).
-#[inline(always)]
-pub(super) fn mul<const W: usize>(a: &[f64; W], b: &[f64; W]) -> [f64; W] {
-    let mut product = [0.0; W];
-    for l in 0..W {
-        product[l] = a[l] * b[l];
-    }
-    product
 }
 
 /// The Rust source of a compiled file for the pattern of `lanes` (see the module doc);
