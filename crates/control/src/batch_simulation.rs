@@ -6,9 +6,10 @@ use std::time::Instant;
 
 use crate::analytic_batch::{AnalyticBatch, BATCH_LANES};
 use crate::bias_lanes::BiasLanes;
-use crate::controller::Controller;
+use crate::controller::{Controller, LanesLaw};
+use crate::laws::sfssmc::{Sfssmc, SfssmcLanes};
 use crate::plant::PlantError;
-use crate::simulation::{Run, RunState, SimulationConfig, SimulationError, TrackingTask};
+use crate::simulation::{Run, RunState, SimulationConfig, SimulationError, Torque, TrackingTask};
 
 /// One run of a batch: its controller, what it tracks and how it runs.
 pub struct BatchRun<'a> {
@@ -23,8 +24,9 @@ pub struct BatchRun<'a> {
 /// Runs each of `runs` on its lane of `plant`, in lock step: at every control sample each
 /// running lane computes its torque exactly as [`crate::simulate`] does (the same code; the
 /// nominal C(q, dq) dq + g(q) of a law that names its model, [`Controller::nominal`], computed
-/// for all such lanes at once, to the bits each law computes alone), then the batch integrates
-/// every lane's period at once. Each run's result is the one
+/// for all such lanes at once, to the bits each law computes alone, and the law itself over the
+/// lanes for the laws that offer it, [`Controller::lanes_law`], to the same bits), then the
+/// batch integrates every lane's period at once. Each run's result is the one
 /// [`crate::simulate_interruptible`] gives for it on a [`crate::AnalyticPlant`] of its lane's
 /// model and the batch's step, to the last bit (a run that stops early stops alone, the others go on),
 /// except [`Run::wall_s`], which is the batch's wall time shared equally between its runs.
@@ -91,8 +93,6 @@ pub fn simulate_batch<'a>(
             })
         })
         .collect();
-    // The sample at which each leader last sampled its reference.
-    let mut sampled_at: Vec<Option<usize>> = vec![None; states.len()];
     let mut failed: [Option<PlantError>; BATCH_LANES] = Default::default();
     let mut end = |lane: usize,
                    stopped: Option<SimulationError>,
@@ -117,9 +117,27 @@ pub fn simulate_batch<'a>(
         let controllers: Vec<&dyn Controller> = runs.iter().map(|r| &*r.controller).collect();
         BiasLanes::new(&controllers, n, plant.lanes())
     };
+    // The SFSSMC runs given those terms: their law, computed for them all at once.
+    let mut sfssmc = {
+        let laws: Vec<Option<&Sfssmc>> = runs
+            .iter_mut()
+            .enumerate()
+            .map(|(lane, run)| match run.controller.lanes_law() {
+                Some(LanesLaw::Sfssmc(law)) if bias.as_ref().is_some_and(|b| b.serves(lane)) => {
+                    Some(&*law)
+                }
+                _ => None,
+            })
+            .collect();
+        SfssmcLanes::new(&laws, n)
+    };
+    let mut stopped: [Option<SimulationError>; BATCH_LANES] = Default::default();
+    let mut shares: [Option<usize>; BATCH_LANES] = [None; BATCH_LANES];
     for k in 0..steps {
         // Each running lane's checks and measurement, then the nominal terms of those served,
-        // then each lane's torque: the steps of a run alone (`RunState::measure`, then `RunState::act`), lane by lane.
+        // then the references, the laws computed over lanes, and each lane's torque: the steps
+        // of a run alone (`RunState::measure`, `RunState::sample_reference`, `RunState::act`),
+        // lane by lane.
         for lane in 0..states.len() {
             let Some(state) = states[lane].as_mut() else {
                 continue;
@@ -140,36 +158,62 @@ pub fn simulate_batch<'a>(
         if let Some(bias) = bias.as_mut() {
             bias.compute();
         }
+        // A lane whose leader (an earlier lane) runs reads the leader's reference; the others
+        // sample their own. (A lane that fails below ends after this sample's loop, so that a
+        // reference read stays in place; its plant is not touched before then.)
         for lane in 0..states.len() {
-            // A leader is an earlier lane: its reference is read in place.
+            shares[lane] = leader[lane].filter(|&j| states[j].is_some());
+            if let Some(state) = states[lane].as_mut().filter(|_| shares[lane].is_none()) {
+                state.sample_reference(k);
+            }
+        }
+        if let (Some(laws), Some(bias)) = (sfssmc.as_mut(), bias.as_ref()) {
+            for (lane, state) in states.iter().enumerate() {
+                let Some(state) = state.as_ref().filter(|_| laws.serves(lane)) else {
+                    continue;
+                };
+                let reference = match shares[lane] {
+                    Some(j) => states[j].as_ref().map(RunState::reference),
+                    None => Some(state.reference()),
+                };
+                if let Some(reference) = reference {
+                    let (q, dq) = state.measured(plant.q(lane), plant.dq(lane));
+                    laws.set_inputs(lane, q, dq, reference, bias.terms(lane));
+                }
+            }
+            laws.compute();
+        }
+        for lane in 0..states.len() {
             let (earlier, rest) = states.split_at_mut(lane);
             let Some(state) = rest[0].as_mut() else {
                 continue;
             };
-            let shared = leader[lane]
-                .filter(|&j| sampled_at[j] == Some(k))
+            let shared = shares[lane]
                 .and_then(|j| earlier[j].as_ref())
-                .map(|leader| leader.reference());
-            let terms = bias
-                .as_ref()
-                .filter(|b| b.serves(lane))
-                .map(|b| b.terms(lane));
-            let sampled = state
-                .act(
-                    k,
-                    runs[lane].controller,
-                    plant.q(lane),
-                    plant.dq(lane),
-                    shared,
-                    terms,
+                .map(RunState::reference);
+            let controller = &mut *runs[lane].controller;
+            let given = match (sfssmc.as_mut(), controller.lanes_law()) {
+                (Some(laws), Some(LanesLaw::Sfssmc(law))) => laws.take(lane, law, &mut state.tau),
+                _ => false,
+            };
+            let torque = if given {
+                Torque::Given
+            } else {
+                Torque::Compute(
+                    bias.as_ref()
+                        .filter(|b| b.serves(lane))
+                        .map(|b| b.terms(lane)),
                 )
+            };
+            let sampled = state
+                .act(k, controller, plant.q(lane), plant.dq(lane), shared, torque)
                 .and_then(|()| Ok(plant.set_torque(lane, &state.tau, &state.tau_p)?));
-            // A leader's reference counts as sampled only when this sample's was taken (an
-            // early error may stop before it).
-            if sampled.is_ok() && shared.is_none() && leader.contains(&Some(lane)) {
-                sampled_at[lane] = Some(k);
-            }
             if let Err(e) = sampled {
+                stopped[lane] = Some(e);
+            }
+        }
+        for lane in 0..states.len() {
+            if let Some(e) = stopped[lane].take() {
                 end(lane, Some(e), &mut states, runs, plant);
             }
         }

@@ -2,6 +2,7 @@
 
 use crate::gain::GainError;
 use crate::laws::Nominal;
+use crate::laws::sfssmc::Sfssmc;
 use crate::trajectory::Reference;
 
 /// Why a controller could not be built or could not compute a torque.
@@ -113,6 +114,19 @@ pub trait Controller {
         let _ = bias;
         self.compute(t, q, dq, reference, tau)
     }
+    /// This controller as one of the laws that a batch of runs ([`crate::simulate_batch`])
+    /// evaluates over its lanes at once, each lane to the bits of [`Controller::compute`]
+    /// alone; `None` (the default): the batch calls the controller lane by lane.
+    fn lanes_law(&mut self) -> Option<LanesLaw<'_>> {
+        None
+    }
+}
+
+/// A law that a batch evaluates over its lanes ([`Controller::lanes_law`]).
+#[non_exhaustive]
+pub enum LanesLaw<'a> {
+    /// The comparison law: its torque across runs, given the batch's nominal terms.
+    Sfssmc(&'a mut Sfssmc),
 }
 
 /// Checks that every input of [`Controller::compute`] has `n` entries: what each law calls

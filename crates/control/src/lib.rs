@@ -62,7 +62,7 @@ mod trajectory;
 pub use analytic_batch::{AnalyticBatch, BATCH_LANES};
 pub use analytic_plant::{AnalyticPlant, AnalyticSettings};
 pub use batch_simulation::{BatchRun, simulate_batch};
-pub use controller::{ControlError, Controller, check_inputs, check_torque, sig};
+pub use controller::{ControlError, Controller, LanesLaw, check_inputs, check_torque, sig};
 pub use event::{Event, EventKind};
 pub use gain::{Gain, GainError};
 pub use grid_waves::ANCHOR_EVERY;

@@ -311,7 +311,15 @@ pub fn simulate_interruptible(
         for k in 0..run.steps {
             run.measure(k, plant.q(), plant.dq(), interrupt)?;
             let given = (share_bias && plant.prepare_bias(&mut bias)).then_some(&bias[..]);
-            run.act(k, controller, plant.q(), plant.dq(), None, given)?;
+            run.sample_reference(k);
+            run.act(
+                k,
+                controller,
+                plant.q(),
+                plant.dq(),
+                None,
+                Torque::Compute(given),
+            )?;
             plant.step(&run.tau, &run.tau_p, config.control_period)?;
         }
         Ok(())
@@ -353,6 +361,16 @@ pub(crate) struct RunState<'a> {
     e: Vec<f64>,
     saturated_once: Vec<bool>,
     tail: Tail,
+}
+
+/// Where the torque of a control sample comes from ([`RunState::act`]).
+pub(crate) enum Torque<'b> {
+    /// The controller computes it, given the nominal terms C(q, dq) dq + g(q) at the measured
+    /// state when they were computed elsewhere ([`Controller::compute_with_bias`]).
+    Compute(Option<&'b [f64]>),
+    /// It is already in [`RunState::tau`], and the controller in the state computing it
+    /// leaves (a batch's law over lanes computed it, to the same bits).
+    Given,
 }
 
 /// What a run's controller measures of the state (q, dq): the noisy copies `q_meas` and
@@ -482,10 +500,18 @@ impl<'a> RunState<'a> {
         measured_state(self.config, &self.q_meas, &self.dq_meas, q, dq)
     }
 
-    /// The rest of control sample `k` after [`RunState::measure`] in the same state (q, dq):
-    /// the reference (or `shared`), the torque (given `bias`, the controller's nominal
-    /// C(q, dq) dq + g(q) at the measured state when a batch computed it, see
-    /// [`Controller::compute_with_bias`]), saturation, perturbation, metrics and recording.
+    /// Samples the run's own reference at control sample `k`, which [`RunState::act`] then
+    /// reads unless it is given one to share.
+    #[inline]
+    pub(crate) fn sample_reference(&mut self, k: usize) {
+        let (t0, period) = (self.config.t0, self.config.control_period);
+        self.sampler.sample_at(k, t0, period, &mut self.reference);
+    }
+
+    /// The rest of control sample `k` after [`RunState::measure`] and
+    /// [`RunState::sample_reference`] in the same state (q, dq): the torque (from the run's
+    /// reference or `shared`, see [`Torque`]), saturation, perturbation, metrics and
+    /// recording.
     #[inline]
     pub(crate) fn act(
         &mut self,
@@ -494,26 +520,22 @@ impl<'a> RunState<'a> {
         q: &[f64],
         dq: &[f64],
         shared: Option<&Reference>,
-        bias: Option<&[f64]>,
+        torque: Torque<'_>,
     ) -> Result<(), SimulationError> {
         let (n, config) = (self.n, self.config);
         let t = config.t0 + k as f64 * config.control_period;
         // A shared reference is read where it is (not copied: a run that shares it never
         // publishes its own, and `finish` samples the reference again).
-        let reference = match shared {
-            Some(r) => r,
-            None => {
-                let (t0, period) = (config.t0, config.control_period);
-                self.sampler.sample_at(k, t0, period, &mut self.reference);
-                &self.reference
-            }
-        };
+        let reference = shared.unwrap_or(&self.reference);
         let (q_meas, dq_meas) = measured_state(config, &self.q_meas, &self.dq_meas, q, dq);
-        match bias {
-            Some(bias) => {
+        match torque {
+            Torque::Compute(Some(bias)) => {
                 controller.compute_with_bias(t, q_meas, dq_meas, reference, bias, &mut self.tau)?
             }
-            None => controller.compute(t, q_meas, dq_meas, reference, &mut self.tau)?,
+            Torque::Compute(None) => {
+                controller.compute(t, q_meas, dq_meas, reference, &mut self.tau)?
+            }
+            Torque::Given => {}
         }
         if let Some(limit) = &config.saturation {
             for i in 0..n {

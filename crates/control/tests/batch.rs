@@ -456,3 +456,102 @@ fn a_lane_that_overflows_fails_as_the_plant_alone_and_the_others_go_on() {
         }
     }
 }
+
+/// SFSSMC runs of different gains in one batch, computed over the lanes: half-integer and other
+/// exponents nu (the lanes then take each run's own powers), errors on both sides of phi's
+/// switch at |e| = delta, and a run that starts on its reference (e = 0, then sigma = 0: the
+/// lane takes its law alone at that sample). Each run gives the bits it gives alone.
+#[test]
+fn sfssmc_runs_of_different_gains_equal_their_runs_alone() {
+    use control::laws::sfssmc::SfssmcSpec;
+    let model = dynamics::sample::crs_a465().unwrap();
+    let paper = SfssmcSpec::paper();
+    // (gains, initial offset from the reference in rad: 0 starts on it)
+    let cases = [
+        (paper.clone(), 0.05),
+        (
+            SfssmcSpec {
+                nu1: 2.2,
+                nu2: 0.6,
+                ..paper.clone()
+            },
+            -0.08,
+        ),
+        // Beyond delta = 0.3 rad at the start: phi's outer branch.
+        (
+            SfssmcSpec {
+                alpha: 0.6,
+                r: 1.4,
+                ..paper.clone()
+            },
+            0.45,
+        ),
+        (paper.clone(), 0.0),
+        (
+            SfssmcSpec {
+                nu2: 0.5,
+                nu1: 3.0,
+                c1: control::Gain::PerJoint(vec![2.0, 3.0, 4.0]),
+                ..paper.clone()
+            },
+            0.02,
+        ),
+    ];
+    let mut reference = control::Reference::zeros(3);
+    trajectory().sample(0.0, &mut reference);
+    let tasks: Vec<TrackingTask> = cases
+        .iter()
+        .map(|(_, offset)| TrackingTask {
+            trajectory: trajectory(),
+            perturbation: perturbation(),
+            q0: reference.q.iter().map(|q| q + offset).collect(),
+            dq0: if *offset == 0.0 {
+                reference.dq.clone()
+            } else {
+                vec![0.0; 3]
+            },
+        })
+        .collect();
+    let config = SimulationConfig {
+        duration: 0.2,
+        control_period: 50e-6,
+        record_every: 9,
+        ..Default::default()
+    };
+    let law = |k: usize| {
+        LawSpec::Sfssmc(cases[k].0.clone())
+            .check(3)
+            .unwrap()
+            .build(&model)
+            .unwrap()
+    };
+    let alone: Vec<String> = (0..cases.len())
+        .map(|k| {
+            let mut plant = AnalyticPlant::new(model.clone(), 25e-6).unwrap();
+            fingerprint(&simulate(&mut plant, law(k).as_mut(), &tasks[k], &config).unwrap())
+        })
+        .collect();
+    for (k, run) in alone.iter().enumerate() {
+        assert!(!run.contains("Stopped"), "run {k} was meant to complete");
+    }
+    for lanes in [5, 8] {
+        let mut laws: Vec<_> = (0..cases.len()).map(law).collect();
+        let mut runs: Vec<BatchRun> = laws
+            .iter_mut()
+            .zip(&tasks)
+            .map(|(law, task)| BatchRun {
+                controller: law.as_mut(),
+                task,
+                config: &config,
+            })
+            .collect();
+        let mut batch = AnalyticBatch::new(&model, 25e-6, lanes).unwrap();
+        let results = simulate_batch(&mut batch, &mut runs, &AtomicBool::new(false)).unwrap();
+        for (k, result) in results.into_iter().enumerate() {
+            assert!(
+                fingerprint(&result.unwrap()) == alone[k],
+                "run {k} on {lanes} lanes differs from the run alone"
+            );
+        }
+    }
+}

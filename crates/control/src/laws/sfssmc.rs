@@ -9,10 +9,13 @@
 use dynamics::Model;
 use serde::{Deserialize, Serialize};
 
-use crate::controller::{ControlError, Controller, check_inputs, check_torque, errors};
+use crate::controller::{ControlError, Controller, LanesLaw, check_inputs, check_torque, errors};
 use crate::gain::{Gain, GainError, Range};
 use crate::laws::{Law, Nominal, check_dof};
 use crate::trajectory::Reference;
+
+mod lanes;
+pub(crate) use lanes::SfssmcLanes;
 
 /// The reconstructed SFSSMC's parameters as a scenario file writes them, with the paper's
 /// names.
@@ -161,7 +164,7 @@ impl Phi {
 
 /// sign(x): -1, 0 or 1 (0 at +-0, unlike `f64::signum`).
 #[inline]
-fn sign(x: f64) -> f64 {
+pub(crate) fn sign(x: f64) -> f64 {
     if x == 0.0 { 0.0 } else { x.signum() }
 }
 
@@ -294,6 +297,10 @@ impl Controller for Sfssmc {
 
     fn nominal(&self) -> Option<&Nominal> {
         Some(&self.nominal)
+    }
+
+    fn lanes_law(&mut self) -> Option<LanesLaw<'_>> {
+        Some(LanesLaw::Sfssmc(self))
     }
 
     fn sliding(&self) -> &[f64] {

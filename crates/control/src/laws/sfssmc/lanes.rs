@@ -1,0 +1,317 @@
+//! SFSSMC over the lanes of a batch ([`crate::simulate_batch`]): the law of up to
+//! [`BATCH_LANES`] runs computed at once, joint by joint with the runs side by side, so that
+//! its arithmetic runs in vector registers across runs instead of one run at a time.
+//!
+//! Each lane computes the operations of [`Sfssmc::torque`] in the same order, and calls the
+//! same `f64::ln` and `f64::exp` (lane by lane: the standard library's, as alone), so a lane's
+//! torque and sliding variable are the bits its run computes alone. The lanes take only the
+//! common case: every |e_i| and |sigma_i| nonzero and finite, the nominal terms given (by the
+//! batch's [`crate::bias_lanes::BiasLanes`]) and finite, and a finite torque. A lane outside it
+//! (an error exactly zero, an overflow about to be reported) is computed alone by the caller,
+//! through [`Sfssmc::torque`], which gives its value or its error.
+
+use crate::analytic_batch::BATCH_LANES;
+use crate::laws::sfssmc::{Sfssmc, half_integer_power, sign};
+use crate::trajectory::Reference;
+
+const W: usize = BATCH_LANES;
+
+/// The gains of the batch's SFSSMC runs, lane by lane, with their inputs and outputs at the
+/// current sample (joint-major: `x[i][lane]`).
+pub(crate) struct SfssmcLanes {
+    /// The lanes whose run is an SFSSMC with nominal terms given by the batch.
+    served: [bool; W],
+    alpha: [f64; W],
+    beta: [f64; W],
+    delta: [f64; W],
+    l1: [f64; W],
+    l2: [f64; W],
+    /// `l2 * beta` (the scalar law's `l2 * beta * rate`, evaluated left to right).
+    l2_beta: [f64; W],
+    r: [f64; W],
+    a0: [f64; W],
+    a1: [f64; W],
+    h0: [f64; W],
+    nu: [[f64; W]; 2],
+    /// Each lane's half-integer nu as 2 nu (see `half_integer_power`).
+    halves: [[Option<u32>; 2]; W],
+    /// The halves when every served lane has the same ones, both half-integers.
+    common_halves: Option<[u32; 2]>,
+    c1: Vec<[f64; W]>,
+    c2: Vec<[f64; W]>,
+    /// `c2 * r` (the scalar law's `c2 * r * e_r1`, evaluated left to right).
+    c2_r: Vec<[f64; W]>,
+    k1: Vec<[f64; W]>,
+    k2: Vec<[f64; W]>,
+    damping: Vec<[f64; W]>,
+    /// The inputs: measured state, reference, nominal terms.
+    q: Vec<[f64; W]>,
+    dq: Vec<[f64; W]>,
+    q_d: Vec<[f64; W]>,
+    dq_d: Vec<[f64; W]>,
+    ddq_d: Vec<[f64; W]>,
+    bias: Vec<[f64; W]>,
+    /// Which lanes have their inputs at this sample, in the common case so far.
+    ready: [bool; W],
+    /// The outputs of the lanes in the common case.
+    sigma: Vec<[f64; W]>,
+    v: Vec<[f64; W]>,
+    tau: Vec<[f64; W]>,
+}
+
+impl SfssmcLanes {
+    /// The lanes of `laws` (lane by lane; `None`: not an SFSSMC run or its nominal terms are
+    /// not batched) on `n` joints, or `None` when no lane is served.
+    pub(crate) fn new(laws: &[Option<&Sfssmc>], n: usize) -> Option<Self> {
+        let per_joint = || vec![[0.0; W]; n];
+        let mut lanes = Self {
+            served: [false; W],
+            alpha: [0.0; W],
+            beta: [0.0; W],
+            delta: [0.0; W],
+            l1: [0.0; W],
+            l2: [0.0; W],
+            l2_beta: [0.0; W],
+            r: [0.0; W],
+            a0: [0.0; W],
+            a1: [0.0; W],
+            h0: [0.0; W],
+            nu: [[0.0; W]; 2],
+            halves: [[None; 2]; W],
+            common_halves: None,
+            c1: per_joint(),
+            c2: per_joint(),
+            c2_r: per_joint(),
+            k1: per_joint(),
+            k2: per_joint(),
+            damping: per_joint(),
+            q: per_joint(),
+            dq: per_joint(),
+            q_d: per_joint(),
+            dq_d: per_joint(),
+            ddq_d: per_joint(),
+            bias: per_joint(),
+            ready: [false; W],
+            sigma: per_joint(),
+            v: per_joint(),
+            tau: per_joint(),
+        };
+        let mut halves = Vec::new();
+        for (lane, law) in laws.iter().enumerate().take(W) {
+            let Some(law) = law.filter(|law| law.sigma.len() == n) else {
+                continue;
+            };
+            let (g, phi) = (&law.gains, &law.phi);
+            lanes.served[lane] = true;
+            lanes.alpha[lane] = phi.alpha;
+            lanes.beta[lane] = phi.beta;
+            lanes.delta[lane] = phi.delta;
+            lanes.l1[lane] = phi.l1;
+            lanes.l2[lane] = phi.l2;
+            lanes.l2_beta[lane] = phi.l2 * phi.beta;
+            lanes.r[lane] = g.r;
+            lanes.a0[lane] = g.a0;
+            lanes.a1[lane] = g.a1;
+            lanes.h0[lane] = g.h0();
+            lanes.nu[0][lane] = g.nu1;
+            lanes.nu[1][lane] = g.nu2;
+            lanes.halves[lane] = law.nu_halves;
+            halves.push(law.nu_halves);
+            let joints = law.nominal.model.joints();
+            for i in 0..n {
+                lanes.c1[i][lane] = g.c1[i];
+                lanes.c2[i][lane] = g.c2[i];
+                lanes.c2_r[i][lane] = g.c2[i] * g.r;
+                lanes.k1[i][lane] = g.k1[i];
+                lanes.k2[i][lane] = g.k2[i];
+                lanes.damping[i][lane] = joints[i].damping;
+            }
+        }
+        let first = *halves.first()?;
+        lanes.common_halves = match first {
+            [Some(m1), Some(m2)] if halves.iter().all(|h| *h == first) => Some([m1, m2]),
+            _ => None,
+        };
+        Some(lanes)
+    }
+
+    /// Whether lane `lane` is computed here.
+    pub(crate) fn serves(&self, lane: usize) -> bool {
+        self.served.get(lane).copied().unwrap_or(false)
+    }
+
+    /// Lane `lane`'s inputs at this sample: the measured state, the reference and the nominal
+    /// terms C(q, dq) dq + g(q) at that state. A lane not served, or whose terms are not all
+    /// finite (its law computes them itself), is left to be computed alone.
+    pub(crate) fn set_inputs(
+        &mut self,
+        lane: usize,
+        q: &[f64],
+        dq: &[f64],
+        reference: &Reference,
+        bias: &[f64],
+    ) {
+        let n = self.q.len();
+        if !self.serves(lane) || [q, dq, bias].iter().any(|x| x.len() != n) {
+            return;
+        }
+        let mut finite = true;
+        for i in 0..n {
+            self.q[i][lane] = q[i];
+            self.dq[i][lane] = dq[i];
+            self.q_d[i][lane] = reference.q[i];
+            self.dq_d[i][lane] = reference.dq[i];
+            self.ddq_d[i][lane] = reference.ddq[i];
+            self.bias[i][lane] = bias[i];
+            finite &= bias[i].is_finite();
+        }
+        self.ready[lane] = finite;
+    }
+
+    /// The torque of every lane whose inputs were set, by the steps of [`Sfssmc::torque`].
+    pub(crate) fn compute(&mut self) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2, checked just above.
+            unsafe { self.compute_avx2() };
+            return;
+        }
+        self.compute_body();
+    }
+
+    /// [`Self::compute`] compiled for AVX2 (without fused multiply-add: the same bits).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn compute_avx2(&mut self) {
+        self.compute_body();
+    }
+
+    #[inline(always)]
+    fn compute_body(&mut self) {
+        let n = self.q.len();
+        let mut ready = self.ready;
+        // |dq|^2 summed joint by joint, as the scalar law's iterator sum.
+        let mut rho = [0.0; W];
+        for i in 0..n {
+            for l in 0..W {
+                let x = self.dq[i][l] * self.dq[i][l];
+                rho[l] = if i == 0 { x } else { rho[l] + x };
+            }
+        }
+        for l in 0..W {
+            rho[l] = self.a0[l] + self.a1[l] * rho[l];
+        }
+        for i in 0..n {
+            let (mut e, mut de, mut a) = ([0.0; W], [0.0; W], [0.0; W]);
+            for l in 0..W {
+                e[l] = self.q[i][l] - self.q_d[i][l];
+                de[l] = self.dq[i][l] - self.dq_d[i][l];
+                a[l] = e[l].abs();
+            }
+            // The powers of |e| (phi's alpha or beta, and r) from one logarithm, lane by lane.
+            let (mut p_phi, mut p_r) = ([0.0; W], [0.0; W]);
+            for l in 0..W {
+                ready[l] &= a[l] > 0.0 && a[l] < f64::INFINITY;
+                let ln_a = if ready[l] { a[l].ln() } else { 0.0 };
+                let p = if a[l] >= self.delta[l] {
+                    self.alpha[l]
+                } else {
+                    self.beta[l]
+                };
+                p_phi[l] = (p * ln_a).exp();
+                p_r[l] = (self.r[l] * ln_a).exp();
+            }
+            let mut sigma = [0.0; W];
+            let mut dphi = [0.0; W];
+            let mut e_r1 = [0.0; W];
+            for l in 0..W {
+                let s = sign(e[l]);
+                let rate = p_phi[l] / a[l];
+                let (phi, d) = if a[l] >= self.delta[l] {
+                    (s * p_phi[l], self.alpha[l] * rate)
+                } else {
+                    (
+                        self.l1[l] * e[l] + self.l2[l] * (s * p_phi[l]),
+                        self.l1[l] + self.l2_beta[l] * rate,
+                    )
+                };
+                dphi[l] = d;
+                e_r1[l] = p_r[l] / a[l];
+                let sig_r = s * p_r[l];
+                sigma[l] = de[l] + self.c1[i][l] * phi + self.c2[i][l] * sig_r;
+            }
+            // sig^nu(|sigma|) for both nu: by a square root and multiplications for half-integers.
+            let (mut a_s, mut sign_s) = ([0.0; W], [0.0; W]);
+            for l in 0..W {
+                a_s[l] = sigma[l].abs();
+                sign_s[l] = sign(sigma[l]);
+                ready[l] &= sigma[l] != 0.0;
+            }
+            let mut powers = [[0.0; W]; 2];
+            match self.common_halves {
+                Some(ms) => {
+                    for (power, m) in powers.iter_mut().zip(ms) {
+                        for l in 0..W {
+                            power[l] = if m % 2 == 1 { a_s[l].sqrt() } else { 1.0 };
+                        }
+                        for _ in 0..m / 2 {
+                            for l in 0..W {
+                                power[l] *= a_s[l];
+                            }
+                        }
+                    }
+                }
+                None => {
+                    for l in (0..W).filter(|&l| ready[l]) {
+                        let halves = self.halves[l];
+                        let ln_s = if halves.iter().all(Option::is_some) {
+                            0.0
+                        } else {
+                            a_s[l].ln()
+                        };
+                        for j in 0..2 {
+                            powers[j][l] = match halves[j] {
+                                Some(m) => half_integer_power(a_s[l], m),
+                                None => (self.nu[j][l] * ln_s).exp(),
+                            };
+                        }
+                    }
+                }
+            }
+            for l in 0..W {
+                let (sig_nu1, sig_nu2) = (sign_s[l] * powers[0][l], sign_s[l] * powers[1][l]);
+                let v = self.ddq_d[i][l]
+                    - self.c1[i][l] * dphi[l] * de[l]
+                    - self.c2_r[i][l] * e_r1[l] * de[l]
+                    - self.k1[i][l] * sig_nu1
+                    - self.k2[i][l] * sig_nu2
+                    - rho[l] * sign_s[l];
+                let tau = self.h0[l] * v + self.bias[i][l] + self.damping[i][l] * self.dq[i][l];
+                ready[l] &= tau.is_finite();
+                self.sigma[i][l] = sigma[l];
+                self.v[i][l] = v;
+                self.tau[i][l] = tau;
+            }
+        }
+        self.ready = ready;
+    }
+
+    /// Lane `lane`'s result, if [`Self::compute`] computed it: writes its torque into `tau`
+    /// and leaves `law` as [`Sfssmc::torque`] leaves it (its sliding variable, its nominal
+    /// terms), then returns true; false (nothing written) when the lane is to be computed
+    /// alone. Clears the lane's inputs for the next sample.
+    pub(crate) fn take(&mut self, lane: usize, law: &mut Sfssmc, tau: &mut [f64]) -> bool {
+        let n = self.q.len();
+        let ready = std::mem::take(&mut self.ready[lane]);
+        if !ready || law.sigma.len() != n || tau.len() != n || law.nominal.bias.len() != n {
+            return false;
+        }
+        for i in 0..n {
+            law.sigma[i] = self.sigma[i][lane];
+            law.v[i] = self.v[i][lane];
+            law.nominal.bias[i] = self.bias[i][lane];
+            tau[i] = self.tau[i][lane];
+        }
+        true
+    }
+}
