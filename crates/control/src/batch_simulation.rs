@@ -6,8 +6,8 @@ use std::time::Instant;
 
 use crate::analytic_batch::{AnalyticBatch, BATCH_LANES};
 use crate::bias_lanes::BiasLanes;
-use crate::controller::{Controller, LanesLaw};
-use crate::laws::sfssmc::{Sfssmc, SfssmcLanes};
+use crate::controller::Controller;
+use crate::laws::lanes::LawLanes;
 use crate::plant::PlantError;
 use crate::simulation::{Run, RunState, SimulationConfig, SimulationError, Torque, TrackingTask};
 
@@ -117,19 +117,11 @@ pub fn simulate_batch<'a>(
         let controllers: Vec<&dyn Controller> = runs.iter().map(|r| &*r.controller).collect();
         BiasLanes::new(&controllers, n, plant.lanes())
     };
-    // The SFSSMC runs given those terms: their law, computed for them all at once.
-    let mut sfssmc = {
-        let laws: Vec<Option<&Sfssmc>> = runs
-            .iter_mut()
-            .enumerate()
-            .map(|(lane, run)| match run.controller.lanes_law() {
-                Some(LanesLaw::Sfssmc(law)) if bias.as_ref().is_some_and(|b| b.serves(lane)) => {
-                    Some(&*law)
-                }
-                _ => None,
-            })
-            .collect();
-        SfssmcLanes::new(&laws, n)
+    // The laws computed over the lanes (SFSSMC given those terms, the proposed law).
+    let mut laws = {
+        let mut controllers: Vec<&mut (dyn Controller + 'a)> =
+            runs.iter_mut().map(|r| &mut *r.controller).collect();
+        LawLanes::new(&mut controllers, bias.as_ref(), n)
     };
     let mut stopped: [Option<SimulationError>; BATCH_LANES] = Default::default();
     let mut shares: [Option<usize>; BATCH_LANES] = [None; BATCH_LANES];
@@ -167,7 +159,7 @@ pub fn simulate_batch<'a>(
                 state.sample_reference(k);
             }
         }
-        if let (Some(laws), Some(bias)) = (sfssmc.as_mut(), bias.as_ref()) {
+        if let Some(laws) = laws.as_mut() {
             for (lane, state) in states.iter().enumerate() {
                 let Some(state) = state.as_ref().filter(|_| laws.serves(lane)) else {
                     continue;
@@ -176,9 +168,13 @@ pub fn simulate_batch<'a>(
                     Some(j) => states[j].as_ref().map(RunState::reference),
                     None => Some(state.reference()),
                 };
+                let terms = bias
+                    .as_ref()
+                    .filter(|b| b.serves(lane))
+                    .map(|b| b.terms(lane));
                 if let Some(reference) = reference {
                     let (q, dq) = state.measured(plant.q(lane), plant.dq(lane));
-                    laws.set_inputs(lane, q, dq, reference, bias.terms(lane));
+                    laws.set_inputs(lane, q, dq, reference, terms);
                 }
             }
             laws.compute();
@@ -192,10 +188,9 @@ pub fn simulate_batch<'a>(
                 .and_then(|j| earlier[j].as_ref())
                 .map(RunState::reference);
             let controller = &mut *runs[lane].controller;
-            let given = match (sfssmc.as_mut(), controller.lanes_law()) {
-                (Some(laws), Some(LanesLaw::Sfssmc(law))) => laws.take(lane, law, &mut state.tau),
-                _ => false,
-            };
+            let given = laws
+                .as_mut()
+                .is_some_and(|laws| laws.take(lane, controller, &mut state.tau));
             let torque = if given {
                 Torque::Given
             } else {

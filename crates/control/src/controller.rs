@@ -2,6 +2,7 @@
 
 use crate::gain::GainError;
 use crate::laws::Nominal;
+use crate::laws::proposed::Proposed;
 use crate::laws::sfssmc::Sfssmc;
 use crate::trajectory::Reference;
 
@@ -125,7 +126,9 @@ pub trait Controller {
 /// A law that a batch evaluates over its lanes ([`Controller::lanes_law`]).
 #[non_exhaustive]
 pub enum LanesLaw<'a> {
-    /// The comparison law: its torque across runs, given the batch's nominal terms.
+    /// The paper's law (6)-(7).
+    Proposed(&'a mut Proposed),
+    /// The comparison law, given the batch's nominal terms.
     Sfssmc(&'a mut Sfssmc),
 }
 

@@ -16,6 +16,7 @@ use crate::controller::{ControlError, Controller};
 use crate::gain::GainError;
 
 pub mod computed_torque;
+pub(crate) mod lanes;
 pub mod pd_gravity;
 pub mod proposed;
 pub mod sfssmc;

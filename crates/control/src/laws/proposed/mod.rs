@@ -3,12 +3,15 @@
 use dynamics::Model;
 use serde::{Deserialize, Serialize};
 
-use crate::controller::{ControlError, Controller, check_inputs, check_torque, errors};
+use crate::controller::{ControlError, Controller, LanesLaw, check_inputs, check_torque, errors};
 use crate::gain::{Gain, GainError, Range};
 use crate::laws::{Law, check_dof};
 use crate::trajectory::Reference;
 
+mod lanes;
 pub mod theorem;
+
+pub(crate) use lanes::ProposedLanes;
 
 /// The law's gains as a scenario file writes them (each one value or one per joint).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -185,5 +188,9 @@ impl Controller for Proposed {
 
     fn sliding(&self) -> &[f64] {
         &self.s
+    }
+
+    fn lanes_law(&mut self) -> Option<LanesLaw<'_>> {
+        Some(LanesLaw::Proposed(self))
     }
 }

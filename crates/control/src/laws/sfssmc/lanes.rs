@@ -1,20 +1,11 @@
-//! SFSSMC over the lanes of a batch ([`crate::simulate_batch`]): the law of up to
-//! [`BATCH_LANES`] runs computed at once, joint by joint with the runs side by side, so that
-//! its arithmetic runs in vector registers across runs instead of one run at a time.
-//!
-//! Each lane computes the operations of [`Sfssmc::torque`] in the same order, and calls the
-//! same `f64::ln` and `f64::exp` (lane by lane: the standard library's, as alone), so a lane's
-//! torque and sliding variable are the bits its run computes alone. The lanes take only the
-//! common case: every |e_i| and |sigma_i| nonzero and finite, the nominal terms given (by the
-//! batch's [`crate::bias_lanes::BiasLanes`]) and finite, and a finite torque. A lane outside it
-//! (an error exactly zero, an overflow about to be reported) is computed alone by the caller,
-//! through [`Sfssmc::torque`], which gives its value or its error.
+//! SFSSMC over the lanes of a batch (see [`crate::laws::lanes`]): the steps of
+//! [`Sfssmc::torque`] with the runs side by side. The common case: every |e_i| and |sigma_i|
+//! nonzero and finite, the nominal terms given (by the batch's
+//! [`crate::bias_lanes::BiasLanes`]) and finite, and a finite torque.
 
-use crate::analytic_batch::BATCH_LANES;
+use crate::laws::lanes::{LaneInputs, W};
 use crate::laws::sfssmc::{Sfssmc, half_integer_power, sign};
 use crate::trajectory::Reference;
-
-const W: usize = BATCH_LANES;
 
 /// The gains of the batch's SFSSMC runs, lane by lane, with their inputs and outputs at the
 /// current sample (joint-major: `x[i][lane]`).
@@ -45,14 +36,8 @@ pub(crate) struct SfssmcLanes {
     k2: Vec<[f64; W]>,
     damping: Vec<[f64; W]>,
     /// The inputs: measured state, reference, nominal terms.
-    q: Vec<[f64; W]>,
-    dq: Vec<[f64; W]>,
-    q_d: Vec<[f64; W]>,
-    dq_d: Vec<[f64; W]>,
-    ddq_d: Vec<[f64; W]>,
+    inputs: LaneInputs,
     bias: Vec<[f64; W]>,
-    /// Which lanes have their inputs at this sample, in the common case so far.
-    ready: [bool; W],
     /// The outputs of the lanes in the common case.
     sigma: Vec<[f64; W]>,
     v: Vec<[f64; W]>,
@@ -85,13 +70,8 @@ impl SfssmcLanes {
             k1: per_joint(),
             k2: per_joint(),
             damping: per_joint(),
-            q: per_joint(),
-            dq: per_joint(),
-            q_d: per_joint(),
-            dq_d: per_joint(),
-            ddq_d: per_joint(),
+            inputs: LaneInputs::new(n),
             bias: per_joint(),
-            ready: [false; W],
             sigma: per_joint(),
             v: per_joint(),
             tau: per_joint(),
@@ -151,21 +131,14 @@ impl SfssmcLanes {
         reference: &Reference,
         bias: &[f64],
     ) {
-        let n = self.q.len();
-        if !self.serves(lane) || [q, dq, bias].iter().any(|x| x.len() != n) {
+        let n = self.bias.len();
+        if !self.serves(lane) || bias.len() != n || !self.inputs.set(lane, q, dq, reference) {
             return;
         }
-        let mut finite = true;
         for i in 0..n {
-            self.q[i][lane] = q[i];
-            self.dq[i][lane] = dq[i];
-            self.q_d[i][lane] = reference.q[i];
-            self.dq_d[i][lane] = reference.dq[i];
-            self.ddq_d[i][lane] = reference.ddq[i];
             self.bias[i][lane] = bias[i];
-            finite &= bias[i].is_finite();
         }
-        self.ready[lane] = finite;
+        self.inputs.ready[lane] = bias.iter().all(|b| b.is_finite());
     }
 
     /// The torque of every lane whose inputs were set, by the steps of [`Sfssmc::torque`].
@@ -188,13 +161,14 @@ impl SfssmcLanes {
 
     #[inline(always)]
     fn compute_body(&mut self) {
-        let n = self.q.len();
-        let mut ready = self.ready;
+        let n = self.bias.len();
+        let inputs = &self.inputs;
+        let mut ready = inputs.ready;
         // |dq|^2 summed joint by joint, as the scalar law's iterator sum.
         let mut rho = [0.0; W];
         for i in 0..n {
             for l in 0..W {
-                let x = self.dq[i][l] * self.dq[i][l];
+                let x = inputs.dq[i][l] * inputs.dq[i][l];
                 rho[l] = if i == 0 { x } else { rho[l] + x };
             }
         }
@@ -202,10 +176,9 @@ impl SfssmcLanes {
             rho[l] = self.a0[l] + self.a1[l] * rho[l];
         }
         for i in 0..n {
-            let (mut e, mut de, mut a) = ([0.0; W], [0.0; W], [0.0; W]);
+            let (e, de) = inputs.errors(i);
+            let mut a = [0.0; W];
             for l in 0..W {
-                e[l] = self.q[i][l] - self.q_d[i][l];
-                de[l] = self.dq[i][l] - self.dq_d[i][l];
                 a[l] = e[l].abs();
             }
             // The powers of |e| (phi's alpha or beta, and r) from one logarithm, lane by lane.
@@ -280,20 +253,20 @@ impl SfssmcLanes {
             }
             for l in 0..W {
                 let (sig_nu1, sig_nu2) = (sign_s[l] * powers[0][l], sign_s[l] * powers[1][l]);
-                let v = self.ddq_d[i][l]
+                let v = inputs.ddq_d[i][l]
                     - self.c1[i][l] * dphi[l] * de[l]
                     - self.c2_r[i][l] * e_r1[l] * de[l]
                     - self.k1[i][l] * sig_nu1
                     - self.k2[i][l] * sig_nu2
                     - rho[l] * sign_s[l];
-                let tau = self.h0[l] * v + self.bias[i][l] + self.damping[i][l] * self.dq[i][l];
+                let tau = self.h0[l] * v + self.bias[i][l] + self.damping[i][l] * inputs.dq[i][l];
                 ready[l] &= tau.is_finite();
                 self.sigma[i][l] = sigma[l];
                 self.v[i][l] = v;
                 self.tau[i][l] = tau;
             }
         }
-        self.ready = ready;
+        self.inputs.ready = ready;
     }
 
     /// Lane `lane`'s result, if [`Self::compute`] computed it: writes its torque into `tau`
@@ -301,8 +274,8 @@ impl SfssmcLanes {
     /// terms), then returns true; false (nothing written) when the lane is to be computed
     /// alone. Clears the lane's inputs for the next sample.
     pub(crate) fn take(&mut self, lane: usize, law: &mut Sfssmc, tau: &mut [f64]) -> bool {
-        let n = self.q.len();
-        let ready = std::mem::take(&mut self.ready[lane]);
+        let n = self.bias.len();
+        let ready = lane < W && std::mem::take(&mut self.inputs.ready[lane]);
         if !ready || law.sigma.len() != n || tau.len() != n || law.nominal.bias.len() != n {
             return false;
         }
