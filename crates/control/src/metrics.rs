@@ -69,21 +69,30 @@ impl MetricsAccumulator {
 
     /// Adds one control sample: tracking error `e` (rad or m), sliding variable `s`, applied torque.
     pub fn add(&mut self, t: f64, e: &[f64], s: &[f64], tau: &[f64]) {
+        let n = self.n;
+        let (e, tau) = (&e[..n], &tau[..n]);
         if self.samples == 0 {
             self.t_first = t;
             self.last_tau.copy_from_slice(tau);
         }
         self.t_last = t;
         self.samples += 1;
-        for i in 0..self.n {
-            self.sum_e2[i] += e[i] * e[i];
-            if t >= self.transient_end {
-                self.max_e_after[i] = self.max_e_after[i].max(e[i].abs());
+        let after = t >= self.transient_end;
+        // The joints by iterators over slices of one length (no bounds check per entry).
+        let sums = self.sum_e2.iter_mut().zip(&mut self.sum_tau2);
+        let peaks = self.max_e_after.iter_mut().zip(&mut self.max_tau);
+        let changes = self.tv.iter_mut().zip(&mut self.last_tau);
+        for ((((sum_e2, sum_tau2), (max_e, max_tau)), (tv, last)), (&e, &tau)) in
+            sums.zip(peaks).zip(changes).zip(e.iter().zip(tau))
+        {
+            *sum_e2 += e * e;
+            if after {
+                *max_e = max_e.max(e.abs());
             }
-            self.sum_tau2[i] += tau[i] * tau[i];
-            self.max_tau[i] = self.max_tau[i].max(tau[i].abs());
-            self.tv[i] += (tau[i] - self.last_tau[i]).abs();
-            self.last_tau[i] = tau[i];
+            *sum_tau2 += tau * tau;
+            *max_tau = max_tau.max(tau.abs());
+            *tv += (tau - *last).abs();
+            *last = tau;
         }
         let s_norm = s.iter().map(|x| x * x).sum::<f64>().sqrt();
         if s_norm <= self.band {

@@ -28,7 +28,11 @@ pub(crate) fn signed_unit(h: u64) -> f64 {
 /// Uniform in [-1, 1), from a seed, a sample index and a channel index.
 #[inline]
 pub(crate) fn uniform_pm1(seed: u64, k: u64, i: u64) -> f64 {
-    signed_unit(mix64(
+    // Through `black_box`, so that the caller's loop over channels is not vectorised: in
+    // vector registers the mix's two 64-bit multiplications have no baseline x86-64
+    // instruction and are emulated by several 32-bit ones, slower than the scalar multiply
+    // (the noise's share of a batched sweep's profile: 5.4 -> 2.8 %). The same value.
+    signed_unit(mix64(std::hint::black_box(
         seed ^ k.wrapping_mul(GAMMA) ^ i.wrapping_mul(0xD1B5_4A32_D192_ED03),
-    ))
+    )))
 }
