@@ -436,10 +436,11 @@ impl<const W: usize> Lanes<W> {
     /// function into which the closed form's code is inlined (its [`FixedDynamicsLanes`]
     /// methods take the caller's instruction set) instead of baseline code calling the
     /// kernel's own AVX2 functions: with the end states' check done here, the batched
-    /// `throughput_64` sweep took 3.71 -> 3.30 s on one thread. Where the CPU has AVX-512F,
-    /// compiled for it (eight lanes of f64 in one register: this VM's AMD EPYC, 2026-12-20, a
-    /// 16-case sweep on eight lanes 0.380 -> 0.357 s, min of 16 interleaved rounds). Without
-    /// fused multiply-add, so every lane keeps the single plant's bits.
+    /// `throughput_64` sweep took 3.71 -> 3.30 s on one thread. Eight lanes where the CPU has
+    /// AVX-512F are compiled for it (eight f64 in one register: this VM's AMD EPYC, 2026-12-20,
+    /// a 16-case sweep on eight lanes 0.380 -> 0.357 s, min of 16 interleaved rounds; four
+    /// lanes stay on AVX2, which fits them: AVX-512 made them slower). Without fused
+    /// multiply-add, so every lane keeps the single plant's bits.
     fn rk4<const N: usize, K: FixedDynamicsLanes<N, W>>(
         &mut self,
         kernel: &K,
@@ -447,7 +448,7 @@ impl<const W: usize> Lanes<W> {
         failed: &mut [Option<PlantError>; W],
     ) -> [bool; W] {
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx512f") {
+        if W == BATCH_LANES && std::arch::is_x86_feature_detected!("avx512f") {
             // SAFETY: the CPU supports AVX-512F, checked just above.
             return unsafe { self.rk4_avx512(kernel, h, failed) };
         }

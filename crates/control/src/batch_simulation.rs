@@ -4,7 +4,7 @@
 use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
-use crate::analytic_batch::{AnalyticBatch, BATCH_LANES};
+use crate::analytic_batch::{AnalyticBatch, BATCH_LANES, NARROW_LANES};
 use crate::bias_lanes::BiasLanes;
 use crate::controller::Controller;
 use crate::laws::lanes::LawLanes;
@@ -117,11 +117,15 @@ pub fn simulate_batch<'a>(
         let controllers: Vec<&dyn Controller> = runs.iter().map(|r| &*r.controller).collect();
         BiasLanes::new(&controllers, n, plant.lanes())
     };
-    // The laws computed over the lanes (SFSSMC given those terms, the proposed law).
-    let mut laws = {
+    // The laws computed over the lanes (SFSSMC given those terms, the proposed law), in a
+    // batch of more than four lanes: on four, the lanes' gathering and scattering cost what
+    // their vector arithmetic saves (a 16-case sweep on four lanes was 10 % slower with them).
+    let mut laws = if plant.lanes() > NARROW_LANES {
         let mut controllers: Vec<&mut (dyn Controller + 'a)> =
             runs.iter_mut().map(|r| &mut *r.controller).collect();
         LawLanes::new(&mut controllers, bias.as_ref(), n)
+    } else {
+        None
     };
     let mut stopped: [Option<SimulationError>; BATCH_LANES] = Default::default();
     let mut shares: [Option<usize>; BATCH_LANES] = [None; BATCH_LANES];

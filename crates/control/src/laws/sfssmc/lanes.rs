@@ -191,8 +191,11 @@ impl SfssmcLanes {
                 } else {
                     self.beta[l]
                 };
-                p_phi[l] = (p * ln_a).exp();
-                p_r[l] = (self.r[l] * ln_a).exp();
+                // Lanes left to their law alone (or not running) skip the calls.
+                if ready[l] {
+                    p_phi[l] = (p * ln_a).exp();
+                    p_r[l] = (self.r[l] * ln_a).exp();
+                }
             }
             let mut sigma = [0.0; W];
             let mut dphi = [0.0; W];
