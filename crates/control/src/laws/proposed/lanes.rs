@@ -106,31 +106,17 @@ impl ProposedLanes {
             norm[l] = norm2[l].sqrt();
         }
         for i in 0..n {
-            // f_si(s_i) = |s_i|^(lambda x^2 / (1 + mu x^2)) of (14) as `f_s`: the exponent in
-            // lanes, then its power lane by lane.
-            let mut ex = [0.0; W];
+            // tau_s,i of (7) by the scalar law's own function, lane by lane (its exp and ln
+            // calls are per lane anyway); a lane left to its law alone (s_i = 0, or not
+            // running) skips it.
+            let mut tau_s = [0.0; W];
             for l in 0..W {
-                let x = self.s[i][l];
-                let x2 = x * x;
-                ex[l] = if x2.is_finite() {
-                    self.lambda_s[i][l] * x2 / (1.0 + self.mu_s[i][l] * x2)
-                } else {
-                    self.lambda_s[i][l] / self.mu_s[i][l]
-                };
-            }
-            let mut f = [0.0; W];
-            for l in 0..W {
-                let a = self.s[i][l].abs();
-                f[l] = if ready[l] {
-                    (ex[l] * a.ln()).exp()
-                } else {
-                    1.0
-                };
+                if ready[l] {
+                    tau_s[l] = super::tau_s(self.s[i][l], self.lambda_s[i][l], self.mu_s[i][l]);
+                }
             }
             for l in 0..W {
-                let s = self.s[i][l];
-                let tau_s = s.signum() * f[l];
-                let tau = self.minus_kv[i][l] * tau_s - self.kp[i][l] * norm[l] * s;
+                let tau = self.minus_kv[i][l] * tau_s[l] - self.kp[i][l] * norm[l] * self.s[i][l];
                 ready[l] &= tau.is_finite();
                 self.tau[i][l] = tau;
             }

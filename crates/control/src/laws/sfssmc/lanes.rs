@@ -4,7 +4,7 @@
 //! [`crate::bias_lanes::BiasLanes`]) and finite, and a finite torque.
 
 use crate::laws::lanes::{LaneInputs, W};
-use crate::laws::sfssmc::{Sfssmc, half_integer_power, sign};
+use crate::laws::sfssmc::{Phi, Sfssmc, half_integer_power, power_and_rate, sign};
 use crate::trajectory::Reference;
 
 /// The gains of the batch's SFSSMC runs, lane by lane, with their inputs and outputs at the
@@ -12,13 +12,8 @@ use crate::trajectory::Reference;
 pub(crate) struct SfssmcLanes {
     /// The lanes whose run is an SFSSMC with nominal terms given by the batch.
     served: [bool; W],
-    alpha: [f64; W],
-    beta: [f64; W],
-    delta: [f64; W],
-    l1: [f64; W],
-    l2: [f64; W],
-    /// `l2 * beta` (the scalar law's `l2 * beta * rate`, evaluated left to right).
-    l2_beta: [f64; W],
+    /// Each lane's phi (the first served lane's in the others).
+    phi: [Phi; W],
     r: [f64; W],
     a0: [f64; W],
     a1: [f64; W],
@@ -49,14 +44,10 @@ impl SfssmcLanes {
     /// not batched) on `n` joints, or `None` when no lane is served.
     pub(crate) fn new(laws: &[Option<&Sfssmc>], n: usize) -> Option<Self> {
         let per_joint = || vec![[0.0; W]; n];
+        let first = laws.iter().flatten().find(|law| law.sigma.len() == n)?;
         let mut lanes = Self {
             served: [false; W],
-            alpha: [0.0; W],
-            beta: [0.0; W],
-            delta: [0.0; W],
-            l1: [0.0; W],
-            l2: [0.0; W],
-            l2_beta: [0.0; W],
+            phi: [first.phi; W],
             r: [0.0; W],
             a0: [0.0; W],
             a1: [0.0; W],
@@ -83,12 +74,7 @@ impl SfssmcLanes {
             };
             let (g, phi) = (&law.gains, &law.phi);
             lanes.served[lane] = true;
-            lanes.alpha[lane] = phi.alpha;
-            lanes.beta[lane] = phi.beta;
-            lanes.delta[lane] = phi.delta;
-            lanes.l1[lane] = phi.l1;
-            lanes.l2[lane] = phi.l2;
-            lanes.l2_beta[lane] = phi.l2 * phi.beta;
+            lanes.phi[lane] = *phi;
             lanes.r[lane] = g.r;
             lanes.a0[lane] = g.a0;
             lanes.a1[lane] = g.a1;
@@ -181,40 +167,22 @@ impl SfssmcLanes {
             for l in 0..W {
                 a[l] = e[l].abs();
             }
-            // The powers of |e| (phi's alpha or beta, and r) from one logarithm, lane by lane.
-            let (mut p_phi, mut p_r) = ([0.0; W], [0.0; W]);
-            for l in 0..W {
-                ready[l] &= a[l] > 0.0 && a[l] < f64::INFINITY;
-                let ln_a = if ready[l] { a[l].ln() } else { 0.0 };
-                let p = if a[l] >= self.delta[l] {
-                    self.alpha[l]
-                } else {
-                    self.beta[l]
-                };
-                // Lanes left to their law alone (or not running) skip the calls.
-                if ready[l] {
-                    p_phi[l] = (p * ln_a).exp();
-                    p_r[l] = (self.r[l] * ln_a).exp();
-                }
-            }
+            // phi and |e|^r with their derivatives from one logarithm, by the scalar law's own
+            // functions lane by lane (their exp and ln calls are per lane anyway); a lane left
+            // to its law alone (or not running) skips them.
             let mut sigma = [0.0; W];
             let mut dphi = [0.0; W];
             let mut e_r1 = [0.0; W];
             for l in 0..W {
-                let s = sign(e[l]);
-                let rate = p_phi[l] / a[l];
-                let (phi, d) = if a[l] >= self.delta[l] {
-                    (s * p_phi[l], self.alpha[l] * rate)
-                } else {
-                    (
-                        self.l1[l] * e[l] + self.l2[l] * (s * p_phi[l]),
-                        self.l1[l] + self.l2_beta[l] * rate,
-                    )
-                };
-                dphi[l] = d;
-                e_r1[l] = p_r[l] / a[l];
-                let sig_r = s * p_r[l];
-                sigma[l] = de[l] + self.c1[i][l] * phi + self.c2[i][l] * sig_r;
+                ready[l] &= a[l] > 0.0 && a[l] < f64::INFINITY;
+                if ready[l] {
+                    let ln_a = a[l].ln();
+                    let (phi, d) = self.phi[l].value_and_derivative_ln(e[l], ln_a);
+                    let (e_r, rate) = power_and_rate(a[l], ln_a, self.r[l]);
+                    dphi[l] = d;
+                    e_r1[l] = rate;
+                    sigma[l] = de[l] + self.c1[i][l] * phi + self.c2[i][l] * (sign(e[l]) * e_r);
+                }
             }
             // sig^nu(|sigma|) for both nu: by a square root and multiplications for half-integers.
             let (mut a_s, mut sign_s) = ([0.0; W], [0.0; W]);
