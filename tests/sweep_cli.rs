@@ -110,8 +110,9 @@ fn shards_run_apart_and_merged_equal_the_unsharded_run() {
 #[test]
 fn a_run_interrupted_by_ctrl_c_and_resumed_equals_an_uninterrupted_one() {
     let dir = folder("resume");
-    // Enough runs on one thread that a SIGINT after half a second finds it under way.
-    let file = sweep_file(&dir, 60, 0.3);
+    // Enough runs on one thread (300, about 2 s here) that a SIGINT after half a second finds
+    // the sweep under way; a machine that finishes first is the second branch below.
+    let file = sweep_file(&dir, 150, 0.5);
     let f = file.to_str().unwrap();
     let whole = dir.join("whole");
     run(&[f, "--out", whole.to_str().unwrap(), "--threads", "2"]);
@@ -133,7 +134,8 @@ fn a_run_interrupted_by_ctrl_c_and_resumed_equals_an_uninterrupted_one() {
     let partial = out.join("results.csv");
     let stderr = String::from_utf8_lossy(&first.stderr);
     if first.status.code() == Some(130) {
-        // Interrupted: every completed row kept, in a file that reads as a sweep file.
+        // Cut short: every completed row kept, in a file that reads as a sweep file, and no
+        // summary of a partial run.
         let kept = rows(&partial);
         assert!(kept.len() < expected.len(), "{stderr}");
         assert!(expected.starts_with(&kept[..1]), "same header");
@@ -142,9 +144,12 @@ fn a_run_interrupted_by_ctrl_c_and_resumed_equals_an_uninterrupted_one() {
             "no summary of a partial run"
         );
     } else {
-        // The machine finished first: the resume below is then a no-op, still checked.
+        // Every run was in before the SIGINT (or before it was handled): a whole file, its
+        // summary and success; the resume below is then a no-op, still checked.
         assert!(first.status.success(), "{stderr}");
-        eprintln!("note: the sweep finished before the SIGINT arrived");
+        assert_eq!(rows(&partial), expected, "{stderr}");
+        assert!(out.join("summary.json").exists(), "{stderr}");
+        eprintln!("note: the sweep finished before the SIGINT cut it short");
     }
     run(&[f, "--out", out.to_str().unwrap(), "--resume"]);
     assert_eq!(rows(&partial), expected);

@@ -78,11 +78,22 @@ fn main() -> std::process::ExitCode {
             "\ninterrupted: finishing, keeping every completed row (Ctrl-C again to quit at once)",
         ),
     );
-    let code = study::exit_code(run());
-    if INTERRUPTED.load(Ordering::SeqCst) {
+    let result = run();
+    // 130 (the shell's code for SIGINT) only when the interrupt cut the sweep short: one that
+    // arrives after every run is in changes nothing, and the files are whole.
+    let whole = matches!(result, Ok(Whole::Yes));
+    let code = study::exit_code(result.map(|_| ()));
+    if INTERRUPTED.load(Ordering::SeqCst) && !whole {
         return std::process::ExitCode::from(130);
     }
     code
+}
+
+/// Whether the run left every row of its file in (a merge of every shard, or a sweep or shard
+/// with no run missing).
+enum Whole {
+    Yes,
+    No,
 }
 
 fn write(path: &Path, bytes: &[u8]) -> Result<()> {
@@ -120,7 +131,7 @@ fn write_summary(
     Ok(())
 }
 
-fn run() -> Result<()> {
+fn run() -> Result<Whole> {
     let args = Args::parse();
     let sweep = Sweep::load(&args.sweep)?;
     let out = args
@@ -160,9 +171,10 @@ fn run() -> Result<()> {
                 "{} of {expected} runs missing: the summary and figures wait for every shard",
                 expected - rows.len()
             );
-            return Ok(());
+            return Ok(Whole::No);
         }
-        return write_summary(&sweep, &rows, &summary, args.figures.as_deref());
+        write_summary(&sweep, &rows, &summary, args.figures.as_deref())?;
+        return Ok(Whole::Yes);
     }
     let (shard, shards) = args.shard.unwrap_or((0, 1));
     let file = if shards > 1 {
@@ -270,13 +282,15 @@ fn run() -> Result<()> {
         started.elapsed().as_secs_f64()
     );
     let expected = (0..sweep.cases()).filter(|c| c % shards == shard).count() * sweep.laws.len();
-    if shards == 1 && rows.len() == expected {
-        write_summary(&sweep, &rows, &summary, args.figures.as_deref())?;
-    } else if rows.len() < expected {
+    if rows.len() < expected {
         println!(
             "{} of {expected} runs missing: run again with --resume to complete the file",
             expected - rows.len()
         );
+        return Ok(Whole::No);
     }
-    Ok(())
+    if shards == 1 {
+        write_summary(&sweep, &rows, &summary, args.figures.as_deref())?;
+    }
+    Ok(Whole::Yes)
 }
