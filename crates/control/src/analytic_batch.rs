@@ -539,9 +539,13 @@ impl<const W: usize> Lanes<W> {
                     zero[lane] += qs[i][lane] * 0.0 + dqs[i][lane] * 0.0;
                 }
             }
-            let finite: [bool; W] = std::array::from_fn(|lane| zero[lane] == 0.0);
+            // One test for the whole batch in the common case (NaN != 0 holds).
+            let mut any_failed = false;
             for lane in 0..W {
-                if alive[lane] && !finite[lane] {
+                any_failed |= alive[lane] & (zero[lane] != 0.0);
+            }
+            for lane in (0..W).filter(|_| any_failed) {
+                if alive[lane] && zero[lane] != 0.0 {
                     failed[lane] = Some(PlantError::NonFinite {
                         t: self.t[lane],
                         q: (0..N).map(|i| qs[i][lane]).collect(),

@@ -72,8 +72,8 @@ pub use perturbation::{Perturbation, PerturbationError, PerturbationSampler, Per
 pub use plant::{MAX_SUBSTEPS, Plant, PlantError, check_state, check_step, substeps};
 pub use recording::Recording;
 pub use simulation::{
-    MAX_CONTROL_SAMPLES, MeasurementNoise, Run, SimulationConfig, SimulationError, TrackingTask,
-    simulate, simulate_interruptible,
+    DEFAULT_TAIL_SAMPLES, MAX_CONTROL_SAMPLES, MeasurementNoise, Run, SimulationConfig,
+    SimulationError, TrackingTask, simulate, simulate_interruptible,
 };
 pub use trajectory::{Reference, Trajectory, TrajectoryBounds, TrajectoryError, TrajectorySampler};
 

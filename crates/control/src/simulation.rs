@@ -37,6 +37,10 @@ pub struct TrackingTask {
     pub dq0: Vec<f64>,
 }
 
+/// The number of samples between recorded ones that a run keeps by default
+/// ([`SimulationConfig::tail_samples`]).
+pub const DEFAULT_TAIL_SAMPLES: usize = 200;
+
 /// How to run.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SimulationConfig {
@@ -48,6 +52,11 @@ pub struct SimulationConfig {
     pub control_period: f64,
     /// Record every k-th control sample (1 = all).
     pub record_every: usize,
+    /// How many of the latest samples between recorded ones a run keeps (at most
+    /// `record_every - 1`), so that a run that stops early shows its last ones sample by sample
+    /// ([`DEFAULT_TAIL_SAMPLES`] by default; 0 when nothing but the metrics is wanted, as in a
+    /// sweep: a batch of eight runs' rings of 200 samples made a batched sweep 7 % slower).
+    pub tail_samples: usize,
     /// Clamp the torque to +-these (N m, per joint), e.g. the URDF's rated effort.
     pub saturation: Option<Vec<f64>>,
     /// Noise added to the measured q and dq.
@@ -162,6 +171,7 @@ impl Default for SimulationConfig {
             duration: 1.0,
             control_period: 1e-3,
             record_every: 1,
+            tail_samples: DEFAULT_TAIL_SAMPLES,
             saturation: None,
             measurement_noise: None,
             max_speed: 50.0,
@@ -447,8 +457,8 @@ impl<'a> RunState<'a> {
             dq_meas: vec![0.0; n],
             e: vec![0.0; n],
             saturated_once: vec![false; n],
-            // The samples between recorded ones, up to 200, shown if the run stops early.
-            tail: Tail::new(n, (config.record_every - 1).min(200)),
+            // The samples between recorded ones, shown if the run stops early.
+            tail: Tail::new(n, (config.record_every - 1).min(config.tail_samples)),
         })
     }
 

@@ -29,11 +29,12 @@ fn the_last_samples_of_a_run_that_stops_are_the_samples_it_took() {
         q0: vec![0.1, 0.5, 0.8],
         dq0: vec![0.0; 3],
     };
-    let run = |record_every: usize| {
+    let run = |record_every: usize, tail_samples: usize| {
         let config = SimulationConfig {
             duration: 0.5,
             control_period: 50e-6,
             record_every,
+            tail_samples,
             // The law's first pull on the 0.1 rad error passes this speed within 3 ms.
             max_speed: 0.6,
             ..Default::default()
@@ -47,7 +48,8 @@ fn the_last_samples_of_a_run_that_stops_are_the_samples_it_took() {
         let mut plant = AnalyticPlant::new(model.clone(), 25e-6).unwrap();
         simulate(&mut plant, controller.as_mut(), &task, &config).unwrap()
     };
-    let (every, decimated) = (run(1), run(50));
+    let tail = control::DEFAULT_TAIL_SAMPLES;
+    let (every, decimated) = (run(1, tail), run(50, tail));
     let stop = decimated
         .stop
         .as_ref()
@@ -65,6 +67,17 @@ fn the_last_samples_of_a_run_that_stops_are_the_samples_it_took() {
         (10..50).contains(&kept),
         "{kept} samples after the last decimated one"
     );
+    // A shorter ring keeps that many of them (the latest), none keeps none; the run stops alike.
+    for short in [0, 5] {
+        let c = run(50, short);
+        assert_eq!(c.stop.as_ref().unwrap().to_string(), stop.to_string());
+        assert_eq!(c.recording.len(), on_grid + short + 1, "a ring of {short}");
+        assert_eq!(
+            c.recording.t[on_grid..],
+            b.t[b.len() - short - 1..],
+            "a ring of {short}"
+        );
+    }
     let stop_t = b.t[b.len() - 1];
     assert!(stop_t > 0.001, "stopped at {stop_t} s");
     let n = a.n;

@@ -386,6 +386,7 @@ fn simulation_config(
         duration,
         control_period,
         record_every,
+        tail_samples: control::DEFAULT_TAIL_SAMPLES,
         saturation: sim
             .saturation
             .then(|| model.joints().iter().map(|j| j.limits.effort).collect()),
