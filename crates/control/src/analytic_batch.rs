@@ -544,14 +544,16 @@ impl<const W: usize> Lanes<W> {
             for lane in 0..W {
                 any_failed |= alive[lane] & (zero[lane] != 0.0);
             }
-            for lane in (0..W).filter(|_| any_failed) {
-                if alive[lane] && zero[lane] != 0.0 {
-                    failed[lane] = Some(PlantError::NonFinite {
-                        t: self.t[lane],
-                        q: (0..N).map(|i| qs[i][lane]).collect(),
-                        dq: (0..N).map(|i| dqs[i][lane]).collect(),
-                    });
-                    alive[lane] = false;
+            if any_failed {
+                for lane in 0..W {
+                    if alive[lane] && zero[lane] != 0.0 {
+                        failed[lane] = Some(PlantError::NonFinite {
+                            t: self.t[lane],
+                            q: (0..N).map(|i| qs[i][lane]).collect(),
+                            dq: (0..N).map(|i| dqs[i][lane]).collect(),
+                        });
+                        alive[lane] = false;
+                    }
                 }
             }
             let ddq = loop {
