@@ -144,7 +144,7 @@ fn run() -> Result<()> {
         for rate in RATES_HZ {
             let mut config = scenario.config.clone();
             config.control_period = 1.0 / rate;
-            config.record_every = usize::MAX / 2; // the sampling study records nothing
+            config.record_metrics_only(); // as the sampling study runs
             WorkEstimate::new(&config, args.plant, &scenario.plants, dof, runs)
                 .check(args.allow_long)
                 .with_context(|| format!("--sampling-study at {rate} Hz"))?;

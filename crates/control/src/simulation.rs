@@ -54,8 +54,9 @@ pub struct SimulationConfig {
     pub record_every: usize,
     /// How many of the latest samples between recorded ones a run keeps (at most
     /// `record_every - 1`), so that a run that stops early shows its last ones sample by sample
-    /// ([`DEFAULT_TAIL_SAMPLES`] by default; 0 when nothing but the metrics is wanted, as in a
-    /// sweep: a batch of eight runs' rings of 200 samples made a batched sweep 7 % slower).
+    /// ([`DEFAULT_TAIL_SAMPLES`] by default; 0 when nothing but the metrics is wanted, as
+    /// [`SimulationConfig::record_metrics_only`] sets it for a sweep: a batch of eight runs'
+    /// rings of 200 samples made a batched sweep 7 % slower).
     pub tail_samples: usize,
     /// Clamp the torque to +-these (N m, per joint), e.g. the URDF's rated effort.
     pub saturation: Option<Vec<f64>>,
@@ -190,6 +191,13 @@ pub const MAX_CONTROL_SAMPLES: f64 = 1e12;
 const RESERVED_SAMPLES: usize = 1 << 16;
 
 impl SimulationConfig {
+    /// Settings for a run of which only the metrics are wanted (a sweep, the sampling study):
+    /// no sample recorded after the first, and no tail of samples kept.
+    pub fn record_metrics_only(&mut self) {
+        self.record_every = usize::MAX / 2;
+        self.tail_samples = 0;
+    }
+
     /// The number of control samples of a run: duration / control period, rounded.
     pub fn control_samples(&self) -> f64 {
         (self.duration / self.control_period).round()

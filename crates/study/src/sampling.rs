@@ -43,8 +43,7 @@ pub fn sampling_study(
     for &rate in rates_hz {
         let mut config = scenario.config.clone();
         config.control_period = 1.0 / rate;
-        config.record_every = usize::MAX / 2;
-        config.tail_samples = 0;
+        config.record_metrics_only();
         let runs = run_controllers_interruptible(scenario, laws, plant, &config, interrupt)?;
         if interrupt.load(Ordering::SeqCst) {
             return Ok(None);

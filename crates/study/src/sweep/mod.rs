@@ -509,9 +509,7 @@ impl Sweep {
             &case.values,
             self.seed ^ (case.index as u64).wrapping_mul(0x2545_f491_4f6c_dd1d),
         )?;
-        // Metrics only: nothing is recorded, and no tail of samples is kept.
-        setup.scenario.config.record_every = usize::MAX / 2;
-        setup.scenario.config.tail_samples = 0;
+        setup.scenario.config.record_metrics_only();
         Ok(setup)
     }
 
