@@ -730,7 +730,8 @@ fn controllers_case(draws: &str) {
     let Ok(model) = dynamics::sample::crs_a465() else {
         return;
     };
-    let name = control::LAW_NAMES[draw() as usize % control::LAW_NAMES.len()];
+    let names = control::Registry::builtin().names();
+    let name = names[draw() as usize % names.len()];
     let Some(spec) = control::LawSpec::default_for(name) else {
         return;
     };

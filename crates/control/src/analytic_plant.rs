@@ -3,7 +3,7 @@
 use dynamics::{ChainKernel, ClosedFormKernel, Data, FixedDynamics, Model, StateTerms};
 use serde::{Deserialize, Serialize};
 
-use crate::laws::Nominal;
+use crate::nominal::Nominal;
 use crate::plant::{Plant, PlantError, check_state, check_step, substeps};
 
 /// The analytic plant's settings, the `[plant.analytic]` table of a scenario file.

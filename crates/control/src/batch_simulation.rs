@@ -4,12 +4,11 @@
 use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
-use crate::analytic_batch::{AnalyticBatch, BATCH_LANES, NARROW_LANES};
+use crate::analytic_batch::{AnalyticBatch, BATCH_LANES};
 use crate::bias_lanes::BiasLanes;
 use crate::controller::Controller;
-use crate::laws::lanes::LawLanes;
 use crate::plant::PlantError;
-use crate::simulation::{Run, RunState, SimulationConfig, SimulationError, Torque, TrackingTask};
+use crate::simulation::{Run, RunState, SimulationConfig, SimulationError, TrackingTask};
 
 /// One run of a batch: its controller, what it tracks and how it runs.
 pub struct BatchRun<'a> {
@@ -24,9 +23,7 @@ pub struct BatchRun<'a> {
 /// Runs each of `runs` on its lane of `plant`, in lock step: at every control sample each
 /// running lane computes its torque exactly as [`crate::simulate`] does (the same code; the
 /// nominal C(q, dq) dq + g(q) of a law that names its model, [`Controller::nominal`], computed
-/// for all such lanes at once, to the bits each law computes alone, and the law itself over the
-/// lanes for the laws that offer it, [`Controller::lanes_law`], to the same bits), then the
-/// batch integrates every lane's period at once. Each run's result is the one
+/// for all such lanes at once, to the bits each law computes alone), then the batch integrates every lane's period at once. Each run's result is the one
 /// [`crate::simulate_interruptible`] gives for it on a [`crate::AnalyticPlant`] of its lane's
 /// model and the batch's step, to the last bit (a run that stops early stops alone, the others go on),
 /// except [`Run::wall_s`], which is the batch's wall time shared equally between its runs.
@@ -117,16 +114,6 @@ pub fn simulate_batch<'a>(
         let controllers: Vec<&dyn Controller> = runs.iter().map(|r| &*r.controller).collect();
         BiasLanes::new(&controllers, n, plant.lanes())
     };
-    // The laws computed over the lanes (SFSSMC given those terms, the proposed law), in a
-    // batch of more than four lanes: on four, the lanes' gathering and scattering cost what
-    // their vector arithmetic saves (a 16-case sweep on four lanes was 10 % slower with them).
-    let mut laws = if plant.lanes() > NARROW_LANES {
-        let mut controllers: Vec<&mut (dyn Controller + 'a)> =
-            runs.iter_mut().map(|r| &mut *r.controller).collect();
-        LawLanes::new(&mut controllers, bias.as_ref(), n)
-    } else {
-        None
-    };
     let mut stopped: [Option<SimulationError>; BATCH_LANES] = Default::default();
     let mut shares: [Option<usize>; BATCH_LANES] = [None; BATCH_LANES];
     for k in 0..steps {
@@ -163,26 +150,6 @@ pub fn simulate_batch<'a>(
                 state.sample_reference(k);
             }
         }
-        if let Some(laws) = laws.as_mut() {
-            for (lane, state) in states.iter().enumerate() {
-                let Some(state) = state.as_ref().filter(|_| laws.serves(lane)) else {
-                    continue;
-                };
-                let reference = match shares[lane] {
-                    Some(j) => states[j].as_ref().map(RunState::reference),
-                    None => Some(state.reference()),
-                };
-                let terms = bias
-                    .as_ref()
-                    .filter(|b| b.serves(lane))
-                    .map(|b| b.terms(lane));
-                if let Some(reference) = reference {
-                    let (q, dq) = state.measured(plant.q(lane), plant.dq(lane));
-                    laws.set_inputs(lane, q, dq, reference, terms);
-                }
-            }
-            laws.compute();
-        }
         for lane in 0..states.len() {
             let (earlier, rest) = states.split_at_mut(lane);
             let Some(state) = rest[0].as_mut() else {
@@ -192,20 +159,12 @@ pub fn simulate_batch<'a>(
                 .and_then(|j| earlier[j].as_ref())
                 .map(RunState::reference);
             let controller = &mut *runs[lane].controller;
-            let given = laws
-                .as_mut()
-                .is_some_and(|laws| laws.take(lane, controller, &mut state.tau));
-            let torque = if given {
-                Torque::Given
-            } else {
-                Torque::Compute(
-                    bias.as_ref()
-                        .filter(|b| b.serves(lane))
-                        .map(|b| b.terms(lane)),
-                )
-            };
+            let terms = bias
+                .as_ref()
+                .filter(|b| b.serves(lane))
+                .map(|b| b.terms(lane));
             let sampled = state
-                .act(k, controller, plant.q(lane), plant.dq(lane), shared, torque)
+                .act(k, controller, plant.q(lane), plant.dq(lane), shared, terms)
                 .and_then(|()| Ok(plant.set_torque(lane, &state.tau, &state.tau_p)?));
             if let Err(e) = sampled {
                 stopped[lane] = Some(e);

@@ -156,7 +156,7 @@ impl BiasLanes {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::laws::LawSpec;
+    use crate::LawSpec;
 
     fn law(name: &str, model: &dynamics::Model) -> Box<dyn Controller + Send> {
         let spec = LawSpec::default_for(name).unwrap().check(3).unwrap();

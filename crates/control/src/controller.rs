@@ -1,9 +1,7 @@
 //! The `Controller` trait for sampled tracking controllers, and its error.
 
 use crate::gain::GainError;
-use crate::laws::Nominal;
-use crate::laws::proposed::Proposed;
-use crate::laws::sfssmc::Sfssmc;
+use crate::nominal::Nominal;
 use crate::trajectory::Reference;
 
 /// Why a controller could not be built or could not compute a torque.
@@ -67,7 +65,9 @@ impl ControlError {
 }
 
 /// A sampled controller: at each sample it maps the time, the measured joint state and the
-/// reference sample to joint torques. It may keep state between samples.
+/// reference sample to joint torques. It may keep state between samples. Every registered law
+/// runs as one ([`crate::LawController`]); implement [`crate::Law`] rather than this trait for
+/// a law that scenario files, sweeps and the viewer should name.
 pub trait Controller {
     /// The law's name ("proposed", "sfssmc", ...), as scenario files write it.
     fn name(&self) -> &'static str;
@@ -115,21 +115,6 @@ pub trait Controller {
         let _ = bias;
         self.compute(t, q, dq, reference, tau)
     }
-    /// This controller as one of the laws that a batch of runs ([`crate::simulate_batch`])
-    /// evaluates over its lanes at once, each lane to the bits of [`Controller::compute`]
-    /// alone; `None` (the default): the batch calls the controller lane by lane.
-    fn lanes_law(&mut self) -> Option<LanesLaw<'_>> {
-        None
-    }
-}
-
-/// A law that a batch evaluates over its lanes ([`Controller::lanes_law`]).
-#[non_exhaustive]
-pub enum LanesLaw<'a> {
-    /// The paper's law (6)-(7).
-    Proposed(&'a mut Proposed),
-    /// The comparison law, given the batch's nominal terms.
-    Sfssmc(&'a mut Sfssmc),
 }
 
 /// Checks that every input of [`Controller::compute`] has `n` entries: what each law calls
@@ -190,10 +175,4 @@ pub fn sig(x: f64, a: f64) -> f64 {
     } else {
         x.signum() * x.abs().powf(a)
     }
-}
-
-/// The tracking errors e = q - q_d and de = dq - dq_d of joint `i`.
-#[inline]
-pub(crate) fn errors(q: &[f64], dq: &[f64], reference: &Reference, i: usize) -> (f64, f64) {
-    (q[i] - reference.q[i], dq[i] - reference.dq[i])
 }

@@ -1,9 +1,11 @@
 //! `control`: sampled tracking control of a robot arm, on any [`Plant`].
 //!
-//! - the [`Controller`] trait and the laws, in one registry ([`LawSpec`], [`LawConfig`],
-//!   [`LAW_NAMES`]): the paper's model-free fixed-time law (6)-(7) with Theorem 3.1 beside it
-//!   ([`laws::proposed::theorem`]), SFSSMC of the paper's reference \[3\] as this project
-//!   reconstructs it, PD + gravity, computed torque, and Slotine-Li's boundary-layer SMC;
+//! - the [`Law`] trait (a law is its gains and its torque at a sample; [`LawController`] runs
+//!   any law as a [`Controller`]) and the [`Registry`] of laws that files and programs name
+//!   ([`LawSpec`], [`LawConfig`]); the built-in laws: the paper's model-free fixed-time law
+//!   (6)-(7) with Theorem 3.1 beside it ([`laws::proposed::theorem`]), SFSSMC of the paper's
+//!   reference \[3\] as this project reconstructs it, PD + gravity, computed torque, and
+//!   Slotine-Li's boundary-layer SMC;
 //! - references: [`Trajectory`] (with analytic derivatives) and [`Perturbation`];
 //! - the [`Plant`] trait and the [`AnalyticPlant`] (the model (1) integrated by RK4);
 //! - the sampled simulation loop [`simulate`], with zero-order hold, saturation, measurement
@@ -49,28 +51,35 @@ mod bias_lanes;
 mod controller;
 mod event;
 mod gain;
+mod gain_context;
 mod grid_waves;
+mod law;
 pub mod laws;
 mod metrics;
+mod nominal;
 mod perturbation;
 mod plant;
 mod random;
 mod recording;
+mod registry;
 mod simulation;
 mod trajectory;
 
 pub use analytic_batch::{AnalyticBatch, BATCH_LANES};
 pub use analytic_plant::{AnalyticPlant, AnalyticSettings};
 pub use batch_simulation::{BatchRun, simulate_batch};
-pub use controller::{ControlError, Controller, LanesLaw, check_inputs, check_torque, sig};
+pub use controller::{ControlError, Controller, check_inputs, check_torque, sig};
 pub use event::{Event, EventKind};
 pub use gain::{Gain, GainError};
+pub use gain_context::{GainContext, ModelGains, ReferenceSample, round_gain, round_gains};
 pub use grid_waves::ANCHOR_EVERY;
-pub use laws::{LAW_NAMES, Law, LawConfig, LawSpec};
+pub use law::{Law, LawController, Sample};
 pub use metrics::{Metrics, MetricsAccumulator};
+pub use nominal::Nominal;
 pub use perturbation::{Perturbation, PerturbationError, PerturbationSampler, PerturbationTerm};
 pub use plant::{MAX_SUBSTEPS, Plant, PlantError, check_state, check_step, substeps};
 pub use recording::Recording;
+pub use registry::{LawConfig, LawSpec, Registry, RegistryError};
 pub use simulation::{
     DEFAULT_TAIL_SAMPLES, MAX_CONTROL_SAMPLES, MeasurementNoise, Run, SimulationConfig,
     SimulationError, TrackingTask, simulate, simulate_interruptible,

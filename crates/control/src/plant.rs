@@ -1,6 +1,6 @@
 //! The `Plant` trait: anything that takes joint torques and advances time.
 
-use crate::laws::Nominal;
+use crate::nominal::Nominal;
 
 /// Why a plant could not advance.
 #[derive(Debug, thiserror::Error)]

@@ -330,14 +330,7 @@ pub fn simulate_interruptible(
             run.measure(k, plant.q(), plant.dq(), interrupt)?;
             let given = (share_bias && plant.prepare_bias(&mut bias)).then_some(&bias[..]);
             run.sample_reference(k);
-            run.act(
-                k,
-                controller,
-                plant.q(),
-                plant.dq(),
-                None,
-                Torque::Compute(given),
-            )?;
+            run.act(k, controller, plant.q(), plant.dq(), None, given)?;
             plant.step(&run.tau, &run.tau_p, config.control_period)?;
         }
         Ok(())
@@ -379,16 +372,6 @@ pub(crate) struct RunState<'a> {
     e: Vec<f64>,
     saturated_once: Vec<bool>,
     tail: Tail,
-}
-
-/// Where the torque of a control sample comes from ([`RunState::act`]).
-pub(crate) enum Torque<'b> {
-    /// The controller computes it, given the nominal terms C(q, dq) dq + g(q) at the measured
-    /// state when they were computed elsewhere ([`Controller::compute_with_bias`]).
-    Compute(Option<&'b [f64]>),
-    /// It is already in [`RunState::tau`], and the controller in the state computing it
-    /// leaves (a batch's law over lanes computed it, to the same bits).
-    Given,
 }
 
 /// What a run's controller measures of the state (q, dq): the noisy copies `q_meas` and
@@ -528,8 +511,9 @@ impl<'a> RunState<'a> {
 
     /// The rest of control sample `k` after [`RunState::measure`] and
     /// [`RunState::sample_reference`] in the same state (q, dq): the torque (from the run's
-    /// reference or `shared`, see [`Torque`]), saturation, perturbation, metrics and
-    /// recording.
+    /// reference or `shared`; given `bias`, the nominal terms C(q, dq) dq + g(q) at the
+    /// measured state when they were computed elsewhere, [`Controller::compute_with_bias`]),
+    /// saturation, perturbation, metrics and recording.
     #[inline]
     pub(crate) fn act(
         &mut self,
@@ -538,7 +522,7 @@ impl<'a> RunState<'a> {
         q: &[f64],
         dq: &[f64],
         shared: Option<&Reference>,
-        torque: Torque<'_>,
+        bias: Option<&[f64]>,
     ) -> Result<(), SimulationError> {
         let (n, config) = (self.n, self.config);
         let t = config.t0 + k as f64 * config.control_period;
@@ -546,14 +530,11 @@ impl<'a> RunState<'a> {
         // publishes its own, and `finish` samples the reference again).
         let reference = shared.unwrap_or(&self.reference);
         let (q_meas, dq_meas) = measured_state(config, &self.q_meas, &self.dq_meas, q, dq);
-        match torque {
-            Torque::Compute(Some(bias)) => {
+        match bias {
+            Some(bias) => {
                 controller.compute_with_bias(t, q_meas, dq_meas, reference, bias, &mut self.tau)?
             }
-            Torque::Compute(None) => {
-                controller.compute(t, q_meas, dq_meas, reference, &mut self.tau)?
-            }
-            Torque::Given => {}
+            None => controller.compute(t, q_meas, dq_meas, reference, &mut self.tau)?,
         }
         if let Some(limit) = &config.saturation {
             for i in 0..n {

@@ -519,7 +519,7 @@ fn sfssmc_runs_of_different_gains_equal_their_runs_alone() {
         ..Default::default()
     };
     let law = |k: usize| {
-        LawSpec::Sfssmc(cases[k].0.clone())
+        LawSpec::new::<control::laws::sfssmc::Sfssmc>(cases[k].0.clone())
             .check(3)
             .unwrap()
             .build(&model)

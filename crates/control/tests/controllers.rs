@@ -4,12 +4,22 @@
 
 use control::laws::proposed::{Proposed, ProposedSpec, f_s, tau_s};
 use control::laws::sfssmc::{Phi, Sfssmc, SfssmcSpec};
-use control::{ControlError, Controller, Gain, LAW_NAMES, Law, LawSpec, Reference};
+use control::{
+    ControlError, Controller, Gain, Law, LawController, LawSpec, Reference, Registry, RegistryError,
+};
 use dynamics::{Data, Model};
 
-fn proposed(spec: ProposedSpec) -> Result<Proposed, control::GainError> {
+fn proposed(spec: ProposedSpec) -> Result<LawController<Proposed>, control::GainError> {
     let gains = Proposed::parse(&spec, 3)?;
-    Ok(Proposed::new(gains, &crs_a465()).unwrap())
+    Ok(LawController::new(
+        Proposed::new(gains, &crs_a465()).unwrap(),
+        3,
+    ))
+}
+
+fn sfssmc(spec: &SfssmcSpec, model: &Model) -> LawController<Sfssmc> {
+    let law = Sfssmc::new(Sfssmc::parse(spec, 3).unwrap(), model).unwrap();
+    LawController::new(law, 3)
 }
 
 #[test]
@@ -115,17 +125,9 @@ fn proposed_gain_errors_name_the_gain() {
 #[test]
 fn every_registered_law_builds_and_parses_by_name() {
     let model = crs_a465();
-    assert_eq!(
-        LAW_NAMES,
-        [
-            "proposed",
-            "sfssmc",
-            "pd_gravity",
-            "computed_torque",
-            "slotine_li"
-        ]
-    );
-    for &name in LAW_NAMES {
+    let registry = Registry::builtin();
+    assert!(!registry.names().is_empty());
+    for name in registry.names() {
         let spec = LawSpec::default_for(name).unwrap();
         assert_eq!(spec.name(), name);
         let config = spec.check(model.dof()).unwrap();
@@ -136,10 +138,14 @@ fn every_registered_law_builds_and_parses_by_name() {
         // The spec as a scenario's `[[controllers]]` table, and back.
         let text = toml_table(&spec);
         assert!(text.contains(&format!("law = \"{name}\"")), "{text}");
-        let again: LawSpec = toml_from(&text).unwrap();
+        let again = toml_from(&text).unwrap();
         assert_eq!(again, spec);
-        let unknown: Result<LawSpec, _> = toml_from(&format!("{text}\nbogus = 1.0\n"));
+        assert_eq!(toml_table(&again), text);
+        let unknown = toml_from(&format!("{text}\nbogus = 1.0\n"));
         assert!(unknown.unwrap_err().contains("bogus"), "{name}");
+        // The checked gains as a table name the law too, and read back as the same law.
+        let checked = toml::Value::try_from(&config).unwrap();
+        assert_eq!(checked.get("law").and_then(|v| v.as_str()), Some(name));
         // Gains checked for 3 joints do not build a 1-joint controller.
         let pendulum = pendulum();
         assert!(matches!(
@@ -147,7 +153,50 @@ fn every_registered_law_builds_and_parses_by_name() {
             Err(ControlError::Dimension { .. })
         ));
     }
-    assert!(LawSpec::default_for("pid").is_none());
+    assert!(LawSpec::default_for("no_such_law").is_none());
+    assert!(matches!(
+        registry.default_spec("no_such_law"),
+        Err(RegistryError::Unknown { .. })
+    ));
+}
+
+/// A registry refuses a second law of one name and a name that scenario files cannot write.
+#[test]
+fn a_registry_refuses_duplicate_and_malformed_names() {
+    let mut registry = Registry::empty();
+    registry.register::<Proposed>().unwrap();
+    assert_eq!(registry.names(), ["proposed"]);
+    assert_eq!(
+        registry.register::<Proposed>().unwrap_err(),
+        RegistryError::Duplicate { name: "proposed" }
+    );
+    #[derive(Clone)]
+    struct Shouting;
+    impl Law for Shouting {
+        const NAME: &'static str = "Bad Name";
+        type Spec = ();
+        type Gains = ();
+        fn default_spec() {}
+        fn parse(_: &(), _: usize) -> Result<(), control::GainError> {
+            Ok(())
+        }
+        fn new(_: (), _: &Model) -> Result<Self, ControlError> {
+            Ok(Self)
+        }
+        fn torque(
+            &mut self,
+            _: &control::Sample<'_>,
+            _: &mut [f64],
+            tau: &mut [f64],
+        ) -> Result<(), ControlError> {
+            tau.fill(0.0);
+            Ok(())
+        }
+    }
+    assert!(matches!(
+        registry.register::<Shouting>(),
+        Err(RegistryError::InvalidName { .. })
+    ));
 }
 
 /// Every law checks every input's length: a short q, dq, reference or tau is an error that
@@ -155,7 +204,7 @@ fn every_registered_law_builds_and_parses_by_name() {
 #[test]
 fn every_law_rejects_inputs_of_the_wrong_length() {
     let model = crs_a465();
-    for &name in LAW_NAMES {
+    for name in Registry::builtin().names() {
         let config = LawSpec::default_for(name).unwrap().check(3).unwrap();
         let mut c = config.build(&model).unwrap();
         let ok = [0.1, 0.2, 0.3];
@@ -187,7 +236,7 @@ fn every_law_rejects_inputs_of_the_wrong_length() {
 #[test]
 fn every_law_reports_a_non_finite_torque_as_an_error() {
     let model = crs_a465();
-    for &name in LAW_NAMES {
+    for name in Registry::builtin().names() {
         let config = LawSpec::default_for(name).unwrap().check(3).unwrap();
         let mut c = config.build(&model).unwrap();
         let mut r = Reference::zeros(3);
@@ -219,8 +268,15 @@ fn toml_table(spec: &LawSpec) -> String {
     toml::to_string(spec).unwrap()
 }
 
+/// A `[[controllers]]` table's text read as the scenario loader reads it.
 fn toml_from(text: &str) -> Result<LawSpec, String> {
-    toml::from_str(text).map_err(|e| e.to_string())
+    let mut table: toml::Table = toml::from_str(text).map_err(|e| e.to_string())?;
+    let Some(toml::Value::String(name)) = table.remove("law") else {
+        return Err("no law".into());
+    };
+    Registry::builtin()
+        .spec(&name, toml::Value::Table(table))
+        .map_err(|e| e.to_string())
 }
 
 #[test]
@@ -256,7 +312,7 @@ fn sfssmc_phi_is_c1_at_delta_and_odd() {
 #[test]
 fn sfssmc_uses_the_model_bias_and_h0() {
     let model = crs_a465();
-    let mut c = Sfssmc::new(Sfssmc::parse(&SfssmcSpec::paper(), 3).unwrap(), &model).unwrap();
+    let mut c = sfssmc(&SfssmcSpec::paper(), &model);
     let q = [0.1, 0.4, -0.2];
     let dq = [0.3, -0.2, 0.5];
     let mut r = reference(3);
@@ -315,7 +371,7 @@ fn sfssmc_torque_follows_its_formula() {
     let mut other = SfssmcSpec::paper();
     (other.nu1, other.nu2) = (2.3, 0.6);
     for spec in [paper, other] {
-        let mut law = Sfssmc::new(Sfssmc::parse(&spec, 3).unwrap(), &model).unwrap();
+        let mut law = sfssmc(&spec, &model);
         let (alpha, beta, delta, r) = (spec.alpha, spec.beta, spec.delta, spec.r);
         let l2 = (alpha - 1.0) / (beta - 1.0) * delta.powf(alpha - beta);
         let l1 = delta.powf(alpha - 1.0) - l2 * delta.powf(beta - 1.0);

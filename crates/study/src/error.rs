@@ -94,6 +94,9 @@ pub enum StudyError {
     /// A scenario could not be made or read.
     #[error(transparent)]
     Scenario(#[from] ScenarioError),
+    /// A law of the registry could not write its gains into the starter scenario.
+    #[error("starter scenario: {0}")]
+    Starter(String),
     /// The settings ask for more work than allowed (see [`crate::WorkEstimate`]).
     #[error(
         "the study asks for {estimate}; the limit is {limit}{}",

@@ -55,7 +55,7 @@ pub use runner::{controller_labels, run_controllers, run_controllers_interruptib
 pub use sampling::{RateResult, sampling_study};
 pub use scenario::Scenario;
 pub use starter::{
-    BASELINE_BANDWIDTH, StarterOptions, baseline_gains, starter_scenario, starter_toml,
+    BASELINE_BANDWIDTH, StarterOptions, model_gains, starter_scenario, starter_toml,
     write_starter_scenario,
 };
 pub use theorem_report::{TheoremReport, model_bounds, model_bounds_interruptible, theorem_report};

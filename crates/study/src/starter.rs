@@ -33,9 +33,7 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use control::laws::pd_gravity::PdSpec;
-use control::laws::slotine_li::SlotineLiSpec;
-use control::{Gain, LawSpec, Reference, Trajectory};
+use control::{GainContext, LawSpec, Reference, ReferenceSample, Registry, Trajectory};
 use dynamics::{Data, JointKind, Model};
 use nalgebra::{DMatrix, DVector};
 
@@ -52,15 +50,19 @@ pub struct StarterOptions {
     /// Load the URDF with its unphysical inertias balanced ([`dynamics::UrdfOptions`]), and
     /// write `balance_inertia = true` into the scenario.
     pub balance_inertia: bool,
+    /// The laws the scenario lists, each with the gains it chooses from the model
+    /// ([`control::Law::model_gains`]).
+    pub registry: Registry,
 }
 
 impl Default for StarterOptions {
-    /// 2 kHz for 6 s, the URDF as it is.
+    /// 2 kHz for 6 s, the URDF as it is, the built-in laws.
     fn default() -> Self {
         Self {
             control_rate: 2000.0,
             duration: 6.0,
             balance_inertia: false,
+            registry: Registry::default(),
         }
     }
 }
@@ -77,14 +79,7 @@ fn vector(v: &[f64]) -> String {
 }
 
 /// Six significant digits: the file is for people to read and edit.
-fn round(x: f64) -> f64 {
-    if x == 0.0 || !x.is_finite() {
-        return x;
-    }
-    let digits = 6 - 1 - x.abs().log10().floor() as i32;
-    let scale = 10f64.powi(digits);
-    (x * scale).round() / scale
-}
+use control::round_gain as round;
 
 /// Per-joint centre and total amplitude of the reference: inside the range (30 % of its
 /// half-width, at most 0.3 rad or 0.05 m), within half the rated speed and acceleration.
@@ -125,28 +120,14 @@ fn reference_shape(model: &Model) -> (Vec<f64>, Vec<f64>) {
 
 /// What the gains are computed from.
 struct ModelStats {
-    /// M_i = max_t H_ii.
-    m: Vec<f64>,
-    /// max_t lambda_max(H^-1 diag(M)).
-    kappa: f64,
-    /// max_t |tau_ref,i|.
-    tau: Vec<f64>,
-    lambda_min: f64,
-    lambda_max: f64,
+    /// The model along the reference, for the laws' [`control::Law::model_gains`]; its control
+    /// period and perturbation are set where they are known.
+    context: GainContext,
     /// max_t lambda_max(H^-1 D), 1/s: the fastest decay the joint damping gives a motion, which
     /// RK4 follows stably only at steps below about 2.8 over it.
     damping_rate: f64,
     /// The joints of the motion that decays at `damping_rate`, with their components.
     damping_mode: Vec<(String, f64)>,
-    /// H, H^-1 (when H is invertible) and ddq_d at every sample of the reference, for the
-    /// SFSSMC's missing acceleration and the switching terms' step.
-    samples: Vec<ReferenceSample>,
-}
-
-struct ReferenceSample {
-    h: DMatrix<f64>,
-    h_inverse: Option<DMatrix<f64>>,
-    ddq: Vec<f64>,
 }
 
 fn model_stats(
@@ -158,14 +139,13 @@ fn model_stats(
     let n = model.dof();
     let mut data = Data::new(model);
     let mut r = Reference::zeros(n);
-    let mut stats = ModelStats {
-        m: vec![0.0; n],
+    let mut stats = GainContext {
+        control_period: f64::NAN,
+        inertia: vec![0.0; n],
         kappa: 1.0,
-        tau: vec![0.0; n],
-        lambda_min: f64::INFINITY,
-        lambda_max: 0.0,
-        damping_rate: 0.0,
-        damping_mode: Vec::new(),
+        torque: vec![0.0; n],
+        perturbation: vec![0.0; n],
+        inertia_eigenvalues: (f64::INFINITY, 0.0),
         samples: Vec::with_capacity(SAMPLES + 1),
     };
     let damping = model.damping();
@@ -174,20 +154,20 @@ fn model_stats(
         trajectory.sample(t, &mut r);
         let tau = model.rnea(&mut data, &r.q, &r.dq, &r.ddq)?;
         for i in 0..n {
-            stats.tau[i] = stats.tau[i].max((tau[i] + damping[i] * r.dq[i]).abs());
+            stats.torque[i] = stats.torque[i].max((tau[i] + damping[i] * r.dq[i]).abs());
         }
         let e = model.inertia_eigenvalues(&mut data, &r.q)?;
         let h = data.h().clone();
         for i in 0..n {
-            stats.m[i] = stats.m[i].max(h[(i, i)]);
+            stats.inertia[i] = stats.inertia[i].max(h[(i, i)]);
         }
         // (A NaN eigenvalue, which a finite model never gives, would fail the test too.)
         let regular = e.min() > SINGULAR_RATIO * e.max();
         if !regular {
             return Err(singular_inertia(model, &h, t));
         }
-        stats.lambda_min = stats.lambda_min.min(e.min());
-        stats.lambda_max = stats.lambda_max.max(e.max());
+        let (lambda_min, lambda_max) = stats.inertia_eigenvalues;
+        stats.inertia_eigenvalues = (lambda_min.min(e.min()), lambda_max.max(e.max()));
         stats.samples.push(ReferenceSample {
             h_inverse: h.clone().try_inverse(),
             h,
@@ -195,14 +175,19 @@ fn model_stats(
         });
     }
     // kappa = max_t lambda_max(H^-1 M), at least 1; lambda_max(H^-1 D) (D diagonal, >= 0).
-    stats.kappa = stats
-        .kappa
-        .max(max_eigenvalue_of_inverse_times(&stats.samples, &stats.m));
-    if let Some((rate, x)) = fastest_mode(&stats.samples, &damping) {
-        stats.damping_rate = rate;
-        stats.damping_mode = mode_joints(model, &x);
-    }
-    Ok(stats)
+    stats.kappa = stats.kappa.max(max_eigenvalue_of_inverse_times(
+        &stats.samples,
+        &stats.inertia,
+    ));
+    let (damping_rate, damping_mode) = match fastest_mode(&stats.samples, &damping) {
+        Some((rate, x)) => (rate, mode_joints(model, &x)),
+        None => (0.0, Vec::new()),
+    };
+    Ok(ModelStats {
+        context: stats,
+        damping_rate,
+        damping_mode,
+    })
 }
 
 /// The smallest ratio of H's extreme eigenvalues a reference sample may have: below it the
@@ -380,7 +365,7 @@ impl SwitchLimit {
     /// What the user of the starter scenario should hear.
     fn warning(&self) -> String {
         format!(
-            "the starter's sliding-mode gains change a joint's velocity by up to {:.3} rad/s in one control period at {} kHz (the starter aims at {SWITCH_STEP} rad/s and raises the rate up to {} kHz for it; a light joint coupled to heavy ones asks for more): the proposed law and SFSSMC may chatter or diverge; a faster control_rate, or smaller kv (proposed) and a0 (SFSSMC), bring it down",
+            "the starter's sliding-mode gains change a joint's velocity by up to {:.3} rad/s in one control period at {} kHz (the starter aims at {SWITCH_STEP} rad/s and raises the rate up to {} kHz for it; a light joint coupled to heavy ones asks for more): the laws with a switching term may chatter or diverge; a faster control_rate, or smaller switching gains (kv of the proposed law, a0 of SFSSMC), bring it down",
             self.step,
             self.rate / 1e3,
             FASTER_RATES[FASTER_RATES.len() - 1] / 1e3,
@@ -442,12 +427,15 @@ fn render(
     } = basis;
     let duration = options.duration;
     let period = 1.0 / rate;
-    let w = (0.1 / (period * stats.kappa)).min(10.0);
-    let m = &stats.m;
-    let w2m: Vec<f64> = m.iter().map(|mi| w * w * mi).collect();
+    let mut context = stats.context.clone();
+    context.control_period = period;
+    let w = context.bandwidth(control::laws::proposed::SLIDING_BANDWIDTH);
+    let m = &context.inertia;
+    // The perturbation: 5 % of the tracking torque, at least 5 % of 0.05 w^2 M.
     let perturbation: Vec<f64> = (0..n)
-        .map(|i| 0.05 * stats.tau[i].max(0.05 * w2m[i]))
+        .map(|i| 0.05 * context.torque[i].max(0.05 * (w * w * m[i])))
         .collect();
+    context.perturbation = perturbation.clone();
 
     // Initial state: 0.02 rad (0.005 m) behind the reference, at its velocity.
     let mut r0 = Reference::zeros(n);
@@ -475,45 +463,53 @@ fn render(
         .sum::<f64>()
         .sqrt();
 
-    // The baselines (PD + gravity, computed torque, the boundary-layer SMC) at the baseline
-    // bandwidth, as `baseline_gains` chooses it for any scenario.
-    let wb = (0.1 / (period * stats.kappa)).min(BASELINE_BANDWIDTH);
-    // Computed torque linearises the loop exactly: its modes are w itself, whatever H.
-    let wct = (0.1 / period).min(BASELINE_BANDWIDTH);
-    let pd_kp: Vec<f64> = m.iter().map(|mi| wb * wb * mi).collect();
-    let pd_kd: Vec<f64> = m.iter().map(|mi| 2.0 * wb * mi).collect();
-    let sl_k: Vec<f64> = (0..n)
-        .map(|i| 1.5 * perturbation[i] + 0.05 * stats.tau[i] + 0.05 * wb * wb * m[i])
-        .collect();
-    let sl_phi: Vec<f64> = (0..n).map(|i| sl_k[i] / (2.0 * wb * m[i])).collect();
-    let kv: Vec<f64> = (0..n)
-        .map(|i| 1.5 * (stats.tau[i] + perturbation[i]) + 0.05 * w2m[i])
-        .collect();
-    let kp: Vec<f64> = kv.iter().map(|k| k / 100.0).collect();
-    let gamma1 = 1.0 / stats.lambda_max;
-    let gamma2 = 1.0 / stats.lambda_min;
-    let h0 = 2.0 / (gamma1 + gamma2);
-    let mut missing: f64 = 0.0;
-    for sample in &stats.samples {
-        let a = DVector::from_column_slice(&sample.ddq);
-        let rest = (&sample.h - DMatrix::identity(n, n) * h0) * a;
-        for i in 0..n {
-            missing = missing.max((rest[i].abs() + perturbation[i]) / h0);
-        }
-    }
-    let a0 = (1.5 * missing).max(0.5 * w * w);
-    // The switching terms' velocity change per period: T max_i sum_j |H^-1_ij| K_j, with
-    // K = K_v (proposed) or H0 a0 (SFSSMC).
+    // Every registered law with the gains it chooses from the model (or its defaults), and
+    // the switching terms' velocity change per period: T max_i sum_j |H^-1_ij| K_j over the
+    // laws with a switching torque K.
+    let mut laws = String::new();
     let mut switch_step: f64 = 0.0;
-    for inverse in stats.samples.iter().filter_map(|s| s.h_inverse.as_ref()) {
-        for i in 0..n {
-            let (mut proposed, mut sfssmc) = (0.0, 0.0);
-            for j in 0..n {
-                proposed += inverse[(i, j)].abs() * kv[j];
-                sfssmc += inverse[(i, j)].abs() * h0 * a0;
+    for name in options.registry.names() {
+        let chosen = options
+            .registry
+            .model_gains(name, &context)
+            .map_err(|e| StudyError::Starter(e.to_string()))?;
+        let (spec, note) = match chosen {
+            Some(gains) => {
+                if let Some(k) = &gains.switching {
+                    for inverse in context.samples.iter().filter_map(|s| s.h_inverse.as_ref()) {
+                        for i in 0..n {
+                            let row: f64 = (0..n).map(|j| inverse[(i, j)].abs() * k[j]).sum();
+                            switch_step = switch_step.max(period * row);
+                        }
+                    }
+                }
+                (gains.spec, gains.note)
             }
-            switch_step = switch_step.max(period * f64::max(proposed, sfssmc));
+            None => {
+                let spec = options
+                    .registry
+                    .default_spec(name)
+                    .map_err(|e| StudyError::Starter(e.to_string()))?;
+                if spec.check(n).is_err() {
+                    let _ = writeln!(
+                        laws,
+                        "# `{name}` chooses no gains from the model, and its default gains do not fit\n\
+                         # {n} joints: add its [[controllers]] table by hand.\n"
+                    );
+                    continue;
+                }
+                (
+                    spec,
+                    format!("`{name}` with its default gains (it chooses none from the model)."),
+                )
+            }
+        };
+        let table = toml::to_string(&spec)
+            .map_err(|e| StudyError::Starter(format!("law `{name}`: {e}")))?;
+        for line in note.lines() {
+            let _ = writeln!(laws, "# {line}");
         }
+        let _ = writeln!(laws, "[[controllers]]\n{table}");
     }
 
     let max_speed = model
@@ -548,10 +544,10 @@ fn render(
         model.name(),
         period = round(period),
         w = round(w),
-        kappa = round(stats.kappa),
+        kappa = round(context.kappa),
         switch = round(switch_step),
         m = vector(m),
-        tau = vector(&stats.tau),
+        tau = vector(&context.torque),
     );
     let _ = writeln!(s, "name = \"{name}\"");
     let _ = writeln!(
@@ -635,127 +631,42 @@ fn render(
         "[plant.analytic]\nstep = {analytic_step}\n\n[plant.rapier]\nstep = {}              # first order: at most 50 us\n",
         round(period.min(50e-6)),
     );
-    let _ = writeln!(
-        s,
-        "# The paper's model-free law: Lambda = w; K_v = 1.5 (tau + p) + 0.05 w^2 M, since its sign\n\
-         # term must supply every torque it does not compute; K_p = K_v / 100; the paper's\n\
-         # lambda_s and mu_s (condition (8): 2 / 1.1 > 1).\n[[controllers]]\nlaw = \"proposed\"\nlambda = {}\nkv = {}\nkp = {}\nlambda_s = 2.0\nmu_s = 0.1\n",
-        round(w),
-        vector(&kv),
-        vector(&kp),
-    );
-    let _ = writeln!(
-        s,
-        "# SFSSMC: H0 = 2 / (gamma1 + gamma2) = {} kg m^2, the harmonic mean of the extreme eigenvalues\n\
-         # of H along the reference ({} .. {}); C1 = C2 = 0.3 w, K1 = K2 = 0.5 w; rho = a0 with\n\
-         # a0 = 1.5 max |(H - H0 I) ddq_d + p| / H0 (floor 0.5 w^2), a1 = 0 (C is the model's);\n\
-         # the paper's exponents.\n[[controllers]]\nlaw = \"sfssmc\"\ndelta = 0.3\ngamma1 = {}\ngamma2 = {}\nalpha = 0.7\nr = 1.7\nbeta = 1.9\n\
-         c1 = {}\nc2 = {}\nk1 = {}\nk2 = {}\nnu1 = 2.5\nnu2 = 0.5\na0 = {}\na1 = 0.0\n",
-        round(h0),
-        round(stats.lambda_min),
-        round(stats.lambda_max),
-        round(gamma1),
-        round(gamma2),
-        round(0.3 * w),
-        round(0.3 * w),
-        round(0.5 * w),
-        round(0.5 * w),
-        round(a0),
-    );
-    let _ = writeln!(
-        s,
-        "# The baselines run at their own bandwidth w_b = min({BASELINE_BANDWIDTH} rad/s, 0.1 / (T kappa)) = {} rad/s.\n\
-         # PD + gravity: Kp = w_b^2 M, Kd = 2 w_b M (critically damped at w_b on the heaviest inertia).\n\
-         [[controllers]]\nlaw = \"pd_gravity\"\nkp = {}\nkd = {}\nlambda = {}\n",
-        round(wb),
-        vector(&pd_kp),
-        vector(&pd_kd),
-        round(wb),
-    );
-    let _ = writeln!(
-        s,
-        "# Computed torque: the model linearises the loop exactly, so its closed-loop modes are its\n\
-         # bandwidth itself, whatever H: w_ct = min({BASELINE_BANDWIDTH} rad/s, 0.1 / T) = {} rad/s, Kp = w_ct^2, Kd = 2 w_ct.\n\
-         [[controllers]]\nlaw = \"computed_torque\"\nkp = {}\nkd = {}\nlambda = {}\n",
-        round(wct),
-        round(wct * wct),
-        round(2.0 * wct),
-        round(wct),
-    );
-    let _ = writeln!(
-        s,
-        "# Boundary-layer SMC: Lambda = w_b; K = 1.5 p + 0.05 tau + 0.05 w_b^2 M; phi = K / (2 w_b M),\n\
-         # so that its gain inside the layer is 2 w_b M.\n[[controllers]]\nlaw = \"slotine_li\"\nlambda = {}\nk = {}\nphi = {}",
-        round(wb),
-        vector(&sl_k),
-        vector(&sl_phi),
-    );
+    s.push_str(laws.trim_end());
+    s.push('\n');
     Ok((s, switch_step))
 }
 
-/// The closed-loop bandwidth of [`baseline_gains`], rad/s, where the sampling allows it.
-pub const BASELINE_BANDWIDTH: f64 = 50.0;
+/// The baselines' largest closed-loop bandwidth, rad/s, where the sampling allows it.
+pub use control::laws::pd_gravity::BASELINE_BANDWIDTH;
 
-/// Gains for a baseline law (`pd_gravity`, `computed_torque`, `slotine_li`) that `scenario`
-/// does not configure, chosen from its model along its own reference by the starter's rules at
-/// a closed-loop bandwidth w = min([`BASELINE_BANDWIDTH`], 0.1 / (T kappa)) at its control
-/// period T (for computed torque, whose loop the model linearises so that its modes are w
-/// whatever H, w = min([`BASELINE_BANDWIDTH`], 0.1 / T)): computed torque Kp = w^2, Kd = 2 w
-/// (critically damped: e(t) = e(0) (1 + w t) e^-wt from rest); PD + gravity Kp = w^2 M, Kd = 2 w M; the boundary-layer SMC Lambda = w,
-/// K = 1.5 p + 0.05 tau + 0.05 w^2 M, phi = K / (2 w M), with p_i the largest perturbation on
-/// joint i along the reference. `None` for the sliding-mode laws of the paper, whose gains are
-/// the study's to set; returns the bandwidth used too.
-pub fn baseline_gains(
+/// The gains law `law` of `registry` chooses from `scenario`'s model along the scenario's own
+/// reference, at its control period and with p_i the largest perturbation on joint i along it
+/// ([`control::Law::model_gains`]; the rules are the starter's), for a scenario that does not
+/// configure the law (the viewer's `--controller`); `None` when the law chooses none. Returns
+/// the law's note (how the gains were chosen) too.
+pub fn model_gains(
     scenario: &Scenario,
+    registry: &Registry,
     law: &str,
-) -> Result<Option<(LawSpec, f64)>, StudyError> {
-    if !["pd_gravity", "computed_torque", "slotine_li"].contains(&law) {
-        return Ok(None);
-    }
+) -> Result<Option<(LawSpec, String)>, StudyError> {
     let model = &scenario.model;
     let n = model.dof();
     let config = &scenario.config;
-    let stats = model_stats(model, &scenario.task.trajectory, config.t0, config.duration)?;
-    let w = if law == "computed_torque" {
-        (0.1 / config.control_period).min(BASELINE_BANDWIDTH)
-    } else {
-        (0.1 / (config.control_period * stats.kappa)).min(BASELINE_BANDWIDTH)
-    };
-    let m = &stats.m;
-    let mut p = vec![0.0; n];
+    let mut context =
+        model_stats(model, &scenario.task.trajectory, config.t0, config.duration)?.context;
+    context.control_period = config.control_period;
     let mut sample = vec![0.0; n];
     for k in 0..=SAMPLES {
         let t = config.t0 + config.duration * k as f64 / SAMPLES as f64;
         scenario.task.perturbation.sample(t, &mut sample);
-        for i in 0..n {
-            p[i] = f64::max(p[i], sample[i].abs());
+        for (p, x) in context.perturbation.iter_mut().zip(&sample) {
+            *p = p.max(x.abs());
         }
     }
-    let per_joint =
-        |f: &dyn Fn(usize) -> f64| Gain::PerJoint((0..n).map(|i| round(f(i))).collect());
-    let spec = match law {
-        "computed_torque" => LawSpec::ComputedTorque(PdSpec {
-            kp: round(w * w).into(),
-            kd: round(2.0 * w).into(),
-            lambda: round(w).into(),
-        }),
-        "pd_gravity" => LawSpec::PdGravity(PdSpec {
-            kp: per_joint(&|i| w * w * m[i]),
-            kd: per_joint(&|i| 2.0 * w * m[i]),
-            lambda: round(w).into(),
-        }),
-        _ => {
-            let k: Vec<f64> = (0..n)
-                .map(|i| 1.5 * p[i] + 0.05 * stats.tau[i] + 0.05 * w * w * m[i])
-                .collect();
-            LawSpec::SlotineLi(SlotineLiSpec {
-                lambda: round(w).into(),
-                k: per_joint(&|i| k[i]),
-                phi: per_joint(&|i| k[i] / (2.0 * w * m[i])),
-            })
-        }
-    };
-    Ok(Some((spec, w)))
+    let gains = registry
+        .model_gains(law, &context)
+        .map_err(|e| StudyError::Starter(e.to_string()))?;
+    Ok(gains.map(|g| (g.spec, g.note)))
 }
 
 /// The starter scenario of the URDF at `urdf`, loaded as a scenario file next to it would be.
@@ -767,7 +678,7 @@ pub fn starter_scenario(
 ) -> Result<(Scenario, String), StudyError> {
     let (text, limit) = starter_text(urdf, lock, options, None)?;
     let virtual_path = urdf.with_extension("starter.toml");
-    let mut scenario = Scenario::from_toml(&text, &virtual_path)?;
+    let mut scenario = Scenario::from_toml_with(&text, &virtual_path, &options.registry)?;
     if let Some(limit) = limit {
         scenario.warnings.push(limit.warning());
     }
@@ -788,7 +699,7 @@ pub fn write_starter_scenario(
     })?;
     let (text, _) = starter_text(urdf, lock, options, Some(&absolute))?;
     // Check that it loads before writing it.
-    Scenario::from_toml(&text, out)?;
+    Scenario::from_toml_with(&text, out, &options.registry)?;
     crate::atomic_file::write_new(out, text.as_bytes()).map_err(|source| StudyError::Write {
         path: out.to_path_buf(),
         source,

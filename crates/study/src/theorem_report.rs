@@ -22,7 +22,9 @@ pub struct TheoremReport {
 /// Theorem 3.1 for the scenario's proposed law, or `None` without one.
 pub fn theorem_report(scenario: &Scenario, bounds: &ModelBounds) -> Option<TheoremReport> {
     let n = scenario.model.dof();
-    let gains = scenario.controller("proposed")?.proposed()?;
+    let gains = scenario
+        .controller("proposed")?
+        .gains::<control::laws::proposed::Proposed>()?;
     let task = &scenario.task;
     let t0 = scenario.config.t0;
     let tb = task

@@ -54,7 +54,7 @@ fn starter_scenarios_run_every_controller_without_divergence() {
         );
         assert_eq!(
             scenario.controllers.len(),
-            control::LAW_NAMES.len(),
+            control::Registry::builtin().names().len(),
             "{text}"
         );
         let runs = run_on_analytic(&scenario, &scenario.controllers);
@@ -120,18 +120,25 @@ fn baseline_computed_torque_is_critically_damped_at_the_stated_bandwidth() {
     scenario.task.perturbation = control::Perturbation::default();
     scenario.set_duration(0.3).unwrap();
     scenario.set_record_rate(1000.0).unwrap();
-    let (spec, w) = study::baseline_gains(&scenario, "computed_torque")
+    let registry = control::Registry::builtin();
+    let (spec, _) = study::model_gains(&scenario, registry, "computed_torque")
         .unwrap()
         .unwrap();
+    // The bandwidth the gains state: Lambda = w, Kp = w^2, Kd = 2 w.
+    let pd = spec
+        .get::<control::laws::computed_torque::ComputedTorque>()
+        .unwrap();
+    let control::Gain::Scalar(w) = pd.lambda else {
+        panic!("{pd:?}")
+    };
+    assert_eq!(
+        (pd.kp.clone(), pd.kd.clone()),
+        (control::Gain::Scalar(w * w), control::Gain::Scalar(2.0 * w))
+    );
     assert_eq!(
         w,
         study::BASELINE_BANDWIDTH,
         "20 kHz allows the full bandwidth"
-    );
-    assert!(
-        study::baseline_gains(&scenario, "proposed")
-            .unwrap()
-            .is_none()
     );
     let law = spec.check(3).unwrap();
     let runs = run_on_analytic(&scenario, &[law]);
@@ -146,10 +153,12 @@ fn baseline_computed_torque_is_critically_damped_at_the_stated_bandwidth() {
     }
     // The torque is held over 50 us periods: a deviation of order w T = 0.25 % of e(0).
     assert!(worst < 0.01 * e0.abs(), "worst deviation {worst:e} rad");
-    // Other baselines get finite, positive gains from the model too.
-    for law in ["pd_gravity", "slotine_li"] {
-        let (spec, _) = study::baseline_gains(&scenario, law).unwrap().unwrap();
-        assert!(spec.check(3).is_ok(), "{law}");
+    // Every law that chooses gains from the model gets gains that pass its own checks.
+    for law in registry.names() {
+        if let Some((spec, note)) = study::model_gains(&scenario, registry, law).unwrap() {
+            assert!(spec.check(3).is_ok(), "{law}");
+            assert!(!note.is_empty(), "{law}");
+        }
     }
 }
 

@@ -38,7 +38,7 @@ pub(crate) struct Args {
     /// A controller to run (repeatable). The scenario's gains are used where it has them,
     /// defaults otherwise. Default: every controller of the scenario.
     #[arg(long = "controller", value_name = "NAME",
-          value_parser = clap::builder::PossibleValuesParser::new(control::LAW_NAMES))]
+          value_parser = clap::builder::PossibleValuesParser::new(control::Registry::builtin().names()))]
     pub(crate) controllers: Vec<String>,
     /// Where a `package://NAME/...` mesh's package is, NAME=DIR (before ROS_PACKAGE_PATH,
     /// AMENT_PREFIX_PATH and the folders above the URDF); repeatable.

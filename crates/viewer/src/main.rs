@@ -80,7 +80,8 @@ fn run() -> Result<()> {
         None => Scenario::load(&args.scenario)?,
     };
     apply_overrides(&mut scenario, &args)?;
-    let sections = simulate::choose_controllers(&scenario, &args.controllers)?;
+    let sections =
+        simulate::choose_controllers(&scenario, control::Registry::builtin(), &args.controllers)?;
     for w in &scenario.warnings {
         eprintln!("warning: {w}");
     }

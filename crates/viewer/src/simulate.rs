@@ -1,14 +1,18 @@
 //! Choosing the controllers to run: the scenario's, or laws named on the command line.
 
 use anyhow::{Result, bail};
-use control::{LAW_NAMES, LawConfig, LawSpec};
+use control::{LawConfig, Registry};
 use study::Scenario;
 
 /// The scenario's controllers for `names`, or every controller of the scenario when `names`
-/// is empty. A baseline law the scenario does not configure gets gains chosen from its model
-/// at a stated closed-loop bandwidth ([`study::baseline_gains`], said on stderr); a sliding-mode
-/// law of the paper gets its default gains. Gains are checked for the scenario's model.
-pub(crate) fn choose_controllers(scenario: &Scenario, names: &[String]) -> Result<Vec<LawConfig>> {
+/// is empty. A law of `registry` that the scenario does not configure gets the gains it
+/// chooses from the scenario's model ([`study::model_gains`], said on stderr), or its default
+/// gains. Gains are checked for the scenario's model.
+pub(crate) fn choose_controllers(
+    scenario: &Scenario,
+    registry: &Registry,
+    names: &[String],
+) -> Result<Vec<LawConfig>> {
     if names.is_empty() {
         return Ok(scenario.controllers.clone());
     }
@@ -17,28 +21,30 @@ pub(crate) fn choose_controllers(scenario: &Scenario, names: &[String]) -> Resul
         if out.iter().any(|c| c.name() == name) {
             bail!("--controller {name}: given twice");
         }
-        let baseline = match scenario.controller(name) {
-            Some(_) => None,
-            None => study::baseline_gains(scenario, name)?,
-        };
-        let config = match (scenario.controller(name), baseline) {
-            (Some(c), _) => c.clone(),
-            (None, Some((spec, w))) => {
+        if let Some(c) = scenario.controller(name) {
+            out.push(c.clone());
+            continue;
+        }
+        if !registry.contains(name) {
+            bail!(
+                "--controller {name}: unknown controller; the known ones are {}",
+                registry.names().join(", ")
+            );
+        }
+        let n = scenario.model.dof();
+        let config = match study::model_gains(scenario, registry, name)? {
+            Some((spec, note)) => {
                 eprintln!(
-                    "{name}: not in the scenario; gains from its model at a closed-loop bandwidth of {w:.3} rad/s"
+                    "{name}: not in the scenario; gains from its model: {}",
+                    note.replace('\n', " ")
                 );
-                spec.check(scenario.model.dof())
+                spec.check(n)
                     .map_err(|e| anyhow::anyhow!("--controller {name}: {e}"))?
             }
-            (None, None) => match LawSpec::default_for(name) {
-                Some(spec) => spec
-                    .check(scenario.model.dof())
-                    .map_err(|e| anyhow::anyhow!("--controller {name}: default {e}"))?,
-                None => bail!(
-                    "--controller {name}: unknown controller; the known ones are {}",
-                    LAW_NAMES.join(", ")
-                ),
-            },
+            None => registry
+                .default_spec(name)?
+                .check(n)
+                .map_err(|e| anyhow::anyhow!("--controller {name}: default {e}"))?,
         };
         out.push(config);
     }

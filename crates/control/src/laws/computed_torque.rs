@@ -3,18 +3,18 @@
 
 use dynamics::Model;
 
-use crate::controller::{ControlError, Controller, check_inputs, check_torque, errors};
+use crate::controller::ControlError;
 use crate::gain::GainError;
-use crate::laws::pd_gravity::{PdGains, PdSpec};
-use crate::laws::{Law, Nominal, check_dof};
-use crate::trajectory::Reference;
+use crate::gain_context::{GainContext, ModelGains, round_gain};
+use crate::law::{Law, Sample};
+use crate::laws::pd_gravity::{BASELINE_BANDWIDTH, PdGains, PdSpec};
+use crate::nominal::Nominal;
 
 /// Computed torque: the RNEA evaluated at the commanded acceleration.
 #[derive(Clone, Debug)]
 pub struct ComputedTorque {
     gains: PdGains,
     nominal: Nominal,
-    s: Vec<f64>,
     ddq_cmd: Vec<f64>,
 }
 
@@ -34,54 +34,48 @@ impl Law for ComputedTorque {
     }
 
     fn new(gains: PdGains, model: &Model) -> Result<Self, ControlError> {
-        check_dof(Self::NAME, gains.kp.len(), model.dof())?;
-        let n = model.dof();
         Ok(Self {
             gains,
             nominal: Nominal::new(model),
-            s: vec![0.0; n],
-            ddq_cmd: vec![0.0; n],
+            ddq_cmd: vec![0.0; model.dof()],
         })
     }
-}
 
-impl Controller for ComputedTorque {
-    fn name(&self) -> &'static str {
-        Self::NAME
-    }
-
-    fn dof(&self) -> usize {
-        self.s.len()
-    }
-
-    fn compute(
+    fn torque(
         &mut self,
-        t: f64,
-        q: &[f64],
-        dq: &[f64],
-        reference: &Reference,
+        x: &Sample<'_>,
+        s: &mut [f64],
         tau: &mut [f64],
     ) -> Result<(), ControlError> {
-        let n = self.s.len();
-        check_inputs(Self::NAME, n, q, dq, reference, tau)?;
         let k = &self.gains;
-        for i in 0..n {
-            let (e, de) = errors(q, dq, reference, i);
-            self.s[i] = de + k.lambda[i] * e;
-            self.ddq_cmd[i] = reference.ddq[i] - k.kd[i] * de - k.kp[i] * e;
+        for i in 0..s.len() {
+            let (e, de) = x.errors(i);
+            s[i] = de + k.lambda[i] * e;
+            self.ddq_cmd[i] = x.reference.ddq[i] - k.kd[i] * de - k.kp[i] * e;
         }
-        let nominal = &mut self.nominal;
-        let id = nominal
-            .model
-            .rnea(&mut nominal.data, q, dq, &self.ddq_cmd)
+        let (model, data) = self.nominal.model_and_data();
+        let id = model
+            .rnea(data, x.q, x.dq, &self.ddq_cmd)
             .map_err(ControlError::model(Self::NAME))?;
-        for i in 0..n {
-            tau[i] = id[i] + nominal.model.joints()[i].damping * dq[i];
+        for i in 0..s.len() {
+            tau[i] = id[i] + model.joints()[i].damping * x.dq[i];
         }
-        check_torque(Self::NAME, t, tau, &self.s)
+        Ok(())
     }
 
-    fn sliding(&self) -> &[f64] {
-        &self.s
+    /// The model linearises the loop exactly, so its closed-loop modes are its bandwidth
+    /// itself, whatever H: w_ct = min(50 rad/s, 0.1 / T), Kp = w_ct^2, Kd = 2 w_ct
+    /// (critically damped: e(t) = e(0) (1 + w t) e^-wt from rest), Lambda = w_ct.
+    fn model_gains(c: &GainContext) -> Option<ModelGains<PdSpec>> {
+        let w = c.decoupled_bandwidth(BASELINE_BANDWIDTH);
+        Some(ModelGains {
+            spec: PdSpec::scalar(round_gain(w * w), round_gain(2.0 * w), round_gain(w)),
+            note: format!(
+                "Computed torque: the model linearises the loop exactly, so its closed-loop modes are its\n\
+                 bandwidth itself, whatever H: w_ct = min({BASELINE_BANDWIDTH} rad/s, 0.1 / T) = {} rad/s, Kp = w_ct^2, Kd = 2 w_ct.",
+                round_gain(w)
+            ),
+            switching: None,
+        })
     }
 }

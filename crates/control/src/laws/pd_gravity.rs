@@ -4,10 +4,15 @@
 use dynamics::Model;
 use serde::{Deserialize, Serialize};
 
-use crate::controller::{ControlError, Controller, check_inputs, check_torque, errors};
+use crate::controller::ControlError;
 use crate::gain::{Gain, GainError, Range};
-use crate::laws::{Law, Nominal, check_dof};
-use crate::trajectory::Reference;
+use crate::gain_context::{GainContext, ModelGains, round_gain, round_gains};
+use crate::law::{Law, Sample};
+use crate::nominal::Nominal;
+
+/// The baselines' largest closed-loop bandwidth in [`Law::model_gains`], rad/s, where the
+/// sampling allows it.
+pub const BASELINE_BANDWIDTH: f64 = 50.0;
 
 /// Gains of a PD law as a scenario file writes them; `lambda` only defines the recorded
 /// s = de + Lambda e.
@@ -54,7 +59,6 @@ impl PdSpec {
 pub struct PdGravity {
     gains: PdGains,
     nominal: Nominal,
-    s: Vec<f64>,
 }
 
 impl Law for PdGravity {
@@ -73,48 +77,49 @@ impl Law for PdGravity {
     }
 
     fn new(gains: PdGains, model: &Model) -> Result<Self, ControlError> {
-        check_dof(Self::NAME, gains.kp.len(), model.dof())?;
         Ok(Self {
-            s: vec![0.0; model.dof()],
             gains,
             nominal: Nominal::new(model),
         })
     }
-}
 
-impl Controller for PdGravity {
-    fn name(&self) -> &'static str {
-        Self::NAME
-    }
-
-    fn dof(&self) -> usize {
-        self.s.len()
-    }
-
-    fn compute(
+    fn torque(
         &mut self,
-        t: f64,
-        q: &[f64],
-        dq: &[f64],
-        reference: &Reference,
+        x: &Sample<'_>,
+        s: &mut [f64],
         tau: &mut [f64],
     ) -> Result<(), ControlError> {
-        check_inputs(Self::NAME, self.s.len(), q, dq, reference, tau)?;
-        let n = &mut self.nominal;
-        let g = n
-            .model
-            .gravity(&mut n.data, q)
+        let (model, data) = self.nominal.model_and_data();
+        let g = model
+            .gravity(data, x.q)
             .map_err(ControlError::model(Self::NAME))?;
         let k = &self.gains;
-        for i in 0..self.s.len() {
-            let (e, de) = errors(q, dq, reference, i);
-            self.s[i] = de + k.lambda[i] * e;
+        for i in 0..s.len() {
+            let (e, de) = x.errors(i);
+            s[i] = de + k.lambda[i] * e;
             tau[i] = -k.kp[i] * e - k.kd[i] * de + g[i];
         }
-        check_torque(Self::NAME, t, tau, &self.s)
+        Ok(())
     }
 
-    fn sliding(&self) -> &[f64] {
-        &self.s
+    /// At the bandwidth w_b = min(50 rad/s, 0.1 / (T kappa)): Kp = w_b^2 M, Kd = 2 w_b M
+    /// (critically damped at w_b on the heaviest inertia), Lambda = w_b.
+    fn model_gains(c: &GainContext) -> Option<ModelGains<PdSpec>> {
+        let w = c.bandwidth(BASELINE_BANDWIDTH);
+        let kp: Vec<f64> = c.inertia.iter().map(|m| w * w * m).collect();
+        let kd: Vec<f64> = c.inertia.iter().map(|m| 2.0 * w * m).collect();
+        Some(ModelGains {
+            spec: PdSpec {
+                kp: Gain::PerJoint(round_gains(&kp)),
+                kd: Gain::PerJoint(round_gains(&kd)),
+                lambda: round_gain(w).into(),
+            },
+            note: format!(
+                "PD + gravity at the baselines' bandwidth w_b = min({BASELINE_BANDWIDTH} rad/s, 0.1 / (T kappa)) = {} rad/s:\n\
+                 Kp = w_b^2 M, Kd = 2 w_b M (critically damped at w_b on the heaviest inertia).",
+                round_gain(w)
+            ),
+            switching: None,
+        })
     }
 }

@@ -9,13 +9,14 @@
 use dynamics::Model;
 use serde::{Deserialize, Serialize};
 
-use crate::controller::{ControlError, Controller, LanesLaw, check_inputs, check_torque, errors};
-use crate::gain::{Gain, GainError, Range};
-use crate::laws::{Law, Nominal, check_dof};
-use crate::trajectory::Reference;
+use nalgebra::{DMatrix, DVector};
 
-mod lanes;
-pub(crate) use lanes::SfssmcLanes;
+use crate::controller::ControlError;
+use crate::gain::{Gain, GainError, Range};
+use crate::gain_context::{GainContext, ModelGains, round_gain};
+use crate::law::{Law, Sample};
+use crate::laws::proposed::SLIDING_BANDWIDTH;
+use crate::nominal::Nominal;
 
 /// The reconstructed SFSSMC's parameters as a scenario file writes them, with the paper's
 /// names.
@@ -212,12 +213,14 @@ pub struct Sfssmc {
     nominal: Nominal,
     /// 2 nu1 and 2 nu2 where they are integers (see [`half_integer_power`]).
     nu_halves: [Option<u32>; 2],
-    sigma: Vec<f64>,
+    /// The nominal model's joint damping D, N m s/rad.
+    damping: Vec<f64>,
     v: Vec<f64>,
 }
 
 impl Law for Sfssmc {
     const NAME: &'static str = "sfssmc";
+    const SLIDING_SYMBOL: &'static str = "sigma";
     type Spec = SfssmcSpec;
     type Gains = SfssmcGains;
 
@@ -247,8 +250,6 @@ impl Law for Sfssmc {
 
     /// `model` is the nominal model whose C, D and g the law uses.
     fn new(gains: SfssmcGains, model: &Model) -> Result<Self, ControlError> {
-        check_dof(Self::NAME, gains.c1.len(), model.dof())?;
-        let n = model.dof();
         Ok(Self {
             phi: Phi::new(gains.alpha, gains.beta, gains.delta),
             nu_halves: [
@@ -257,92 +258,35 @@ impl Law for Sfssmc {
             ],
             gains,
             nominal: Nominal::new(model),
-            sigma: vec![0.0; n],
-            v: vec![0.0; n],
+            damping: model.damping(),
+            v: vec![0.0; model.dof()],
         })
-    }
-}
-
-impl Controller for Sfssmc {
-    fn name(&self) -> &'static str {
-        Self::NAME
-    }
-
-    fn dof(&self) -> usize {
-        self.sigma.len()
-    }
-
-    fn compute(
-        &mut self,
-        t: f64,
-        q: &[f64],
-        dq: &[f64],
-        reference: &Reference,
-        tau: &mut [f64],
-    ) -> Result<(), ControlError> {
-        self.torque(t, q, dq, reference, None, tau)
-    }
-
-    fn compute_with_bias(
-        &mut self,
-        t: f64,
-        q: &[f64],
-        dq: &[f64],
-        reference: &Reference,
-        bias: &[f64],
-        tau: &mut [f64],
-    ) -> Result<(), ControlError> {
-        self.torque(t, q, dq, reference, Some(bias), tau)
     }
 
     fn nominal(&self) -> Option<&Nominal> {
         Some(&self.nominal)
     }
 
-    fn lanes_law(&mut self) -> Option<LanesLaw<'_>> {
-        Some(LanesLaw::Sfssmc(self))
-    }
-
-    fn sliding(&self) -> &[f64] {
-        &self.sigma
-    }
-
-    fn sliding_symbol(&self) -> &'static str {
-        "sigma"
-    }
-}
-
-impl Sfssmc {
-    /// The law's parameters.
-    pub fn gains(&self) -> &SfssmcGains {
-        &self.gains
-    }
-
-    /// The law's torque (see the type's doc), with C(q, dq) dq + g(q) given (by a batch,
-    /// [`Controller::compute_with_bias`]) or computed here.
     fn torque(
         &mut self,
-        t: f64,
-        q: &[f64],
-        dq: &[f64],
-        reference: &Reference,
-        given: Option<&[f64]>,
+        x: &Sample<'_>,
+        sigma_out: &mut [f64],
         tau: &mut [f64],
     ) -> Result<(), ControlError> {
-        let n = self.sigma.len();
-        check_inputs(Self::NAME, n, q, dq, reference, tau)?;
+        let n = sigma_out.len();
+        let (q, dq, reference) = (x.q, x.dq, x.reference);
         let g = &self.gains;
         let dq_norm2: f64 = dq.iter().map(|x| x * x).sum();
         let rho = g.a0 + g.a1 * dq_norm2;
         for i in 0..n {
-            let (e, de) = errors(q, dq, reference, i);
+            let (e, de) = x.errors(i);
             // Every power of |e| from one logarithm, and both powers of |sigma| from another.
             let ln_e = e.abs().ln();
             let (phi, dphi) = self.phi.value_and_derivative_ln(e, ln_e);
             let (e_r, e_r1) = power_and_rate(e.abs(), ln_e, g.r);
             let sig_r = sign(e) * e_r;
             let sigma = de + g.c1[i] * phi + g.c2[i] * sig_r;
-            self.sigma[i] = sigma;
+            sigma_out[i] = sigma;
             // sig^nu(sigma), 0 at sigma = 0 whatever nu (as `sig`); a half-integer nu (the
             // paper's two) by multiplications and a square root, without ln |sigma|.
             let (a_s, sign_s) = (sigma.abs(), sign(sigma));
@@ -372,16 +316,69 @@ impl Sfssmc {
                 - rho * sign_s;
         }
         // C(q, dq) dq + g(q): the RNEA at zero acceleration.
-        match given {
-            Some(bias) => self.nominal.bias_given(q, dq, bias),
-            None => self.nominal.bias(q, dq),
-        }
-        .map_err(ControlError::model(Self::NAME))?;
+        let bias = self
+            .nominal
+            .bias(q, dq, x.bias)
+            .map_err(ControlError::model(Self::NAME))?;
         let h0 = g.h0();
-        let (bias, joints) = (&self.nominal.bias, self.nominal.model.joints());
         for i in 0..n {
-            tau[i] = h0 * self.v[i] + bias[i] + joints[i].damping * dq[i];
+            tau[i] = h0 * self.v[i] + bias[i] + self.damping[i] * dq[i];
         }
-        check_torque(Self::NAME, t, tau, &self.sigma)
+        Ok(())
+    }
+
+    /// H0 = 2 / (gamma1 + gamma2) the harmonic mean of the extreme eigenvalues of H along the
+    /// reference (gamma1 = 1 / lambda_max, gamma2 = 1 / lambda_min); C1 = C2 = 0.3 w,
+    /// K1 = K2 = 0.5 w (the paper's 3 and 5 at w = 10 rad/s, w as the proposed law's); rho = a0
+    /// with a0 = 1.5 max_t max_i (|((H - H0 I) ddq_d)_i| + p_i) / H0 (the acceleration its
+    /// constant H0 cannot supply; at least 0.5 w^2), a1 = 0 (C is the model's); the paper's
+    /// exponents and delta.
+    fn model_gains(c: &GainContext) -> Option<ModelGains<SfssmcSpec>> {
+        let n = c.dof();
+        let w = c.bandwidth(SLIDING_BANDWIDTH);
+        let (lambda_min, lambda_max) = c.inertia_eigenvalues;
+        let gamma1 = 1.0 / lambda_max;
+        let gamma2 = 1.0 / lambda_min;
+        let h0 = 2.0 / (gamma1 + gamma2);
+        let mut missing: f64 = 0.0;
+        for sample in &c.samples {
+            let a = DVector::from_column_slice(&sample.ddq);
+            let rest = (&sample.h - DMatrix::identity(n, n) * h0) * a;
+            for i in 0..n {
+                missing = missing.max((rest[i].abs() + c.perturbation[i]) / h0);
+            }
+        }
+        let a0 = (1.5 * missing).max(0.5 * w * w);
+        let paper = SfssmcSpec::paper();
+        Some(ModelGains {
+            spec: SfssmcSpec {
+                gamma1: round_gain(gamma1),
+                gamma2: round_gain(gamma2),
+                c1: round_gain(0.3 * w).into(),
+                c2: round_gain(0.3 * w).into(),
+                k1: round_gain(0.5 * w).into(),
+                k2: round_gain(0.5 * w).into(),
+                a0: round_gain(a0),
+                a1: 0.0,
+                ..paper
+            },
+            note: format!(
+                "SFSSMC: H0 = 2 / (gamma1 + gamma2) = {} kg m^2, the harmonic mean of the extreme eigenvalues\n\
+                 of H along the reference ({} .. {}); C1 = C2 = 0.3 w, K1 = K2 = 0.5 w; rho = a0 with\n\
+                 a0 = 1.5 max |(H - H0 I) ddq_d + p| / H0 (floor 0.5 w^2), a1 = 0 (C is the model's);\n\
+                 the paper's exponents.",
+                round_gain(h0),
+                round_gain(lambda_min),
+                round_gain(lambda_max),
+            ),
+            switching: Some(vec![h0 * a0; n]),
+        })
+    }
+}
+
+impl Sfssmc {
+    /// The law's parameters.
+    pub fn gains(&self) -> &SfssmcGains {
+        &self.gains
     }
 }

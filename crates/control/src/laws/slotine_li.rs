@@ -6,10 +6,12 @@
 use dynamics::Model;
 use serde::{Deserialize, Serialize};
 
-use crate::controller::{ControlError, Controller, check_inputs, check_torque, errors};
+use crate::controller::ControlError;
 use crate::gain::{Gain, GainError, Range};
-use crate::laws::{Law, Nominal, check_dof};
-use crate::trajectory::Reference;
+use crate::gain_context::{GainContext, ModelGains, round_gain, round_gains};
+use crate::law::{Law, Sample};
+use crate::laws::pd_gravity::BASELINE_BANDWIDTH;
+use crate::nominal::Nominal;
 
 /// Gains of the boundary-layer SMC as a scenario file writes them.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -36,7 +38,6 @@ pub struct SlotineLiGains {
 pub struct SlotineLi {
     gains: SlotineLiGains,
     nominal: Nominal,
-    s: Vec<f64>,
     dq_r: Vec<f64>,
     ddq_r: Vec<f64>,
     tau_model: Vec<f64>,
@@ -67,67 +68,73 @@ impl Law for SlotineLi {
     }
 
     fn new(gains: SlotineLiGains, model: &Model) -> Result<Self, ControlError> {
-        check_dof(Self::NAME, gains.k.len(), model.dof())?;
         let n = model.dof();
         Ok(Self {
             gains,
             nominal: Nominal::new(model),
-            s: vec![0.0; n],
             dq_r: vec![0.0; n],
             ddq_r: vec![0.0; n],
             tau_model: vec![0.0; n],
             zeros: vec![0.0; n],
         })
     }
-}
 
-impl Controller for SlotineLi {
-    fn name(&self) -> &'static str {
-        Self::NAME
-    }
-
-    fn dof(&self) -> usize {
-        self.s.len()
-    }
-
-    fn compute(
+    fn torque(
         &mut self,
-        t: f64,
-        q: &[f64],
-        dq: &[f64],
-        reference: &Reference,
+        x: &Sample<'_>,
+        s: &mut [f64],
         tau: &mut [f64],
     ) -> Result<(), ControlError> {
-        let n = self.s.len();
-        check_inputs(Self::NAME, n, q, dq, reference, tau)?;
+        let n = s.len();
         let g = &self.gains;
         for i in 0..n {
-            let (e, de) = errors(q, dq, reference, i);
-            self.s[i] = de + g.lambda[i] * e;
-            self.dq_r[i] = reference.dq[i] - g.lambda[i] * e;
-            self.ddq_r[i] = reference.ddq[i] - g.lambda[i] * de;
+            let (e, de) = x.errors(i);
+            s[i] = de + g.lambda[i] * e;
+            self.dq_r[i] = x.reference.dq[i] - g.lambda[i] * e;
+            self.ddq_r[i] = x.reference.ddq[i] - g.lambda[i] * de;
         }
         let err = ControlError::model(Self::NAME);
-        let nominal = &mut self.nominal;
+        let (model, data) = self.nominal.model_and_data();
         // H ddq_r + g from the RNEA at zero velocity, then C(q, dq) dq_r by polarisation.
-        let h_ddq_g = nominal
-            .model
-            .rnea(&mut nominal.data, q, &self.zeros, &self.ddq_r)
+        let h_ddq_g = model
+            .rnea(data, x.q, &self.zeros, &self.ddq_r)
             .map_err(err)?;
         self.tau_model.copy_from_slice(h_ddq_g);
-        let c_dq_r = nominal
-            .model
-            .coriolis_product(&mut nominal.data, q, dq, &self.dq_r)
+        let c_dq_r = model
+            .coriolis_product(data, x.q, x.dq, &self.dq_r)
             .map_err(err)?;
         for i in 0..n {
-            let sat = (self.s[i] / g.phi[i]).clamp(-1.0, 1.0);
-            let friction = nominal.model.joints()[i].damping * self.dq_r[i];
+            let sat = (s[i] / g.phi[i]).clamp(-1.0, 1.0);
+            let friction = model.joints()[i].damping * self.dq_r[i];
             tau[i] = self.tau_model[i] + c_dq_r[i] + friction - g.k[i] * sat;
         }
-        check_torque(Self::NAME, t, tau, &self.s)
+        Ok(())
     }
 
-    fn sliding(&self) -> &[f64] {
-        &self.s
+    /// At the bandwidth w_b = min(50 rad/s, 0.1 / (T kappa)): Lambda = w_b,
+    /// K = 1.5 p + 0.05 tau + 0.05 w_b^2 M, phi = K / (2 w_b M), so that its gain inside the
+    /// layer is 2 w_b M.
+    fn model_gains(c: &GainContext) -> Option<ModelGains<SlotineLiSpec>> {
+        let w = c.bandwidth(BASELINE_BANDWIDTH);
+        let k: Vec<f64> = (0..c.dof())
+            .map(|i| 1.5 * c.perturbation[i] + 0.05 * c.torque[i] + 0.05 * w * w * c.inertia[i])
+            .collect();
+        let phi: Vec<f64> = (0..c.dof())
+            .map(|i| k[i] / (2.0 * w * c.inertia[i]))
+            .collect();
+        Some(ModelGains {
+            spec: SlotineLiSpec {
+                lambda: round_gain(w).into(),
+                k: Gain::PerJoint(round_gains(&k)),
+                phi: Gain::PerJoint(round_gains(&phi)),
+            },
+            note: format!(
+                "Boundary-layer SMC at the baselines' bandwidth w_b = {} rad/s: Lambda = w_b;\n\
+                 K = 1.5 p + 0.05 tau + 0.05 w_b^2 M; phi = K / (2 w_b M), so that its gain inside the\n\
+                 layer is 2 w_b M.",
+                round_gain(w)
+            ),
+            switching: None,
+        })
     }
 }

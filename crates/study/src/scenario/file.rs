@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use control::{AnalyticSettings, Gain, LawSpec, PerturbationTerm, Trajectory};
+use control::{AnalyticSettings, Gain, PerturbationTerm, Trajectory};
 use plant::RapierSettings;
 use serde::Deserialize;
 
@@ -22,7 +22,8 @@ pub(crate) struct ScenarioFile {
     pub(crate) simulation: SimulationSection,
     #[serde(default)]
     pub(crate) plant: PlantSection,
-    pub(crate) controllers: Vec<LawSpec>,
+    /// Each `[[controllers]]` table: `law` and the law's gains, read through the registry.
+    pub(crate) controllers: Vec<toml::Table>,
 }
 
 /// `[model]`.

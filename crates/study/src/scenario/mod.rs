@@ -9,7 +9,8 @@ pub mod settings;
 use std::path::{Path, PathBuf};
 
 use control::{
-    LawConfig, MeasurementNoise, Perturbation, Reference, SimulationConfig, TrackingTask,
+    LawConfig, LawSpec, MeasurementNoise, Perturbation, Reference, Registry, RegistryError,
+    SimulationConfig, TrackingTask,
 };
 use dynamics::Model;
 
@@ -57,21 +58,64 @@ pub(crate) fn at(path: &Path, key: &str) -> impl Fn(SettingError) -> ScenarioErr
     }
 }
 
+/// The law of a `[[controllers]]` table (its `law` key) with the table's other keys as its
+/// gains, from `registry`; the error is the key at fault (relative to the table), the value
+/// and what was expected.
+pub fn law_spec(
+    registry: &Registry,
+    table: &toml::Table,
+) -> Result<LawSpec, (String, String, String)> {
+    let names = || format!("one of {}", registry.names().join(", "));
+    let name = match table.get("law") {
+        Some(toml::Value::String(name)) => name,
+        Some(other) => return Err(("law".into(), other.to_string(), names())),
+        None => return Err(("law".into(), "(missing)".into(), names())),
+    };
+    let mut gains = table.clone();
+    gains.remove("law");
+    registry
+        .spec(name, toml::Value::Table(gains))
+        .map_err(|e| match e {
+            RegistryError::Unknown { .. } => ("law".into(), format!("\"{name}\""), names()),
+            RegistryError::Spec { law, message } => (
+                String::new(),
+                message.trim().to_string(),
+                format!("the gains of law `{law}`"),
+            ),
+            other => (String::new(), other.to_string(), "a known law".into()),
+        })
+}
+
 impl Scenario {
-    /// Loads and checks a scenario file.
+    /// Loads and checks a scenario file whose laws are the built-in ones.
     pub fn load(path: impl AsRef<Path>) -> Result<Self, ScenarioError> {
+        Self::load_with(path, Registry::builtin())
+    }
+
+    /// Loads and checks a scenario file whose `[[controllers]]` name laws of `registry`.
+    pub fn load_with(path: impl AsRef<Path>, registry: &Registry) -> Result<Self, ScenarioError> {
         let path = path.as_ref();
         let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Read {
             path: path.to_path_buf(),
             source,
         })?;
-        Self::from_toml(&text, path)
+        Self::from_toml_with(&text, path, registry)
     }
 
-    /// Parses scenario text; `path` names it in errors and anchors the relative URDF path. An
-    /// out-of-range value's error names the line of its key.
+    /// Parses scenario text whose laws are the built-in ones; `path` names it in errors and
+    /// anchors the relative URDF path. An out-of-range value's error names the line of its
+    /// key.
     pub fn from_toml(text: &str, path: &Path) -> Result<Self, ScenarioError> {
-        Self::parse(text, path).map_err(|e| match e {
+        Self::from_toml_with(text, path, Registry::builtin())
+    }
+
+    /// [`Scenario::from_toml`] with the laws of `registry`.
+    pub fn from_toml_with(
+        text: &str,
+        path: &Path,
+        registry: &Registry,
+    ) -> Result<Self, ScenarioError> {
+        Self::parse(text, path, registry).map_err(|e| match e {
             ScenarioError::Invalid {
                 path,
                 line: None,
@@ -89,7 +133,7 @@ impl Scenario {
         })
     }
 
-    fn parse(text: &str, path: &Path) -> Result<Self, ScenarioError> {
+    fn parse(text: &str, path: &Path, registry: &Registry) -> Result<Self, ScenarioError> {
         let file: ScenarioFile = toml::from_str(text).map_err(|source| ScenarioError::Parse {
             path: path.to_path_buf(),
             source,
@@ -176,7 +220,14 @@ impl Scenario {
             .controllers
             .iter()
             .enumerate()
-            .map(|(i, spec)| {
+            .map(|(i, table)| {
+                let spec = law_spec(registry, table).map_err(|(key, value, expected)| {
+                    let key = match key.as_str() {
+                        "" => format!("controllers[{i}]"),
+                        key => format!("controllers[{i}].{key}"),
+                    };
+                    invalid(&key, value, expected)
+                })?;
                 spec.check(n).map_err(|e| {
                     invalid(&format!("controllers[{i}].{}", e.gain), e.value, e.expected)
                 })

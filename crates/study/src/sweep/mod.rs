@@ -90,18 +90,35 @@ pub struct Case {
 pub const MAX_CASES: usize = 10_000_000;
 
 impl Sweep {
-    /// Loads and checks a sweep file (and its scenario).
+    /// Loads and checks a sweep file (and its scenario, whose laws are the built-in ones).
     pub fn load(path: impl AsRef<Path>) -> Result<Self, StudyError> {
+        Self::load_with(path, control::Registry::builtin())
+    }
+
+    /// [`Sweep::load`] with a scenario whose laws are those of `registry`.
+    pub fn load_with(
+        path: impl AsRef<Path>,
+        registry: &control::Registry,
+    ) -> Result<Self, StudyError> {
         let path = path.as_ref();
         let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Read {
             path: path.to_path_buf(),
             source,
         })?;
-        Self::from_toml(&text, path)
+        Self::from_toml_with(&text, path, registry)
     }
 
     /// Parses sweep text; `path` names it in errors and anchors the scenario's path.
     pub fn from_toml(text: &str, path: &Path) -> Result<Self, StudyError> {
+        Self::from_toml_with(text, path, control::Registry::builtin())
+    }
+
+    /// [`Sweep::from_toml`] with a scenario whose laws are those of `registry`.
+    pub fn from_toml_with(
+        text: &str,
+        path: &Path,
+        registry: &control::Registry,
+    ) -> Result<Self, StudyError> {
         let file: file::SweepFile =
             toml::from_str(text).map_err(|source| ScenarioError::Parse {
                 path: path.to_path_buf(),
@@ -118,7 +135,7 @@ impl Sweep {
             .into()
         };
         let base = path.parent().unwrap_or(Path::new("."));
-        let scenario = Scenario::load(base.join(&file.scenario))?;
+        let scenario = Scenario::load_with(base.join(&file.scenario), registry)?;
         let plant = match file.plant.as_deref() {
             None | Some("analytic") => PlantKind::Analytic,
             Some("rapier") => PlantKind::Rapier,

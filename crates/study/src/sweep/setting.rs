@@ -1,6 +1,6 @@
 //! The scalar settings a sweep axis can vary, and how a value of each changes a case.
 
-use control::{LawConfig, LawSpec, MeasurementNoise, Reference};
+use control::{LawConfig, MeasurementNoise, Reference};
 use dynamics::{JointKind, Model};
 
 use crate::plant_kind::PlantKind;
@@ -285,8 +285,9 @@ pub(crate) fn with_gain(
         (toml::Value::Array(_), false) => toml::Value::Array(vec![toml::Value::Float(value); n]),
         (_, false) => toml::Value::Float(value),
     };
-    let spec: LawSpec = toml::Value::Table(table)
-        .try_into()
-        .map_err(|e: toml::de::Error| e.to_string())?;
+    table.remove("law");
+    let spec = config
+        .respec(toml::Value::Table(table))
+        .map_err(|e| e.to_string())?;
     spec.check(n).map_err(|e| e.to_string())
 }

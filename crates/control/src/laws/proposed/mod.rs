@@ -3,15 +3,12 @@
 use dynamics::Model;
 use serde::{Deserialize, Serialize};
 
-use crate::controller::{ControlError, Controller, LanesLaw, check_inputs, check_torque, errors};
+use crate::controller::ControlError;
 use crate::gain::{Gain, GainError, Range};
-use crate::laws::{Law, check_dof};
-use crate::trajectory::Reference;
+use crate::gain_context::{GainContext, ModelGains, round_gain, round_gains};
+use crate::law::{Law, Sample};
 
-mod lanes;
 pub mod theorem;
-
-pub(crate) use lanes::ProposedLanes;
 
 /// The law's gains as a scenario file writes them (each one value or one per joint).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -100,7 +97,6 @@ pub fn tau_s(x: f64, lambda_s: f64, mu_s: f64) -> f64 {
 #[derive(Clone, Debug)]
 pub struct Proposed {
     gains: ProposedGains,
-    s: Vec<f64>,
 }
 
 impl Law for Proposed {
@@ -136,61 +132,68 @@ impl Law for Proposed {
         Ok(gains)
     }
 
-    fn new(gains: ProposedGains, model: &Model) -> Result<Self, ControlError> {
-        check_dof(Self::NAME, gains.lambda.len(), model.dof())?;
-        Ok(Self {
-            s: vec![0.0; gains.lambda.len()],
-            gains,
+    fn new(gains: ProposedGains, _model: &Model) -> Result<Self, ControlError> {
+        Ok(Self { gains })
+    }
+
+    fn torque(
+        &mut self,
+        x: &Sample<'_>,
+        s: &mut [f64],
+        tau: &mut [f64],
+    ) -> Result<(), ControlError> {
+        let g = &self.gains;
+        let n = s.len();
+        let mut norm2 = 0.0;
+        for i in 0..n {
+            let (e, de) = x.errors(i);
+            s[i] = de + g.lambda[i] * e;
+            norm2 += s[i] * s[i];
+        }
+        let norm = norm2.sqrt();
+        for i in 0..n {
+            let ts = tau_s(s[i], g.lambda_s[i], g.mu_s[i]);
+            tau[i] = -g.kv[i] * ts - g.kp[i] * norm * s[i];
+        }
+        Ok(())
+    }
+
+    /// Lambda = w = min(10 rad/s, 0.1 / (T kappa)) (the paper's 10 where the sampling allows
+    /// it); K_v = 1.5 (tau + p) + 0.05 w^2 M, since its sign term must supply every torque the
+    /// model-free law does not compute; K_p = K_v / 100; the paper's lambda_s = 2 and
+    /// mu_s = 0.1 (condition (8): 2 / 1.1 > 1).
+    fn model_gains(c: &GainContext) -> Option<ModelGains<ProposedSpec>> {
+        let w = c.bandwidth(SLIDING_BANDWIDTH);
+        let kv: Vec<f64> = (0..c.dof())
+            .map(|i| 1.5 * (c.torque[i] + c.perturbation[i]) + 0.05 * w * w * c.inertia[i])
+            .collect();
+        let kp: Vec<f64> = kv.iter().map(|k| k / 100.0).collect();
+        Some(ModelGains {
+            spec: ProposedSpec {
+                lambda: round_gain(w).into(),
+                kv: Gain::PerJoint(round_gains(&kv)),
+                kp: Gain::PerJoint(round_gains(&kp)),
+                lambda_s: 2.0.into(),
+                mu_s: 0.1.into(),
+            },
+            note: format!(
+                "The paper's model-free law: Lambda = w = {}; K_v = 1.5 (tau + p) + 0.05 w^2 M, since its sign\n\
+                 term must supply every torque it does not compute; K_p = K_v / 100; the paper's\n\
+                 lambda_s and mu_s (condition (8): 2 / 1.1 > 1).",
+                round_gain(w)
+            ),
+            switching: Some(kv),
         })
     }
 }
+
+/// The sliding-mode laws' largest closed-loop bandwidth in [`Law::model_gains`], rad/s: the
+/// paper's Lambda = 10.
+pub const SLIDING_BANDWIDTH: f64 = 10.0;
 
 impl Proposed {
     /// The law's gains.
     pub fn gains(&self) -> &ProposedGains {
         &self.gains
-    }
-}
-
-impl Controller for Proposed {
-    fn name(&self) -> &'static str {
-        Self::NAME
-    }
-
-    fn dof(&self) -> usize {
-        self.s.len()
-    }
-
-    fn compute(
-        &mut self,
-        t: f64,
-        q: &[f64],
-        dq: &[f64],
-        reference: &Reference,
-        tau: &mut [f64],
-    ) -> Result<(), ControlError> {
-        let n = self.s.len();
-        check_inputs(Self::NAME, n, q, dq, reference, tau)?;
-        let g = &self.gains;
-        let mut norm2 = 0.0;
-        for i in 0..n {
-            let (e, de) = errors(q, dq, reference, i);
-            self.s[i] = de + g.lambda[i] * e;
-            norm2 += self.s[i] * self.s[i];
-        }
-        let norm = norm2.sqrt();
-        for i in 0..n {
-            let ts = tau_s(self.s[i], g.lambda_s[i], g.mu_s[i]);
-            tau[i] = -g.kv[i] * ts - g.kp[i] * norm * self.s[i];
-        }
-        check_torque(Self::NAME, t, tau, &self.s)
-    }
-
-    fn sliding(&self) -> &[f64] {
-        &self.s
-    }
-
-    fn lanes_law(&mut self) -> Option<LanesLaw<'_>> {
-        Some(LanesLaw::Proposed(self))
     }
 }
