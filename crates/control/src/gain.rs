@@ -50,7 +50,7 @@ impl GainError {
 
 /// The range a gain's values must lie in.
 #[derive(Clone, Copy, Debug)]
-pub(crate) enum Range {
+pub enum Range {
     /// Finite and > 0.
     Positive,
     /// Finite and >= 0.
@@ -82,7 +82,7 @@ impl Range {
     }
 
     /// Checks one scalar parameter.
-    pub(crate) fn check(self, gain: &str, x: f64) -> Result<f64, GainError> {
+    pub fn check(self, gain: &str, x: f64) -> Result<f64, GainError> {
         if self.contains(x) {
             Ok(x)
         } else {
@@ -93,12 +93,7 @@ impl Range {
 
 impl Gain {
     /// The gain's value on each of `n` joints, every one in `range`.
-    pub(crate) fn resolve(
-        &self,
-        gain: &str,
-        n: usize,
-        range: Range,
-    ) -> Result<Vec<f64>, GainError> {
+    pub fn resolve(&self, gain: &str, n: usize, range: Range) -> Result<Vec<f64>, GainError> {
         let values = match self {
             Gain::Scalar(v) => vec![*v; n],
             Gain::PerJoint(v) if v.len() == n => v.clone(),

@@ -70,7 +70,7 @@ pub use analytic_plant::{AnalyticPlant, AnalyticSettings};
 pub use batch_simulation::{BatchRun, simulate_batch};
 pub use controller::{ControlError, Controller, check_inputs, check_torque, sig};
 pub use event::{Event, EventKind};
-pub use gain::{Gain, GainError};
+pub use gain::{Gain, GainError, Range};
 pub use gain_context::{GainContext, ModelGains, ReferenceSample, round_gain, round_gains};
 pub use grid_waves::ANCHOR_EVERY;
 pub use law::{Law, LawController, Sample};

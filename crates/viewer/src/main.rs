@@ -1,12 +1,6 @@
 //! `viewer`: runs a scenario's controllers and shows them in Rerun, live or as a recording.
 
 mod args;
-mod blueprint;
-mod log_scene;
-mod log_series;
-mod mesh_assets;
-mod output;
-mod palette;
 mod simulate;
 
 use std::io::Write;
@@ -16,11 +10,10 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result, bail};
 use clap::Parser;
-use control::{EventKind, Run};
 use study::Scenario;
+use viewer::{RecordOptions, Target};
 
 use crate::args::Args;
-use crate::output::Target;
 
 /// Set by the first Ctrl-C (or SIGTERM): the runs stop at their next control sample and what
 /// they recorded is saved.
@@ -110,12 +103,11 @@ fn run() -> Result<()> {
 
     let log_start = Instant::now();
     let (rec, storage) = rerun::RecordingStreamBuilder::new("smc_arm").memory()?;
-    let warnings = log_all(&rec, &scenario, &runs, &sections, &args)?;
-    let names: Vec<&str> = runs.iter().map(|r| r.controller.as_str()).collect();
-    let v_s = runs.iter().any(|r| r.controller == "proposed");
-    blueprint::blueprint(&scenario.model, &names, scenario.config.transient_end, v_s)
-        .send(&rec, rerun::blueprint::BlueprintActivation::default())?;
-    rec.flush_blocking()?;
+    let options = RecordOptions {
+        package_paths: args.package_paths.clone(),
+        collision: args.collision,
+    };
+    let warnings = viewer::log_runs(&rec, &scenario, &runs, &sections, &options, &INTERRUPTED)?;
     let log_wall = log_start.elapsed().as_secs_f64();
     for w in &warnings {
         eprintln!("warning: {w}");
@@ -132,7 +124,7 @@ fn run() -> Result<()> {
         (None, false, Some(url)) => Target::Connect(url.clone()),
         (None, false, None) => Target::Auto(fallback.clone()),
     };
-    let message = output::deliver(
+    let message = viewer::deliver(
         &storage,
         &target,
         &fallback,
@@ -187,126 +179,4 @@ fn apply_overrides(scenario: &mut Scenario, args: &Args) -> Result<()> {
         .set_record_rate(args.log_rate)
         .map_err(|e| anyhow::anyhow!("--log-rate {e}"))?;
     Ok(())
-}
-
-/// Logs the scene, the series and the events; returns warnings for the user.
-fn log_all(
-    rec: &rerun::RecordingStream,
-    scenario: &Scenario,
-    runs: &[Run],
-    laws: &[control::LawConfig],
-    args: &Args,
-) -> Result<Vec<String>> {
-    let model = &scenario.model;
-    let mut warnings = Vec::new();
-    rec.log_static("world", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP())?;
-    // The model bounds serve only V_s of (15) (the proposed law's Lyapunov function, drawn for
-    // every controller beside it) and Theorem 3.1: computed only when that law runs.
-    let bounds = if runs.iter().any(|r| r.controller == "proposed") {
-        let started = Instant::now();
-        let bounds =
-            study::model_bounds_interruptible(scenario, &INTERRUPTED).context("model bounds")?;
-        match &bounds {
-            Some(b) => eprintln!(
-                "model bounds (Theorem 3.1): {} states, {:.2} s",
-                b.states,
-                started.elapsed().as_secs_f64()
-            ),
-            None => eprintln!("interrupted: V_s and Theorem 3.1 left out (no model bounds)"),
-        }
-        bounds
-    } else {
-        None
-    };
-    // The command line's package folders first, then the scenario's, then the environment.
-    let mut packages = dynamics::PackagePaths::from_env();
-    for (name, dir) in args.package_paths.iter().chain(&scenario.package_paths) {
-        packages = packages.with_package(name.clone(), dir.clone());
-    }
-    let urdf_dir = scenario
-        .urdf
-        .parent()
-        .map_or_else(|| std::path::PathBuf::from("."), |p| p.to_path_buf());
-    let mut meshes = mesh_assets::MeshAssets::new(packages, &urdf_dir);
-    // The URDF's visual geometry, or with --collision its collision geometry.
-    let role = if args.collision {
-        dynamics::ShapeRole::Collision
-    } else {
-        dynamics::ShapeRole::Visual
-    };
-    let extent = match runs.first() {
-        Some(run) => log_scene::RobotExtent::of(model, run)?,
-        None => log_scene::RobotExtent {
-            reach: 0.4,
-            height: 1.0,
-        },
-    };
-    log_scene::log_frame(rec, extent, runs.len())?;
-    for (k, run) in runs.iter().enumerate() {
-        log_scene::log_arm(rec, model, run, k, runs.len(), extent, role, &mut meshes)?;
-        let lambda_h = bounds.as_ref().map(|b| b.lambda_h);
-        log_series::log_controller(rec, model, lambda_h, run, k)?;
-    }
-    log_scene::log_shared_meshes(rec, model, runs, extent, role, &mut meshes)?;
-    warnings.extend(meshes.take_warnings());
-    if let Some(longest) = runs.iter().max_by_key(|r| r.recording.len()) {
-        log_series::log_shared(rec, model, longest)?;
-    }
-    // Events: the runs' own (perturbation on, saturation, reaching, a stop), and Theorem 3.1.
-    let mut events: Vec<(f64, String, &str)> = Vec::new();
-    // The gains each controller ran with, at the start (runs come in the order of the laws).
-    for (run, law) in runs.iter().zip(laws) {
-        events.push((
-            scenario.config.t0,
-            format!("{}: gains {}", run.controller, study::gains_text(law)),
-            "INFO",
-        ));
-    }
-    for run in runs {
-        for e in &run.events {
-            let level = match e.kind {
-                EventKind::Stopped { .. } => "WARN",
-                _ => "INFO",
-            };
-            events.push((e.t, format!("{}: {e}", run.controller), level));
-        }
-    }
-    let t0 = scenario.config.t0;
-    if let Some(th) = bounds
-        .as_ref()
-        .and_then(|b| study::theorem_report(scenario, b))
-    {
-        match th.figures.t_max {
-            Some(t_max) => events.push((
-                t0 + t_max,
-                format!(
-                    "Theorem 3.1: s reaches zero by T_max = {t_max:.3} s (T_s1 = {:.3} s)",
-                    th.figures.t_s1
-                ),
-                "INFO",
-            )),
-            None => events.push((
-                t0,
-                format!(
-                    "Theorem 3.1: condition (12) fails (k_v = lambda_min(K_v) = {} <= {:.1} N m): no T_max for this scenario",
-                    th.figures.k_v, th.figures.k_v_required
-                ),
-                "WARN",
-            )),
-        }
-    }
-    events.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let t_end = t0 + scenario.config.duration;
-    for (t, message, level) in events {
-        rec.set_duration_secs(
-            "sim_time",
-            if t.is_finite() {
-                t.clamp(t0, t_end)
-            } else {
-                t0
-            },
-        );
-        rec.log("events", &rerun::TextLog::new(message).with_level(level))?;
-    }
-    Ok(warnings)
 }

@@ -10,11 +10,14 @@ use anyhow::{Context, Result};
 use rerun::log::LogMsg;
 use rerun::sink::{GrpcSink, LogSink, MemorySinkStorage};
 
-/// What the user asked for.
+/// Where a recording goes.
 #[derive(Clone, Debug)]
-pub(crate) enum Target {
+pub enum Target {
+    /// Saved to this file.
     Save(PathBuf),
+    /// Streamed to a viewer spawned for it (saved to the fallback when none starts).
     Spawn,
+    /// Streamed to the viewer at this URL (`rerun+http://host:port/proxy`).
     Connect(String),
     /// Spawn a viewer if one is on PATH, else save to this path.
     Auto(PathBuf),
@@ -201,8 +204,9 @@ fn spawn_viewer(timeout: Duration) -> Result<(u16, Option<u32>), String> {
         .map_err(|_| format!("rerun's spawn did not return within {timeout:?}"))?
 }
 
-/// Sends the recording where `target` says; returns what happened, for the user.
-pub(crate) fn deliver(
+/// Sends the recording in `storage` where `target` says (saved to `fallback` when no viewer
+/// takes it within `timeout`); returns what happened, for the user.
+pub fn deliver(
     storage: &MemorySinkStorage,
     target: &Target,
     fallback: &Path,
