@@ -31,8 +31,7 @@ fn bench(c: &mut Criterion) {
     plant.set_state(0.0, &q, &dq).expect("state");
     // Back to the start state every 1 000 steps (25 ms of motion), so that every sample of the
     // bench steps from the same states: left to itself the arm swings under gravity and the
-    // constant torque for the bench's millions of steps, and the figure moved from run to run
-    // (331-432 ns, 2026-12-19, against 277 ns from compare_calls' fixed states).
+    // constant torque for the bench's millions of steps, and the figure moved from run to run.
     let mut steps = 0u32;
     c.bench_function("rk4_step_25us", |b| {
         b.iter(|| {

@@ -18,8 +18,8 @@ use crate::analytic_plant::Kernel;
 use crate::plant::{PlantError, check_state, substeps};
 
 /// The most lanes of a batch: eight f64 lanes, two 256-bit AVX2 registers per operation, whose
-/// independent chains of operations hide each other's latency (the 64-case throughput sweep on
-/// one thread, in one build: 3.89 s with four lanes, 3.56 s with eight, min of 4). A batch of
+/// independent chains of operations hide each other's latency (eight were faster than four on
+/// the 64-case throughput sweep: docs/performance.md). A batch of
 /// at most four lanes computes four (one register), so that a small batch costs half as much.
 pub const BATCH_LANES: usize = 8;
 
@@ -435,12 +435,10 @@ impl<const W: usize> Lanes<W> {
     /// not running or failed in the step). Compiled for AVX2 where the CPU has it, as one
     /// function into which the closed form's code is inlined (its [`FixedDynamicsLanes`]
     /// methods take the caller's instruction set) instead of baseline code calling the
-    /// kernel's own AVX2 functions: with the end states' check done here, the batched
-    /// `throughput_64` sweep took 3.71 -> 3.30 s on one thread. Eight lanes where the CPU has
-    /// AVX-512F are compiled for it (eight f64 in one register: this VM's AMD EPYC, 2026-12-20,
-    /// a 16-case sweep on eight lanes 0.380 -> 0.357 s, min of 16 interleaved rounds; four
-    /// lanes stay on AVX2, which fits them: AVX-512 made them slower). Without fused
-    /// multiply-add, so every lane keeps the single plant's bits.
+    /// kernel's own AVX2 functions, with the end states' check done here (measurably faster:
+    /// docs/performance.md). Eight lanes where the CPU has AVX-512F are compiled for it (eight
+    /// f64 in one register; four lanes stay on AVX2, which fits them: AVX-512 made them
+    /// slower). Without fused multiply-add, so every lane keeps the single plant's bits.
     fn rk4<const N: usize, K: FixedDynamicsLanes<N, W>>(
         &mut self,
         kernel: &K,

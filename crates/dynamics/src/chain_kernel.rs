@@ -279,9 +279,9 @@ impl<const N: usize> ChainKernel<N> {
 
     /// Whether every joint moves about (or along) a coordinate axis of an unrotated joint frame:
     /// the case this kernel is built for, where each rotation costs four products instead of
-    /// nine (on the CRS A465, 171 ns against the general path's 264 ns per call). With rotated
-    /// frames or general axes it is no faster than the general path (713 ns against 653 ns on
-    /// the 7-joint test arm), and a plant should keep the general path.
+    /// nine. With rotated frames or general axes it is no faster than the general path (on the
+    /// 7-joint test arm; docs/performance.md has the figures), and a plant should keep the
+    /// general path.
     pub fn is_axis_aligned(&self) -> bool {
         self.joints
             .iter()

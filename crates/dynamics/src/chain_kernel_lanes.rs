@@ -1,9 +1,9 @@
 //! The chain kernel's batched forward dynamics: `W` states at once (`W` runs advanced in lock
 //! step, each lane its own model of one structure), in the lanes of `crate::lanes`, the same
 //! recursions as [`ChainKernel::forward_dynamics`] written over lanes so that the compiler
-//! vectorises across runs (on this machine, with AVX2, 4 lanes compute 4 states in 246-267 ns,
-//! 62-67 ns per state, against 154-158 ns for one state alone). The scalar kernel stays its own
-//! code: written over one lane, the same recursions took 175-186 ns.
+//! vectorises across runs (with AVX2, four states cost well under half of four states alone:
+//! docs/performance.md). The scalar kernel stays its own code: written over one lane, the same
+//! recursions were slower than the scalar kernel.
 
 use crate::chain_kernel::{Axis, ChainKernel};
 use crate::kinematics::joint_rotation;
@@ -98,8 +98,8 @@ fn lanes_sin_cos<const W: usize>(sign: f64, q: &[f64; W]) -> (S<W>, S<W>) {
     (sn, cs)
 }
 
-/// `sin_cos4`, kept out of this kernel: inlined into its AVX2 body it made the kernel 40 %
-/// slower here (364 against 263 ns for four states; register pressure in a large function).
+/// `sin_cos4`, kept out of this kernel: inlined into its AVX2 body it made the kernel slower
+/// (register pressure in a large function; docs/performance.md).
 #[inline(never)]
 fn sin_cos4_out_of_line(x: &[f64; 4]) -> ([f64; 4], [f64; 4]) {
     crate::trig::sin_cos4(x)

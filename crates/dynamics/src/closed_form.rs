@@ -57,8 +57,8 @@ use crate::model::{JointKind, Model};
 /// faster than the recursions' cost.
 pub const MAX_CLOSED_FORM: usize = 4;
 
-/// The most terms a closed form may keep: each costs about 1 ns here, so that beyond this
-/// count the chain kernel is faster.
+/// The most terms a closed form may keep: each term costs a few multiply-adds per call, so
+/// that beyond this count the chain kernel is faster (measured: docs/performance.md).
 pub const MAX_CLOSED_FORM_TERMS: usize = 160;
 
 /// Basis functions per coordinate.

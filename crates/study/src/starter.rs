@@ -10,21 +10,15 @@
 //! - a closed-loop bandwidth w = min(10 rad/s, 0.1 / (T kappa)) at the control period T, so
 //!   that a law whose joint-space gain is 2 w diag(M) moves the fastest closed-loop mode by at
 //!   most 0.2 per period (a sampled loop is unstable near 2);
-//! - tau_i = max_t |tau_ref,i|, the torque tracking needs, and p_i the perturbation's amplitude.
+//! - tau_i = max_t |tau_ref,i|, the torque tracking needs, and p_i the perturbation's amplitude
+//!   (5 % of tau_i, at least 5 % of 0.05 w^2 M_i).
 //!
-//! Per law, with the baselines at their own bandwidth w_b = min(50 rad/s, 0.1 / (T kappa))
-//! ([`BASELINE_BANDWIDTH`]; the sliding-mode laws keep w, whose 10 rad/s is the paper's Lambda):
-//! PD + gravity Kp = w_b^2 M, Kd = 2 w_b M; computed torque Kp = w_ct^2, Kd = 2 w_ct with
-//! w_ct = min(50 rad/s, 0.1 / T) (the model linearises its loop: its modes are w_ct whatever H); the
-//! boundary-layer SMC Lambda = w_b, K = 1.5 p + 0.05 tau + 0.05 w_b^2 M, phi = K / (2 w_b M) (its
-//! linear gain inside the layer is 2 w_b M); the proposed law Lambda = w,
-//! K_v = 1.5 (tau + p) + 0.05 w^2 M (the sign term must cover every torque the model-free law
-//! does not compute), K_p = K_v / 100, lambda_s = 2, mu_s = 0.1 (the paper's, condition (8)
-//! holds); the SFSSMC with H0 = 2 / (gamma1 + gamma2) the harmonic mean of the extreme
-//! eigenvalues of H along the reference (gamma1 = 1 / lambda_max, gamma2 = 1 / lambda_min),
-//! C1 = C2 = 0.3 w, K1 = K2 = 0.5 w (the paper's 3 and 5 at w = 10), rho = a0 with
-//! a0 = 1.5 max_t max_i (|((H - H0 I) ddq_d)_i| + p_i) / H0 (the acceleration its constant H0
-//! cannot supply), a1 = 0 (C is the model's), and the paper's exponents.
+//! Each registered law then chooses its gains from these statistics (`control::GainContext`,
+//! [`control::Law::model_gains`]; the built-in laws' rules are in their docs and in
+//! docs/robots.md), with a note that the file writes as the comment above its table; a law that
+//! chooses none gets its default gains where they fit the robot. Where a law has a switching
+//! term, the control rate is raised until that term changes no joint's velocity by more than
+//! 0.1 rad/s per period.
 //!
 //! The analytic plant's RK4 step is a quarter of the control period, or finer where the joint
 //! damping is stiff: h lambda_max(H^-1 D) <= 2 along the reference (`RK4_DAMPING_STEP`;

@@ -33,9 +33,9 @@ pub struct WorkEstimate {
 
 impl WorkEstimate {
     /// Joint steps (plant steps x joints) above which a study asks for confirmation: 6 x 10^8,
-    /// 2 x 10^8 plant steps of the 3-joint CRS A465 (about a minute on the analytic plant
-    /// here; the paper's 10 s run is 4 x 10^5 steps per controller), 2 x 10^7 steps of the
-    /// 29-joint iCub (about six minutes: a step is 17.5 us there), longer on the rapier plant.
+    /// 2 x 10^8 plant steps of the 3-joint CRS A465 (the paper's 10 s run is 4 x 10^5 steps
+    /// per controller), 2 x 10^7 steps of the 29-joint iCub: minutes of work on the analytic
+    /// plant, more on the rapier plant (docs/reliability.md).
     pub const LONG_JOINT_STEPS: f64 = 6e8;
     /// Recording memory above which a study asks for confirmation: 4 GiB.
     pub const LONG_RECORD_BYTES: f64 = 4.0 * 1024.0 * 1024.0 * 1024.0;

@@ -205,7 +205,7 @@ fn bad_configs_are_errors() {
     );
 }
 
-/// The README's headline figures, pinned: a change that moves them fails here. SFSSMC's RMSE to
+/// The headline figures of the README and docs/results.md, pinned: a change that moves them fails here. SFSSMC's RMSE to
 /// 1e-3 relative; the proposed law's to 1e-2 (its sampled sliding mode moves in the fourth
 /// digit with any change of floating-point rounding); the model bounds to 1 %.
 #[test]

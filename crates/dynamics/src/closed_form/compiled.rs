@@ -1,8 +1,7 @@
 //! Patterns of terms whose evaluation is compiled in: the same sums as the closed form's
 //! interpreted loop over its terms, in the same order (so the same bits), with every index a
 //! constant, so that the products and monomials stay in registers and the terms cost no
-//! loads of indices. On the CRS A465 a forward dynamics took 59 -> 37 ns and an RK4 step
-//! 257 -> 177 ns (`compare_calls`, 2026-12-20; docs/performance.md).
+//! loads of indices (what that gained on the CRS A465: docs/performance.md).
 //!
 //! A pattern is the structure of a model's closed form (which terms remain, with which product
 //! of basis functions and which velocity monomial), not its coefficients: a payload, a changed

@@ -1,8 +1,8 @@
 //! Which runs of a sweep share a batch of the analytic plant: runs whose plants batch together
 //! ([`GroupKey`]), taken a window of cases at a time and, inside the window, controller by
 //! controller, so that a batch holds runs of one law (the same law's code for every lane in a
-//! row: in the 64-case throughput sweep with four lanes, 3.82 -> 3.63 s against batches that
-//! alternated the two laws) while the cases still finish nearly in order (an interrupted sweep
+//! row was measurably faster than batches that alternated the two laws: docs/performance.md)
+//! while the cases still finish nearly in order (an interrupted sweep
 //! keeps whole cases but the last window's).
 
 use control::AnalyticBatch;
