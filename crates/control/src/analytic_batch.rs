@@ -12,19 +12,12 @@
 //! give, and from then on computes a copy of a live lane's inputs, which nobody reads: a
 //! diverging run can neither stop nor change the others.
 
-use dynamics::{ChainKernelLanes, ClosedFormLanes, FixedDynamicsLanes, Model};
+use dynamics::{
+    BATCH_LANES, FixedDynamicsLanes, Kernel, LaneFamily, LanesKernel, Model, NARROW_LANES, Width,
+    on_lanes_kernel, on_width,
+};
 
-use crate::analytic_plant::Kernel;
 use crate::plant::{PlantError, check_state, substeps};
-
-/// The most lanes of a batch: eight f64 lanes, two 256-bit AVX2 registers per operation, whose
-/// independent chains of operations hide each other's latency (eight were faster than four on
-/// the 64-case throughput sweep: docs/performance.md). A batch of
-/// at most four lanes computes four (one register), so that a small batch costs half as much.
-pub const BATCH_LANES: usize = 8;
-
-/// The lanes a batch of at most this many runs computes.
-pub(crate) const NARROW_LANES: usize = 4;
 
 /// Up to [`BATCH_LANES`] analytic plants of one structure ([`AnalyticBatch::set_model`] gives a
 /// lane its own model), integrated together by RK4 at a fixed substep no larger than
@@ -34,17 +27,18 @@ pub struct AnalyticBatch {
     /// Lane 0's model's kernel: the structure every lane shares.
     kernel: Box<Kernel>,
     /// The lanes' kernel and states, four or eight lanes wide.
-    width: Width,
+    width: Width<WideLanes>,
     model_name: String,
     dof: usize,
     max_step: f64,
 }
 
-/// The lanes a batch computes: four for at most four runs, else eight.
+/// [`Wide`] of every width.
 #[derive(Clone, Debug)]
-enum Width {
-    Narrow(Box<Wide<NARROW_LANES>>),
-    Full(Box<Wide<BATCH_LANES>>),
+struct WideLanes;
+
+impl LaneFamily for WideLanes {
+    type Of<const W: usize> = Wide<W>;
 }
 
 /// The kernel and states of `W` lanes.
@@ -53,73 +47,6 @@ struct Wide<const W: usize> {
     /// Every lane's constants, in lanes.
     kernel: LanesKernel<W>,
     s: Lanes<W>,
-}
-
-/// `$body` with `$w` bound to the batch's lanes, whatever their width.
-macro_rules! on_width {
-    ($width:expr, $w:ident => $body:expr) => {
-        match $width {
-            Width::Narrow($w) => $body,
-            Width::Full($w) => $body,
-        }
-    };
-}
-
-/// The batch's fixed-size kernel over its lanes (each lane its own model's constants).
-#[derive(Clone, Debug)]
-#[allow(clippy::large_enum_variant)]
-pub(crate) enum LanesKernel<const W: usize> {
-    F1(ClosedFormLanes<1, W>),
-    F2(ClosedFormLanes<2, W>),
-    F3(ClosedFormLanes<3, W>),
-    F4(ClosedFormLanes<4, W>),
-    C1(ChainKernelLanes<1, W>),
-    C2(ChainKernelLanes<2, W>),
-    C3(ChainKernelLanes<3, W>),
-    C4(ChainKernelLanes<4, W>),
-    C5(ChainKernelLanes<5, W>),
-    C6(ChainKernelLanes<6, W>),
-    C7(ChainKernelLanes<7, W>),
-    C8(ChainKernelLanes<8, W>),
-}
-
-impl<const W: usize> LanesKernel<W> {
-    /// Every lane `kernel`.
-    pub(crate) fn of(kernel: &Kernel) -> Self {
-        match kernel {
-            Kernel::F1(k) => LanesKernel::F1(ClosedFormLanes::new(k)),
-            Kernel::F2(k) => LanesKernel::F2(ClosedFormLanes::new(k)),
-            Kernel::F3(k) => LanesKernel::F3(ClosedFormLanes::new(k)),
-            Kernel::F4(k) => LanesKernel::F4(ClosedFormLanes::new(k)),
-            Kernel::C1(k) => LanesKernel::C1(ChainKernelLanes::new(k)),
-            Kernel::C2(k) => LanesKernel::C2(ChainKernelLanes::new(k)),
-            Kernel::C3(k) => LanesKernel::C3(ChainKernelLanes::new(k)),
-            Kernel::C4(k) => LanesKernel::C4(ChainKernelLanes::new(k)),
-            Kernel::C5(k) => LanesKernel::C5(ChainKernelLanes::new(k)),
-            Kernel::C6(k) => LanesKernel::C6(ChainKernelLanes::new(k)),
-            Kernel::C7(k) => LanesKernel::C7(ChainKernelLanes::new(k)),
-            Kernel::C8(k) => LanesKernel::C8(ChainKernelLanes::new(k)),
-        }
-    }
-
-    /// Lane `lane` takes `kernel`'s constants; `false` for another size, kind or structure.
-    pub(crate) fn set_lane(&mut self, lane: usize, kernel: &Kernel) -> bool {
-        match (self, kernel) {
-            (LanesKernel::F1(l), Kernel::F1(k)) => l.set_lane(lane, k),
-            (LanesKernel::F2(l), Kernel::F2(k)) => l.set_lane(lane, k),
-            (LanesKernel::F3(l), Kernel::F3(k)) => l.set_lane(lane, k),
-            (LanesKernel::F4(l), Kernel::F4(k)) => l.set_lane(lane, k),
-            (LanesKernel::C1(l), Kernel::C1(k)) => l.set_lane(lane, k),
-            (LanesKernel::C2(l), Kernel::C2(k)) => l.set_lane(lane, k),
-            (LanesKernel::C3(l), Kernel::C3(k)) => l.set_lane(lane, k),
-            (LanesKernel::C4(l), Kernel::C4(k)) => l.set_lane(lane, k),
-            (LanesKernel::C5(l), Kernel::C5(k)) => l.set_lane(lane, k),
-            (LanesKernel::C6(l), Kernel::C6(k)) => l.set_lane(lane, k),
-            (LanesKernel::C7(l), Kernel::C7(k)) => l.set_lane(lane, k),
-            (LanesKernel::C8(l), Kernel::C8(k)) => l.set_lane(lane, k),
-            _ => false,
-        }
-    }
 }
 
 /// The lanes' states, joint-major (`q[i][lane]`): the layout the batched kernel reads.
@@ -186,20 +113,7 @@ impl<const W: usize> Wide<W> {
                     self.s.t[lane] = t_start[lane] + k as f64 * h;
                 }
             }
-            let finite = match &self.kernel {
-                LanesKernel::F1(kernel) => self.s.rk4(kernel, h, failed),
-                LanesKernel::F2(kernel) => self.s.rk4(kernel, h, failed),
-                LanesKernel::F3(kernel) => self.s.rk4(kernel, h, failed),
-                LanesKernel::F4(kernel) => self.s.rk4(kernel, h, failed),
-                LanesKernel::C1(kernel) => self.s.rk4(kernel, h, failed),
-                LanesKernel::C2(kernel) => self.s.rk4(kernel, h, failed),
-                LanesKernel::C3(kernel) => self.s.rk4(kernel, h, failed),
-                LanesKernel::C4(kernel) => self.s.rk4(kernel, h, failed),
-                LanesKernel::C5(kernel) => self.s.rk4(kernel, h, failed),
-                LanesKernel::C6(kernel) => self.s.rk4(kernel, h, failed),
-                LanesKernel::C7(kernel) => self.s.rk4(kernel, h, failed),
-                LanesKernel::C8(kernel) => self.s.rk4(kernel, h, failed),
-            };
+            let finite = on_lanes_kernel!(&self.kernel, kernel => self.s.rk4(kernel, h, failed));
             for lane in 0..self.s.lanes {
                 if self.s.alive[lane] && !finite[lane] {
                     self.s.alive[lane] = false;

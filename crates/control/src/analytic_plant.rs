@@ -1,6 +1,6 @@
 //! The analytic plant: the model's forward dynamics integrated by fixed-step classical RK4.
 
-use dynamics::{ChainKernel, ClosedFormKernel, Data, FixedDynamics, Model, StateTerms};
+use dynamics::{Data, FixedDynamics, Kernel, Model, StateTerms, on_kernel};
 use serde::{Deserialize, Serialize};
 
 use crate::nominal::Nominal;
@@ -44,137 +44,6 @@ pub struct AnalyticPlant {
     /// so that taking them copies nothing).
     prepared: StateTerms,
     is_prepared: bool,
-}
-
-/// A fixed-size kernel of the model's size: the closed form of a model of at most 4 joints
-/// (where it exists: [`ClosedFormKernel::new`]), else the chain kernel of an axis-aligned chain
-/// of at most 8 joints. Built once per plant and held boxed, so that the variants' different
-/// sizes cost nothing.
-#[derive(Clone, Debug)]
-#[allow(clippy::large_enum_variant)]
-pub(crate) enum Kernel {
-    F1(ClosedFormKernel<1>),
-    F2(ClosedFormKernel<2>),
-    F3(ClosedFormKernel<3>),
-    F4(ClosedFormKernel<4>),
-    C1(ChainKernel<1>),
-    C2(ChainKernel<2>),
-    C3(ChainKernel<3>),
-    C4(ChainKernel<4>),
-    C5(ChainKernel<5>),
-    C6(ChainKernel<6>),
-    C7(ChainKernel<7>),
-    C8(ChainKernel<8>),
-}
-
-/// `$body` with `$k` bound to the kernel inside `$kernel` (a `&Kernel`), whatever its variant:
-/// the body is compiled once per size and kind (a generic function over
-/// [`dynamics::FixedDynamics`] is the usual body).
-macro_rules! on_kernel {
-    ($kernel:expr, $k:ident => $body:expr) => {
-        match $kernel {
-            Kernel::F1($k) => $body,
-            Kernel::F2($k) => $body,
-            Kernel::F3($k) => $body,
-            Kernel::F4($k) => $body,
-            Kernel::C1($k) => $body,
-            Kernel::C2($k) => $body,
-            Kernel::C3($k) => $body,
-            Kernel::C4($k) => $body,
-            Kernel::C5($k) => $body,
-            Kernel::C6($k) => $body,
-            Kernel::C7($k) => $body,
-            Kernel::C8($k) => $body,
-        }
-    };
-}
-pub(crate) use on_kernel;
-
-impl Kernel {
-    /// Whether `other` is a kernel of the same size, kind and structure, so that both can share
-    /// a batch (see [`ChainKernel::same_structure`], [`ClosedFormKernel::same_structure`]).
-    pub(crate) fn same_structure(&self, other: &Kernel) -> bool {
-        match (self, other) {
-            (Kernel::F1(a), Kernel::F1(b)) => a.same_structure(b),
-            (Kernel::F2(a), Kernel::F2(b)) => a.same_structure(b),
-            (Kernel::F3(a), Kernel::F3(b)) => a.same_structure(b),
-            (Kernel::F4(a), Kernel::F4(b)) => a.same_structure(b),
-            (Kernel::C1(a), Kernel::C1(b)) => a.same_structure(b),
-            (Kernel::C2(a), Kernel::C2(b)) => a.same_structure(b),
-            (Kernel::C3(a), Kernel::C3(b)) => a.same_structure(b),
-            (Kernel::C4(a), Kernel::C4(b)) => a.same_structure(b),
-            (Kernel::C5(a), Kernel::C5(b)) => a.same_structure(b),
-            (Kernel::C6(a), Kernel::C6(b)) => a.same_structure(b),
-            (Kernel::C7(a), Kernel::C7(b)) => a.same_structure(b),
-            (Kernel::C8(a), Kernel::C8(b)) => a.same_structure(b),
-            _ => false,
-        }
-    }
-
-    /// The fastest fixed-size kernel of `model`: its closed form (at most 4 joints and 160
-    /// terms; about half the chain kernel's time on the CRS A465), else the chain kernel of an
-    /// axis-aligned chain of at most 8 joints; `None`: the general path.
-    pub(crate) fn of(model: &Model) -> Option<Self> {
-        let closed = match model.dof() {
-            1 => ClosedFormKernel::new(model).map(Kernel::F1),
-            2 => ClosedFormKernel::new(model).map(Kernel::F2),
-            3 => ClosedFormKernel::new(model).map(Kernel::F3),
-            4 => ClosedFormKernel::new(model).map(Kernel::F4),
-            _ => None,
-        };
-        closed.or_else(|| Self::chain_kernel_of(model))
-    }
-
-    /// The chain kernel of an axis-aligned chain of at most 8 joints, where it is faster than
-    /// the general path.
-    pub(crate) fn chain_kernel_of(model: &Model) -> Option<Self> {
-        fn aligned<const N: usize>(model: &Model) -> Option<ChainKernel<N>> {
-            ChainKernel::new(model).filter(ChainKernel::is_axis_aligned)
-        }
-        Some(match model.dof() {
-            1 => Kernel::C1(aligned(model)?),
-            2 => Kernel::C2(aligned(model)?),
-            3 => Kernel::C3(aligned(model)?),
-            4 => Kernel::C4(aligned(model)?),
-            5 => Kernel::C5(aligned(model)?),
-            6 => Kernel::C6(aligned(model)?),
-            7 => Kernel::C7(aligned(model)?),
-            8 => Kernel::C8(aligned(model)?),
-            _ => return None,
-        })
-    }
-
-    /// Whether both are closed forms of one size computing the same H and C dq + g to the bit
-    /// ([`ClosedFormKernel::same_terms`]).
-    pub(crate) fn same_terms(&self, other: &Kernel) -> bool {
-        match (self, other) {
-            (Kernel::F1(a), Kernel::F1(b)) => a.same_terms(b),
-            (Kernel::F2(a), Kernel::F2(b)) => a.same_terms(b),
-            (Kernel::F3(a), Kernel::F3(b)) => a.same_terms(b),
-            (Kernel::F4(a), Kernel::F4(b)) => a.same_terms(b),
-            _ => false,
-        }
-    }
-
-    /// Whether this is a closed form whose pattern of terms is compiled in
-    /// ([`ClosedFormKernel::is_compiled`]).
-    pub(crate) fn is_compiled_closed_form(&self) -> bool {
-        match self {
-            Kernel::F1(k) => k.is_compiled(),
-            Kernel::F2(k) => k.is_compiled(),
-            Kernel::F3(k) => k.is_compiled(),
-            Kernel::F4(k) => k.is_compiled(),
-            _ => false,
-        }
-    }
-
-    /// Whether this is a closed form (else a chain kernel).
-    pub(crate) fn is_closed_form(&self) -> bool {
-        matches!(
-            self,
-            Kernel::F1(_) | Kernel::F2(_) | Kernel::F3(_) | Kernel::F4(_)
-        )
-    }
 }
 
 /// The kernel's terms at the state (q, dq) into `terms` ([`FixedDynamics::state_terms`]);
@@ -466,7 +335,7 @@ impl Plant for AnalyticPlant {
         "analytic"
     }
 
-    /// On a closed form with `nominal`'s terms ([`ClosedFormKernel::same_terms`]).
+    /// On a closed form with `nominal`'s terms ([`dynamics::ClosedFormKernel::same_terms`]).
     fn shares_bias_with(&self, nominal: &Nominal) -> bool {
         match (self.kernel.as_deref(), nominal.kernel.as_deref()) {
             (Some(plant), Some(nominal)) => plant.same_terms(nominal),
@@ -474,7 +343,7 @@ impl Plant for AnalyticPlant {
         }
     }
 
-    /// The closed form's terms at the current state ([`ClosedFormKernel::state_terms`]); the
+    /// The closed form's terms at the current state ([`dynamics::ClosedFormKernel::state_terms`]); the
     /// chain kernel and the general path have none.
     fn prepare_bias(&mut self, bias: &mut [f64]) -> bool {
         self.is_prepared = false;

@@ -4,7 +4,9 @@
 use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
-use crate::analytic_batch::{AnalyticBatch, BATCH_LANES};
+use dynamics::BATCH_LANES;
+
+use crate::analytic_batch::AnalyticBatch;
 use crate::bias_lanes::BiasLanes;
 use crate::controller::Controller;
 use crate::plant::PlantError;

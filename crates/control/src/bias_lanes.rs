@@ -8,33 +8,24 @@
 //! friction may differ); the others compute their terms themselves. Models without a closed form (more than
 //! four joints) are never served: the chain kernel has no batched bias.
 
-use dynamics::ClosedFormLanes;
-
-use crate::analytic_batch::{BATCH_LANES, LanesKernel, NARROW_LANES};
-use crate::analytic_plant::Kernel;
 use crate::controller::Controller;
+use dynamics::{
+    BATCH_LANES, ClosedFormLanes, Kernel, LaneFamily, LanesKernel, NARROW_LANES, Width, on_width,
+};
 
 /// The nominal terms of up to [`BATCH_LANES`] runs, four or eight lanes wide (as the batch's
 /// plant).
 pub(crate) struct BiasLanes {
-    width: Width,
+    width: Width<WideLanes>,
     /// The lanes served.
     served: [bool; BATCH_LANES],
 }
 
-enum Width {
-    Narrow(Box<Wide<NARROW_LANES>>),
-    Full(Box<Wide<BATCH_LANES>>),
-}
+/// [`Wide`] of every width.
+struct WideLanes;
 
-/// `$body` with `$w` bound to the lanes, whatever their width.
-macro_rules! on_width {
-    ($width:expr, $w:ident => $body:expr) => {
-        match $width {
-            Width::Narrow($w) => $body,
-            Width::Full($w) => $body,
-        }
-    };
+impl LaneFamily for WideLanes {
+    type Of<const W: usize> = Wide<W>;
 }
 
 /// The closed forms of `W` lanes, their inputs and outputs.
@@ -199,7 +190,7 @@ mod tests {
             bias.compute();
             for (lane, model) in [(1, &a465), (3, &heavier)] {
                 let (q, dq) = states[lane / 2];
-                let dynamics = crate::analytic_plant::Kernel::of(model).unwrap();
+                let dynamics = Kernel::of(model).unwrap();
                 let Kernel::F3(kernel) = dynamics else {
                     panic!("the A465 has a closed form");
                 };

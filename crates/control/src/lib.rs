@@ -65,10 +65,11 @@ mod registry;
 mod simulation;
 mod trajectory;
 
-pub use analytic_batch::{AnalyticBatch, BATCH_LANES};
+pub use analytic_batch::AnalyticBatch;
 pub use analytic_plant::{AnalyticPlant, AnalyticSettings};
 pub use batch_simulation::{BatchRun, simulate_batch};
 pub use controller::{ControlError, Controller, check_inputs, check_torque, sig};
+pub use dynamics::BATCH_LANES;
 pub use event::{Event, EventKind};
 pub use gain::{Gain, GainError, Range};
 pub use gain_context::{GainContext, ModelGains, ReferenceSample, round_gain, round_gains};

@@ -1,8 +1,6 @@
 //! [`Nominal`]: the nominal model of a model-based law, with its memory.
 
-use dynamics::{Data, Model, ModelError};
-
-use crate::analytic_plant::{Kernel, on_kernel};
+use dynamics::{Data, Kernel, Model, ModelError, on_kernel};
 
 /// The nominal model of a model-based law, with its memory: the model, its fixed-size kernel
 /// (the one the analytic plant would pick) and the last C(q, dq) dq + g(q) computed. A law that

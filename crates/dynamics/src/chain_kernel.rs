@@ -20,19 +20,9 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use crate::kinematics::{AxisKind, joint_rotation};
+use crate::axis::Axis;
+use crate::kinematics::joint_rotation;
 use crate::model::Model;
-
-/// A joint axis: a signed coordinate axis (most robots' joints), whose products cost a few
-/// sign changes, or a general unit vector. The coordinate is a type-level index in the helpers
-/// below, so that no vector is indexed at run time.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) enum Axis {
-    X(f64),
-    Y(f64),
-    Z(f64),
-    General(Vector3<f64>),
-}
 
 /// e_K * d.
 #[inline(always)]
@@ -53,15 +43,6 @@ fn cross_unit<const K: usize>(w: &Vector3<f64>, d: f64) -> Vector3<f64> {
 }
 
 impl Axis {
-    fn of(v: &Vector3<f64>) -> Self {
-        match AxisKind::of(v) {
-            AxisKind::X(s) => Axis::X(s),
-            AxisKind::Y(s) => Axis::Y(s),
-            AxisKind::Z(s) => Axis::Z(s),
-            AxisKind::General => Axis::General(*v),
-        }
-    }
-
     /// axis * d.
     #[inline(always)]
     pub(crate) fn scaled(&self, d: f64) -> Vector3<f64> {
@@ -204,7 +185,6 @@ pub(crate) struct KernelJoint {
     pub(crate) placement_rot_is_identity: bool,
     pub(crate) placement_pos: Vector3<f64>,
     pub(crate) axis: Vector3<f64>,
-    pub(crate) axis_kind: AxisKind,
     /// The axis, with coordinate axes singled out.
     pub(crate) s: Axis,
     pub(crate) prismatic: bool,
@@ -261,7 +241,6 @@ impl<const N: usize> ChainKernel<N> {
                 placement_rot_is_identity: j.placement_rot_is_identity,
                 placement_pos: j.placement_pos,
                 axis: j.axis,
-                axis_kind: j.axis_kind,
                 s: Axis::of(&j.axis),
                 prismatic: j.prismatic,
                 mass: j.mass,
@@ -369,7 +348,7 @@ impl<const N: usize> ChainKernel<N> {
                         let (sn, cs) = sc(sign);
                         Rot::Z(sn, cs)
                     }
-                    _ => Rot::General(j.placement_rot * joint_rotation(j.axis_kind, &j.axis, q[i])),
+                    _ => Rot::General(j.placement_rot * joint_rotation(&j.s, q[i])),
                 };
                 pos[i] = j.placement_pos;
             }

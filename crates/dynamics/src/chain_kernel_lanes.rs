@@ -5,7 +5,8 @@
 //! docs/performance.md). The scalar kernel stays its own code: written over one lane, the same
 //! recursions were slower than the scalar kernel.
 
-use crate::chain_kernel::{Axis, ChainKernel};
+use crate::axis::Axis;
+use crate::chain_kernel::ChainKernel;
 use crate::kinematics::joint_rotation;
 use crate::lanes::{M, S, V};
 
@@ -300,7 +301,6 @@ impl<const N: usize> ChainKernel<N> {
                     && a.placement_rot_is_identity == b.placement_rot_is_identity
                     && a.placement_pos == b.placement_pos
                     && a.axis == b.axis
-                    && a.axis_kind == b.axis_kind
                     && a.s == b.s
                     && a.prismatic == b.prismatic
             })
@@ -397,7 +397,7 @@ impl<const N: usize> ChainKernel<N> {
                         Rot::Z(sn, cs)
                     }
                     _ => Rot::General(M::from_lanes(|k| {
-                        j.placement_rot * joint_rotation(j.axis_kind, &j.axis, q[i][k])
+                        j.placement_rot * joint_rotation(&j.s, q[i][k])
                     })),
                 };
                 pos[i] = V::splat(&j.placement_pos);

@@ -59,7 +59,7 @@ pub(crate) struct Scratch {
     pub(crate) sum: DVector<f64>,
     pub(crate) diff: DVector<f64>,
     pub(crate) zeros: DVector<f64>,
-    pub(crate) tensor: crate::bounds::TensorScratch,
+    pub(crate) tensor: crate::tensor_scratch::TensorScratch,
 }
 
 /// Results of the last algorithm calls, and scratch space.
@@ -103,7 +103,7 @@ impl Data {
                 sum: DVector::zeros(n),
                 diff: DVector::zeros(n),
                 zeros: DVector::zeros(n),
-                tensor: crate::bounds::TensorScratch::new(n),
+                tensor: crate::tensor_scratch::TensorScratch::new(n),
             },
         }
     }

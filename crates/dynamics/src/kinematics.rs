@@ -2,52 +2,29 @@
 
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
+use crate::axis::Axis;
 use crate::data::{BodyKinematics, Data};
 use crate::error::ModelError;
 use crate::model::{JointConstants, Model};
 use crate::trig::sin_cos;
 
-/// A joint axis, with the coordinate axes singled out so that their rotations cost less.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) enum AxisKind {
-    X(f64),
-    Y(f64),
-    Z(f64),
-    General,
-}
-
-impl AxisKind {
-    pub(crate) fn of(axis: &Vector3<f64>) -> Self {
-        let unit = |v: f64| v.abs() == 1.0;
-        if unit(axis.x) && axis.y == 0.0 && axis.z == 0.0 {
-            AxisKind::X(axis.x)
-        } else if unit(axis.y) && axis.x == 0.0 && axis.z == 0.0 {
-            AxisKind::Y(axis.y)
-        } else if unit(axis.z) && axis.x == 0.0 && axis.y == 0.0 {
-            AxisKind::Z(axis.z)
-        } else {
-            AxisKind::General
-        }
-    }
-}
-
 /// Rotation by `angle` about the unit vector `axis`.
 #[inline]
-pub(crate) fn joint_rotation(kind: AxisKind, axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
-    match kind {
-        AxisKind::X(sign) => {
+pub(crate) fn joint_rotation(axis: &Axis, angle: f64) -> Matrix3<f64> {
+    match *axis {
+        Axis::X(sign) => {
             let (s, c) = sin_cos(sign * angle);
             Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c)
         }
-        AxisKind::Y(sign) => {
+        Axis::Y(sign) => {
             let (s, c) = sin_cos(sign * angle);
             Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
         }
-        AxisKind::Z(sign) => {
+        Axis::Z(sign) => {
             let (s, c) = sin_cos(sign * angle);
             Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
         }
-        AxisKind::General => axis_angle(axis, angle),
+        Axis::General(a) => axis_angle(&a, angle),
     }
 }
 
@@ -105,14 +82,14 @@ impl Model {
 /// `rot * Rot(axis, angle)` for a coordinate axis, as a rotation of two columns of `rot`
 /// (12 flops instead of a full product); `None` for a general axis.
 #[inline(always)]
-fn post_rotate(rot: &Matrix3<f64>, kind: AxisKind, angle: f64) -> Option<Matrix3<f64>> {
+fn post_rotate(rot: &Matrix3<f64>, axis: &Axis, angle: f64) -> Option<Matrix3<f64>> {
     // Rot about x mixes columns (1, 2), about y (2, 0), about z (0, 1): for the plane (a, b),
     // the new columns are a' = c a + s b and b' = -s a + c b.
-    let (a, b, sign) = match kind {
-        AxisKind::X(sign) => (1, 2, sign),
-        AxisKind::Y(sign) => (2, 0, sign),
-        AxisKind::Z(sign) => (0, 1, sign),
-        AxisKind::General => return None,
+    let (a, b, sign) = match *axis {
+        Axis::X(sign) => (1, 2, sign),
+        Axis::Y(sign) => (2, 0, sign),
+        Axis::Z(sign) => (0, 1, sign),
+        Axis::General(_) => return None,
     };
     let (s, c) = sin_cos(sign * angle);
     let mut out = *rot;
@@ -178,12 +155,12 @@ fn body_pose(
         (rot, pos)
     } else {
         let fast = if c.placement_rot_is_identity {
-            post_rotate(rot_parent, c.axis_kind, qi)
+            post_rotate(rot_parent, &c.axis_kind, qi)
         } else {
             None
         };
         let rot = fast.unwrap_or_else(|| {
-            let joint = joint_rotation(c.axis_kind, &c.axis, qi);
+            let joint = joint_rotation(&c.axis_kind, qi);
             rot_parent * (c.placement_rot * joint)
         });
         (rot, pos)

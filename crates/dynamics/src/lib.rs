@@ -31,6 +31,7 @@
 // check that also rejects NaN: both are deliberate here.
 #![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
 
+mod axis;
 mod bounds;
 mod chain_kernel;
 mod chain_kernel_aba;
@@ -44,8 +45,11 @@ mod error;
 mod fixed_dynamics;
 mod forward_dynamics;
 mod geometry;
+mod halton;
 mod inertial_change;
+mod kernel;
 mod kinematics;
+mod lane_width;
 mod lanes;
 mod lock;
 mod mesh_path;
@@ -55,6 +59,7 @@ mod rigid_body;
 mod rnea;
 pub mod sample;
 mod simd;
+mod tensor_scratch;
 mod texture_repair;
 mod trig;
 mod urdf_import;
@@ -74,6 +79,8 @@ pub use data::{BodyKinematics, Data};
 pub use error::ModelError;
 pub use fixed_dynamics::{FixedDynamics, FixedDynamicsLanes};
 pub use geometry::{Geometry, LinkShape, ShapeRole};
+pub use kernel::{Kernel, LanesKernel};
+pub use lane_width::{BATCH_LANES, LaneFamily, NARROW_LANES, Width};
 pub use mesh_path::{MeshPathError, PackagePaths};
 pub use model::{Joint, JointKind, JointLimits, LinkFrame, Model, STANDARD_GRAVITY};
 pub use rigid_body::RigidBodyInertia;

@@ -5,9 +5,9 @@
 
 use nalgebra::{Isometry3, Matrix3, Unit, Vector3};
 
+use crate::axis::Axis;
 use crate::error::ModelError;
 use crate::geometry::LinkShape;
-use crate::kinematics::AxisKind;
 use crate::physical_range::{MAX_DAMPING, MAX_LENGTH, within};
 use crate::rigid_body::RigidBodyInertia;
 use crate::warning::ModelWarning;
@@ -136,7 +136,7 @@ pub(crate) struct JointConstants {
     pub(crate) placement_rot_is_identity: bool,
     pub(crate) placement_pos: Vector3<f64>,
     pub(crate) axis: Vector3<f64>,
-    pub(crate) axis_kind: AxisKind,
+    pub(crate) axis_kind: Axis,
     pub(crate) prismatic: bool,
     /// The parent body's index, or `None` for the base.
     pub(crate) parent: Option<usize>,
@@ -159,7 +159,7 @@ impl JointConstants {
             placement_rot_is_identity: placement_rot == Matrix3::identity(),
             placement_pos: joint.parent_from_joint.translation.vector,
             axis: joint.axis.into_inner(),
-            axis_kind: AxisKind::of(&joint.axis),
+            axis_kind: Axis::of(&joint.axis),
             prismatic: joint.kind == JointKind::Prismatic,
             parent: joint.parent,
             mass: joint.inertia.mass,
