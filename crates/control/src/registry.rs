@@ -3,7 +3,7 @@
 //! writes them; [`LawConfig`], checked for a model).
 //!
 //! [`Registry::builtin`] holds this crate's laws; a user's crate adds its own with
-//! [`Registry::register`] (see `examples/custom_law.rs`) and hands the registry to the loaders
+//! [`Registry::register`] (see `examples/custom_law`) and hands the registry to the loaders
 //! that read law names (`study::Scenario::load_with`, the starter). Once parsed, a
 //! [`LawSpec`] or [`LawConfig`] carries its law with it: the runner, batches and reports need no
 //! registry.

@@ -24,12 +24,29 @@ pub enum PlantKind {
 }
 
 impl PlantKind {
+    /// Every plant, in the order lists name them.
+    pub const ALL: [PlantKind; 2] = [PlantKind::Analytic, PlantKind::Rapier];
+
     /// The plant's name, as in `[plant.<name>]` and on the command line.
     pub fn name(self) -> &'static str {
         match self {
             PlantKind::Analytic => "analytic",
             PlantKind::Rapier => "rapier",
         }
+    }
+
+    /// The plant named `name` ([`PlantKind::name`]), or `None`.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|p| p.name() == name)
+    }
+
+    /// Every plant's name, quoted and comma-separated, for errors.
+    pub fn names() -> String {
+        Self::ALL
+            .iter()
+            .map(|p| format!("\"{}\"", p.name()))
+            .collect::<Vec<_>>()
+            .join(", ")
     }
 
     /// This plant's largest step in `settings`, s.

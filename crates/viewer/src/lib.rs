@@ -1,7 +1,7 @@
 //! The viewer's logging as a library: a study's runs as a Rerun recording (the arms' poses
 //! under `world/<law>`, meshes under `world/meshes`, each law's errors, sliding variables and
 //! torques as series, events, and the blueprint), streamed or saved as an `.rrd` file. The
-//! `viewer` binary is built on it; so is `examples/custom_law.rs`, whose own law is recorded
+//! `viewer` binary is built on it; so is `examples/custom_law`, whose own law is recorded
 //! beside the built-in ones.
 
 mod blueprint;

@@ -137,15 +137,14 @@ impl Sweep {
         let base = path.parent().unwrap_or(Path::new("."));
         let scenario = Scenario::load_with(base.join(&file.scenario), registry)?;
         let plant = match file.plant.as_deref() {
-            None | Some("analytic") => PlantKind::Analytic,
-            Some("rapier") => PlantKind::Rapier,
-            Some(other) => {
-                return Err(invalid(
+            None => PlantKind::Analytic,
+            Some(name) => PlantKind::from_name(name).ok_or_else(|| {
+                invalid(
                     "plant",
-                    other.to_string(),
-                    "\"analytic\" or \"rapier\"".into(),
-                ));
-            }
+                    name.to_string(),
+                    format!("one of {}", PlantKind::names()),
+                )
+            })?,
         };
         let labels = controller_labels(&scenario.controllers);
         let all: Vec<(String, LawConfig)> = labels

@@ -3,13 +3,13 @@
 //! run on the paper scenario with `proposed` and `sfssmc`.
 //!
 //! ```text
-//! cargo run --release --example custom_law [-- --save FILE.rrd]
+//! cargo run -p custom-law [-- --save FILE.rrd]
 //! ```
 //!
 //! It prints each controller's RMSE per joint; with `--save` it writes the viewer's recording
 //! of the three runs (open it with `rerun FILE.rrd`). This file is the recipe for a new law
 //! (docs/ARCHITECTURE.md): a `Spec` as scenario files write the gains, checked `Gains`, and
-//! `impl Law`. Its test runs in `cargo test --workspace`.
+//! `impl Law`; nothing of it is under `crates/`. Its test runs in `cargo test --workspace`.
 
 use std::path::{Path, PathBuf};
 
@@ -104,7 +104,7 @@ fn registry() -> Result<Registry> {
 /// The paper scenario with a `my_pd` table added, read by the scenario loader with `registry`
 /// (so that a scenario file of one's own can name the law too).
 fn scenario(registry: &Registry) -> Result<Scenario> {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenarios/paper.toml");
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/scenarios/paper.toml");
     let text = std::fs::read_to_string(&path)
         .with_context(|| format!("cannot read {}", path.display()))?;
     let text = format!("{text}\n[[controllers]]\nlaw = \"my_pd\"\nkp = 400.0\nkd = 40.0\n");
