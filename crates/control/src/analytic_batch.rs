@@ -360,12 +360,12 @@ impl<const W: usize> Lanes<W> {
         failed: &mut [Option<PlantError>; W],
     ) -> [bool; W] {
         #[cfg(target_arch = "x86_64")]
-        if W == BATCH_LANES && std::arch::is_x86_feature_detected!("avx512f") {
+        if W == BATCH_LANES && dynamics::simd::has_avx512f() {
             // SAFETY: the CPU supports AVX-512F, checked just above.
             return unsafe { self.rk4_avx512(kernel, h, failed) };
         }
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
+        if dynamics::simd::has_avx2() {
             // SAFETY: the CPU supports AVX2, checked just above.
             return unsafe { self.rk4_avx2(kernel, h, failed) };
         }

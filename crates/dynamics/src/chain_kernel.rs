@@ -23,6 +23,7 @@ use nalgebra::{Matrix3, Vector3};
 use crate::axis::Axis;
 use crate::kinematics::joint_rotation;
 use crate::model::Model;
+use crate::simd::avx2_dispatch;
 
 /// e_K * d.
 #[inline(always)]
@@ -267,59 +268,35 @@ impl<const N: usize> ChainKernel<N> {
             .all(|j| j.placement_rot_is_identity && !matches!(j.s, Axis::General(_)))
     }
 
-    /// Joint accelerations under the joint efforts `tau` (N m or N, input plus perturbation),
-    /// with the model's viscous friction; `Err((pivot, value))` when H is not positive definite.
-    ///
-    /// On x86-64 CPUs with AVX2 (checked at run time) the same code is compiled with the AVX
-    /// instruction encodings (about 15 % faster here); no fused multiply-add is enabled, so the
-    /// results are the same bits.
-    #[inline]
-    pub fn forward_dynamics(
-        &self,
-        q: &[f64; N],
-        dq: &[f64; N],
-        tau: &[f64; N],
-    ) -> Result<[f64; N], (usize, f64)> {
-        #[cfg(target_arch = "x86_64")]
-        if crate::simd::has_avx2() {
-            // SAFETY: the CPU supports AVX2, checked just above.
-            return unsafe { self.forward_dynamics_avx2(q, dq, tau) };
+    avx2_dispatch! {
+        /// Joint accelerations under the joint efforts `tau` (N m or N, input plus perturbation),
+        /// with the model's viscous friction; `Err((pivot, value))` when H is not positive definite.
+        ///
+        /// On x86-64 CPUs with AVX2 (checked at run time) the same code is compiled with the AVX
+        /// instruction encodings; no fused multiply-add is enabled, so the
+        /// results are the same bits.
+        #[inline]
+        pub fn forward_dynamics(
+            &self,
+            q: &[f64; N],
+            dq: &[f64; N],
+            tau: &[f64; N],
+        ) -> Result<[f64; N], (usize, f64)>
+        where true, avx2 = forward_dynamics_avx2
+        { self.scalar_body::<true>(q, dq, tau) }
+    }
+
+    avx2_dispatch! {
+        /// C(q, dq) dq + g(q), the efforts that hold the chain at zero acceleration (no
+        /// friction): what a model-based law adds to its feedback. The forward dynamics' own
+        /// Newton-Euler passes (and the same AVX2 dispatch).
+        #[inline]
+        pub fn bias(&self, q: &[f64; N], dq: &[f64; N]) -> [f64; N]
+        where true, avx2 = bias_avx2
+        {
+            let zero = [0.0; N];
+            self.scalar_body::<false>(q, dq, &zero).unwrap_or(zero)
         }
-        self.scalar_body::<true>(q, dq, tau)
-    }
-
-    /// [`Self::forward_dynamics`] compiled for AVX2.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    pub(crate) fn forward_dynamics_avx2(
-        &self,
-        q: &[f64; N],
-        dq: &[f64; N],
-        tau: &[f64; N],
-    ) -> Result<[f64; N], (usize, f64)> {
-        self.scalar_body::<true>(q, dq, tau)
-    }
-
-    /// C(q, dq) dq + g(q), the efforts that hold the chain at zero acceleration (no friction):
-    /// what a model-based law adds to its feedback. The forward dynamics' own Newton-Euler
-    /// passes (and the same AVX2 dispatch).
-    #[inline]
-    pub fn bias(&self, q: &[f64; N], dq: &[f64; N]) -> [f64; N] {
-        let zero = [0.0; N];
-        #[cfg(target_arch = "x86_64")]
-        if crate::simd::has_avx2() {
-            // SAFETY: the CPU supports AVX2, checked just above.
-            return unsafe { self.bias_avx2(q, dq) };
-        }
-        self.scalar_body::<false>(q, dq, &zero).unwrap_or(zero)
-    }
-
-    /// [`Self::bias`] compiled for AVX2.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn bias_avx2(&self, q: &[f64; N], dq: &[f64; N]) -> [f64; N] {
-        let zero = [0.0; N];
-        self.scalar_body::<false>(q, dq, &zero).unwrap_or(zero)
     }
 
     /// Each body's rotation in its parent (`parent_from_body`) and its origin in the parent, at

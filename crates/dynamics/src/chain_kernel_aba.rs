@@ -11,6 +11,7 @@
 use nalgebra::{Matrix3, Vector3};
 
 use crate::chain_kernel::{ChainKernel, Rot};
+use crate::simd::avx2_dispatch;
 
 /// An articulated-body inertia: n = a w + b v, f = b^T w + c v (a and c symmetric).
 #[derive(Clone, Copy)]
@@ -55,34 +56,20 @@ impl Articulated {
 }
 
 impl<const N: usize> ChainKernel<N> {
-    /// ddq by the articulated-body algorithm: the same model and inputs as
-    /// [`ChainKernel::forward_dynamics`] (viscous friction and armature included);
-    /// `Err((joint, value))` when a joint's articulated inertia about its axis is not positive.
-    /// Run-time AVX2 dispatch as the other kernels.
-    #[inline]
-    pub fn forward_dynamics_aba(
-        &self,
-        q: &[f64; N],
-        dq: &[f64; N],
-        tau: &[f64; N],
-    ) -> Result<[f64; N], (usize, f64)> {
-        #[cfg(target_arch = "x86_64")]
-        if crate::simd::has_avx2() {
-            // SAFETY: the CPU supports AVX2, checked just above.
-            return unsafe { self.aba_avx2(q, dq, tau) };
-        }
-        self.aba_body(q, dq, tau)
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn aba_avx2(
-        &self,
-        q: &[f64; N],
-        dq: &[f64; N],
-        tau: &[f64; N],
-    ) -> Result<[f64; N], (usize, f64)> {
-        self.aba_body(q, dq, tau)
+    avx2_dispatch! {
+        /// ddq by the articulated-body algorithm: the same model and inputs as
+        /// [`ChainKernel::forward_dynamics`] (viscous friction and armature included);
+        /// `Err((joint, value))` when a joint's articulated inertia about its axis is not positive.
+        /// Run-time AVX2 dispatch as the other kernels.
+        #[inline]
+        pub fn forward_dynamics_aba(
+            &self,
+            q: &[f64; N],
+            dq: &[f64; N],
+            tau: &[f64; N],
+        ) -> Result<[f64; N], (usize, f64)>
+        where true, avx2 = aba_avx2
+        { self.aba_body(q, dq, tau) }
     }
 
     #[inline(always)]

@@ -9,6 +9,7 @@ use crate::axis::Axis;
 use crate::chain_kernel::ChainKernel;
 use crate::kinematics::joint_rotation;
 use crate::lanes::{M, S, V};
+use crate::simd::avx2_dispatch;
 
 /// e_K * d.
 #[inline(always)]
@@ -329,33 +330,17 @@ impl<const N: usize> ChainKernel<N> {
         ChainKernelLanes::new(self).forward_dynamics(q, dq, tau)
     }
 
-    #[inline]
-    fn lanes_dispatch<const W: usize>(
-        &self,
-        constants: &LaneConstants<N, W>,
-        q: &[[f64; W]; N],
-        dq: &[[f64; W]; N],
-        tau: &[[f64; W]; N],
-    ) -> Result<[[f64; W]; N], (usize, usize, f64)> {
-        #[cfg(target_arch = "x86_64")]
-        if crate::simd::has_avx2() {
-            // SAFETY: the CPU supports AVX2, checked just above.
-            return unsafe { self.forward_dynamics_lanes_avx2(constants, q, dq, tau) };
-        }
-        self.lanes_body(constants, q, dq, tau)
-    }
-
-    /// [`Self::forward_dynamics_lanes`] compiled for AVX2.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    pub(crate) fn forward_dynamics_lanes_avx2<const W: usize>(
-        &self,
-        constants: &LaneConstants<N, W>,
-        q: &[[f64; W]; N],
-        dq: &[[f64; W]; N],
-        tau: &[[f64; W]; N],
-    ) -> Result<[[f64; W]; N], (usize, usize, f64)> {
-        self.lanes_body(constants, q, dq, tau)
+    avx2_dispatch! {
+        #[inline]
+        fn lanes_dispatch[const W: usize](
+            &self,
+            constants: &LaneConstants<N, W>,
+            q: &[[f64; W]; N],
+            dq: &[[f64; W]; N],
+            tau: &[[f64; W]; N],
+        ) -> Result<[[f64; W]; N], (usize, usize, f64)>
+        where true, avx2 = forward_dynamics_lanes_avx2
+        { self.lanes_body(constants, q, dq, tau) }
     }
 
     /// The recursions, inlined into each compiled variant: the structure from `self`, the

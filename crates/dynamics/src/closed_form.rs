@@ -52,6 +52,7 @@ use nalgebra::SMatrix;
 
 use crate::data::Data;
 use crate::model::{JointKind, Model};
+use crate::simd::avx2_dispatch;
 
 /// The most joints a closed form is built for: beyond, the grid (5^N points) and the terms grow
 /// faster than the recursions' cost.
@@ -748,21 +749,12 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
         }
     }
 
-    /// The sines and cosines of the angles the terms depend on, at `q`.
-    #[inline(always)]
-    pub fn angles(&self, q: &[[f64; W]; N]) -> Angles<N, W> {
-        #[cfg(target_arch = "x86_64")]
-        if W > 1 && crate::simd::has_avx2() {
-            // SAFETY: the CPU supports AVX2, checked just above.
-            return unsafe { self.angles_avx2(q) };
-        }
-        self.angles_body(q)
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn angles_avx2(&self, q: &[[f64; W]; N]) -> Angles<N, W> {
-        self.angles_body(q)
+    avx2_dispatch! {
+        /// The sines and cosines of the angles the terms depend on, at `q`.
+        #[inline(always)]
+        pub fn angles(&self, q: &[[f64; W]; N]) -> Angles<N, W>
+        where W > 1, avx2 = angles_avx2
+        { self.angles_body(q) }
     }
 
     #[inline(always)]
@@ -779,33 +771,19 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
         angles
     }
 
-    /// The angles of `base` moved by `delta` (the state `q` = base + delta): by angle addition
-    /// where |delta| <= 1e-3 rad (sin and cos of delta by their series to the first neglected
-    /// term below 1e-17 absolute), by `sin_cos(q)` elsewhere, lane by lane.
-    #[inline(always)]
-    pub fn angles_moved(
-        &self,
-        base: &Angles<N, W>,
-        delta: &[[f64; W]; N],
-        q: &[[f64; W]; N],
-    ) -> Angles<N, W> {
-        #[cfg(target_arch = "x86_64")]
-        if W > 1 && crate::simd::has_avx2() {
-            // SAFETY: the CPU supports AVX2, checked just above.
-            return unsafe { self.angles_moved_avx2(base, delta, q) };
-        }
-        self.angles_moved_body(base, delta, q)
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn angles_moved_avx2(
-        &self,
-        base: &Angles<N, W>,
-        delta: &[[f64; W]; N],
-        q: &[[f64; W]; N],
-    ) -> Angles<N, W> {
-        self.angles_moved_body(base, delta, q)
+    avx2_dispatch! {
+        /// The angles of `base` moved by `delta` (the state `q` = base + delta): by angle addition
+        /// where |delta| <= 1e-3 rad (sin and cos of delta by their series to the first neglected
+        /// term below 1e-17 absolute), by `sin_cos(q)` elsewhere, lane by lane.
+        #[inline(always)]
+        pub fn angles_moved(
+            &self,
+            base: &Angles<N, W>,
+            delta: &[[f64; W]; N],
+            q: &[[f64; W]; N],
+        ) -> Angles<N, W>
+        where W > 1, avx2 = angles_moved_avx2
+        { self.angles_moved_body(base, delta, q) }
     }
 
     #[inline(always)]
@@ -843,23 +821,14 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
         moved
     }
 
-    /// C(q, dq) dq + g(q) in every lane: lane k is bit for bit [`ClosedFormKernel::bias`] of
-    /// its model at state k (AVX2 code for several lanes where the CPU has it, without fused
-    /// multiply-add, as [`Self::forward_dynamics`]).
-    #[inline]
-    pub fn bias(&self, q: &[[f64; W]; N], dq: &[[f64; W]; N]) -> [[f64; W]; N] {
-        #[cfg(target_arch = "x86_64")]
-        if W > 1 && crate::simd::has_avx2() {
-            // SAFETY: the CPU supports AVX2, checked just above.
-            return unsafe { self.bias_avx2(q, dq) };
-        }
-        self.bias_body(q, dq)
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn bias_avx2(&self, q: &[[f64; W]; N], dq: &[[f64; W]; N]) -> [[f64; W]; N] {
-        self.bias_body(q, dq)
+    avx2_dispatch! {
+        /// C(q, dq) dq + g(q) in every lane: lane k is bit for bit [`ClosedFormKernel::bias`] of
+        /// its model at state k (AVX2 code for several lanes where the CPU has it, without fused
+        /// multiply-add, as [`Self::forward_dynamics`]).
+        #[inline]
+        pub fn bias(&self, q: &[[f64; W]; N], dq: &[[f64; W]; N]) -> [[f64; W]; N]
+        where W > 1, avx2 = bias_avx2
+        { self.bias_body(q, dq) }
     }
 
     #[inline(always)]

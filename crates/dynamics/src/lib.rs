@@ -58,7 +58,7 @@ pub mod physical_range;
 mod rigid_body;
 mod rnea;
 pub mod sample;
-mod simd;
+pub mod simd;
 mod tensor_scratch;
 mod texture_repair;
 mod trig;
