@@ -58,6 +58,13 @@ pub enum RegistryError {
     },
 }
 
+/// Law `L` with the gains `gains` deserializes, or the deserializer's message.
+fn spec_of<L: Law>(gains: &mut dyn erased_serde::Deserializer<'_>) -> Result<LawSpec, String> {
+    erased_serde::deserialize::<L::Spec>(gains)
+        .map(LawSpec::new::<L>)
+        .map_err(|e| e.to_string())
+}
+
 /// What the registry knows of one law, without its type.
 trait Entry: Send + Sync {
     fn name(&self) -> &'static str;
@@ -78,9 +85,7 @@ impl<L: Law> Entry for EntryOf<L> {
     }
 
     fn spec(&self, gains: &mut dyn erased_serde::Deserializer<'_>) -> Result<LawSpec, String> {
-        erased_serde::deserialize::<L::Spec>(gains)
-            .map(LawSpec::new::<L>)
-            .map_err(|e| e.to_string())
+        spec_of::<L>(gains)
     }
 
     fn model_gains(&self, context: &GainContext) -> Option<ModelGains<LawSpec>> {
@@ -358,9 +363,7 @@ impl<L: Law> AnyConfig for ConfigOf<L> {
     }
 
     fn spec(&self, gains: &mut dyn erased_serde::Deserializer<'_>) -> Result<LawSpec, String> {
-        erased_serde::deserialize::<L::Spec>(gains)
-            .map(LawSpec::new::<L>)
-            .map_err(|e| e.to_string())
+        spec_of::<L>(gains)
     }
 
     fn as_any(&self) -> &dyn Any {
