@@ -118,6 +118,7 @@ impl<L: Law> LawController<L> {
         &self.law
     }
 
+    #[inline]
     fn run(
         &mut self,
         t: f64,

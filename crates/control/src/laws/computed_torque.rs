@@ -41,6 +41,7 @@ impl Law for ComputedTorque {
         })
     }
 
+    #[inline]
     fn torque(
         &mut self,
         x: &Sample<'_>,

@@ -83,6 +83,7 @@ impl Law for PdGravity {
         })
     }
 
+    #[inline]
     fn torque(
         &mut self,
         x: &Sample<'_>,

@@ -267,6 +267,7 @@ impl Law for Sfssmc {
         Some(&self.nominal)
     }
 
+    #[inline]
     fn torque(
         &mut self,
         x: &Sample<'_>,

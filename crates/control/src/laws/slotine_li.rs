@@ -79,6 +79,7 @@ impl Law for SlotineLi {
         })
     }
 
+    #[inline]
     fn torque(
         &mut self,
         x: &Sample<'_>,

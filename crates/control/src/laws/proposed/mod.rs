@@ -136,6 +136,7 @@ impl Law for Proposed {
         Ok(Self { gains })
     }
 
+    #[inline]
     fn torque(
         &mut self,
         x: &Sample<'_>,
