@@ -4,6 +4,7 @@
 
 pub mod computed_torque;
 pub mod pd_gravity;
+pub mod pid;
 pub mod proposed;
 pub mod sfssmc;
 pub mod slotine_li;
@@ -23,5 +24,7 @@ pub(crate) fn register_builtin(registry: &mut Registry) -> Result<(), RegistryEr
     registry.register::<computed_torque::ComputedTorque>()?;
     // Boundary-layer sliding-mode control in the style of Slotine and Li.
     registry.register::<slotine_li::SlotineLi>()?;
+    // Independent-joint PID with anti-windup, model-free.
+    registry.register::<pid::Pid>()?;
     Ok(())
 }
