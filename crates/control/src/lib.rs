@@ -4,8 +4,8 @@
 //!   any law as a [`Controller`]) and the [`Registry`] of laws that files and programs name
 //!   ([`LawSpec`], [`LawConfig`]); the built-in laws: the paper's model-free fixed-time law
 //!   (6)-(7) with Theorem 3.1 beside it ([`laws::proposed::theorem`]), SFSSMC of the paper's
-//!   reference \[3\] as this project reconstructs it, PD + gravity, computed torque, and
-//!   Slotine-Li's boundary-layer SMC;
+//!   reference \[3\] as this project reconstructs it, PD + gravity, computed torque,
+//!   Slotine-Li's boundary-layer SMC, and independent-joint PID with anti-windup;
 //! - references: [`Trajectory`] (with analytic derivatives) and [`Perturbation`];
 //! - the [`Plant`] trait and the [`AnalyticPlant`] (the model (1) integrated by RK4);
 //! - the sampled simulation loop [`simulate`], with zero-order hold, saturation, measurement

@@ -122,7 +122,8 @@ impl Registry {
         Self { laws: Vec::new() }
     }
 
-    /// This crate's laws: `proposed`, `sfssmc`, `pd_gravity`, `computed_torque`, `slotine_li`.
+    /// This crate's laws: `proposed`, `sfssmc`, `pd_gravity`, `computed_torque`, `slotine_li`,
+    /// `pid`.
     pub fn builtin() -> &'static Registry {
         static BUILTIN: OnceLock<Registry> = OnceLock::new();
         BUILTIN.get_or_init(|| {
