@@ -52,7 +52,7 @@ impl Sample<'_> {
 
 /// A control law: its name, its gains, and its torque at a sample. Implement it in one file and
 /// register it ([`crate::Registry::register`]); `examples/custom_law` is the recipe.
-pub trait Law: Clone + Send + 'static {
+pub trait Law: Sized + Send + 'static {
     /// The law's name in scenario files (`law = "..."`) and on the command line.
     const NAME: &'static str;
     /// What the sliding variable is called in plots and recordings.
