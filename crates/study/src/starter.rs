@@ -426,10 +426,9 @@ fn render(
     let w = context.bandwidth(control::laws::proposed::SLIDING_BANDWIDTH);
     let m = &context.inertia;
     // The perturbation: 5 % of the tracking torque, at least 5 % of 0.05 w^2 M.
-    let perturbation: Vec<f64> = (0..n)
+    context.perturbation = (0..n)
         .map(|i| 0.05 * context.torque[i].max(0.05 * (w * w * m[i])))
         .collect();
-    context.perturbation = perturbation.clone();
 
     // Initial state: 0.02 rad (0.005 m) behind the reference, at its velocity.
     let mut r0 = Reference::zeros(n);
@@ -574,7 +573,7 @@ fn render(
          # 5 % of 0.05 w^2 M_i).\n[[perturbation]]\nkind = \"sinusoid\"\nstart = {}\namplitude = {}\nomega = {}\nphase = {}\n",
         duration / 2.0,
         duration / 2.0,
-        vector(&perturbation),
+        vector(&context.perturbation),
         vector(&vec![2.0; n]),
         vector(&(0..n).map(|i| i as f64).collect::<Vec<_>>()),
     );

@@ -116,15 +116,17 @@ impl Law for Pid {
             let (e, de) = x.errors(i);
             s[i] = de + k.kp[i] / k.kd[i] * e;
             let pd = -k.kp[i] * e - k.kd[i] * de;
+            let held = pd - k.ki[i] * self.z[i];
             let advanced = self.z[i] + e * dt;
             let candidate = pd - k.ki[i] * advanced;
             // Integrate unless the torque is beyond the effort and the step pushes it further.
-            let winds_up = candidate.abs() > self.effort[i]
-                && (candidate - (pd - k.ki[i] * self.z[i])) * candidate > 0.0;
-            if !winds_up {
+            let winds_up = candidate.abs() > self.effort[i] && (candidate - held) * candidate > 0.0;
+            tau[i] = if winds_up {
+                held
+            } else {
                 self.z[i] = advanced;
-            }
-            tau[i] = pd - k.ki[i] * self.z[i];
+                candidate
+            };
         }
         Ok(())
     }
