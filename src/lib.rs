@@ -30,6 +30,8 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub mod progress;
+
 pub use control;
 pub use dynamics;
 pub use plant;

@@ -13,7 +13,6 @@
 //! stop). Ctrl-C stops taking runs, keeps every completed row, writes the files, and exits 130;
 //! `--resume` then runs only what is missing (and, on a complete file, only redraws).
 
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
@@ -231,45 +230,10 @@ fn run() -> Result<Whole> {
         }
     );
     let started = Instant::now();
-    let terminal = std::io::stderr().is_terminal();
-    // On a terminal, a progress bar with rate and ETA; elsewhere (a log, a cluster job), a plain
-    // line every 10 s.
-    let bar = terminal.then(|| {
-        let bar = indicatif::ProgressBar::new(0);
-        if let Ok(style) = indicatif::ProgressStyle::with_template(
-            "{elapsed_precise} [{wide_bar}] {pos}/{len} runs, {per_sec}, ETA {eta}",
-        ) {
-            bar.set_style(style.progress_chars("=> "));
-        }
-        bar
-    });
-    let last_line = std::sync::Mutex::new(Instant::now());
-    let progress = |done: usize, total: usize| {
-        if let Some(bar) = &bar {
-            bar.set_length(total as u64);
-            bar.set_position(done as u64);
-            return;
-        }
-        let Ok(mut last) = last_line.lock() else {
-            return;
-        };
-        if done < total && last.elapsed().as_secs_f64() < 10.0 {
-            return;
-        }
-        *last = Instant::now();
-        let elapsed = started.elapsed().as_secs_f64();
-        let rate = done as f64 / elapsed.max(1e-9);
-        let eta = (total - done) as f64 / rate.max(1e-9);
-        let line = format!(
-            "{done}/{total} runs ({:.0} %), {rate:.1} runs/s, {elapsed:.0} s elapsed, ETA {eta:.0} s",
-            100.0 * done as f64 / total.max(1) as f64
-        );
-        eprintln!("{line}");
-    };
+    let display = smc_arm::progress::Progress::new("runs", false);
+    let progress = |done: usize, total: usize| display.update(done, total, "");
     let rows = study::sweep::run_sweep(&sweep, &options, &INTERRUPTED, &progress)?;
-    if let Some(bar) = &bar {
-        bar.finish();
-    }
+    display.finish();
     let new = rows.len();
     let rows = merge_rows(&sweep, vec![previous, rows]).map_err(|e| anyhow::anyhow!("{e}"))?;
     let arrow = write_rows(&sweep, &file, &rows)?;

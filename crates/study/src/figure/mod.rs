@@ -1,6 +1,7 @@
 //! Figures as PNG and SVG files, drawn with plotters and the embedded DejaVu Sans font (no
 //! system fonts, no Python): the paper's Figs. 1-4 and a Table I figure from a study's runs
-//! ([`paper_figures`]), and a sweep's per-axis plots and stability maps ([`sweep_figures`]).
+//! ([`paper_figures`]), a sweep's per-axis plots and stability maps ([`sweep_figures`]), and a tune's convergence
+//! ([`tune_figure`]).
 
 mod bar_chart;
 mod chart;
@@ -8,6 +9,7 @@ mod output;
 mod paper_figures;
 mod stability_map;
 mod sweep_figures;
+mod tune_figure;
 
 pub use bar_chart::{BarChart, BarSeries};
 pub use chart::{Band, Chart, Legend, Line, Panel, Points, Stroke, decimate};
@@ -15,6 +17,7 @@ pub use output::{Figure, write_figure};
 pub use paper_figures::paper_figures;
 pub use stability_map::StabilityMap;
 pub use sweep_figures::sweep_figures;
+pub use tune_figure::tune_figure;
 
 use plotters::style::RGBColor;
 

@@ -10,51 +10,76 @@ use arrow_ipc::writer::FileWriter;
 use arrow_schema::{ArrowError, DataType, Field, Schema};
 
 use super::Sweep;
-use super::table::{METRICS, SweepRow, header};
+use dynamics::Model;
+
+use super::table::{METRICS, SweepRow, header, run_header};
 
 /// The rows as the bytes of an Arrow IPC file, column names as in [`super::rows_csv`]; the
 /// sweep's name and description are in the schema's metadata.
 pub fn rows_arrow(sweep: &Sweep, rows: &[SweepRow]) -> Result<Vec<u8>, ArrowError> {
     let names = header(sweep);
-    let n = sweep.scenario.model.dof();
     let a = sweep.axes.len();
     let mut columns: Vec<(Field, ArrayRef)> = Vec::with_capacity(names.len());
-    let mut name = names.iter();
-    let mut next = || name.next().cloned().unwrap_or_default();
-    let float = |values: Vec<Option<f64>>| -> ArrayRef { Arc::new(Float64Array::from(values)) };
-    let text = |values: Vec<Option<&str>>| -> ArrayRef { Arc::new(StringArray::from(values)) };
     columns.push((
-        Field::new(next(), DataType::UInt64, false),
+        Field::new(names[0].clone(), DataType::UInt64, false),
         Arc::new(UInt64Array::from(
             rows.iter().map(|r| r.case as u64).collect::<Vec<_>>(),
         )),
     ));
     columns.push((
-        Field::new(next(), DataType::Utf8, false),
+        Field::new(names[1].clone(), DataType::Utf8, false),
         text(rows.iter().map(|r| Some(r.controller.as_str())).collect()),
     ));
     for k in 0..a {
         columns.push((
-            Field::new(next(), DataType::Float64, false),
+            Field::new(names[2 + k].clone(), DataType::Float64, false),
             float(rows.iter().map(|r| Some(r.values[k])).collect()),
         ));
     }
-    columns.push((
-        Field::new(next(), DataType::Utf8, false),
-        text(rows.iter().map(|r| Some(r.status.as_str())).collect()),
-    ));
-    columns.push((
-        Field::new(next(), DataType::Float64, true),
-        float(rows.iter().map(|r| r.stop_t).collect()),
-    ));
-    columns.push((
-        Field::new(next(), DataType::Utf8, true),
-        text(rows.iter().map(|r| r.stop_joint.as_deref()).collect()),
-    ));
-    columns.push((
-        Field::new(next(), DataType::Utf8, false),
-        text(rows.iter().map(|r| Some(r.reason.as_str())).collect()),
-    ));
+    columns.extend(run_columns(&sweep.scenario.model, rows));
+    arrow_file(
+        columns,
+        [
+            ("sweep".to_string(), sweep.name.clone()),
+            ("description".to_string(), sweep.description.clone()),
+        ],
+    )
+}
+
+/// A Float64 column (`None`: null).
+pub(crate) fn float(values: Vec<Option<f64>>) -> ArrayRef {
+    Arc::new(Float64Array::from(values))
+}
+
+/// A Utf8 column (`None`: null).
+pub(crate) fn text(values: Vec<Option<&str>>) -> ArrayRef {
+    Arc::new(StringArray::from(values))
+}
+
+/// The typed columns of [`run_header`] for `rows`.
+pub(crate) fn run_columns(model: &Model, rows: &[SweepRow]) -> Vec<(Field, ArrayRef)> {
+    let n = model.dof();
+    let names = run_header(model);
+    let mut name = names.into_iter();
+    let mut next = || name.next().unwrap_or_default();
+    let mut columns: Vec<(Field, ArrayRef)> = vec![
+        (
+            Field::new(next(), DataType::Utf8, false),
+            text(rows.iter().map(|r| Some(r.status.as_str())).collect()),
+        ),
+        (
+            Field::new(next(), DataType::Float64, true),
+            float(rows.iter().map(|r| r.stop_t).collect()),
+        ),
+        (
+            Field::new(next(), DataType::Utf8, true),
+            text(rows.iter().map(|r| r.stop_joint.as_deref()).collect()),
+        ),
+        (
+            Field::new(next(), DataType::Utf8, false),
+            text(rows.iter().map(|r| Some(r.reason.as_str())).collect()),
+        ),
+    ];
     for (_, _, series) in METRICS {
         for j in 0..n {
             columns.push((
@@ -71,14 +96,19 @@ pub fn rows_arrow(sweep: &Sweep, rows: &[SweepRow]) -> Result<Vec<u8>, ArrowErro
         Field::new(next(), DataType::Float64, false),
         float(rows.iter().map(|r| Some(r.wall_s)).collect()),
     ));
-    let metadata = [
-        ("sweep".to_string(), sweep.name.clone()),
-        ("description".to_string(), sweep.description.clone()),
-    ]
-    .into_iter()
-    .collect();
+    columns
+}
+
+/// One record batch of `columns` as the bytes of an Arrow IPC file, `metadata` in its schema.
+pub(crate) fn arrow_file(
+    columns: Vec<(Field, ArrayRef)>,
+    metadata: impl IntoIterator<Item = (String, String)>,
+) -> Result<Vec<u8>, ArrowError> {
     let (fields, arrays): (Vec<Field>, Vec<ArrayRef>) = columns.into_iter().unzip();
-    let schema = Arc::new(Schema::new_with_metadata(fields, metadata));
+    let schema = Arc::new(Schema::new_with_metadata(
+        fields,
+        metadata.into_iter().collect(),
+    ));
     let batch = RecordBatch::try_new(schema.clone(), arrays)?;
     let mut writer = FileWriter::try_new(Vec::new(), &schema)?;
     writer.write(&batch)?;

@@ -6,12 +6,12 @@
 //! axis), so any case, and any shard of the cases, reproduces on its own. Results do not depend
 //! on the thread count: each run is independent and deterministic.
 
-mod arrow_table;
+pub(crate) mod arrow_table;
 mod batching;
 mod file;
 pub(crate) mod setting;
 pub(crate) mod spread;
-mod table;
+pub(crate) mod table;
 
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;

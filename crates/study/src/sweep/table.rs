@@ -125,6 +125,15 @@ impl SweepRow {
     }
 }
 
+/// A run that could not start (gains the law refuses): status `invalid`, metrics NaN.
+pub(crate) fn invalid_row(model: &Model, reason: String) -> SweepRow {
+    let case = Case {
+        index: 0,
+        values: Vec::new(),
+    };
+    SweepRow::new(&case, "", model).invalid(reason)
+}
+
 /// The joints a sweep's one-number figures (the mean RMSE, the largest error) are taken over:
 /// the revolute ones (in deg) when the model has any, else the prismatic ones (in mm), so that
 /// no figure mixes the two units.
@@ -138,7 +147,7 @@ pub fn headline_kind(kinds: &[JointKind]) -> JointKind {
 
 /// A CSV field: numbers in full precision (empty when absent or not finite is written as
 /// `NaN`/`inf`), text quoted when it holds a comma, a quote or a line break.
-fn text_field(s: &str) -> String {
+pub(crate) fn text_field(s: &str) -> String {
     if s.contains([',', '"', '\n', '\r']) {
         format!("\"{}\"", s.replace('"', "\"\"").replace(['\n', '\r'], " "))
     } else {
@@ -146,7 +155,7 @@ fn text_field(s: &str) -> String {
     }
 }
 
-fn number(x: f64) -> String {
+pub(crate) fn number(x: f64) -> String {
     format!("{x}")
 }
 
@@ -154,16 +163,23 @@ fn optional(x: Option<f64>) -> String {
     x.map(number).unwrap_or_default()
 }
 
-/// The CSV header of `sweep`'s rows: the axes' keys as written, units in the metric names.
+/// The CSV header of `sweep`'s rows: the axes' keys as written, then [`run_header`].
 pub(crate) fn header(sweep: &Sweep) -> Vec<String> {
     let mut h = vec!["case".to_string(), "controller".to_string()];
     h.extend(sweep.axes.iter().map(|a| a.key.clone()));
-    h.extend(
-        ["status", "stop_t_s", "stop_joint", "reason"]
-            .iter()
-            .map(|s| s.to_string()),
-    );
-    let kinds = joint_kinds(&sweep.scenario.model);
+    h.extend(run_header(&sweep.scenario.model));
+    h
+}
+
+/// The columns that every table of runs ends with (a sweep's, a tune's evaluations): status,
+/// stop, reason, the per-joint metrics with their units in the names, reaching time and wall
+/// time.
+pub(crate) fn run_header(model: &Model) -> Vec<String> {
+    let mut h: Vec<String> = ["status", "stop_t_s", "stop_joint", "reason"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    let kinds = joint_kinds(model);
     for (name, unit, _) in METRICS {
         h.extend(kinds.iter().enumerate().map(|(i, &k)| match unit {
             Unit::Position => format!("{name}_{}_{}", position_unit(k), i + 1),
@@ -174,6 +190,68 @@ pub(crate) fn header(sweep: &Sweep) -> Vec<String> {
     h.push("reach_s".into());
     h.push("wall_s".into());
     h
+}
+
+/// How many [`run_header`] columns a model of `dof` joints has.
+pub(crate) fn run_width(dof: usize) -> usize {
+    4 + METRICS.len() * dof + 2
+}
+
+/// A row's [`run_header`] fields as CSV text.
+pub(crate) fn run_fields(r: &SweepRow) -> Vec<String> {
+    let mut f = vec![
+        r.status.clone(),
+        optional(r.stop_t),
+        text_field(r.stop_joint.as_deref().unwrap_or("")),
+        text_field(&r.reason),
+    ];
+    for (_, _, series) in METRICS {
+        f.extend(series(r).iter().map(|v| number(*v)));
+    }
+    f.push(optional(r.reach_s));
+    f.push(number(r.wall_s));
+    f
+}
+
+/// The run read back from its [`run_header`] fields (exactly [`run_width`] of them): case 0,
+/// no controller label, no axis values (the caller's columns say those).
+pub(crate) fn read_run(f: &[String], kinds: &[JointKind]) -> Result<SweepRow, String> {
+    let n = kinds.len();
+    if f.len() != run_width(n) {
+        return Err(format!("{} run fields, expected {}", f.len(), run_width(n)));
+    }
+    let num = |s: &str| -> Result<f64, String> {
+        s.parse::<f64>()
+            .map_err(|_| format!("`{s}` is not a number"))
+    };
+    let opt = |s: &str| -> Result<Option<f64>, String> {
+        if s.is_empty() {
+            Ok(None)
+        } else {
+            num(s).map(Some)
+        }
+    };
+    let series = |m: usize| -> Result<Vec<f64>, String> {
+        let start = 4 + m * n;
+        f[start..start + n].iter().map(|s| num(s)).collect()
+    };
+    Ok(SweepRow {
+        kinds: kinds.to_vec(),
+        case: 0,
+        controller: String::new(),
+        values: Vec::new(),
+        status: f[0].clone(),
+        stop_t: opt(&f[1])?,
+        stop_joint: (!f[2].is_empty()).then(|| f[2].clone()),
+        reason: f[3].clone(),
+        rmse: series(0)?,
+        max_e_after: series(1)?,
+        rms_tau: series(2)?,
+        max_tau: series(3)?,
+        tv_tau: series(4)?,
+        reach_s: opt(&f[f.len() - 2])?,
+        wall_s: num(&f[f.len() - 1])?,
+    })
 }
 
 /// A row's per-joint series.
@@ -204,15 +282,7 @@ pub fn rows_csv(sweep: &Sweep, rows: &[SweepRow]) -> String {
     for r in rows {
         let mut f = vec![r.case.to_string(), text_field(&r.controller)];
         f.extend(r.values.iter().map(|v| number(*v)));
-        f.push(r.status.clone());
-        f.push(optional(r.stop_t));
-        f.push(text_field(r.stop_joint.as_deref().unwrap_or("")));
-        f.push(text_field(&r.reason));
-        for (_, _, series) in METRICS {
-            f.extend(series(r).iter().map(|v| number(*v)));
-        }
-        f.push(optional(r.reach_s));
-        f.push(number(r.wall_s));
+        f.extend(run_fields(r));
         out.push_str(&f.join(","));
         out.push('\n');
     }
@@ -220,7 +290,7 @@ pub fn rows_csv(sweep: &Sweep, rows: &[SweepRow]) -> String {
 }
 
 /// Splits one CSV line into fields (quotes as [`rows_csv`] writes them).
-fn split_line(line: &str) -> Vec<String> {
+pub(crate) fn split_line(line: &str) -> Vec<String> {
     let mut fields = Vec::new();
     let mut field = String::new();
     let mut quoted = false;
@@ -256,57 +326,31 @@ pub fn read_rows(sweep: &Sweep, text: &str) -> Result<Vec<SweepRow>, String> {
         }
         None => return Err("it is empty".into()),
     }
-    let n = sweep.scenario.model.dof();
     let a = sweep.axes.len();
-    let width = 2 + a + 4 + 5 * n + 2;
-    let mut rows = Vec::new();
     let kinds = joint_kinds(&sweep.scenario.model);
+    let width = 2 + a + run_width(kinds.len());
+    let mut rows = Vec::new();
     for (k, line) in lines.enumerate() {
         let f = split_line(line);
         let bad = |what: &str| format!("line {}: {what}", k + 2);
         if f.len() != width {
             return Err(bad(&format!("{} fields, expected {width}", f.len())));
         }
-        let num = |s: &str| -> Result<f64, String> {
-            s.parse::<f64>()
-                .map_err(|_| bad(&format!("`{s}` is not a number")))
-        };
-        let opt = |s: &str| -> Result<Option<f64>, String> {
-            if s.is_empty() {
-                Ok(None)
-            } else {
-                num(s).map(Some)
-            }
-        };
         let case = f[0]
             .parse::<usize>()
             .map_err(|_| bad("the case is not a number"))?;
         let values = f[2..2 + a]
             .iter()
-            .map(|s| num(s))
+            .map(|s| {
+                s.parse::<f64>()
+                    .map_err(|_| bad(&format!("`{s}` is not a number")))
+            })
             .collect::<Result<Vec<_>, _>>()?;
-        let b = 2 + a;
-        let series = |m: usize| -> Result<Vec<f64>, String> {
-            let start = b + 4 + m * n;
-            f[start..start + n].iter().map(|s| num(s)).collect()
-        };
-        rows.push(SweepRow {
-            kinds: kinds.clone(),
-            case,
-            controller: f[1].clone(),
-            values,
-            status: f[b].clone(),
-            stop_t: opt(&f[b + 1])?,
-            stop_joint: (!f[b + 2].is_empty()).then(|| f[b + 2].clone()),
-            reason: f[b + 3].clone(),
-            rmse: series(0)?,
-            max_e_after: series(1)?,
-            rms_tau: series(2)?,
-            max_tau: series(3)?,
-            tv_tau: series(4)?,
-            reach_s: opt(&f[width - 2])?,
-            wall_s: num(&f[width - 1])?,
-        });
+        let mut row = read_run(&f[2 + a..], &kinds).map_err(|e| bad(&e))?;
+        row.case = case;
+        row.controller = f[1].clone();
+        row.values = values;
+        rows.push(row);
     }
     Ok(rows)
 }

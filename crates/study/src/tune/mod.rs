@@ -12,8 +12,14 @@
 //! plus 1e6, so that among failing gains the longer-lived are better and every completing
 //! candidate beats every failing one.
 //!
+//! Gains whose values break the law's own conditions (an exponent pushed out of its interval)
+//! make the candidate invalid: every case counts as a run that failed at once.
+//!
 //! Deterministic: the sweep runner gives every run the same row whatever the thread count or
-//! batching, so the same file and seed give the same evaluations, bit for bit.
+//! batching, so the same file and seed give the same evaluations, bit for bit. A resumed tune
+//! ([`run_tune`]'s `previous`) replays the optimiser on the recorded objectives, checks every
+//! recorded candidate against the one it draws, and goes on: it ends with the evaluations an
+//! uninterrupted tune gives.
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
@@ -26,7 +32,12 @@ use crate::optimise::Cmaes;
 use crate::plant_kind::PlantKind;
 use crate::scenario::Scenario;
 use crate::sweep::setting::{gains_table, number};
+use crate::sweep::table::invalid_row;
 use crate::sweep::{Axis, AxisValues, Setting, Sweep, SweepOptions, SweepRow, run_sweep};
+
+mod table;
+
+pub use table::{evaluations_arrow, evaluations_csv, read_evaluations};
 
 /// One tuned gain: its name in the law's table, its box, and its scale.
 #[derive(Clone, Debug, PartialEq, Deserialize)]
@@ -44,6 +55,21 @@ pub struct TunedGain {
     /// One value per joint (else one shared by every joint).
     #[serde(default)]
     pub per_joint: bool,
+    /// `low` and `high` are factors on the starting gains (each joint's start times the
+    /// factor, so that a shared factor keeps the start's shape across the joints).
+    #[serde(default)]
+    pub relative: bool,
+}
+
+impl TunedGain {
+    /// The coordinate's column name: the key, with `_factor` for a relative gain.
+    pub fn column(&self) -> String {
+        if self.relative {
+            format!("{}_factor", self.key)
+        } else {
+            self.key.clone()
+        }
+    }
 }
 
 /// The objective's weights on the metrics, each averaged over the cases.
@@ -94,7 +120,12 @@ struct TuneFile {
     seed: u64,
     #[serde(default)]
     within_effort: bool,
+    #[serde(default)]
     gain: Vec<TunedGain>,
+    #[serde(default)]
+    gains: Option<String>,
+    #[serde(default)]
+    spread: Option<f64>,
     objective: Objective,
     #[serde(default)]
     case: Vec<toml::Table>,
@@ -103,6 +134,10 @@ struct TuneFile {
 fn default_optimiser() -> Optimiser {
     Optimiser::Cmaes
 }
+
+/// The factor's range of `gains = "every"` when the file gives no `spread`: one decade either
+/// side of the start.
+pub const DEFAULT_SPREAD: f64 = 10.0;
 
 /// A loaded, checked tune.
 #[derive(Clone, Debug)]
@@ -144,8 +179,9 @@ pub struct Evaluation {
     pub index: usize,
     /// The generation it belongs to, from 0.
     pub generation: usize,
-    /// The gains as the law's table writes them (the tuned ones changed).
-    pub config: LawConfig,
+    /// The gains as the law's table writes them (the tuned ones changed); `None` when they
+    /// break the law's conditions (the rows say why).
+    pub config: Option<LawConfig>,
     /// Each tuned coordinate's value (shared gains once, per-joint gains per joint).
     pub values: Vec<f64>,
     /// The objective.
@@ -168,16 +204,27 @@ fn invalid(path: &Path, key: &str, value: String, expected: String) -> StudyErro
 impl Tune {
     /// Loads and checks a tune file (its scenario's laws the built-in ones).
     pub fn load(path: impl AsRef<Path>) -> Result<Self, StudyError> {
+        Self::load_for(path, None)
+    }
+
+    /// Loads and checks a tune file for `law` in place of the file's (`None`: the file's); a
+    /// file of `gains = "every"` tunes any law this way.
+    pub fn load_for(path: impl AsRef<Path>, law: Option<&str>) -> Result<Self, StudyError> {
         let path = path.as_ref();
         let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Read {
             path: path.to_path_buf(),
             source,
         })?;
-        Self::from_toml(&text, path)
+        Self::from_toml_for(&text, path, law)
     }
 
     /// Parses tune text; `path` names it in errors and anchors the scenario's path.
     pub fn from_toml(text: &str, path: &Path) -> Result<Self, StudyError> {
+        Self::from_toml_for(text, path, None)
+    }
+
+    /// Parses tune text for `law` in place of the file's (`None`: the file's).
+    pub fn from_toml_for(text: &str, path: &Path, law: Option<&str>) -> Result<Self, StudyError> {
         let file: TuneFile = toml::from_str(text).map_err(|e| {
             invalid(
                 path,
@@ -186,6 +233,10 @@ impl Tune {
                 "a tune file (docs/tuning.md)".into(),
             )
         })?;
+        let mut file = file;
+        if let Some(law) = law {
+            file.law = law.to_string();
+        }
         let folder = path.parent().unwrap_or(Path::new("."));
         let scenario = Scenario::load(folder.join(&file.scenario))?;
         let registry = Registry::builtin();
@@ -216,15 +267,63 @@ impl Tune {
             Some(name) => PlantKind::from_name(name)
                 .ok_or_else(|| invalid(path, "plant", format!("\"{name}\""), PlantKind::names()))?,
         };
-        if file.gain.is_empty() {
-            return Err(invalid(
-                path,
-                "gain",
-                "(none)".into(),
-                "at least one [[gain]]".into(),
-            ));
-        }
         let table = law_table(&start)?;
+        match (file.gains.as_deref(), file.gain.is_empty()) {
+            (None, true) => {
+                return Err(invalid(
+                    path,
+                    "gain",
+                    "(none)".into(),
+                    "at least one [[gain]], or gains = \"every\"".into(),
+                ));
+            }
+            (Some(_), false) => {
+                return Err(invalid(
+                    path,
+                    "gains",
+                    "with [[gain]] tables".into(),
+                    "either gains = \"every\" or [[gain]] tables, not both".into(),
+                ));
+            }
+            (Some("every"), true) => {
+                let spread = file.spread.unwrap_or(DEFAULT_SPREAD);
+                if !(spread.is_finite() && spread > 1.0) {
+                    return Err(invalid(
+                        path,
+                        "spread",
+                        spread.to_string(),
+                        "a factor > 1".into(),
+                    ));
+                }
+                file.gain = every_gain(&table, n, spread);
+                if file.gain.is_empty() {
+                    return Err(invalid(
+                        path,
+                        "gains",
+                        "\"every\"".into(),
+                        format!("a law with per-joint gains; `{}` has none", file.law),
+                    ));
+                }
+            }
+            (Some(other), true) => {
+                return Err(invalid(
+                    path,
+                    "gains",
+                    format!("\"{other}\""),
+                    "\"every\"".into(),
+                ));
+            }
+            (None, false) => {
+                if file.spread.is_some() {
+                    return Err(invalid(
+                        path,
+                        "spread",
+                        "with [[gain]] tables".into(),
+                        "spread only with gains = \"every\"".into(),
+                    ));
+                }
+            }
+        }
         for (k, g) in file.gain.iter().enumerate() {
             let key = format!("gain[{k}]");
             if !table.contains_key(&g.key) {
@@ -239,13 +338,26 @@ impl Tune {
             let box_ok = g.low.is_finite()
                 && g.high.is_finite()
                 && g.low < g.high
-                && (!g.log || g.low > 0.0);
+                && (!g.log || g.low > 0.0)
+                && (!g.relative || g.low >= 0.0);
             if !box_ok {
                 return Err(invalid(
                     path,
                     &key,
                     format!("low = {}, high = {}", g.low, g.high),
-                    "finite low < high, and low > 0 with log = true".into(),
+                    "finite low < high, low > 0 with log = true, low >= 0 with relative = true"
+                        .into(),
+                ));
+            }
+            if g.relative && !table.get(&g.key).is_some_and(toml::Value::is_array) {
+                return Err(invalid(
+                    path,
+                    &format!("{key}.relative"),
+                    "true".into(),
+                    format!(
+                        "a per-joint gain; `{}` of `{}` is one of the law's constants",
+                        g.key, file.law
+                    ),
                 ));
             }
             if file.gain[..k].iter().any(|h| h.key == g.key) {
@@ -335,10 +447,12 @@ impl Tune {
             .sum()
     }
 
-    /// The gains at the point `x` of [0, 1]^d (clamped to it).
-    fn config_at(&self, x: &[f64]) -> Result<(LawConfig, Vec<f64>), StudyError> {
+    /// The gains at the point `x` of [0, 1]^d (clamped to it), or why the law refuses them,
+    /// and each coordinate's value (a gain, or a relative gain's factor).
+    fn config_at(&self, x: &[f64]) -> Result<(Result<LawConfig, String>, Vec<f64>), StudyError> {
         let n = self.scenario.model.dof();
-        let mut table = law_table(&self.start)?;
+        let start = law_table(&self.start)?;
+        let mut table = start.clone();
         let mut values = Vec::with_capacity(x.len());
         let mut k = 0;
         for g in &self.gains {
@@ -350,24 +464,33 @@ impl Tune {
                     g.low + u * (g.high - g.low)
                 }
             };
-            let value = if g.per_joint {
-                let v: Vec<f64> = x[k..k + n].iter().map(|u| map(*u)).collect();
-                values.extend(&v);
-                k += n;
-                toml::Value::Array(v.into_iter().map(toml::Value::Float).collect())
+            let coordinates: Vec<f64> = if g.per_joint {
+                x[k..k + n].iter().map(|u| map(*u)).collect()
             } else {
-                let v = map(x[k]);
-                values.push(v);
-                k += 1;
-                toml::Value::Float(v)
+                vec![map(x[k])]
+            };
+            k += coordinates.len();
+            values.extend(&coordinates);
+            let value = if g.relative {
+                let base = per_joint(start.get(&g.key), n);
+                let factor = |i: usize| coordinates[if g.per_joint { i } else { 0 }];
+                toml::Value::Array(
+                    (0..n)
+                        .map(|i| toml::Value::Float(base[i] * factor(i)))
+                        .collect(),
+                )
+            } else if g.per_joint {
+                toml::Value::Array(coordinates.iter().map(|v| toml::Value::Float(*v)).collect())
+            } else {
+                toml::Value::Float(coordinates[0])
             };
             table.insert(g.key.clone(), value);
         }
-        let spec = self
+        let config = self
             .start
             .respec(toml::Value::Table(table))
-            .map_err(|e| StudyError::Tune(e.to_string()))?;
-        let config = spec.check(n).map_err(|e| StudyError::Tune(e.to_string()))?;
+            .map_err(|e| e.to_string())
+            .and_then(|spec| spec.check(n).map_err(|e| e.to_string()));
         Ok((config, values))
     }
 
@@ -378,10 +501,10 @@ impl Tune {
         let table = law_table(&self.start)?;
         let mut x = Vec::new();
         for g in &self.gains {
-            let per: Vec<f64> = match table.get(&g.key) {
-                Some(toml::Value::Array(a)) => a.iter().filter_map(number).collect(),
-                Some(v) => number(v).map_or_else(Vec::new, |v| vec![v; n]),
-                None => Vec::new(),
+            let per = if g.relative {
+                vec![1.0; n]
+            } else {
+                per_joint(table.get(&g.key), n)
             };
             let unit = |v: f64| {
                 let u = if g.log {
@@ -396,14 +519,48 @@ impl Tune {
                 }
             };
             if g.per_joint {
-                x.extend((0..n).map(|i| unit(per.get(i).copied().unwrap_or(f64::NAN))));
+                x.extend(per.iter().map(|v| unit(*v)));
             } else {
-                let mean = per.iter().sum::<f64>() / per.len().max(1) as f64;
-                x.push(unit(mean));
+                x.push(unit(per.iter().sum::<f64>() / n.max(1) as f64));
             }
         }
         Ok(x)
     }
+}
+
+/// A table entry's value on each of `n` joints (NaN where it has none).
+fn per_joint(value: Option<&toml::Value>, n: usize) -> Vec<f64> {
+    match value {
+        Some(toml::Value::Array(a)) if a.len() == n => {
+            a.iter().map(|v| number(v).unwrap_or(f64::NAN)).collect()
+        }
+        Some(v) => vec![number(v).unwrap_or(f64::NAN); n],
+        None => vec![f64::NAN; n],
+    }
+}
+
+/// `gains = "every"`: each per-joint gain of the law's checked table (an array of `n` numbers,
+/// not all zero; plain numbers are the law's structural constants, exponents and the like, and
+/// stay) as one shared factor on its start, log-scaled over [1/spread, spread].
+fn every_gain(table: &toml::Table, n: usize, spread: f64) -> Vec<TunedGain> {
+    table
+        .iter()
+        .filter(|(_, v)| {
+            v.as_array().is_some_and(|a| {
+                a.len() == n
+                    && a.iter().all(|x| number(x).is_some())
+                    && a.iter().any(|x| number(x).is_some_and(|x| x != 0.0))
+            })
+        })
+        .map(|(key, _)| TunedGain {
+            key: key.clone(),
+            low: 1.0 / spread,
+            high: spread,
+            log: true,
+            per_joint: false,
+            relative: true,
+        })
+        .collect()
 }
 
 /// The law's gains as its scenario table, without the `law` key.
@@ -466,6 +623,9 @@ pub fn load_best(dir: &Path, dof: usize) -> Result<LawConfig, StudyError> {
 /// What a tune found.
 #[derive(Clone, Debug)]
 pub struct TuneResult {
+    /// The starting gains' run in every case (outside the budget; its `values` are the start's
+    /// coordinates clamped to the box): the baseline the tune improves on.
+    pub start: Evaluation,
     /// Every evaluation, in order.
     pub evaluations: Vec<Evaluation>,
     /// The index of the best (lowest objective; the first of equals).
@@ -474,13 +634,19 @@ pub struct TuneResult {
     pub interrupted: bool,
 }
 
-/// Runs the tune: generations of candidates (CMA-ES's population, or as many random points),
+/// Runs the tune: generations of candidates (CMA-ES's population, or up to 16 random points),
 /// each candidate in every case through [`run_sweep`], until the budget is spent or
 /// `interrupt` is set (the generation under way is dropped). `progress(done, budget, best)`
 /// is called after each generation.
+///
+/// `previous` are a cut-short tune's evaluations (from [`read_evaluations`]): each whole
+/// generation of them is replayed (the optimiser drawn and told as before, nothing run), after
+/// checking that every recorded candidate is the one drawn now and that its rows give its
+/// recorded objective; a generation recorded in part is run again.
 pub fn run_tune(
     tune: &Tune,
     options: &SweepOptions,
+    previous: &[Evaluation],
     interrupt: &AtomicBool,
     progress: &(dyn Fn(usize, usize, f64) + Sync),
 ) -> Result<TuneResult, StudyError> {
@@ -496,6 +662,32 @@ pub fn run_tune(
     let mut evaluations: Vec<Evaluation> = Vec::new();
     let mut interrupted = false;
     let mut generation = 0;
+    // The starting gains, run once outside the budget: what the tune is measured against.
+    let start = {
+        let (_, values) = tune.config_at(&tune.start_point()?)?;
+        let candidate = [(Ok(tune.start.clone()), values)];
+        let mut rows = run_cases(tune, &candidate, options, interrupt)?;
+        let rows = rows.pop().unwrap_or_default();
+        let (objective, feasible) = objective(tune, &rows);
+        let [(config, values)] = candidate;
+        Evaluation {
+            index: 0,
+            generation: 0,
+            config: config.ok(),
+            values,
+            objective,
+            feasible,
+            rows,
+        }
+    };
+    if interrupt.load(std::sync::atomic::Ordering::SeqCst) {
+        return Ok(TuneResult {
+            start,
+            evaluations,
+            best: None,
+            interrupted: true,
+        });
+    }
     while evaluations.len() < tune.evaluations {
         let left = tune.evaluations - evaluations.len();
         let points: Vec<Vec<f64>> = match &mut cmaes {
@@ -515,32 +707,58 @@ pub fn run_tune(
         for x in &points {
             candidates.push(tune.config_at(x)?);
         }
-        let rows = run_cases(tune, &candidates, options, interrupt)?;
-        if interrupt.load(std::sync::atomic::Ordering::SeqCst) {
-            interrupted = true;
-            break;
-        }
+        let recorded: Vec<&Evaluation> = previous
+            .iter()
+            .filter(|e| e.generation == generation)
+            .collect();
         let mut values = Vec::with_capacity(points.len());
-        for (k, ((config, coordinates), rows)) in candidates.into_iter().zip(rows).enumerate() {
-            let outside: f64 = points[k]
-                .iter()
-                .map(|u| (u - u.clamp(0.0, 1.0)).powi(2))
-                .sum();
-            let (objective, feasible) = objective(tune, &rows);
-            let objective = objective + 1e3 * outside;
-            values.push(objective);
-            // CMA-ES's generation may overrun the budget: the extra candidates are run (a
-            // generation is told whole) but only the budget's are kept.
-            if evaluations.len() < tune.evaluations {
+        if !recorded.is_empty() && recorded.len() == points.len() {
+            // Replay: the recorded candidates, checked against the ones drawn.
+            for (k, e) in recorded.into_iter().enumerate() {
+                let (objective, _) = objective(tune, &e.rows);
+                let objective = objective + penalty(&points[k]);
+                let same = e.index == evaluations.len()
+                    && e.values.len() == candidates[k].1.len()
+                    && e.values
+                        .iter()
+                        .zip(&candidates[k].1)
+                        .all(|(a, b)| a.to_bits() == b.to_bits())
+                    && objective.to_bits() == e.objective.to_bits();
+                if !same {
+                    return Err(StudyError::Tune(format!(
+                        "evaluation {} recorded is not the candidate this tune file and seed draw                          (gains, objective or cases differ): these are another tune's evaluations",
+                        e.index
+                    )));
+                }
+                values.push(e.objective);
                 evaluations.push(Evaluation {
-                    index: evaluations.len(),
-                    generation,
-                    config,
-                    values: coordinates,
-                    objective,
-                    feasible,
-                    rows,
+                    config: candidates[k].0.clone().ok(),
+                    ..e.clone()
                 });
+            }
+        } else {
+            let rows = run_cases(tune, &candidates, options, interrupt)?;
+            if interrupt.load(std::sync::atomic::Ordering::SeqCst) {
+                interrupted = true;
+                break;
+            }
+            for (k, ((config, coordinates), rows)) in candidates.into_iter().zip(rows).enumerate() {
+                let (objective, feasible) = objective(tune, &rows);
+                let objective = objective + penalty(&points[k]);
+                values.push(objective);
+                // CMA-ES's generation may overrun the budget: the extra candidates are run (a
+                // generation is told whole) but only the budget's are kept.
+                if evaluations.len() < tune.evaluations {
+                    evaluations.push(Evaluation {
+                        index: evaluations.len(),
+                        generation,
+                        config: config.ok(),
+                        values: coordinates,
+                        objective,
+                        feasible,
+                        rows,
+                    });
+                }
             }
         }
         if let Some(es) = &mut cmaes {
@@ -560,28 +778,41 @@ pub fn run_tune(
         .min_by(|a, b| a.1.objective.total_cmp(&b.1.objective).then(a.0.cmp(&b.0)))
         .map(|(k, _)| k);
     Ok(TuneResult {
+        start,
         evaluations,
         best,
         interrupted,
     })
 }
 
-/// Every candidate in every case: one sweep per case, the candidates as its controllers;
-/// `rows[k]` are candidate k's rows, one per case.
+/// A candidate outside [0, 1]^d pays 1e3 times its squared distance to it (it is run at the
+/// nearest point), so that CMA-ES is pulled back inside.
+fn penalty(x: &[f64]) -> f64 {
+    1e3 * x
+        .iter()
+        .map(|u| (u - u.clamp(0.0, 1.0)).powi(2))
+        .sum::<f64>()
+}
+
+/// Every candidate in every case: one sweep per case, the valid candidates as its
+/// controllers; `rows[k]` are candidate k's rows, one per case, each with the case's number
+/// and values and the law's name (an invalid candidate's rows say why it is).
 fn run_cases(
     tune: &Tune,
-    candidates: &[(LawConfig, Vec<f64>)],
+    candidates: &[(Result<LawConfig, String>, Vec<f64>)],
     options: &SweepOptions,
     interrupt: &AtomicBool,
 ) -> Result<Vec<Vec<SweepRow>>, StudyError> {
     let laws: Vec<(String, LawConfig)> = candidates
         .iter()
         .enumerate()
-        .map(|(k, (config, _))| (format!("candidate{k}"), config.clone()))
+        .filter_map(|(k, (config, _))| Some((format!("candidate{k}"), config.clone().ok()?)))
         .collect();
     let labels: Vec<String> = laws.iter().map(|(l, _)| l.clone()).collect();
+    let name = tune.start.name();
     let mut out = vec![Vec::with_capacity(tune.cases.len()); candidates.len()];
-    for settings in &tune.cases {
+    for (c, settings) in tune.cases.iter().enumerate() {
+        let values: Vec<f64> = settings.iter().map(|(_, v)| *v).collect();
         let mut axes = Vec::with_capacity(settings.len());
         for (key, value) in settings {
             let setting =
@@ -592,23 +823,37 @@ fn run_cases(
                 values: AxisValues::Grid(vec![*value]),
             });
         }
-        let sweep = Sweep {
-            path: tune.path.clone(),
-            name: tune.name.clone(),
-            description: tune.description.clone(),
-            scenario: tune.scenario.clone(),
-            plant: tune.plant,
-            laws: laws.clone(),
-            seed: tune.seed,
-            samples: 1,
-            axes,
-        };
-        let rows = run_sweep(&sweep, options, interrupt, &|_, _| {})?;
-        for row in rows {
-            let k = labels
-                .iter()
-                .position(|l| *l == row.controller)
-                .unwrap_or(0);
+        let mut rows = if laws.is_empty() {
+            Vec::new()
+        } else {
+            let sweep = Sweep {
+                path: tune.path.clone(),
+                name: tune.name.clone(),
+                description: tune.description.clone(),
+                scenario: tune.scenario.clone(),
+                plant: tune.plant,
+                laws: laws.clone(),
+                seed: tune.seed,
+                samples: 1,
+                axes,
+            };
+            run_sweep(&sweep, options, interrupt, &|_, _| {})?
+        }
+        .into_iter();
+        if interrupt.load(std::sync::atomic::Ordering::SeqCst) {
+            // The sweep stopped taking runs: this generation is dropped whole.
+            return Ok(out);
+        }
+        for (k, (config, _)) in candidates.iter().enumerate() {
+            let mut row = match config {
+                Ok(_) => rows.next().ok_or_else(|| {
+                    StudyError::Tune(format!("case {c}: the sweep returned too few rows"))
+                })?,
+                Err(reason) => invalid_row(&tune.scenario.model, reason.clone()),
+            };
+            row.case = c;
+            row.controller = name.to_string();
+            row.values = values.clone();
             out[k].push(row);
         }
     }
@@ -625,10 +870,16 @@ fn objective(tune: &Tune, rows: &[SweepRow]) -> (f64, bool) {
         .iter()
         .map(|j| j.limits.effort)
         .collect();
-    let duration = tune.scenario.config.duration;
     let mut total = 0.0;
     let mut feasible = rows.len() == tune.cases.len();
-    for row in rows {
+    for (c, row) in rows.iter().enumerate() {
+        let duration = tune.cases.get(c).and_then(|settings| {
+            settings
+                .iter()
+                .find(|(key, _)| key == "simulation.duration")
+                .map(|(_, v)| *v)
+        });
+        let duration = duration.unwrap_or(tune.scenario.config.duration);
         let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
         let max = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(*x));
         let peak = row
