@@ -588,3 +588,98 @@ fn a_prismatic_joint_is_written_in_its_own_units() {
         "{summary}"
     );
 }
+
+/// `simulation.saturation` clamps every joint's torque at its multiple of the URDF's effort,
+/// and `perturbation.step` adds a step of a fraction of the effort at half the run, which moves
+/// the error after it and not before; batched and alone give the same rows.
+#[test]
+fn saturation_and_a_step_disturbance_do_what_they_say() {
+    let s = sweep(
+        "saturation_step",
+        r#"
+seed = 2
+[[grid]]
+key = "simulation.duration"
+values = [0.4]
+[[grid]]
+key = "simulation.saturation"
+values = [0.0, 0.5]
+[[grid]]
+key = "perturbation.step"
+values = [0.0, 0.3]
+"#,
+    );
+    let effort: Vec<f64> = s
+        .scenario
+        .model
+        .joints()
+        .iter()
+        .map(|j| j.limits.effort)
+        .collect();
+    let stop = AtomicBool::new(false);
+    let run = |lanes: usize| {
+        let options = SweepOptions {
+            lanes,
+            ..SweepOptions::default()
+        };
+        run_sweep(&s, &options, &stop, &|_, _| {}).unwrap()
+    };
+    let rows = run(1);
+    assert_eq!(
+        no_wall(&rows_csv(&s, &rows)),
+        no_wall(&rows_csv(&s, &run(8)))
+    );
+    let at = |controller: &str, saturation: f64, step: f64| {
+        rows.iter()
+            .find(|r| {
+                r.controller == controller && r.values[1] == saturation && r.values[2] == step
+            })
+            .unwrap()
+    };
+    for (label, _) in &s.laws {
+        let free = at(label, 0.0, 0.0);
+        let clamped = at(label, 0.5, 0.0);
+        // The paper's law asks for hundreds of N m at the start: far beyond half the rating.
+        if label == "proposed" {
+            assert!(free.max_tau.iter().zip(&effort).any(|(t, e)| *t > 0.5 * e));
+        }
+        for (t, e) in clamped.max_tau.iter().zip(&effort) {
+            assert!(*t <= 0.5 * e * (1.0 + 1e-12), "{label}: {t} > {}", 0.5 * e);
+        }
+        // The step starts at 0.2 s; the RMSE over the whole run changes, the run completes.
+        let stepped = at(label, 0.0, 0.3);
+        assert_eq!(stepped.status, "complete", "{label}");
+        assert_ne!(stepped.rmse, free.rmse, "{label}");
+    }
+    // A negative multiple is refused when the case is built: the rows say so.
+    let bad = Sweep::load(write_sweep_file(
+        "saturation_bad",
+        "[[grid]]\nkey = \"simulation.saturation\"\nvalues = [-1.0]\n",
+    ))
+    .unwrap();
+    let rows = run_sweep(&bad, &SweepOptions::default(), &stop, &|_, _| {}).unwrap();
+    assert!(!rows.is_empty());
+    for r in &rows {
+        assert!(
+            r.status == "invalid" && r.reason.contains("Saturation"),
+            "{r:?}"
+        );
+    }
+}
+
+/// The path of a sweep file beside the paper scenario.
+fn write_sweep_file(tag: &str, body: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("smc_arm_sweep_{tag}_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("sweep.toml");
+    let scenario = Path::new(SCENARIOS).join("paper.toml");
+    std::fs::write(
+        &path,
+        format!(
+            "name = \"{tag}\"\nscenario = \"{}\"\n{body}",
+            scenario.display()
+        ),
+    )
+    .unwrap();
+    path
+}

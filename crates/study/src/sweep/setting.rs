@@ -38,6 +38,13 @@ pub enum Setting {
     /// (every mass and inertia times 1 + e); the plant keeps the true model. Model-free laws
     /// (the proposed law) do not use it.
     ModelError,
+    /// `simulation.saturation`: every joint's torque clamped at this multiple of its URDF
+    /// effort rating (0: no saturation).
+    Saturation,
+    /// `perturbation.step`: a step torque of this fraction of each joint's URDF effort rating,
+    /// from the middle of the run (t0 + duration / 2) on, added to the scenario's
+    /// perturbation.
+    StepDisturbance,
     /// `controllers.<label>.<gain>` (every joint's gain set to the value) or
     /// `controllers.<label>.<gain>_scale` (every joint's gain multiplied by it).
     Gain {
@@ -52,7 +59,7 @@ pub enum Setting {
 
 /// The keys a sweep accepts, for error messages.
 pub const SETTING_KEYS: &str = "simulation.duration, simulation.control_rate, simulation.max_speed, plant.step, \
-     initial_state.q_offset_deg, perturbation.scale, measurement_noise.q, measurement_noise.dq, \
+     simulation.saturation, initial_state.q_offset_deg, perturbation.scale, perturbation.step, measurement_noise.q, measurement_noise.dq, \
      payload.mass, payload.inertia, model_error.inertia, model_error.friction, controllers.<label>.<gain>, controllers.<label>.<gain>_scale";
 
 impl Setting {
@@ -70,6 +77,8 @@ impl Setting {
             | Setting::ModelError
             | Setting::FrictionError
             | Setting::Gain { .. } => "",
+            Setting::Saturation => "x effort",
+            Setting::StepDisturbance => "x effort",
         }
     }
 
@@ -88,6 +97,8 @@ impl Setting {
             "payload.inertia" => Setting::PayloadInertia,
             "model_error.inertia" => Setting::ModelError,
             "model_error.friction" => Setting::FrictionError,
+            "simulation.saturation" => Setting::Saturation,
+            "perturbation.step" => Setting::StepDisturbance,
             _ => {
                 let Some(rest) = key.strip_prefix("controllers.") else {
                     return Err(format!("expected one of {SETTING_KEYS}"));
@@ -141,10 +152,28 @@ pub(crate) fn apply(
     let mut controller_model = base.model.clone();
     let n = base.model.dof();
     // The duration first: the control period must fit in it.
+    // The perturbation's scale before the step that adds to it.
     let order = |s: &Setting| match s {
         Setting::Duration => 0,
         Setting::ControlRate => 1,
+        Setting::StepDisturbance => 3,
         _ => 2,
+    };
+    let efforts = || -> Result<Vec<f64>, String> {
+        base.model
+            .joints()
+            .iter()
+            .map(|j| {
+                if j.limits.effort.is_finite() && j.limits.effort > 0.0 {
+                    Ok(j.limits.effort)
+                } else {
+                    Err(format!(
+                        "joint `{}` has effort {} in its URDF: expected a rating > 0",
+                        j.name, j.limits.effort
+                    ))
+                }
+            })
+            .collect()
     };
     // payload.mass and payload.inertia: one payload of both, attached after the loop.
     let (mut payload_mass, mut payload_inertia) = (None, None);
@@ -201,6 +230,27 @@ pub(crate) fn apply(
                 }
                 noise.seed = case_seed;
                 scenario.config.measurement_noise = Some(noise);
+            }
+            Setting::Saturation => {
+                let factor = crate::scenario::settings::non_negative(value)
+                    .map_err(|e| err(e.to_string()))?;
+                scenario.config.saturation = if factor == 0.0 {
+                    None
+                } else {
+                    Some(efforts().map_err(err)?.iter().map(|e| e * factor).collect())
+                };
+            }
+            Setting::StepDisturbance => {
+                if !value.is_finite() {
+                    return Err(err("expected a finite fraction".into()));
+                }
+                let start = scenario.config.t0 + scenario.config.duration / 2.0;
+                let value = efforts().map_err(err)?.iter().map(|e| e * value).collect();
+                scenario
+                    .task
+                    .perturbation
+                    .terms
+                    .push(control::PerturbationTerm::Step { start, value });
             }
             Setting::PayloadMass => payload_mass = Some(value),
             Setting::PayloadInertia => payload_inertia = Some(value),
