@@ -112,6 +112,22 @@ pub enum StudyError {
     /// A tune that cannot go on (a candidate's gains the law refuses).
     #[error("tune: {0}")]
     Tune(String),
+    /// A benchmark file's key with a value out of shape or range (a robot's URDF missing or
+    /// of another version).
+    #[error("benchmark {path}: `{key}` = {value}: expected {expected}")]
+    BenchmarkFile {
+        /// The benchmark file.
+        path: PathBuf,
+        /// The key, dotted (`robot[1].sha256`).
+        key: String,
+        /// The offending value.
+        value: String,
+        /// What was expected.
+        expected: String,
+    },
+    /// A benchmark that cannot go on.
+    #[error("benchmark: {0}")]
+    Benchmark(String),
     /// The settings ask for more work than allowed (see [`crate::WorkEstimate`]).
     #[error(
         "the study asks for {estimate}; the limit is {limit}{}",

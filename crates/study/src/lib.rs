@@ -27,6 +27,7 @@
 //! ```
 
 pub mod atomic_file;
+pub mod benchmark;
 mod error;
 mod error_report;
 pub mod figure;

@@ -44,6 +44,9 @@ pub struct StarterOptions {
     /// Load the URDF with its unphysical inertias balanced ([`dynamics::UrdfOptions`]), and
     /// write `balance_inertia = true` into the scenario.
     pub balance_inertia: bool,
+    /// Keep `control_rate` even where the switching terms ask for a faster one (the
+    /// benchmark's fixed protocols); the scenario then carries the starter's warning.
+    pub fixed_rate: bool,
     /// The laws the scenario lists, each with the gains it chooses from the model
     /// ([`control::Law::model_gains`]).
     pub registry: Registry,
@@ -56,6 +59,7 @@ impl Default for StarterOptions {
             control_rate: 2000.0,
             duration: 6.0,
             balance_inertia: false,
+            fixed_rate: false,
             registry: Registry::default(),
         }
     }
@@ -379,7 +383,7 @@ fn starter_toml_checked(
         .chain(
             FASTER_RATES
                 .into_iter()
-                .filter(|r| *r > options.control_rate),
+                .filter(|r| *r > options.control_rate && !options.fixed_rate),
         )
         .collect();
     let basis = Basis::new(model, options.duration)?;

@@ -284,6 +284,38 @@ impl Scenario {
         Ok(())
     }
 
+    /// Moves the run's start to `t0` (s): another stretch of the same reference. The initial
+    /// state keeps its offset from the reference, and the steady-state window and every
+    /// perturbation term's switch-on time move with the start.
+    pub fn set_start(&mut self, t0: f64) -> Result<(), SettingError> {
+        if !t0.is_finite() {
+            return Err(SettingError {
+                value: t0.to_string(),
+                expected: "a finite start time, s".into(),
+            });
+        }
+        let shift = t0 - self.config.t0;
+        let n = self.model.dof();
+        let mut old = Reference::zeros(n);
+        let mut new = Reference::zeros(n);
+        self.task.trajectory.sample(self.config.t0, &mut old);
+        self.task.trajectory.sample(t0, &mut new);
+        for i in 0..n {
+            self.task.q0[i] += new.q[i] - old.q[i];
+            self.task.dq0[i] += new.dq[i] - old.dq[i];
+        }
+        self.config.t0 = t0;
+        self.config.transient_end += shift;
+        for term in &mut self.task.perturbation.terms {
+            match term {
+                control::PerturbationTerm::Sinusoid { start, .. }
+                | control::PerturbationTerm::Step { start, .. }
+                | control::PerturbationTerm::Noise { start, .. } => *start += shift,
+            }
+        }
+        Ok(())
+    }
+
     /// Changes the control rate (Hz); the plants' steps are cut to the new period when the
     /// plant is built. Set the recording rate after it.
     pub fn set_control_rate(&mut self, rate: f64) -> Result<(), SettingError> {

@@ -28,6 +28,10 @@ pub enum Setting {
     /// `payload.mass`: kg added to the last body at its centre of mass, in the plant only (the
     /// controllers' model does not know it).
     PayloadMass,
+    /// `payload.mass_fraction`: a payload of this fraction of the moving bodies' total mass
+    /// (added to `payload.mass` when both are given), so that one value means the same load on
+    /// arms of any size.
+    PayloadMassFraction,
     /// `payload.inertia`: kg m^2 of isotropic rotational inertia about the payload's centre (at
     /// the last body's centre of mass), in the plant only; combines with `payload.mass`.
     PayloadInertia,
@@ -60,7 +64,7 @@ pub enum Setting {
 /// The keys a sweep accepts, for error messages.
 pub const SETTING_KEYS: &str = "simulation.duration, simulation.control_rate, simulation.max_speed, plant.step, \
      simulation.saturation, initial_state.q_offset_deg, perturbation.scale, perturbation.step, measurement_noise.q, measurement_noise.dq, \
-     payload.mass, payload.inertia, model_error.inertia, model_error.friction, controllers.<label>.<gain>, controllers.<label>.<gain>_scale";
+     payload.mass, payload.mass_fraction, payload.inertia, model_error.inertia, model_error.friction, controllers.<label>.<gain>, controllers.<label>.<gain>_scale";
 
 impl Setting {
     /// The unit of the setting's values, for axis labels (`""`: dimensionless).
@@ -72,6 +76,7 @@ impl Setting {
             Setting::InitialOffsetDeg => "deg",
             Setting::NoiseQ => "rad",
             Setting::PayloadMass => "kg",
+            Setting::PayloadMassFraction => "x arm mass",
             Setting::PayloadInertia => "kg m^2",
             Setting::PerturbationScale
             | Setting::ModelError
@@ -94,6 +99,7 @@ impl Setting {
             "measurement_noise.q" => Setting::NoiseQ,
             "measurement_noise.dq" => Setting::NoiseDq,
             "payload.mass" => Setting::PayloadMass,
+            "payload.mass_fraction" => Setting::PayloadMassFraction,
             "payload.inertia" => Setting::PayloadInertia,
             "model_error.inertia" => Setting::ModelError,
             "model_error.friction" => Setting::FrictionError,
@@ -252,7 +258,11 @@ pub(crate) fn apply(
                     .terms
                     .push(control::PerturbationTerm::Step { start, value });
             }
-            Setting::PayloadMass => payload_mass = Some(value),
+            Setting::PayloadMass => payload_mass = Some(payload_mass.unwrap_or(0.0) + value),
+            Setting::PayloadMassFraction => {
+                let total: f64 = base.model.joints().iter().map(|j| j.inertia.mass).sum();
+                payload_mass = Some(payload_mass.unwrap_or(0.0) + value * total);
+            }
             Setting::PayloadInertia => payload_inertia = Some(value),
             Setting::ModelError => {
                 controller_model = controller_model

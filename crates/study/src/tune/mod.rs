@@ -76,10 +76,11 @@ impl TunedGain {
 #[derive(Clone, Debug, PartialEq, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 pub struct Objective {
-    /// On the mean over the joints of the RMSE (deg, or mm for a prismatic joint).
+    /// On the mean RMSE over the headline joints (the revolute ones, deg; for a model of
+    /// prismatic joints only, those, mm).
     #[serde(default)]
     pub rmse: f64,
-    /// On the largest max |e| after the transient over the joints (deg or mm).
+    /// On the largest max |e| after the transient over the headline joints (deg or mm).
     #[serde(default)]
     pub max_e_after: f64,
     /// On the mean over the joints of the RMS torque (N m or N).
@@ -239,6 +240,46 @@ impl Tune {
         }
         let folder = path.parent().unwrap_or(Path::new("."));
         let scenario = Scenario::load(folder.join(&file.scenario))?;
+        Self::build(path, file, scenario)
+    }
+
+    /// A tune of every per-joint gain of `law` on `scenario` (as a file's `gains = "every"`
+    /// with `spread`), CMA-ES with `evaluations` and `seed`, on the analytic plant, built in
+    /// code (the benchmark's tunes); `path` names it in errors.
+    #[allow(clippy::too_many_arguments)]
+    pub fn every_gain(
+        path: &Path,
+        name: &str,
+        scenario: Scenario,
+        law: &str,
+        objective: Objective,
+        cases: Vec<toml::Table>,
+        evaluations: usize,
+        seed: u64,
+        spread: f64,
+    ) -> Result<Self, StudyError> {
+        let file = TuneFile {
+            name: name.to_string(),
+            description: String::new(),
+            scenario: PathBuf::new(),
+            law: law.to_string(),
+            plant: None,
+            optimiser: Optimiser::Cmaes,
+            evaluations,
+            seed,
+            within_effort: false,
+            gain: Vec::new(),
+            gains: Some("every".into()),
+            spread: Some(spread),
+            objective,
+            case: cases,
+        };
+        Self::build(path, file, scenario)
+    }
+
+    /// Checks a parsed tune file against its loaded scenario.
+    fn build(path: &Path, file: TuneFile, scenario: Scenario) -> Result<Self, StudyError> {
+        let mut file = file;
         let registry = Registry::builtin();
         if !registry.contains(&file.law) {
             return Err(invalid(
@@ -860,16 +901,10 @@ fn run_cases(
     Ok(out)
 }
 
-/// The objective of one candidate's rows (one per case) and whether every case held.
+/// The objective of one candidate's rows (one per case) and whether every case held: the
+/// mean of [`Objective::score`] over the cases.
 fn objective(tune: &Tune, rows: &[SweepRow]) -> (f64, bool) {
-    let w = &tune.objective;
-    let effort: Vec<f64> = tune
-        .scenario
-        .model
-        .joints()
-        .iter()
-        .map(|j| j.limits.effort)
-        .collect();
+    let effort = efforts(&tune.scenario.model);
     let mut total = 0.0;
     let mut feasible = rows.len() == tune.cases.len();
     for (c, row) in rows.iter().enumerate() {
@@ -880,29 +915,62 @@ fn objective(tune: &Tune, rows: &[SweepRow]) -> (f64, bool) {
                 .map(|(_, v)| *v)
         });
         let duration = duration.unwrap_or(tune.scenario.config.duration);
-        let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
-        let max = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(*x));
-        let peak = row
-            .max_tau
-            .iter()
-            .zip(&effort)
-            .map(|(t, e)| if *e > 0.0 { t / e } else { 0.0 })
-            .fold(0.0f64, f64::max);
-        let complete = row.status == "complete";
-        let held = complete && (!tune.within_effort || peak <= 1.0);
-        if !held {
-            feasible = false;
-            let lived = row.stop_t.map_or(0.0, |t| (t / duration).clamp(0.0, 1.0));
-            let missed = if complete { 0.5 } else { 1.0 - lived };
-            total += 1e6 * (1.0 + missed);
-            continue;
-        }
-        let value = w.rmse * mean(&row.rmse)
-            + w.max_e_after * max(&row.max_e_after)
-            + w.rms_tau * mean(&row.rms_tau)
-            + w.tv_tau * mean(&row.tv_tau)
-            + w.peak_over_effort * peak;
-        total += if value.is_finite() { value } else { 2e6 };
+        let (score, held) = tune
+            .objective
+            .score(row, &effort, duration, tune.within_effort);
+        total += score;
+        feasible &= held;
     }
     (total / rows.len().max(1) as f64, feasible)
+}
+
+/// Each joint's URDF effort rating (0 where it has none).
+pub fn efforts(model: &dynamics::Model) -> Vec<f64> {
+    model
+        .joints()
+        .iter()
+        .map(|j| j.limits.effort)
+        .map(|e| if e.is_finite() && e > 0.0 { e } else { 0.0 })
+        .collect()
+}
+
+/// The largest peak |torque| over the joint's rating (joints without one left out).
+pub fn peak_over_effort(row: &SweepRow, effort: &[f64]) -> f64 {
+    row.max_tau
+        .iter()
+        .zip(effort)
+        .map(|(t, e)| if *e > 0.0 { t / e } else { 0.0 })
+        .fold(0.0f64, f64::max)
+}
+
+impl Objective {
+    /// One run's score (lower is better) and whether it held: the weighted metrics, the
+    /// position errors over the headline joints ([`crate::sweep::headline_kind`]: the revolute
+    /// ones in deg, else the prismatic ones in mm, never a sum of the two units), the torques
+    /// averaged over every joint. A run that did not complete (or, with `within_effort`, went
+    /// beyond a rating) scores 1e6 (1 + the share of its `duration` it missed), 1.5e6 beyond
+    /// the effort, so that every run that held beats every one that did not.
+    pub fn score(
+        &self,
+        row: &SweepRow,
+        effort: &[f64],
+        duration: f64,
+        within_effort: bool,
+    ) -> (f64, bool) {
+        let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
+        let peak = peak_over_effort(row, effort);
+        let complete = row.status == "complete";
+        let held = complete && (!within_effort || peak <= 1.0);
+        if !held {
+            let lived = row.stop_t.map_or(0.0, |t| (t / duration).clamp(0.0, 1.0));
+            let missed = if complete { 0.5 } else { 1.0 - lived };
+            return (1e6 * (1.0 + missed), false);
+        }
+        let value = self.rmse * row.rmse_mean()
+            + self.max_e_after * row.max_e_after_max()
+            + self.rms_tau * mean(&row.rms_tau)
+            + self.tv_tau * mean(&row.tv_tau)
+            + self.peak_over_effort * peak;
+        (if value.is_finite() { value } else { 2e6 }, true)
+    }
 }
