@@ -5,7 +5,8 @@
 //! cargo run --release --bin benchmark -- --out DIR [--quick] [--robots DIR] [--robot NAME]...
 //!     [--file BENCHMARK.toml] [--threads N] [--lanes N] [--json] [--allow-long]
 //!
-//! Writes DIR/leaderboard.json, DIR/leaderboard.md, DIR/runs/ROBOT/PROTOCOL.csv and .arrow
+//! Writes DIR/leaderboard.json, DIR/leaderboard.md, DIR/ranks.png and .svg (laws x protocols),
+//! DIR/robots.png and .svg (laws x robots), DIR/runs/ROBOT/PROTOCOL.csv and .arrow
 //! (every run's row, as a sweep writes them) and DIR/tuned/ROBOT/LAW.toml (the tuned gains
 //! as a `[[controllers]]` table); DIR must not hold a previous benchmark's leaderboard. Every
 //! file is written whole; rerunning gives the same files apart from the `wall_s` key. Ctrl-C
@@ -109,7 +110,14 @@ fn run() -> Result<bool> {
         ))
     });
     std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
-    for name in ["leaderboard.json", "leaderboard.md", "runs", "tuned"] {
+    for name in [
+        "leaderboard.json",
+        "leaderboard.md",
+        "ranks.png",
+        "robots.png",
+        "runs",
+        "tuned",
+    ] {
         if out.join(name).exists() {
             bail!(
                 "{} exists: a previous benchmark's output; choose another --out or move it",
@@ -193,6 +201,7 @@ fn run() -> Result<bool> {
         &out.join("leaderboard.md"),
         leaderboard_markdown(&benchmark, &board, &result).as_bytes(),
     )?;
+    study::benchmark::benchmark_figures(&benchmark, &board, &out)?;
     if args.json {
         println!("{text}");
     } else {

@@ -120,6 +120,12 @@ fn the_leaderboard_is_the_same_on_any_threads_and_model_free_laws_ignore_model_e
         assert!(t.objective <= t.start_objective, "{}: {t:?}", t.law);
         assert!(t.evaluations == 4);
     }
+    let figures = dir("figures");
+    let written = study::benchmark::benchmark_figures(&bench, &board, &figures).unwrap();
+    assert_eq!(written.len(), 4);
+    let png = image::open(figures.join("ranks.png")).unwrap();
+    // One row per law below the title: the map grows with the registry.
+    assert!(png.height() as usize >= 34 * laws.len(), "{}", png.height());
     let text = leaderboard_markdown(&bench, &board, &result);
     assert!(
         text.contains("| 1 | `") && text.contains("crs_a465"),

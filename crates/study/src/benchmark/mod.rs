@@ -20,9 +20,11 @@ use crate::error::{ScenarioError, StudyError};
 use crate::sweep::Setting;
 use crate::tune::Objective;
 
+mod figures;
 mod leaderboard;
 mod run;
 
+pub use figures::benchmark_figures;
 pub use leaderboard::{Cell, Entry, Leaderboard, Standing, leaderboard, leaderboard_markdown};
 pub use run::{
     BenchmarkOptions, BenchmarkResult, Scored, TunedLaw, nominal_scenario, run_benchmark,

@@ -5,6 +5,7 @@
 
 mod bar_chart;
 mod chart;
+mod heat_map;
 mod output;
 mod paper_figures;
 mod stability_map;
@@ -13,6 +14,7 @@ mod tune_figure;
 
 pub use bar_chart::{BarChart, BarSeries};
 pub use chart::{Band, Chart, Legend, Line, Panel, Points, Stroke, decimate};
+pub use heat_map::HeatMap;
 pub use output::{Figure, write_figure};
 pub use paper_figures::paper_figures;
 pub use stability_map::StabilityMap;

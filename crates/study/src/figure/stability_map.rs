@@ -38,7 +38,7 @@ pub struct StabilityMap {
 }
 
 /// Viridis at t in [0, 1] (five anchors, linear between them).
-fn viridis(t: f64) -> RGBColor {
+pub(crate) fn viridis(t: f64) -> RGBColor {
     const A: [(f64, f64, f64); 5] = [
         (68.0, 1.0, 84.0),
         (59.0, 82.0, 139.0),
