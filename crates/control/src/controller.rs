@@ -61,6 +61,17 @@ pub enum ControlError {
         /// The error over the funnel's half-width.
         xi: f64,
     },
+    /// A controller outside the registry (a Python object, say) failed or returned a torque
+    /// that cannot be applied.
+    #[error("controller `{controller}` at t = {t} s: {message}")]
+    External {
+        /// The controller's name.
+        controller: String,
+        /// Simulated time, s.
+        t: f64,
+        /// What went wrong.
+        message: String,
+    },
     /// A model call of a model-based law failed.
     #[error("controller `{controller}`: {source}")]
     Model {
@@ -88,7 +99,7 @@ impl ControlError {
 /// a law that scenario files, sweeps and the viewer should name.
 pub trait Controller {
     /// The law's name ("proposed", "sfssmc", ...), as scenario files write it.
-    fn name(&self) -> &'static str;
+    fn name(&self) -> &str;
     /// The number of joints.
     fn dof(&self) -> usize;
     /// Forgets any internal state.

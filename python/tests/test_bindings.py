@@ -1,0 +1,162 @@
+"""The bindings against truths from outside them: `paper_table --json` (the Rust binary),
+the rigid-body identities the terms must satisfy, and a Python PD-plus-gravity controller
+against the built-in `pd_gravity`."""
+
+import json
+import os
+import pathlib
+import subprocess
+import threading
+import _thread
+
+import numpy as np
+import pytest
+
+import smc_arm
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+
+
+def paper_table_json():
+    """The paper study as the Rust `paper_table` example prints it (built by `cargo test`)."""
+    binary = os.environ.get("SMC_ARM_PAPER_TABLE")
+    command = [binary] if binary else ["cargo", "run", "--quiet", "--example", "paper_table", "--"]
+    out = subprocess.run(command + ["--json"], cwd=ROOT, check=True, capture_output=True, text=True)
+    return json.loads(out.stdout)
+
+
+def test_table_i_equals_paper_table_to_the_last_digit():
+    runs = smc_arm.Scenario.paper().run()
+    reference = paper_table_json()["controllers"]
+    assert [r.controller for r in runs] == ["proposed", "sfssmc"]
+    for run, ref in zip(runs, reference):
+        assert run.status == "complete"
+        for key in ["rmse_deg", "max_abs_e_after_deg", "rms_tau", "max_abs_tau", "torque_tv_per_s"]:
+            assert run.metrics[key] == ref["metrics"][key], key
+    # The recorded series: samples x joints, e = q - q_ref.
+    run = runs[0]
+    assert run.q.shape == (len(run.t), 3)
+    np.testing.assert_array_equal(run.e, run.q - run.q_ref)
+
+
+def test_model_terms_satisfy_the_rigid_body_identities():
+    model = smc_arm.Model.crs_a465()
+    rng = np.random.default_rng(3)
+    for _ in range(5):
+        q, dq, ddq = rng.uniform(-1, 1, (3, model.dof))
+        h = model.mass_matrix(q)
+        np.testing.assert_allclose(h, h.T, rtol=0, atol=1e-14)
+        assert np.all(np.linalg.eigvalsh(h) > 0)
+        bias = model.bias(q, dq)
+        np.testing.assert_allclose(model.rnea(q, dq, ddq), h @ ddq + bias, rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(model.rnea(q, np.zeros(3), np.zeros(3)), model.gravity(q), atol=1e-14)
+        c = model.coriolis(q, dq)
+        np.testing.assert_allclose(c @ dq + model.gravity(q), bias, rtol=1e-10, atol=1e-12)
+        # dH/dt - 2C is skew-symmetric (dH/dt by central differences along dq).
+        eps = 1e-6
+        hdot = (model.mass_matrix(q + eps * dq) - model.mass_matrix(q - eps * dq)) / (2 * eps)
+        n = hdot - 2 * c
+        np.testing.assert_allclose(n, -n.T, atol=1e-7)
+        tau = rng.uniform(-5, 5, model.dof)
+        ddq_f = model.forward_dynamics(q, dq, tau)
+        np.testing.assert_allclose(
+            h @ ddq_f + bias + model.damping * dq, tau, rtol=1e-10, atol=1e-10
+        )
+
+
+class PdGravity:
+    """tau = -Kp e - Kd de + g(q), written as the built-in law writes it."""
+
+    name = "python_pd"
+
+    def __init__(self, model, kp, kd):
+        self.model, self.kp, self.kd = model, kp, kd
+
+    def compute(self, t, q, dq, q_ref, dq_ref, ddq_ref):
+        return -self.kp * (q - q_ref) - self.kd * (dq - dq_ref) + self.model.gravity(q)
+
+
+def test_a_python_pd_controller_equals_the_builtin_one():
+    scenario = smc_arm.Scenario.paper()
+    scenario.duration = 2.0
+    builtin, python = scenario.run(
+        controllers=[
+            {"law": "pd_gravity", "kp": 400.0, "kd": 40.0, "lambda": 10.0},
+            PdGravity(scenario.model, 400.0, 40.0),
+        ]
+    )
+    assert python.controller == "python_pd"
+    assert builtin.status == python.status == "complete"
+    np.testing.assert_allclose(
+        python.metrics["rmse_deg"], builtin.metrics["rmse_deg"], rtol=0, atol=1e-9
+    )
+
+
+class Broken:
+    name = "broken"
+
+    def __init__(self, result=None, exception=None):
+        self.result, self.exception = result, exception
+
+    def compute(self, t, q, dq, q_ref, dq_ref, ddq_ref):
+        if self.exception is not None and t > 0.01:
+            raise self.exception
+        return self.result if self.result is not None else np.zeros(3)
+
+
+def test_a_failing_python_controller_raises_smc_arm_error_with_its_cause():
+    scenario = smc_arm.Scenario.paper()
+    scenario.duration = 0.1
+    with pytest.raises(smc_arm.Error) as info:
+        scenario.run(controllers=[Broken(exception=KeyError("gain"))])
+    assert "broken" in str(info.value) and "t = 0.01" in str(info.value)
+    assert isinstance(info.value.__cause__, KeyError)
+    with pytest.raises(smc_arm.Error, match="2 torques: expected 3"):
+        scenario.run(controllers=[Broken(result=[0.0, 0.0])])
+    with pytest.raises(smc_arm.Error, match=r"tau\[1\] = NaN"):
+        scenario.run(controllers=[Broken(result=[0.0, float("nan"), 0.0])])
+
+
+def test_bad_input_is_a_clear_error():
+    with pytest.raises(smc_arm.Error, match="nonexistent.toml"):
+        smc_arm.Scenario.load("/nonexistent.toml")
+    assert issubclass(smc_arm.Error, ValueError)
+    model = smc_arm.Model.crs_a465()
+    with pytest.raises(smc_arm.Error, match="q has 2 entries: expected 3"):
+        model.mass_matrix([0.0, 0.0])
+    scenario = smc_arm.Scenario.paper()
+    with pytest.raises(smc_arm.Error, match="kq"):
+        scenario.run(controllers=[{"law": "pd_gravity", "kq": 1.0}])
+    with pytest.raises(smc_arm.Error, match="nope"):
+        scenario.run(controllers=["nope"])
+    with pytest.raises(smc_arm.Error, match="plant"):
+        scenario.run(plant="mujoco")
+
+
+def test_ctrl_c_stops_a_long_run_promptly():
+    scenario = smc_arm.Scenario.paper()
+    scenario.duration = 200.0
+    timer = threading.Timer(0.5, _thread.interrupt_main)
+    timer.start()
+    started = __import__("time").monotonic()
+    with pytest.raises(KeyboardInterrupt):
+        scenario.run()
+    assert __import__("time").monotonic() - started < 5.0
+    timer.cancel()
+
+
+def test_a_sweep_returns_the_rows_as_an_arrow_table(tmp_path):
+    pa = pytest.importorskip("pyarrow")
+    sweep = tmp_path / "sweep.toml"
+    sweep.write_text(
+        f'name = "py"\nscenario = "{ROOT}/assets/scenarios/paper.toml"\n'
+        '[[grid]]\nkey = "simulation.duration"\nvalues = [0.1]\n'
+        '[[grid]]\nkey = "simulation.control_rate"\nvalues = [5000.0, 20000.0]\n'
+    )
+    table = smc_arm.sweep(sweep, out=tmp_path / "out", threads=2)
+    assert isinstance(table, pa.Table)
+    assert table.num_rows == 4
+    assert set(table.column("controller").to_pylist()) == {"proposed", "sfssmc"}
+    csv = (tmp_path / "out" / "results.csv").read_text().splitlines()
+    assert csv[0].split(",") == table.column_names
+    assert len(csv) == 5
