@@ -7,7 +7,7 @@ use plotters::prelude::*;
 
 use super::FONT_FAMILY;
 use super::output::Figure;
-use super::stability_map::viridis;
+use super::stability_map::{draw_cell, is_dark, viridis};
 
 /// Named rows x named columns of values.
 #[derive(Clone, Debug)]
@@ -92,28 +92,11 @@ impl Figure for HeatMap {
                 let (fill, text, dark) = match value {
                     Some(v) => {
                         let color = shade(*v);
-                        let luma =
-                            0.3 * color.0 as f64 + 0.59 * color.1 as f64 + 0.11 * color.2 as f64;
-                        (color.filled(), format!("{v:.1}"), luma < 140.0)
+                        (color.filled(), format!("{v:.1}"), is_dark(color))
                     }
                     None => (RGBColor(200, 200, 200).filled(), String::new(), false),
                 };
-                chart
-                    .draw_series(std::iter::once(Rectangle::new(
-                        [(x + 0.02, y + 0.04), (x + 0.98, y + 0.96)],
-                        fill,
-                    )))
-                    .map_err(e)?;
-                let color = if dark { WHITE } else { BLACK };
-                let style = (FONT_FAMILY, 13).into_font().color(&color).pos(
-                    plotters::style::text_anchor::Pos::new(
-                        plotters::style::text_anchor::HPos::Center,
-                        plotters::style::text_anchor::VPos::Center,
-                    ),
-                );
-                chart
-                    .draw_series(std::iter::once(Text::new(text, (x + 0.5, y + 0.5), style)))
-                    .map_err(e)?;
+                draw_cell(&mut chart, (x, y), (0.02, 0.04), fill, text, dark)?;
             }
         }
         root.present().map_err(e)

@@ -57,6 +57,51 @@ pub(crate) fn viridis(t: f64) -> RGBColor {
     )
 }
 
+/// Whether text on `color` should be white (a dark fill).
+pub(crate) fn is_dark(color: RGBColor) -> bool {
+    let luma = 0.3 * color.0 as f64 + 0.59 * color.1 as f64 + 0.11 * color.2 as f64;
+    luma < 140.0
+}
+
+/// Draws one cell of a grid chart: `fill` over [x, x + 1] x [y, y + 1] less `inset` (x, y) on
+/// each side, and `text` centred on it, white when `dark`.
+pub(crate) fn draw_cell<DB: DrawingBackend>(
+    chart: &mut ChartContext<
+        '_,
+        DB,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+    (x, y): (f64, f64),
+    inset: (f64, f64),
+    fill: ShapeStyle,
+    text: String,
+    dark: bool,
+) -> Result<(), String> {
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| format!("{e:?}");
+    chart
+        .draw_series(std::iter::once(Rectangle::new(
+            [
+                (x + inset.0, y + inset.1),
+                (x + 1.0 - inset.0, y + 1.0 - inset.1),
+            ],
+            fill,
+        )))
+        .map_err(e)?;
+    let color = if dark { WHITE } else { BLACK };
+    let style =
+        (FONT_FAMILY, 13)
+            .into_font()
+            .color(&color)
+            .pos(plotters::style::text_anchor::Pos::new(
+                plotters::style::text_anchor::HPos::Center,
+                plotters::style::text_anchor::VPos::Center,
+            ));
+    chart
+        .draw_series(std::iter::once(Text::new(text, (x + 0.5, y + 0.5), style)))
+        .map_err(e)?;
+    Ok(())
+}
+
 fn short(v: f64) -> String {
     if v == 0.0 {
         "0".into()
@@ -152,8 +197,7 @@ impl Figure for StabilityMap {
                         Cell::Empty => continue,
                         Cell::Stable(v) => {
                             let c = shade(v);
-                            let luma = 0.3 * c.0 as f64 + 0.59 * c.1 as f64 + 0.11 * c.2 as f64;
-                            (c.filled(), short(v), luma < 140.0)
+                            (c.filled(), short(v), is_dark(c))
                         }
                         Cell::Partial(k, m, v) => (
                             shade(v).mix(0.35).filled(),
@@ -166,22 +210,7 @@ impl Figure for StabilityMap {
                             false,
                         ),
                     };
-                    chart
-                        .draw_series(std::iter::once(Rectangle::new(
-                            [(x + 0.02, y + 0.02), (x + 0.98, y + 0.98)],
-                            fill,
-                        )))
-                        .map_err(e)?;
-                    let color = if dark { WHITE } else { BLACK };
-                    let style = (FONT_FAMILY, 13).into_font().color(&color).pos(
-                        plotters::style::text_anchor::Pos::new(
-                            plotters::style::text_anchor::HPos::Center,
-                            plotters::style::text_anchor::VPos::Center,
-                        ),
-                    );
-                    chart
-                        .draw_series(std::iter::once(Text::new(text, (x + 0.5, y + 0.5), style)))
-                        .map_err(e)?;
+                    draw_cell(&mut chart, (x, y), (0.02, 0.02), fill, text, dark)?;
                 }
             }
         }
