@@ -160,3 +160,34 @@ def test_a_sweep_returns_the_rows_as_an_arrow_table(tmp_path):
     csv = (tmp_path / "out" / "results.csv").read_text().splitlines()
     assert csv[0].split(",") == table.column_names
     assert len(csv) == 5
+
+
+def rust_example(name, *args):
+    """A Rust example's stdout: the binary `cargo test` built, else `cargo run`."""
+    built = ROOT / "target" / "debug" / "examples" / name
+    command = [str(built)] if built.is_file() else ["cargo", "run", "--quiet", "--example", name, "--"]
+    out = subprocess.run(command + list(args), cwd=ROOT, check=True, capture_output=True, text=True)
+    return out.stdout
+
+
+def test_a_locked_urdf_model_equals_the_rust_library_to_the_bit():
+    urdf = ROOT / "assets" / "crs_a465" / "crs_a465.urdf"
+    model = smc_arm.Model.from_urdf(urdf, lock={"elbow": 0.4})
+    assert model.dof == 2 and model.joint_names == ["waist", "shoulder"]
+    q, dq = [0.3, -0.7], [1.1, 0.25]
+    rust = json.loads(rust_example(
+        "model_terms", "--urdf", str(urdf), "--lock", "elbow=0.4", "--q=0.3,-0.7", "--dq=1.1,0.25"
+    ))
+    assert model.mass_matrix(q).tolist() == rust["H"]
+    assert model.coriolis(q, dq).tolist() == rust["C"]
+    assert model.gravity(q).tolist() == rust["g"]
+    assert model.damping.tolist() == rust["D"]
+
+
+def test_the_starter_scenario_of_a_urdf_runs_every_law():
+    urdf = ROOT / "assets" / "crs_a465" / "crs_a465.urdf"
+    scenario = smc_arm.Scenario.starter(urdf, duration=0.3)
+    assert set(scenario.controllers) == set(smc_arm.laws())
+    runs = scenario.run(controllers=["pid", "super_twisting"])
+    assert [r.status for r in runs] == ["complete", "complete"]
+    assert runs[0].tau.shape == (len(runs[0].t), 3)
