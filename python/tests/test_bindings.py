@@ -5,8 +5,10 @@ against the built-in `pd_gravity`."""
 import json
 import os
 import pathlib
+import signal
 import subprocess
 import threading
+import time
 import _thread
 
 import numpy as np
@@ -136,13 +138,19 @@ def test_bad_input_is_a_clear_error():
 def test_ctrl_c_stops_a_long_run_promptly():
     scenario = smc_arm.Scenario.paper()
     scenario.duration = 200.0
+    # A process started in the background by a non-interactive shell (a CI job) inherits SIGINT
+    # ignored, and Python then leaves it so: Ctrl-C's own handler is installed for the test.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     timer = threading.Timer(0.5, _thread.interrupt_main)
-    timer.start()
-    started = __import__("time").monotonic()
-    with pytest.raises(KeyboardInterrupt):
-        scenario.run()
-    assert __import__("time").monotonic() - started < 5.0
-    timer.cancel()
+    try:
+        timer.start()
+        started = time.monotonic()
+        with pytest.raises(KeyboardInterrupt):
+            scenario.run()
+        assert time.monotonic() - started < 5.0
+    finally:
+        timer.cancel()
+        signal.signal(signal.SIGINT, previous)
 
 
 def test_a_sweep_returns_the_rows_as_an_arrow_table(tmp_path):
