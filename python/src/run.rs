@@ -25,14 +25,12 @@ impl Run {
     pub(crate) fn of(run: control::Run, model: &dynamics::Model) -> Self {
         let kinds = study::units::joint_kinds(model);
         let metrics = study::ReportedMetrics::of(&run.metrics, &kinds);
-        let (status, reason) = match &run.stop {
-            None => ("complete", None),
-            Some(control::SimulationError::Interrupted { .. }) => (
-                "interrupted",
-                Some(run.stop.as_ref().map(|s| s.to_string())).flatten(),
-            ),
-            Some(stop) => ("diverged", Some(stop.to_string())),
+        let status = match &run.stop {
+            None => "complete",
+            Some(control::SimulationError::Interrupted { .. }) => "interrupted",
+            Some(_) => "diverged",
         };
+        let reason = run.stop.as_ref().map(|s| s.to_string());
         Self {
             controller: run.controller.clone(),
             status: status.into(),

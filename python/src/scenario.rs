@@ -126,25 +126,12 @@ impl Scenario {
     }
 }
 
-/// Labels as the runner gives them: a law's name, `<name>_2`, ... for repeats.
+/// Labels as the runner gives them ([`study::unique_labels`]).
 fn labels(entries: &[Entry]) -> Vec<String> {
-    let mut seen: Vec<String> = Vec::new();
-    entries
-        .iter()
-        .map(|e| {
-            let name = match e {
-                Entry::Law(config) => config.name().to_string(),
-                Entry::Python(name, _) => name.clone(),
-            };
-            let count = seen.iter().filter(|n| **n == name).count();
-            seen.push(name.clone());
-            if count == 0 {
-                name
-            } else {
-                format!("{name}_{}", count + 1)
-            }
-        })
-        .collect()
+    study::unique_labels(entries.iter().map(|e| match e {
+        Entry::Law(config) => config.name(),
+        Entry::Python(name, _) => name.as_str(),
+    }))
 }
 
 /// A closure that `Python::detach` runs on the calling thread: detach asks for `Send` because

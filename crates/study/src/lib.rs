@@ -54,7 +54,9 @@ pub use interrupt::install_interrupt_handler;
 pub use paper::PAPER_TABLE_I;
 pub use plant_kind::{PlantKind, PlantSettings};
 pub use run_report::{ReportedMetrics, RunReport, RunStatus, gains_text};
-pub use runner::{controller_labels, run_controllers, run_controllers_interruptible};
+pub use runner::{
+    controller_labels, run_controllers, run_controllers_interruptible, unique_labels,
+};
 pub use sampling::{RateResult, sampling_study};
 pub use scenario::Scenario;
 pub use starter::{

@@ -12,11 +12,16 @@ use crate::scenario::Scenario;
 /// controller of the same law `<name>_2`, `<name>_3`, ..., so that runs, files and plots of two
 /// gain sets of one law never merge.
 pub fn controller_labels(controllers: &[LawConfig]) -> Vec<String> {
+    unique_labels(controllers.iter().map(|c| c.name()))
+}
+
+/// [`controller_labels`] of any names (a controller outside the registry has one too): each
+/// name as it is the first time, `<name>_2`, `<name>_3`, ... after.
+pub fn unique_labels<'a>(names: impl IntoIterator<Item = &'a str>) -> Vec<String> {
     let mut seen: Vec<&str> = Vec::new();
-    controllers
-        .iter()
-        .map(|c| {
-            let name = c.name();
+    names
+        .into_iter()
+        .map(|name| {
             let count = seen.iter().filter(|&&n| n == name).count();
             seen.push(name);
             if count == 0 {
