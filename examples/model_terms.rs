@@ -34,6 +34,12 @@ struct Args {
     /// moment set to their mean, with a warning (MuJoCo's balanceinertia).
     #[arg(long)]
     balance_inertia: bool,
+    /// Give each moving link without an <inertial> the body of its collision geometry (visual
+    /// where it has none) at this density, kg/m^3, or with mass=KG the density that makes them
+    /// weigh KG together; a warning names every link so estimated.
+    #[arg(long, value_name = "DENSITY|mass=KG",
+          value_parser = |s: &str| study::scenario::settings::inertia_from_geometry(s).map_err(|e| e.to_string()))]
+    inertia_from_geometry: Option<dynamics::InertiaFromGeometry>,
     /// Also estimate the model bounds lambda_h, lambda_H, k_c, k_g over the joint ranges.
     #[arg(long)]
     bounds: bool,
@@ -76,6 +82,8 @@ fn run() -> Result<()> {
     let args = Args::parse();
     let options = dynamics::UrdfOptions {
         balance_inertia: args.balance_inertia,
+        inertia_from_geometry: args.inertia_from_geometry,
+        packages: dynamics::PackagePaths::from_env(),
     };
     let mut model = Model::from_urdf_file_with(&args.urdf, &options)?;
     let lock = args
@@ -110,6 +118,10 @@ fn run() -> Result<()> {
                 "effort_unit": j.kind.effort_unit(),
                 "lower": j.limits.lower,
                 "upper": j.limits.upper,
+                // The body it moves (its child link and the links fixed to it): kg, m in the
+                // joint's frame.
+                "mass": j.inertia.mass,
+                "com": j.inertia.com.as_slice(),
             })
         })
         .collect();

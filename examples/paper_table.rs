@@ -42,6 +42,13 @@ struct Args {
     /// every principal moment set to their mean, with a warning (MuJoCo's balanceinertia).
     #[arg(long, requires = "urdf")]
     balance_inertia: bool,
+    /// With --urdf: give each moving link without an <inertial> the body of its collision
+    /// geometry (visual where it has none) at this density, kg/m^3 (1000: water, MuJoCo's
+    /// default), or with mass=KG the density that makes them weigh KG together; a warning
+    /// names every link so estimated.
+    #[arg(long, value_name = "DENSITY|mass=KG", requires = "urdf",
+          value_parser = |s: &str| study::scenario::settings::inertia_from_geometry(s).map_err(|e| e.to_string()))]
+    inertia_from_geometry: Option<dynamics::InertiaFromGeometry>,
     /// With --urdf: write the starter scenario to this file (which must not exist) and exit.
     #[arg(long, value_name = "OUT.toml", requires = "urdf")]
     write_scenario: Option<PathBuf>,
@@ -99,6 +106,7 @@ fn run() -> Result<()> {
     let args = Args::parse();
     let starter_options = StarterOptions {
         balance_inertia: args.balance_inertia,
+        inertia_from_geometry: args.inertia_from_geometry,
         ..StarterOptions::default()
     };
     let mut scenario = match &args.urdf {

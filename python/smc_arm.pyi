@@ -27,6 +27,8 @@ class Model:
         path: str | PathLike[str],
         lock: Mapping[str, float] | None = None,
         balance_inertia: bool = False,
+        density: float | None = None,
+        mass: float | None = None,
     ) -> Model: ...
     @staticmethod
     def crs_a465() -> Model: ...

@@ -37,15 +37,38 @@ fn matrix<'py>(py: Python<'py>, m: &nalgebra::DMatrix<f64>) -> Bound<'py, PyArra
 impl Model {
     /// Loads a URDF. `lock` maps joint names to positions (rad or m) at which they are held
     /// (a gripper's fingers); `balance_inertia` loads links whose inertia no rigid body has with
-    /// every principal moment set to their mean (MuJoCo's balanceinertia), with a warning.
+    /// every principal moment set to their mean (MuJoCo's balanceinertia), with a warning;
+    /// `density` (kg/m^3) or `mass` (kg, in all) gives each moving link without an <inertial>
+    /// the body of its geometry (MuJoCo's inertiafromgeom), with a warning per link.
     #[staticmethod]
-    #[pyo3(signature = (path, lock=None, balance_inertia=false))]
+    #[pyo3(signature = (path, lock=None, balance_inertia=false, density=None, mass=None))]
     fn from_urdf(
         path: PathBuf,
         lock: Option<std::collections::BTreeMap<String, f64>>,
         balance_inertia: bool,
+        density: Option<f64>,
+        mass: Option<f64>,
     ) -> PyResult<Self> {
-        let options = dynamics::UrdfOptions { balance_inertia };
+        let inertia_from_geometry = match (density, mass) {
+            (None, None) => None,
+            (Some(d), None) => Some(dynamics::InertiaFromGeometry::Density(d)),
+            (None, Some(m)) => Some(dynamics::InertiaFromGeometry::TotalMass(m)),
+            (Some(_), Some(_)) => {
+                return Err(pyo3::exceptions::PyValueError::new_err(
+                    "Model.from_urdf: give `density` (kg/m^3) or `mass` (kg) for the inertia from geometry, not both",
+                ));
+            }
+        };
+        if let Some(mode) = inertia_from_geometry {
+            mode.check().map_err(|why| {
+                pyo3::exceptions::PyValueError::new_err(format!("Model.from_urdf: {why}"))
+            })?;
+        }
+        let options = dynamics::UrdfOptions {
+            balance_inertia,
+            inertia_from_geometry,
+            packages: dynamics::PackagePaths::from_env(),
+        };
         let mut model = dynamics::Model::from_urdf_file_with(&path, &options).map_err(error)?;
         if let Some(lock) = lock {
             let lock: Vec<(String, f64)> = lock.into_iter().collect();

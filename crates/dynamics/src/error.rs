@@ -123,7 +123,7 @@ pub enum ModelError {
         links: Vec<String>,
     },
     #[error(
-        "URDF {origin}: the body moved by joint `{joint}` (link `{link}` and the links fixed to it) and every body below it have no inertial: their total mass is {mass} kg, expected > 0 (lock the joint if it only carries frames or massless fingers)"
+        "URDF {origin}: the body moved by joint `{joint}` (link `{link}` and the links fixed to it) and every body below it have no inertial: their total mass is {mass} kg, expected > 0 (lock the joint if it only carries frames or massless fingers; for a kinematic URDF, whose links have geometry but no <inertial>, --inertia-from-geometry DENSITY or `inertia_from_geometry` in a scenario's [model] table estimates them from their shapes)"
     )]
     /// A moving body without mass, and no mass below it either (a negative or non-finite
     /// mass is reported here too).
@@ -136,6 +136,18 @@ pub enum ModelError {
         link: String,
         /// The total mass found, kg.
         mass: f64,
+    },
+    /// A link's inertia could not be estimated from its geometry
+    /// ([`crate::UrdfOptions::inertia_from_geometry`]): a mesh that cannot be found, read or
+    /// decoded, or that encloses no volume. `link` is empty when no one link is concerned.
+    #[error("URDF {origin}: inertia from geometry{}: {what}", if link.is_empty() { String::new() } else { format!(" of link `{link}`") })]
+    GeometryInertia {
+        /// Where the model came from (a file path or `"<string>"`).
+        origin: String,
+        /// The link's name, or empty.
+        link: String,
+        /// What is wrong.
+        what: String,
     },
     /// An inertial that no physical body has.
     #[error("URDF {origin}: link `{link}` has an invalid inertial: {what}")]

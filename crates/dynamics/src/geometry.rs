@@ -1,6 +1,6 @@
 //! The visual and collision shapes of a URDF's links, as the model keeps them for viewing and
-//! for the colliders of a physics plant. They never enter the dynamics: inertia comes only from
-//! the URDF's `<inertial>` elements.
+//! for the colliders of a physics plant. They enter the dynamics only where a link has no
+//! `<inertial>` and the inertia from geometry was asked for ([`crate::geometry_inertia`]).
 
 use nalgebra::{Isometry3, Vector3};
 

@@ -25,6 +25,16 @@ impl RigidBodyInertia {
         }
     }
 
+    /// The body with mass and inertia multiplied by `factor` (a uniform solid's are linear in
+    /// its density); the centre of mass stays.
+    pub fn scaled(&self, factor: f64) -> Self {
+        Self {
+            mass: self.mass * factor,
+            com: self.com,
+            inertia_com: self.inertia_com * factor,
+        }
+    }
+
     /// The same body expressed in frame P, given `p_from_f`.
     pub fn transformed(&self, p_from_f: &Isometry3<f64>) -> Self {
         let r = p_from_f.rotation.to_rotation_matrix();

@@ -10,7 +10,8 @@
 //! link is fixed to the world at the identity: floating and planar joints (a mobile or legged
 //! base) are out of scope and refused.
 //! Modelling assumptions: URDF `<dynamics friction>` (Coulomb) is not modelled; `damping` is
-//! the viscous coefficient of D; `<mimic>` is ignored (a mimic joint is an independent joint);
+//! the viscous coefficient of D; a link without `<inertial>` is massless unless
+//! [`UrdfOptions::inertia_from_geometry`] estimates it; `<mimic>` is ignored (a mimic joint is an independent joint);
 //! gravity is 9.81 m/s^2 along the root's -z. A joint whose range is empty (`lower = upper`)
 //! loads with a warning ([`crate::ModelWarning`]); its range then counts as unknown. A link
 //! fixed to the world takes no part in the dynamics: its inertia is not checked for a physical
@@ -25,21 +26,30 @@ use urdf_rs::JointType;
 
 use crate::error::ModelError;
 use crate::geometry::{Geometry, LinkShape, ShapeRole};
+use crate::geometry_inertia::{self, InertiaFromGeometry};
+use crate::mesh_path::PackagePaths;
 use crate::model::{Joint, JointKind, JointLimits, LinkFrame, Model, STANDARD_GRAVITY};
 use crate::physical_range::{MAX_DAMPING, MAX_INERTIA, MAX_LENGTH, MAX_MASS, MAX_POSITION, within};
 use crate::rigid_body::RigidBodyInertia;
 use crate::warning::ModelWarning;
 use crate::{texture_repair, urdf_locate, xml_depth};
 
-/// What the URDF loader may repair, beyond what it always accepts. The default repairs
-/// nothing: every doubtful value is an error or a warning.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+/// What the URDF loader may repair or estimate, beyond what it always accepts. The default
+/// repairs nothing: every doubtful value is an error or a warning.
+#[derive(Clone, Debug, Default)]
 pub struct UrdfOptions {
     /// A moving link whose inertia's principal moments violate the triangle inequality (no
     /// rigid body has them: a hand-written or exported value) loads with every principal
     /// moment set to their mean, and a [`crate::ModelWarning::BalancedInertia`], instead of
     /// being an error; MuJoCo's `balanceinertia`. Negative moments stay an error.
     pub balance_inertia: bool,
+    /// Each moving link without an `<inertial>` gets the body of its geometry at a uniform
+    /// density, with a [`crate::ModelWarning::InertiaFromGeometry`] (MuJoCo's
+    /// `inertiafromgeom="auto"`): see [`crate::geometry_inertia`].
+    pub inertia_from_geometry: Option<InertiaFromGeometry>,
+    /// Where `package://` meshes are, for the inertia from geometry (relative paths are
+    /// relative to the URDF's folder; the current folder for URDF text).
+    pub packages: PackagePaths,
 }
 
 impl Model {
@@ -58,7 +68,8 @@ impl Model {
             path: path.to_path_buf(),
             source,
         })?;
-        Self::from_urdf_str_with_options(&text, &path.display().to_string(), options)
+        let dir = path.parent().unwrap_or(Path::new("."));
+        Self::from_urdf_text(&text, &path.display().to_string(), dir, options)
     }
 
     /// Parses URDF text.
@@ -71,10 +82,21 @@ impl Model {
         Self::from_urdf_str_with_options(text, origin, &UrdfOptions::default())
     }
 
-    /// Parses URDF text with `options`; `origin` names it in error messages.
+    /// Parses URDF text with `options`; `origin` names it in error messages, and relative mesh
+    /// paths are relative to the current folder.
     pub fn from_urdf_str_with_options(
         text: &str,
         origin: &str,
+        options: &UrdfOptions,
+    ) -> Result<Self, ModelError> {
+        Self::from_urdf_text(text, origin, Path::new("."), options)
+    }
+
+    /// Parses URDF text from `urdf_dir` (for relative mesh paths).
+    fn from_urdf_text(
+        text: &str,
+        origin: &str,
+        urdf_dir: &Path,
         options: &UrdfOptions,
     ) -> Result<Self, ModelError> {
         if let Some((depth, line)) = xml_depth::too_deep(text, xml_depth::MAX_DEPTH) {
@@ -111,7 +133,8 @@ impl Model {
                 },
             }
         })?;
-        from_robot(&robot, origin, options)
+        let with_inertial = geometry_inertia::links_with_inertial(&text);
+        from_robot(&robot, &with_inertial, origin, urdf_dir, options)
     }
 }
 
@@ -267,9 +290,13 @@ fn convert_geometry(g: &urdf_rs::Geometry) -> Geometry {
     }
 }
 
+/// The model of `robot`; `with_inertial` says which of its links have an `<inertial>` (in the
+/// order of `robot.links`).
 fn from_robot(
     robot: &urdf_rs::Robot,
+    with_inertial: &[bool],
     origin: &str,
+    urdf_dir: &Path,
     options: &UrdfOptions,
 ) -> Result<Model, ModelError> {
     let org = || origin.to_string();
@@ -394,21 +421,13 @@ fn from_robot(
         return Err(ModelError::NoJoints { origin: org() });
     }
 
-    // Merge the inertia of every link into its body.
+    // Every link's shapes, then the inertia of every link merged into its body.
     let mut links = Vec::with_capacity(robot.links.len());
     let mut shapes = Vec::new();
-    let mut warnings = Vec::new();
     for (li, link) in robot.links.iter().enumerate() {
-        let body = link_body[li].flatten();
-        let (inertia, warning) = link_inertia(link, origin, body.is_some(), options)?;
-        warnings.extend(warning);
-        if let Some(k) = body {
-            let merged = inertia.transformed(&body_from_link[li]);
-            joints[k].inertia = joints[k].inertia.combined(&merged);
-        }
         links.push(LinkFrame {
             name: link.name.clone(),
-            body,
+            body: link_body[li].flatten(),
             body_from_link: body_from_link[li],
         });
         for v in &link.visual {
@@ -436,6 +455,46 @@ fn from_robot(
                 geometry: convert_geometry(&c.geometry),
                 rgba: None,
             });
+        }
+    }
+    // The moving links without an `<inertial>` (when the scan and urdf-rs disagree on the
+    // links, which only a text the scan misreads could cause, none is taken as missing).
+    let mut estimated: HashMap<usize, RigidBodyInertia> = HashMap::new();
+    let mut warnings = Vec::new();
+    if let Some(mode) = options.inertia_from_geometry {
+        let missing: Vec<(usize, &str)> = if with_inertial.len() == robot.links.len() {
+            (0..robot.links.len())
+                .filter(|&li| !with_inertial[li] && link_body[li].flatten().is_some())
+                .map(|li| (li, robot.links[li].name.as_str()))
+                .collect()
+        } else {
+            Vec::new()
+        };
+        for (li, body, warning) in geometry_inertia::estimate(
+            &missing,
+            &shapes,
+            mode,
+            &options.packages,
+            urdf_dir,
+            origin,
+        )? {
+            estimated.insert(li, body);
+            warnings.push(warning);
+        }
+    }
+    for (li, link) in robot.links.iter().enumerate() {
+        let body = link_body[li].flatten();
+        let inertia = match estimated.remove(&li) {
+            Some(inertia) => inertia,
+            None => {
+                let (inertia, warning) = link_inertia(link, origin, body.is_some(), options)?;
+                warnings.extend(warning);
+                inertia
+            }
+        };
+        if let Some(k) = body {
+            let merged = inertia.transformed(&body_from_link[li]);
+            joints[k].inertia = joints[k].inertia.combined(&merged);
         }
     }
     let mut model = Model::new(

@@ -38,4 +38,28 @@ pub enum ModelWarning {
         /// The moment about every axis after balancing: the mean of `moments`, kg m^2.
         mean: f64,
     },
+    /// A moving link without an `<inertial>` was given the body of its shapes at a uniform
+    /// density ([`crate::UrdfOptions::inertia_from_geometry`]).
+    #[error(
+        "{origin}: link `{link}` has no <inertial>: estimated from its {shapes} {role} shape(s) as {mass:.4} kg ({volume:.4e} m^3 at {density} kg/m^3){}",
+        if open_meshes.is_empty() { String::new() } else { format!("; not closed, so counted as MuJoCo's legacy mesh inertia counts them (exact only for convex shapes): {}", open_meshes.join(", ")) }
+    )]
+    InertiaFromGeometry {
+        /// Where the model came from.
+        origin: String,
+        /// The link's name.
+        link: String,
+        /// The estimated mass, kg.
+        mass: f64,
+        /// The shapes' volume, m^3.
+        volume: f64,
+        /// The density used, kg/m^3.
+        density: f64,
+        /// How many shapes.
+        shapes: usize,
+        /// "collision" or "visual": the shapes used.
+        role: &'static str,
+        /// The meshes that are not closed, each with its count of open edges.
+        open_meshes: Vec<String>,
+    },
 }

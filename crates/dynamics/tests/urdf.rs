@@ -547,6 +547,7 @@ fn an_unphysical_inertia_loads_balanced_on_request() {
 
     let options = dynamics::UrdfOptions {
         balance_inertia: true,
+        ..Default::default()
     };
     let balanced = Model::from_urdf_str_with_options(&text, "arm.urdf", &options).unwrap();
     let [w] = balanced.warnings() else {

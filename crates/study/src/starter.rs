@@ -44,6 +44,9 @@ pub struct StarterOptions {
     /// Load the URDF with its unphysical inertias balanced ([`dynamics::UrdfOptions`]), and
     /// write `balance_inertia = true` into the scenario.
     pub balance_inertia: bool,
+    /// Give moving links without an `<inertial>` the body of their geometry
+    /// ([`dynamics::InertiaFromGeometry`]), and write `inertia_from_geometry` into the scenario.
+    pub inertia_from_geometry: Option<dynamics::InertiaFromGeometry>,
     /// Keep `control_rate` even where the switching terms ask for a faster one (the
     /// benchmark's fixed protocols); the scenario then carries the starter's warning.
     pub fixed_rate: bool,
@@ -59,6 +62,7 @@ impl Default for StarterOptions {
             control_rate: 2000.0,
             duration: 6.0,
             balance_inertia: false,
+            inertia_from_geometry: None,
             fixed_rate: false,
             registry: Registry::default(),
         }
@@ -713,6 +717,8 @@ fn starter_text(
 ) -> Result<(String, Option<SwitchLimit>), StudyError> {
     let urdf_options = dynamics::UrdfOptions {
         balance_inertia: options.balance_inertia,
+        inertia_from_geometry: options.inertia_from_geometry,
+        packages: dynamics::PackagePaths::from_env(),
     };
     let mut model =
         Model::from_urdf_file_with(urdf, &urdf_options).map_err(StudyError::StarterModel)?;
@@ -732,6 +738,17 @@ fn starter_text(
         text = text.replacen(
             "[model]\n",
             &format!("[model]\nlock = {{ {} }}\n", entries.join(", ")),
+            1,
+        );
+    }
+    if let Some(mode) = options.inertia_from_geometry {
+        let value = match mode {
+            dynamics::InertiaFromGeometry::Density(d) => format!("{{ density = {d:?} }}"),
+            dynamics::InertiaFromGeometry::TotalMass(m) => format!("{{ mass = {m:?} }}"),
+        };
+        text = text.replacen(
+            "[model]\n",
+            &format!("[model]\n# Links without an <inertial>: solids of their geometry (estimates).\ninertia_from_geometry = {value}\n"),
             1,
         );
     }

@@ -376,3 +376,64 @@ fn a_rate_that_cannot_tame_the_switching_terms_is_a_warning() {
     let (scenario, _) = starter_scenario(&a465, &[], &StarterOptions::default()).unwrap();
     assert!(scenario.warnings.is_empty(), "{:?}", scenario.warnings);
 }
+
+/// A kinematic URDF (the CRS A465 with every `<inertial>` removed, so that its links keep only
+/// their shapes) is refused by the starter with the remedy named; with an inertia from
+/// geometry the starter writes the key, and the scenario reloads the same model from its file.
+/// A `[model] inertia_from_geometry` with both or neither of density and mass is an error.
+#[test]
+fn a_starter_with_inertia_from_geometry_writes_the_key_and_reloads_the_same_model() {
+    let dir = test_dir("from_geometry");
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../assets/crs_a465/crs_a465.urdf"
+    ))
+    .unwrap();
+    let mut kinematic = String::new();
+    let mut rest = text.as_str();
+    while let Some(start) = rest.find("<inertial>") {
+        kinematic.push_str(&rest[..start]);
+        let end = rest[start..].find("</inertial>").unwrap() + start + "</inertial>".len();
+        rest = &rest[end..];
+    }
+    kinematic.push_str(rest);
+    let urdf = dir.join("kinematic.urdf");
+    std::fs::write(&urdf, kinematic).unwrap();
+    let e = starter_scenario(&urdf, &[], &StarterOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("--inertia-from-geometry"), "{e}");
+
+    let options = StarterOptions {
+        inertia_from_geometry: Some(dynamics::InertiaFromGeometry::Density(2700.0)),
+        ..StarterOptions::default()
+    };
+    let (scenario, text) = starter_scenario(&urdf, &[], &options).unwrap();
+    assert!(
+        text.contains("\ninertia_from_geometry = { density = 2700.0 }\n"),
+        "{text}"
+    );
+    assert!(!scenario.model.warnings().is_empty());
+    let out = dir.join("from_geometry.toml");
+    let _ = std::fs::remove_file(&out);
+    study::write_starter_scenario(&urdf, &[], &options, &out).unwrap();
+    let reloaded = study::Scenario::load(&out).unwrap();
+    assert_eq!(reloaded.model.warnings(), scenario.model.warnings());
+    for (a, b) in scenario.model.joints().iter().zip(reloaded.model.joints()) {
+        assert_eq!(a.inertia, b.inertia);
+    }
+    let written = std::fs::read_to_string(&out).unwrap();
+    for (bad, what) in [
+        ("{ density = 2700.0, mass = 3.0 }", "exactly one"),
+        ("{ }", "exactly one"),
+        ("{ density = -1.0 }", "density"),
+    ] {
+        let path = dir.join("bad_geometry.toml");
+        std::fs::write(&path, written.replace("{ density = 2700.0 }", bad)).unwrap();
+        let e = study::Scenario::load(&path).unwrap_err().to_string();
+        assert!(
+            e.contains("model.inertia_from_geometry") && e.contains(what),
+            "{bad}: {e}"
+        );
+    }
+}

@@ -31,6 +31,13 @@ pub(crate) struct Args {
     /// every principal moment set to their mean, with a warning (MuJoCo's balanceinertia).
     #[arg(long, requires = "urdf")]
     pub(crate) balance_inertia: bool,
+    /// With --urdf: give each moving link without an <inertial> the body of its collision
+    /// geometry (visual where it has none) at this density, kg/m^3 (1000: water, MuJoCo's
+    /// default), or with mass=KG the density that makes them weigh KG together; a warning
+    /// names every link so estimated.
+    #[arg(long, value_name = "DENSITY|mass=KG", requires = "urdf",
+          value_parser = |s: &str| study::scenario::settings::inertia_from_geometry(s).map_err(|e| e.to_string()))]
+    pub(crate) inertia_from_geometry: Option<dynamics::InertiaFromGeometry>,
     /// With --urdf: write the starter scenario to this file (which must not exist), to edit
     /// and run with --scenario, and exit.
     #[arg(long, value_name = "OUT.toml", requires = "urdf")]

@@ -54,6 +54,7 @@ fn run() -> Result<()> {
         Some(urdf) => {
             let options = study::StarterOptions {
                 balance_inertia: args.balance_inertia,
+                inertia_from_geometry: args.inertia_from_geometry,
                 ..study::StarterOptions::default()
             };
             if let Some(out) = &args.write_scenario {

@@ -1,8 +1,9 @@
 //! The URDF's visual meshes for Rerun: each file resolved (`package://`, `file://`, relative)
 //! and read once, however many arms and ghosts draw it. STL, OBJ and glTF/GLB go to Rerun as
 //! they are (an `Asset3D`, which Rerun decodes); Collada (`.dae`), which Rerun does not read, is
-//! decoded here with `mesh-loader` into one triangle mesh with normals (a `Mesh3D`), in the
-//! file's own units and axes as mesh-loader gives them. A file that cannot be found, read or
+//! decoded by [`dynamics::mesh_file`] (the decoder the inertia from geometry uses) into one
+//! triangle mesh with normals (a `Mesh3D`), in metres, the file's axes kept. Files are read as
+//! [`dynamics::mesh_file`] allows: regular files of bounded size only. A file that cannot be found, read or
 //! decoded is one warning, and its link is drawn as a placeholder instead.
 
 use std::collections::HashMap;
@@ -87,8 +88,8 @@ impl MeshAssets {
             .packages
             .resolve(uri, &self.urdf_dir)
             .map_err(|e| e.to_string())?;
-        let bytes = std::fs::read(&path)
-            .map_err(|e| format!("mesh `{uri}`: cannot read {}: {e}", path.display()))?;
+        let bytes = dynamics::mesh_file::read_mesh_bytes(&path)
+            .map_err(|e| format!("mesh `{uri}`: {e}"))?;
         if let Some(media_type) = media_type(&path) {
             return Ok(MeshFile::Asset {
                 bytes: Arc::new(bytes),
@@ -105,28 +106,13 @@ impl MeshAssets {
                 path.display()
             ));
         }
-        let scene = mesh_loader::Loader::default()
-            .merge_meshes(true)
-            .load_collada_from_slice(&bytes, &path)
-            .map_err(|e| format!("mesh `{uri}`: cannot decode {}: {e}", path.display()))?;
-        let color = scene.materials.first().and_then(|m| m.color.diffuse);
-        let mesh = scene
-            .meshes
-            .into_iter()
-            .next()
-            .ok_or_else(|| format!("mesh `{uri}`: {} holds no triangles", path.display()))?;
-        if mesh.faces.is_empty() {
-            return Err(format!(
-                "mesh `{uri}`: {} holds no triangles",
-                path.display()
-            ));
-        }
-        let normals = (mesh.normals.len() == mesh.vertices.len()).then_some(mesh.normals);
+        let mesh = dynamics::mesh_file::decode_mesh(&bytes, &path)
+            .map_err(|e| format!("mesh `{uri}`: {e}"))?;
         Ok(MeshFile::Triangles(Arc::new(Triangles {
-            positions: mesh.vertices,
-            indices: mesh.faces,
-            normals,
-            color,
+            positions: mesh.positions,
+            indices: mesh.indices,
+            normals: mesh.normals,
+            color: mesh.color,
         })))
     }
 

@@ -46,6 +46,19 @@ pub(crate) struct ModelSection {
     /// principal moment set to their mean, with a warning ([`dynamics::UrdfOptions`]).
     #[serde(default)]
     pub(crate) balance_inertia: bool,
+    /// Moving links without an `<inertial>` get the body of their geometry
+    /// ([`dynamics::InertiaFromGeometry`]): `{ density = kg/m^3 }` or `{ mass = kg }`.
+    pub(crate) inertia_from_geometry: Option<GeometryInertiaSection>,
+}
+
+/// `[model] inertia_from_geometry`: exactly one of a density and a total mass.
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct GeometryInertiaSection {
+    /// kg/m^3.
+    pub(crate) density: Option<f64>,
+    /// kg, spread over the estimated links by volume.
+    pub(crate) mass: Option<f64>,
 }
 
 /// `[initial_state]`: q(t0) = q_d(t0) + q_offset_deg (degrees) and dq(t0) = dq_d(t0) +

@@ -164,7 +164,7 @@ impl Scenario {
             }
             package_paths.push((name.clone(), dir));
         }
-        let model = load_model(&file, &urdf, path)?;
+        let model = load_model(&file, &urdf, &package_paths, path)?;
         let n = model.dof();
         let invalid = |key: &str, value: String, expected: String| ScenarioError::Invalid {
             path: path.to_path_buf(),
@@ -383,14 +383,52 @@ fn line_in_table(text: &str, table: &[&str], leaf: Option<&str>) -> Option<usize
     Some(found.map_or(header + 1, |k| header + 2 + k))
 }
 
-/// The URDF, with the scenario's damping and armature.
-fn load_model(file: &ScenarioFile, urdf: &Path, path: &Path) -> Result<Model, ScenarioError> {
+/// The URDF, with the scenario's damping and armature; `package_paths` (resolved) find the
+/// meshes of an inertia from geometry.
+fn load_model(
+    file: &ScenarioFile,
+    urdf: &Path,
+    package_paths: &[(String, PathBuf)],
+    path: &Path,
+) -> Result<Model, ScenarioError> {
     let model_err = |source| ScenarioError::Model {
         path: path.to_path_buf(),
         source,
     };
+    let inertia_from_geometry = match file.model.inertia_from_geometry {
+        None => None,
+        Some(section) => {
+            let mode = match (section.density, section.mass) {
+                (Some(d), None) => dynamics::InertiaFromGeometry::Density(d),
+                (None, Some(m)) => dynamics::InertiaFromGeometry::TotalMass(m),
+                (d, m) => {
+                    return Err(ScenarioError::Invalid {
+                        path: path.to_path_buf(),
+                        line: None,
+                        key: "model.inertia_from_geometry".into(),
+                        value: format!("density = {d:?}, mass = {m:?}"),
+                        expected: "exactly one of `density` (kg/m^3) and `mass` (kg)".into(),
+                    });
+                }
+            };
+            mode.check().map_err(|why| ScenarioError::Invalid {
+                path: path.to_path_buf(),
+                line: None,
+                key: "model.inertia_from_geometry".into(),
+                value: format!("{mode:?}"),
+                expected: why,
+            })?;
+            Some(mode)
+        }
+    };
+    let mut packages = dynamics::PackagePaths::from_env();
+    for (name, dir) in package_paths {
+        packages = packages.with_package(name.clone(), dir.clone());
+    }
     let options = dynamics::UrdfOptions {
         balance_inertia: file.model.balance_inertia,
+        inertia_from_geometry,
+        packages,
     };
     let mut model = Model::from_urdf_file_with(urdf, &options).map_err(model_err)?;
     if !file.model.lock.is_empty() {

@@ -88,6 +88,24 @@ pub fn plant_step(step: f64, control_period: f64) -> Result<f64, SettingError> {
     Ok(step)
 }
 
+/// `--inertia-from-geometry` as the command lines write it: a density in kg/m^3 (`1000`, the
+/// density of water and MuJoCo's default), or `mass=KG`, a total mass spread over the estimated
+/// links by volume ([`dynamics::InertiaFromGeometry`]).
+pub fn inertia_from_geometry(text: &str) -> Result<dynamics::InertiaFromGeometry, SettingError> {
+    let expected = "a density in kg/m^3 (as 1000) or mass=KG (a total mass, kg)";
+    let t = text.trim();
+    let mode = match t.strip_prefix("mass=") {
+        Some(kg) => kg
+            .trim()
+            .parse()
+            .map(dynamics::InertiaFromGeometry::TotalMass),
+        None => t.parse().map(dynamics::InertiaFromGeometry::Density),
+    }
+    .map_err(|_| err(text, expected))?;
+    mode.check().map_err(|why| err(text, &why))?;
+    Ok(mode)
+}
+
 /// A joint lock as the command lines write it, `NAME=VALUE` (VALUE in rad or m, finite).
 pub fn joint_lock(text: &str) -> Result<(String, f64), SettingError> {
     let (name, value) = text

@@ -1,0 +1,255 @@
+//! Reading a URDF's mesh files: the one decoder that both the inertia from geometry and the
+//! viewer use.
+//!
+//! A mesh file is read only when it is a regular file of at most [`MAX_MESH_BYTES`] (never a
+//! device, FIFO or procfs file, which could block or never end), and decoded with `mesh-loader`
+//! (STL, OBJ, Collada; Collada's `<unit>` applied, so positions are in metres when the file says
+//! what its unit is). A panic inside the decoder on a malformed file is caught and reported as
+//! that file's error, and every face index is checked against the vertex count.
+
+use std::io::Read;
+use std::path::{Path, PathBuf};
+
+/// The largest mesh file read, bytes: far above any robot description's meshes (the largest in
+/// the public collections are tens of MB) and far below what could exhaust memory once decoded.
+pub const MAX_MESH_BYTES: u64 = 256 << 20;
+
+/// Why a mesh file could not be read.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum MeshFileError {
+    /// The path names no regular file (a folder, device, FIFO, socket, or a file under /proc,
+    /// /sys or /dev).
+    #[error(
+        "mesh {path}: not a regular file (expected a mesh file; devices, FIFOs and /proc, /sys, /dev are never read)"
+    )]
+    NotRegular {
+        /// The resolved path.
+        path: PathBuf,
+    },
+    /// Larger than [`MAX_MESH_BYTES`].
+    #[error("mesh {path}: {size} bytes, expected at most {limit} bytes")]
+    TooLarge {
+        /// The resolved path.
+        path: PathBuf,
+        /// The file's size, bytes.
+        size: u64,
+        /// [`MAX_MESH_BYTES`].
+        limit: u64,
+    },
+    /// The file could not be read.
+    #[error("mesh {path}: cannot read it: {why}")]
+    Read {
+        /// The resolved path.
+        path: PathBuf,
+        /// The operating system's message.
+        why: String,
+    },
+    /// Not a format the decoder reads.
+    #[error(
+        "mesh {path}: not a format that can be decoded here (expected STL, OBJ or Collada .dae)"
+    )]
+    Format {
+        /// The resolved path.
+        path: PathBuf,
+    },
+    /// The decoder refused the file, or its faces name vertices it does not have.
+    #[error("mesh {path}: cannot decode it: {why}")]
+    Decode {
+        /// The resolved path.
+        path: PathBuf,
+        /// What the decoder or the check said.
+        why: String,
+    },
+    /// The file decodes to no triangle.
+    #[error("mesh {path}: holds no triangles")]
+    Empty {
+        /// The resolved path.
+        path: PathBuf,
+    },
+}
+
+/// One mesh file's triangles, every sub-mesh merged, in the file's frame and (for Collada) in
+/// metres.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct MeshData {
+    /// Vertex positions.
+    pub positions: Vec<[f32; 3]>,
+    /// Triangles, indices into `positions` (each checked to be in range).
+    pub indices: Vec<[u32; 3]>,
+    /// Per-vertex normals, when the file gives one for every vertex.
+    pub normals: Option<Vec<[f32; 3]>>,
+    /// The first material's diffuse colour, when the file has one.
+    pub color: Option<[f32; 4]>,
+}
+
+/// Whether `path` is a file this module may read: a regular file outside the kernel's and the
+/// devices' pseudo file systems.
+fn check_regular(path: &Path) -> Result<u64, MeshFileError> {
+    let not_regular = || MeshFileError::NotRegular {
+        path: path.to_path_buf(),
+    };
+    let canonical = std::fs::canonicalize(path).map_err(|e| MeshFileError::Read {
+        path: path.to_path_buf(),
+        why: e.to_string(),
+    })?;
+    if ["/proc", "/sys", "/dev"]
+        .iter()
+        .any(|root| canonical.starts_with(root))
+    {
+        return Err(not_regular());
+    }
+    let meta = std::fs::metadata(&canonical).map_err(|e| MeshFileError::Read {
+        path: path.to_path_buf(),
+        why: e.to_string(),
+    })?;
+    if !meta.is_file() {
+        return Err(not_regular());
+    }
+    Ok(meta.len())
+}
+
+/// The bytes of the mesh file at `path`, checked as the module says.
+pub fn read_mesh_bytes(path: &Path) -> Result<Vec<u8>, MeshFileError> {
+    let size = check_regular(path)?;
+    if size > MAX_MESH_BYTES {
+        return Err(MeshFileError::TooLarge {
+            path: path.to_path_buf(),
+            size,
+            limit: MAX_MESH_BYTES,
+        });
+    }
+    let read_error = |e: std::io::Error| MeshFileError::Read {
+        path: path.to_path_buf(),
+        why: e.to_string(),
+    };
+    let file = std::fs::File::open(path).map_err(read_error)?;
+    // The cap holds even if the file grows between the check and the read.
+    let mut bytes = Vec::with_capacity(size as usize);
+    file.take(MAX_MESH_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(read_error)?;
+    if bytes.len() as u64 > MAX_MESH_BYTES {
+        return Err(MeshFileError::TooLarge {
+            path: path.to_path_buf(),
+            size: bytes.len() as u64,
+            limit: MAX_MESH_BYTES,
+        });
+    }
+    Ok(bytes)
+}
+
+/// The file's extension, lower case.
+fn extension(path: &Path) -> String {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("")
+        .to_ascii_lowercase()
+}
+
+/// Decodes `bytes`, the contents of the file at `path` (whose extension names the format),
+/// into one triangle mesh.
+pub fn decode_mesh(bytes: &[u8], path: &Path) -> Result<MeshData, MeshFileError> {
+    let ext = extension(path);
+    if !matches!(ext.as_str(), "stl" | "obj" | "dae") {
+        return Err(MeshFileError::Format {
+            path: path.to_path_buf(),
+        });
+    }
+    let decode_error = |why: String| MeshFileError::Decode {
+        path: path.to_path_buf(),
+        why,
+    };
+    // An OBJ's material library is not read: only its geometry is used here.
+    let no_files = |p: &Path| -> std::io::Result<Vec<u8>> {
+        Err(std::io::Error::new(
+            std::io::ErrorKind::NotFound,
+            format!("{} not read (only the mesh's own file is)", p.display()),
+        ))
+    };
+    let loader = mesh_loader::Loader::default().merge_meshes(true);
+    let decoded = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| match ext.as_str() {
+        "stl" => loader.load_stl_from_slice(bytes, path),
+        "obj" => loader.load_obj_from_slice_with_reader(bytes, path, no_files),
+        _ => loader.load_collada_from_slice(bytes, path),
+    }));
+    let scene = match decoded {
+        Ok(Ok(scene)) => scene,
+        Ok(Err(e)) => return Err(decode_error(e.to_string())),
+        Err(_) => {
+            return Err(decode_error(
+                "the decoder (mesh-loader) failed on malformed content".into(),
+            ));
+        }
+    };
+    let color = scene.materials.first().and_then(|m| m.color.diffuse);
+    let Some(mesh) = scene.meshes.into_iter().next() else {
+        return Err(MeshFileError::Empty {
+            path: path.to_path_buf(),
+        });
+    };
+    if mesh.faces.is_empty() {
+        return Err(MeshFileError::Empty {
+            path: path.to_path_buf(),
+        });
+    }
+    let n = mesh.vertices.len();
+    if let Some(&index) = mesh.faces.iter().flatten().find(|&&i| i as usize >= n) {
+        return Err(decode_error(format!(
+            "a face names vertex {index}, but the mesh has {n} vertices"
+        )));
+    }
+    let normals = (mesh.normals.len() == n).then_some(mesh.normals);
+    Ok(MeshData {
+        positions: mesh.vertices,
+        indices: mesh.faces,
+        normals,
+        color,
+    })
+}
+
+/// Reads and decodes the mesh file at `path`.
+pub fn read_mesh(path: &Path) -> Result<MeshData, MeshFileError> {
+    decode_mesh(&read_mesh_bytes(path)?, path)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_regular_files_are_read() {
+        for path in ["/dev/zero", "/proc/self/status", "/tmp"] {
+            let e = read_mesh_bytes(Path::new(path)).unwrap_err();
+            assert!(matches!(e, MeshFileError::NotRegular { .. }), "{path}: {e}");
+        }
+        let e = read_mesh(Path::new("/no/such/mesh.stl")).unwrap_err();
+        assert!(e.to_string().contains("/no/such/mesh.stl"), "{e}");
+    }
+
+    #[test]
+    fn an_ascii_stl_decodes_and_a_broken_one_says_so() {
+        let dir = std::env::temp_dir().join(format!("mesh_file_{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let good = dir.join("tri.stl");
+        std::fs::write(
+            &good,
+            "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n",
+        )
+        .unwrap();
+        let mesh = read_mesh(&good).unwrap();
+        assert_eq!(mesh.indices.len(), 1);
+        assert_eq!(mesh.positions.len(), 3);
+        let bad = dir.join("bad.dae");
+        std::fs::write(&bad, "<COLLADA><library_geometries>").unwrap();
+        let e = read_mesh(&bad).unwrap_err();
+        assert!(matches!(e, MeshFileError::Decode { .. }), "{e}");
+        let other = dir.join("mesh.ply");
+        std::fs::write(&other, "ply").unwrap();
+        assert!(matches!(
+            read_mesh(&other),
+            Err(MeshFileError::Format { .. })
+        ));
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
