@@ -199,3 +199,22 @@ def test_the_starter_scenario_of_a_urdf_runs_every_law():
     runs = scenario.run(controllers=["pid", "super_twisting"])
     assert [r.status for r in runs] == ["complete", "complete"]
     assert runs[0].tau.shape == (len(runs[0].t), 3)
+
+
+def test_a_kinematic_urdf_loads_with_inertia_from_geometry(tmp_path):
+    """The CRS A465 with its <inertial> elements removed: refused as massless, naming the
+    remedy; with a density its links are solids of their shapes, their mass linear in it."""
+    text = (ROOT / "assets/crs_a465/crs_a465.urdf").read_text()
+    while "<inertial>" in text:
+        start = text.index("<inertial>")
+        text = text[:start] + text[text.index("</inertial>", start) + len("</inertial>"):]
+    urdf = tmp_path / "kinematic.urdf"
+    urdf.write_text(text)
+    with pytest.raises(smc_arm.Error, match="inertia-from-geometry"):
+        smc_arm.Model.from_urdf(urdf)
+    q = np.array([0.3, -0.2, 0.5])
+    light = smc_arm.Model.from_urdf(urdf, density=1000.0)
+    heavy = smc_arm.Model.from_urdf(urdf, density=2000.0)
+    assert np.allclose(heavy.mass_matrix(q), 2.0 * light.mass_matrix(q), rtol=1e-12)
+    with pytest.raises(ValueError, match="not both"):
+        smc_arm.Model.from_urdf(urdf, density=1000.0, mass=3.0)

@@ -32,7 +32,7 @@ use crate::model::{Joint, JointKind, JointLimits, LinkFrame, Model, STANDARD_GRA
 use crate::physical_range::{MAX_DAMPING, MAX_INERTIA, MAX_LENGTH, MAX_MASS, MAX_POSITION, within};
 use crate::rigid_body::RigidBodyInertia;
 use crate::warning::ModelWarning;
-use crate::{texture_repair, urdf_locate, xml_depth};
+use crate::{urdf_locate, urdf_repair, xml_depth};
 
 /// What the URDF loader may repair or estimate, beyond what it always accepts. The default
 /// repairs nothing: every doubtful value is an error or a warning.
@@ -107,7 +107,7 @@ impl Model {
                 limit: xml_depth::MAX_DEPTH,
             });
         }
-        let text = texture_repair::without_unnamed_textures(text);
+        let (text, repairs) = urdf_repair::repaired(text);
         let robot = urdf_rs::read_from_string(&text).map_err(|source| {
             // urdf-rs names no place in the text: `urdf_locate` parses it once more with a
             // parser that keeps positions, for the line of broken XML or of the element that
@@ -134,7 +134,15 @@ impl Model {
             }
         })?;
         let with_inertial = geometry_inertia::links_with_inertial(&text);
-        from_robot(&robot, &with_inertial, origin, urdf_dir, options)
+        let mut model = from_robot(&robot, &with_inertial, origin, urdf_dir, options)?;
+        for repair in repairs {
+            model.add_warning(ModelWarning::Repaired {
+                origin: origin.to_string(),
+                line: repair.line,
+                what: repair.what,
+            });
+        }
+        Ok(model)
     }
 }
 

@@ -62,4 +62,15 @@ pub enum ModelWarning {
         /// The meshes that are not closed, each with its count of open edges.
         open_meshes: Vec<String>,
     },
+    /// Text that ROS's URDF parser accepts and the parser here would refuse, repaired before
+    /// parsing (a second `<material>` in a visual, an undeclared namespace prefix).
+    #[error("{origin}, line {line}: {what}")]
+    Repaired {
+        /// Where the model came from.
+        origin: String,
+        /// The 1-based line concerned.
+        line: usize,
+        /// What was repaired.
+        what: String,
+    },
 }

@@ -719,3 +719,47 @@ fn urdf_errors_name_the_line_of_the_element() {
         );
     }
 }
+
+/// What ROS's parser (urdfdom) accepts loads here too: an `<origin>` without `xyz` (zero) or
+/// `rpy`, elements in any order, a second `<material>` in a visual (the first is used), and
+/// elements with a namespace prefix that nothing declares (Gazebo's `sensor:`); the last two
+/// with a warning naming the line. Each file gives the model of its tidy twin.
+#[test]
+fn urdfs_that_ros_accepts_load_with_a_warning_where_repaired() {
+    let tidy = load(&format!(
+        r#"<link name="base"/>{}<link name="a"><inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.2" iyz="0" izz="0.25"/></inertial><visual><geometry><box size="1 1 1"/></geometry><material name="red"/></visual></link>"#,
+        revolute("j", "base", "a").replace("<axis", r#"<origin xyz="0 0 0" rpy="0 0.3 0"/><axis"#)
+    ))
+    .unwrap();
+    let untidy = Model::from_urdf_str(&format!(
+        r#"<robot name="r">
+<link name="base"/>
+<joint name="j" type="revolute"><limit lower="-1" upper="1" velocity="1" effort="1"/><axis xyz="0 0 1"/><origin rpy="0 0.3 0"/><child link="a"/><parent link="base"/></joint>
+<link name="a"><visual><material name="red"/><geometry><box size="1 1 1"/></geometry>
+<material name="blue"><color rgba="0 0 1 1"/></material></visual>
+<inertial><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.2" iyz="0" izz="0.25"/><mass value="1"/><origin/></inertial></link>
+<gazebo reference="a"><sensor:camera name="c"><sensor:fov value="1"/></sensor:camera></gazebo>
+</robot>"#
+    ))
+    .unwrap();
+    let (mut a, mut b) = (dynamics::Data::new(&tidy), dynamics::Data::new(&untidy));
+    assert_eq!(
+        tidy.crba(&mut a, &[0.4]).unwrap(),
+        untidy.crba(&mut b, &[0.4]).unwrap()
+    );
+    assert_eq!(
+        tidy.gravity(&mut a, &[0.4]).unwrap(),
+        untidy.gravity(&mut b, &[0.4]).unwrap()
+    );
+    let warnings: Vec<String> = untidy.warnings().iter().map(|w| w.to_string()).collect();
+    assert_eq!(warnings.len(), 2, "{warnings:?}");
+    assert!(
+        warnings[0].contains("line 5") && warnings[0].contains("<material>"),
+        "{warnings:?}"
+    );
+    assert!(
+        warnings[1].contains("line 7") && warnings[1].contains("`sensor:`"),
+        "{warnings:?}"
+    );
+    assert!(tidy.warnings().is_empty());
+}
