@@ -731,7 +731,7 @@ fn urdfs_that_ros_accepts_load_with_a_warning_where_repaired() {
         revolute("j", "base", "a").replace("<axis", r#"<origin xyz="0 0 0" rpy="0 0.3 0"/><axis"#)
     ))
     .unwrap();
-    let untidy = Model::from_urdf_str(&format!(
+    let untidy = Model::from_urdf_str(
         r#"<robot name="r">
 <link name="base"/>
 <joint name="j" type="revolute"><limit lower="-1" upper="1" velocity="1" effort="1"/><axis xyz="0 0 1"/><origin rpy="0 0.3 0"/><child link="a"/><parent link="base"/></joint>
@@ -739,8 +739,8 @@ fn urdfs_that_ros_accepts_load_with_a_warning_where_repaired() {
 <material name="blue"><color rgba="0 0 1 1"/></material></visual>
 <inertial><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.2" iyz="0" izz="0.25"/><mass value="1"/><origin/></inertial></link>
 <gazebo reference="a"><sensor:camera name="c"><sensor:fov value="1"/></sensor:camera></gazebo>
-</robot>"#
-    ))
+</robot>"#,
+    )
     .unwrap();
     let (mut a, mut b) = (dynamics::Data::new(&tidy), dynamics::Data::new(&untidy));
     assert_eq!(
