@@ -122,12 +122,25 @@ fn log_all(
         },
     };
     log_scene::log_frame(rec, extent, runs.len())?;
+    let samples = runs.iter().map(|r| r.recording.len()).max().unwrap_or(0);
+    let stride =
+        log_scene::pose_stride(model, role, samples, scenario.config.duration, &mut meshes);
     for (k, run) in runs.iter().enumerate() {
-        log_scene::log_arm(rec, model, run, k, runs.len(), extent, role, &mut meshes)?;
+        log_scene::log_arm(
+            rec,
+            model,
+            run,
+            k,
+            runs.len(),
+            extent,
+            role,
+            stride,
+            &mut meshes,
+        )?;
         let lambda_h = bounds.as_ref().map(|b| b.lambda_h);
         log_series::log_controller(rec, model, lambda_h, run, k)?;
     }
-    log_scene::log_shared_meshes(rec, model, runs, extent, role, &mut meshes)?;
+    log_scene::log_shared_meshes(rec, model, runs, extent, role, stride, &mut meshes)?;
     warnings.extend(meshes.take_warnings());
     if let Some(longest) = runs.iter().max_by_key(|r| r.recording.len()) {
         log_series::log_shared(rec, model, longest)?;

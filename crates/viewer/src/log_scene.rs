@@ -119,8 +119,9 @@ fn role_name(role: ShapeRole) -> &'static str {
 /// How a copy of the robot is drawn.
 #[derive(Clone, Copy)]
 enum Look {
-    /// The simulated arm: the URDF's colours, the links fixed to the world (the base) in the
-    /// controller's colour, so that each arm says whose it is.
+    /// The simulated arm: the URDF's colours, the primitive shapes of the links fixed to the
+    /// world (the base) in the controller's colour; a plinth in that colour under every arm
+    /// says whose it is.
     Arm { base: rerun::Color },
     /// The ghost at the desired pose: one translucent colour, primitive shapes as wireframes,
     /// so that it stays visible where it overlaps a well-tracking arm.
@@ -160,9 +161,9 @@ fn log_geometry(
             Geometry::Mesh { filename, .. } => meshes.get(filename, link),
             _ => None,
         };
-        // A found mesh of a moving link is drawn once for every arm (or ghost) by
-        // `log_shared_meshes`.
-        if mesh_file.is_some() && !on_base {
+        // A found mesh is drawn once for every arm (or ghost) by `log_shared_meshes`; the
+        // base's once for every arm (a ghost's base is where its arm's is).
+        if mesh_file.is_some() {
             continue;
         }
         // A found mesh is drawn at the URDF's scale; a placeholder keeps its own size.
@@ -263,16 +264,17 @@ fn log_mesh(
 
 /// Every found mesh of a moving link, drawn once for all arms (`world/meshes/arm/...`) and
 /// once for all ghosts (`world/meshes/ghost/...`) by instancing: the file's geometry is in the
-/// recording twice however many controllers run, and each arm's pose at each logged sample is
-/// an instance pose (the arm's place, then the link's pose, then the URDF's origin and scale).
-/// A run that stopped early keeps its last pose. Meshes on the base stay with each arm, which
-/// they colour.
+/// recording twice however many controllers run, and each arm's pose at each logged sample
+/// (every `stride`-th recorded one, [`pose_stride`]) is an instance pose (the arm's place, then the link's pose, then the URDF's origin and scale).
+/// A run that stopped early keeps its last pose. Meshes on the base are drawn once for all
+/// arms too, at one static pose per arm (the ghosts' bases would coincide with them).
 pub(crate) fn log_shared_meshes(
     rec: &RecordingStream,
     model: &Model,
     runs: &[Run],
     extent: RobotExtent,
     role: ShapeRole,
+    stride: usize,
     meshes: &mut MeshAssets,
 ) -> Result<()> {
     let Some(longest) = runs
@@ -286,7 +288,8 @@ pub(crate) fn log_shared_meshes(
     let Some(timeline) = runs.iter().find(|r| r.recording.len() == longest) else {
         return Ok(());
     };
-    let times = &timeline.recording.t;
+    let picked = pose_samples(longest, stride);
+    let times: Vec<f64> = picked.iter().map(|&k| timeline.recording.t[k]).collect();
     let offsets: Vec<[f64; 2]> = (0..runs.len())
         .map(|k| extent.place(k, runs.len()))
         .collect();
@@ -294,7 +297,7 @@ pub(crate) fn log_shared_meshes(
         .shapes()
         .iter()
         .enumerate()
-        .filter(|(_, s)| s.role == role && model.links()[s.link].body.is_some())
+        .filter(|(_, s)| s.role == role)
         .filter_map(|(k, s)| match &s.geometry {
             Geometry::Mesh { filename, scale } => {
                 let link = &model.links()[s.link].name;
@@ -313,12 +316,25 @@ pub(crate) fn log_shared_meshes(
         ("arm", (|r: &Run| &r.recording.q) as fn(&Run) -> &Vec<f64>),
         ("ghost", |r: &Run| &r.recording.q_d),
     ] {
-        // world_from_link of every run at every logged sample.
+        // world_from_link of every run at every logged sample (a run that stopped early: its
+        // samples up to its stop).
+        let n = model.dof();
         let poses: Vec<Vec<Vec<Isometry3<f64>>>> = runs
             .iter()
-            .map(|r| link_poses(model, series_of(r)))
+            .map(|r| {
+                let mine: Vec<usize> = picked
+                    .iter()
+                    .copied()
+                    .filter(|&k| k < r.recording.len())
+                    .collect();
+                link_poses(model, &rows(series_of(r), n, &mine))
+            })
             .collect::<Result<_>>()?;
         for (k, shape, file, scale) in &shapes {
+            let on_base = model.links()[shape.link].body.is_none();
+            if on_base && set == "ghost" {
+                continue;
+            }
             let link = &model.links()[shape.link].name;
             let path = format!("world/meshes/{set}/{link}/{}_{k}", role_name(role));
             let (tinted, color, alpha) = if set == "arm" {
@@ -328,9 +344,11 @@ pub(crate) fn log_shared_meshes(
                 (true, ghost_color, ghost_alpha)
             };
             log_mesh(rec, &path, file, tinted, color, alpha)?;
-            let mut translations = Vec::with_capacity(times.len() * runs.len());
-            let mut rotations = Vec::with_capacity(times.len() * runs.len());
-            for s in 0..times.len() {
+            // The base does not move: one pose per arm, static.
+            let rows = if on_base { 1 } else { times.len() };
+            let mut translations = Vec::with_capacity(rows * runs.len());
+            let mut rotations = Vec::with_capacity(rows * runs.len());
+            for s in 0..rows {
                 for (j, run_poses) in poses.iter().enumerate() {
                     let Some(sample) = run_poses.get(s).or(run_poses.last()) else {
                         continue;
@@ -343,13 +361,17 @@ pub(crate) fn log_shared_meshes(
                     rotations.push(quaternion(&world_from_shape));
                 }
             }
-            let per_row = translations.len() / times.len().max(1);
+            let per_row = translations.len() / rows.max(1);
             let mut poses3d = rerun::InstancePoses3D::update_fields()
                 .with_translations(translations)
                 .with_quaternions(rotations);
             if *scale != [1.0, 1.0, 1.0] {
                 let s = [scale[0] as f32, scale[1] as f32, scale[2] as f32];
-                poses3d = poses3d.with_scales(std::iter::repeat_n(s, per_row * times.len()));
+                poses3d = poses3d.with_scales(std::iter::repeat_n(s, per_row * rows));
+            }
+            if on_base {
+                rec.log_static(path.as_str(), &poses3d)?;
+                continue;
             }
             let time = TimeColumn::new_duration_secs("sim_time", times.iter().copied());
             rec.send_columns(
@@ -360,6 +382,71 @@ pub(crate) fn log_shared_meshes(
         }
     }
     Ok(())
+}
+
+/// The most bytes of poses logged for one arm (its arm and ghost: every link's transform and
+/// mesh instance) however long the run or big the robot; beyond it poses are decimated.
+const POSE_BYTES_PER_ARM: usize = 8_000_000;
+
+/// Bytes of one logged pose: translation, quaternion, time, and a mesh instance's scale.
+const POSE_BYTES: usize = 40;
+
+/// The most poses per second logged for a robot drawn with meshes: a display shows 60 frames a
+/// second, and a mesh robot's poses (one instance per mesh, arm and ghost, per arm) are most of
+/// a recording's per-law size. Robots of primitive shapes (the paper's CRS A465) keep every
+/// recorded sample, within [`POSE_BYTES_PER_ARM`].
+const MESH_POSE_RATE: f64 = 100.0;
+
+/// Every how many recorded samples a pose is logged, for an arm of `model` drawn with `role`
+/// over `samples` samples spanning `duration` s: 1 for a robot of primitive shapes whose poses
+/// fit in [`POSE_BYTES_PER_ARM`]; at most [`MESH_POSE_RATE`] poses a second for one drawn with
+/// meshes. What a recording's size grows with: docs/robots.md.
+pub(crate) fn pose_stride(
+    model: &Model,
+    role: ShapeRole,
+    samples: usize,
+    duration: f64,
+    meshes: &mut MeshAssets,
+) -> usize {
+    let mut entities = 0;
+    for (l, link) in model.links().iter().enumerate() {
+        if link.body.is_some() && draws_own_geometry(model, l, role, meshes) {
+            entities += 1;
+        }
+    }
+    let mesh_shapes = model
+        .shapes()
+        .iter()
+        .filter(|s| s.role == role && model.links()[s.link].body.is_some())
+        .filter(|s| matches!(&s.geometry, Geometry::Mesh { filename, .. } if meshes.get(filename, &model.links()[s.link].name).is_some()))
+        .count();
+    entities += mesh_shapes;
+    let bytes = 2 * entities * samples * POSE_BYTES;
+    let by_size = bytes.div_ceil(POSE_BYTES_PER_ARM).max(1);
+    let rate = samples.saturating_sub(1) as f64 / duration;
+    let by_rate = if mesh_shapes > 0 && rate.is_finite() && rate > MESH_POSE_RATE {
+        (rate / MESH_POSE_RATE).round() as usize
+    } else {
+        1
+    };
+    by_size.max(by_rate)
+}
+
+/// The samples logged at `stride` of `len`: every stride-th from the first, and the last.
+pub(crate) fn pose_samples(len: usize, stride: usize) -> Vec<usize> {
+    let mut picked: Vec<usize> = (0..len).step_by(stride.max(1)).collect();
+    if len > 0 && picked.last() != Some(&(len - 1)) {
+        picked.push(len - 1);
+    }
+    picked
+}
+
+/// The rows `picked` of `samples` (row-major, `n` per row).
+fn rows(samples: &[f64], n: usize, picked: &[usize]) -> Vec<f64> {
+    picked
+        .iter()
+        .flat_map(|&k| samples[k * n..(k + 1) * n].iter().copied())
+        .collect()
 }
 
 /// world_from_link of every link at every sample of `joint_samples` (row-major, n per sample).
@@ -375,8 +462,8 @@ fn link_poses(model: &Model, joint_samples: &[f64]) -> Result<Vec<Vec<Isometry3<
 }
 
 /// Whether link `link` draws anything of its own under an arm's or ghost's entity: a primitive
-/// shape, a placeholder for a missing mesh, or a mesh on the base (moving links' found meshes
-/// are drawn by `log_shared_meshes`, and need no per-arm frame).
+/// shape or a placeholder for a missing mesh (found meshes are drawn by `log_shared_meshes`,
+/// and need no per-arm frame).
 fn draws_own_geometry(
     model: &Model,
     link: usize,
@@ -389,26 +476,33 @@ fn draws_own_geometry(
         .iter()
         .filter(|s| s.role == role && s.link == link)
         .any(|s| match &s.geometry {
-            Geometry::Mesh { filename, .. } => {
-                model.links()[link].body.is_none() || meshes.get(filename, name).is_none()
-            }
+            Geometry::Mesh { filename, .. } => meshes.get(filename, name).is_none(),
             _ => true,
         })
 }
 
-/// Logs, under `root/<link>`, the pose of each link that draws its own geometry at every
-/// sample of `joint_samples` (row-major q, n per sample) as one column; returns every link's
-/// translations (for the paths).
+/// Logs, under `root/<link>`, the pose of each link that draws its own geometry at the samples
+/// `picked` of `joint_samples` (row-major q, n per sample) as one column; returns every link's
+/// translations at those samples (for the paths).
+#[allow(clippy::too_many_arguments)]
 fn log_poses(
     rec: &RecordingStream,
     model: &Model,
     root: &str,
     times: &[f64],
     joint_samples: &[f64],
+    picked: &[usize],
     role: ShapeRole,
     meshes: &mut MeshAssets,
 ) -> Result<Vec<Vec<[f32; 3]>>> {
     let n = model.dof();
+    let picked: Vec<usize> = picked
+        .iter()
+        .copied()
+        .filter(|&k| k < times.len())
+        .collect();
+    let times: Vec<f64> = picked.iter().map(|&k| times[k]).collect();
+    let joint_samples = rows(joint_samples, n, &picked);
     let mut data = Data::new(model);
     let links = model.links().len();
     let mut translations = vec![Vec::with_capacity(times.len()); links];
@@ -452,6 +546,7 @@ pub(crate) fn log_arm(
     count: usize,
     extent: RobotExtent,
     role: ShapeRole,
+    stride: usize,
     meshes: &mut MeshAssets,
 ) -> Result<()> {
     let name = &run.controller;
@@ -470,6 +565,15 @@ pub(crate) fn log_arm(
             .with_radii([0.01f32]),
     )?;
     let base = crate::palette::controller(index);
+    // A plinth under the arm in its controller's colour, so that every arm says whose it is
+    // (its base's meshes are shared by all arms, in the URDF's colours).
+    let half = (0.3 * extent.spacing()) as f32;
+    rec.log_static(
+        format!("{root}/plinth").as_str(),
+        &rerun::Boxes3D::from_centers_and_half_sizes([[0.0, 0.0, -0.004]], [[half, half, 0.004]])
+            .with_colors([base])
+            .with_fill_mode(rerun::components::FillMode::Solid),
+    )?;
     log_geometry(
         rec,
         model,
@@ -488,12 +592,14 @@ pub(crate) fn log_arm(
         meshes,
     )?;
     let rec_data = &run.recording;
+    let picked = pose_samples(rec_data.len(), stride);
     let actual = log_poses(
         rec,
         model,
         &format!("{root}/arm"),
         &rec_data.t,
         &rec_data.q,
+        &picked,
         role,
         meshes,
     )?;
@@ -503,6 +609,7 @@ pub(crate) fn log_arm(
         &format!("{root}/ghost"),
         &rec_data.t,
         &rec_data.q_d,
+        &picked,
         role,
         meshes,
     )?;

@@ -458,7 +458,7 @@ fn entities_with_component(path: &Path, component_suffix: &str) -> Vec<String> {
 /// URDF), file:// and a relative path, one of them missing: the viewer draws the meshes it
 /// finds as Asset3D, warns once about the missing file, and still writes the recording. Each
 /// moving link's mesh is in the recording once for all arms and once for all ghosts (two
-/// controllers here), posed per arm by instance poses; the base's stays with each arm.
+/// controllers here), posed per arm by instance poses; the base's once for all arms.
 #[test]
 fn mesh_robots_are_drawn_and_a_missing_mesh_is_one_warning() {
     let dir = temp_dir("meshes");
@@ -521,12 +521,6 @@ fn mesh_robots_are_drawn_and_a_missing_mesh_is_one_warning() {
     let assets = entities_with_component(&rrd, "Asset3D:blob");
     let has = |prefix: String| assets.iter().any(|e| e.starts_with(&prefix));
     for role in ["arm", "ghost"] {
-        for controller in ["pd_gravity", "computed_torque"] {
-            assert!(
-                has(format!("/world/{controller}/{role}/base/visual_")),
-                "{assets:?}"
-            );
-        }
         for link in ["a", "b"] {
             assert!(
                 has(format!("/world/meshes/{role}/{link}/visual_")),
@@ -534,10 +528,17 @@ fn mesh_robots_are_drawn_and_a_missing_mesh_is_one_warning() {
             );
         }
     }
-    // The base: once per arm and ghost (4); a's STL, b's STL and b's OBJ: once for all arms
-    // and once for all ghosts (6), not once per controller (12). The missing one is not an
-    // asset; the OBJ goes to Rerun as the file's bytes, as written.
-    assert_eq!(assets.len(), 10, "{assets:?}");
+    // The base: once for all arms (1; a ghost's base is its arm's); a's STL, b's STL and b's
+    // OBJ: once for all arms and once for all ghosts (6), not once per controller (12). The
+    // missing one is not an asset; the OBJ goes to Rerun as the file's bytes, as written.
+    assert!(has("/world/meshes/arm/base/visual_0".into()), "{assets:?}");
+    assert_eq!(assets.len(), 7, "{assets:?}");
+    // Each arm says whose it is by a plinth in its controller's colour.
+    let plinths = entities_with_component(&rrd, "Boxes3D:half_sizes");
+    for controller in ["pd_gravity", "computed_torque"] {
+        let plinth = format!("/world/{controller}/plinth");
+        assert!(plinths.contains(&plinth), "{plinths:?}");
+    }
     assert!(has("/world/meshes/arm/b/visual_6".into()), "{assets:?}");
     let obj_bytes = std::fs::read(pkg.join("meshes/tetra.obj")).unwrap();
     let mut obj_logged = false;
@@ -580,7 +581,9 @@ fn mesh_robots_are_drawn_and_a_missing_mesh_is_one_warning() {
             }
         }
     }
-    assert!(instance_rows >= 200, "{instance_rows} logged poses");
+    // A mesh robot's poses at 100 a second (the first and the last included): 0.2 s gives
+    // 21 of them, whatever the record rate.
+    assert_eq!(instance_rows, 21, "{instance_rows} logged poses");
     // The Collada box, decoded here, on the arm and the ghost: its 12 triangles (mesh-loader
     // gives every triangle its own three vertices) over the 8 corners at +-0.04 m.
     let meshes = mesh3d_vertices(&rrd);
