@@ -36,3 +36,28 @@ pub use control;
 pub use dynamics;
 pub use plant;
 pub use study;
+
+/// Prints a notice line on stdout (what a command did, once its files are written): a closed or
+/// full stdout (`sweep ... | head -1`, `> /dev/full`) loses only the notice, never panics and
+/// never undoes the run.
+#[macro_export]
+macro_rules! notice {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($arg)*);
+    }};
+}
+
+/// The most worker threads a command takes: far above any machine's cores, and a bound on what
+/// `--threads` can ask of the operating system.
+pub const MAX_THREADS: usize = 1024;
+
+/// `--threads N` of the commands: 1 to [`MAX_THREADS`].
+pub fn threads_arg(text: &str) -> Result<usize, String> {
+    match text.trim().parse::<usize>() {
+        Ok(n) if (1..=MAX_THREADS).contains(&n) => Ok(n),
+        _ => Err(format!(
+            "`{text}`: expected a number of threads from 1 to {MAX_THREADS}"
+        )),
+    }
+}

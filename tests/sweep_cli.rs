@@ -270,3 +270,45 @@ fn the_kubernetes_manifests_agree_with_their_shards() {
     assert!(docker.contains("examples/cluster/shard.sh") && docker.contains("merge.sh"));
     assert!(docker.contains("COPY --from=build /src/assets /opt/smc-arm/assets"));
 }
+
+/// A stdout that cannot take the notices (`sweep ... > /dev/full`, or `| head -1`) loses only
+/// the notices: the sweep exits 0 and writes every file, without a panic.
+#[test]
+fn a_full_stdout_loses_only_the_notices() {
+    let dir = folder("full_stdout");
+    let sweep = sweep_file(&dir, 2, 0.1);
+    let out_dir = dir.join("out");
+    let full = std::fs::OpenOptions::new()
+        .write(true)
+        .open("/dev/full")
+        .unwrap();
+    let out = Command::new(SWEEP)
+        .args([sweep.to_str().unwrap(), "--out", out_dir.to_str().unwrap()])
+        .stdout(full)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    for file in ["results.csv", "results.arrow", "summary.json"] {
+        assert!(out_dir.join(file).is_file(), "{file}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `--threads` is range-checked before any work: 0 and u64::MAX are errors naming the range.
+#[test]
+fn threads_out_of_range_are_refused_at_parse() {
+    let dir = folder("threads");
+    let sweep = sweep_file(&dir, 2, 0.1);
+    for bad in ["0", "18446744073709551615", "many"] {
+        let out = Command::new(SWEEP)
+            .args([sweep.to_str().unwrap(), "--threads", bad])
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{bad}");
+        assert!(stderr.contains("from 1 to 1024"), "{bad}: {stderr}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

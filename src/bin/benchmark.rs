@@ -13,6 +13,7 @@
 //! stops after the tune or protocol under way, writes the runs and tunes that are whole (no
 //! leaderboard), and exits 130.
 
+use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
@@ -42,7 +43,7 @@ struct Args {
     #[arg(long, value_name = "FILE")]
     file: Option<PathBuf>,
     /// Worker threads (default: every core).
-    #[arg(long)]
+    #[arg(long, value_parser = smc_arm::threads_arg)]
     threads: Option<usize>,
     /// Runs advanced together in lock step on the analytic plant, 1 to 8 (the numbers are
     /// the same bits either way).
@@ -203,7 +204,8 @@ fn run() -> Result<bool> {
     )?;
     study::benchmark::benchmark_figures(&benchmark, &board, &out)?;
     if args.json {
-        println!("{text}");
+        // The JSON is what was asked for: a stdout that cannot take it is an error.
+        writeln!(std::io::stdout(), "{text}").context("cannot write the JSON to stdout")?;
     } else {
         eprintln!(
             "wrote {} in {:.0} s; first: {}",

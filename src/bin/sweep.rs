@@ -32,7 +32,7 @@ struct Args {
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
     /// Worker threads (default: every core).
-    #[arg(long)]
+    #[arg(long, value_parser = smc_arm::threads_arg)]
     threads: Option<usize>,
     /// Runs advanced together in lock step on the analytic plant, 1 to 8 (1: each run alone).
     /// The rows are the same bits either way; only the speed changes.
@@ -121,10 +121,10 @@ fn write_summary(
         summary,
         format!("{:#}\n", summary_json(sweep, rows)).as_bytes(),
     )?;
-    println!("wrote {}", summary.display());
+    smc_arm::notice!("wrote {}", summary.display());
     if let Some(dir) = figures {
         for path in study::figure::sweep_figures(sweep, rows, dir)? {
-            println!("wrote {}", path.display());
+            smc_arm::notice!("wrote {}", path.display());
         }
     }
     Ok(())
@@ -158,7 +158,7 @@ fn run() -> Result<Whole> {
         }
         let rows = merge_rows(&sweep, parts).map_err(|e| anyhow::anyhow!("--merge: {e}"))?;
         let arrow = write_rows(&sweep, &whole, &rows)?;
-        println!(
+        smc_arm::notice!(
             "merged {} rows into {} and {}",
             rows.len(),
             whole.display(),
@@ -166,7 +166,7 @@ fn run() -> Result<Whole> {
         );
         let expected = sweep.cases() * sweep.laws.len();
         if rows.len() < expected {
-            println!(
+            smc_arm::notice!(
                 "{} of {expected} runs missing: the summary and figures wait for every shard",
                 expected - rows.len()
             );
@@ -238,7 +238,7 @@ fn run() -> Result<Whole> {
     let rows = merge_rows(&sweep, vec![previous, rows]).map_err(|e| anyhow::anyhow!("{e}"))?;
     let arrow = write_rows(&sweep, &file, &rows)?;
     let stable = rows.iter().filter(|r| r.status == "complete").count();
-    println!(
+    smc_arm::notice!(
         "wrote {} and {} ({} rows, {new} new, {stable} complete) in {:.1} s",
         file.display(),
         arrow.display(),
@@ -247,7 +247,7 @@ fn run() -> Result<Whole> {
     );
     let expected = (0..sweep.cases()).filter(|c| c % shards == shard).count() * sweep.laws.len();
     if rows.len() < expected {
-        println!(
+        smc_arm::notice!(
             "{} of {expected} runs missing: run again with --resume to complete the file",
             expected - rows.len()
         );

@@ -13,6 +13,7 @@
 //! 130; `--resume` then replays the recorded generations and goes on to the budget (raise
 //! `evaluations` in the file to extend a finished tune).
 
+use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
@@ -42,7 +43,7 @@ struct Args {
     #[arg(long)]
     json: bool,
     /// Worker threads (default: every core).
-    #[arg(long)]
+    #[arg(long, value_parser = smc_arm::threads_arg)]
     threads: Option<usize>,
     /// Runs advanced together in lock step on the analytic plant, 1 to 8 (1: each run alone).
     /// The evaluations are the same bits either way; only the speed changes.
@@ -194,7 +195,8 @@ fn run() -> Result<bool> {
     let text = serde_json::to_string_pretty(&summary)?;
     write(&out.join(OUTPUTS[5]), text.as_bytes(), replace)?;
     if args.json {
-        println!("{text}");
+        // The JSON is what was asked for: a stdout that cannot take it is an error.
+        writeln!(std::io::stdout(), "{text}").context("cannot write the JSON to stdout")?;
     } else {
         match best {
             Some(best) => eprintln!(

@@ -149,6 +149,16 @@ pub enum ModelError {
         /// What is wrong.
         what: String,
     },
+    /// Two links or two joints with one name (urdfdom refuses such a file too).
+    #[error("URDF {origin}: two {what}s are named `{name}` (expected every {what} name once)")]
+    DuplicateName {
+        /// Where the model came from (a file path or `"<string>"`).
+        origin: String,
+        /// "link" or "joint".
+        what: &'static str,
+        /// The name given twice.
+        name: String,
+    },
     /// An inertial that no physical body has.
     #[error("URDF {origin}: link `{link}` has an invalid inertial: {what}")]
     BadInertial {

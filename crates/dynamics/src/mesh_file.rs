@@ -83,60 +83,75 @@ pub struct MeshData {
     pub color: Option<[f32; 4]>,
 }
 
-/// Whether `path` is a file this module may read: a regular file outside the kernel's and the
-/// devices' pseudo file systems.
-fn check_regular(path: &Path) -> Result<u64, MeshFileError> {
-    let not_regular = || MeshFileError::NotRegular {
-        path: path.to_path_buf(),
-    };
-    let canonical = std::fs::canonicalize(path).map_err(|e| MeshFileError::Read {
-        path: path.to_path_buf(),
-        why: e.to_string(),
-    })?;
+/// Why a file was not read by [`read_regular`].
+#[derive(Debug)]
+pub(crate) enum Refusal {
+    /// Not a regular file, or under /proc, /sys or /dev.
+    NotRegular,
+    /// Larger than the limit: its size, bytes.
+    TooLarge(u64),
+    /// The operating system's error.
+    Io(std::io::Error),
+}
+
+impl std::fmt::Display for Refusal {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::NotRegular => write!(
+                f,
+                "not a regular file (devices, FIFOs and /proc, /sys, /dev are never read)"
+            ),
+            Self::TooLarge(size) => write!(f, "{size} bytes, beyond the limit"),
+            Self::Io(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+/// The bytes of the regular file at `path`, at most `limit` of them: never a device, FIFO or
+/// a file of the kernel's pseudo file systems (which could block or never end), and the cap
+/// holds even if the file grows between the check and the read.
+pub(crate) fn read_regular(path: &Path, limit: u64) -> Result<Vec<u8>, Refusal> {
+    let canonical = std::fs::canonicalize(path).map_err(Refusal::Io)?;
     if ["/proc", "/sys", "/dev"]
         .iter()
         .any(|root| canonical.starts_with(root))
     {
-        return Err(not_regular());
+        return Err(Refusal::NotRegular);
     }
-    let meta = std::fs::metadata(&canonical).map_err(|e| MeshFileError::Read {
-        path: path.to_path_buf(),
-        why: e.to_string(),
-    })?;
+    let meta = std::fs::metadata(&canonical).map_err(Refusal::Io)?;
     if !meta.is_file() {
-        return Err(not_regular());
+        return Err(Refusal::NotRegular);
     }
-    Ok(meta.len())
+    if meta.len() > limit {
+        return Err(Refusal::TooLarge(meta.len()));
+    }
+    let file = std::fs::File::open(&canonical).map_err(Refusal::Io)?;
+    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    file.take(limit + 1)
+        .read_to_end(&mut bytes)
+        .map_err(Refusal::Io)?;
+    if bytes.len() as u64 > limit {
+        return Err(Refusal::TooLarge(bytes.len() as u64));
+    }
+    Ok(bytes)
 }
 
 /// The bytes of the mesh file at `path`, checked as the module says.
 pub fn read_mesh_bytes(path: &Path) -> Result<Vec<u8>, MeshFileError> {
-    let size = check_regular(path)?;
-    if size > MAX_MESH_BYTES {
-        return Err(MeshFileError::TooLarge {
+    read_regular(path, MAX_MESH_BYTES).map_err(|refusal| match refusal {
+        Refusal::NotRegular => MeshFileError::NotRegular {
+            path: path.to_path_buf(),
+        },
+        Refusal::TooLarge(size) => MeshFileError::TooLarge {
             path: path.to_path_buf(),
             size,
             limit: MAX_MESH_BYTES,
-        });
-    }
-    let read_error = |e: std::io::Error| MeshFileError::Read {
-        path: path.to_path_buf(),
-        why: e.to_string(),
-    };
-    let file = std::fs::File::open(path).map_err(read_error)?;
-    // The cap holds even if the file grows between the check and the read.
-    let mut bytes = Vec::with_capacity(size as usize);
-    file.take(MAX_MESH_BYTES + 1)
-        .read_to_end(&mut bytes)
-        .map_err(read_error)?;
-    if bytes.len() as u64 > MAX_MESH_BYTES {
-        return Err(MeshFileError::TooLarge {
+        },
+        Refusal::Io(e) => MeshFileError::Read {
             path: path.to_path_buf(),
-            size: bytes.len() as u64,
-            limit: MAX_MESH_BYTES,
-        });
-    }
-    Ok(bytes)
+            why: e.to_string(),
+        },
+    })
 }
 
 /// The file's extension, lower case.

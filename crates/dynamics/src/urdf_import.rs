@@ -64,9 +64,24 @@ impl Model {
         options: &UrdfOptions,
     ) -> Result<Self, ModelError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| ModelError::Read {
+        let read_error = |source| ModelError::Read {
             path: path.to_path_buf(),
             source,
+        };
+        let bytes = crate::mesh_file::read_regular(path, MAX_URDF_BYTES).map_err(|refusal| {
+            read_error(match refusal {
+                crate::mesh_file::Refusal::Io(e) => e,
+                other => std::io::Error::new(
+                    std::io::ErrorKind::InvalidInput,
+                    format!("{other} (expected a URDF file of at most {MAX_URDF_BYTES} bytes)"),
+                ),
+            })
+        })?;
+        let text = String::from_utf8(bytes).map_err(|e| {
+            read_error(std::io::Error::new(
+                std::io::ErrorKind::InvalidData,
+                format!("not UTF-8 text ({e})"),
+            ))
         })?;
         let dir = path.parent().unwrap_or(Path::new("."));
         Self::from_urdf_text(&text, &path.display().to_string(), dir, options)
@@ -158,6 +173,10 @@ fn pose_to_isometry(pose: &urdf_rs::Pose) -> Isometry3<f64> {
 fn finite(values: &[f64]) -> bool {
     values.iter().all(|v| v.is_finite())
 }
+
+/// The largest URDF file read, bytes: the biggest public descriptions (humanoids with every
+/// sensor) are a few MB; a larger file, or one that never ends (`/dev/zero`), is refused.
+const MAX_URDF_BYTES: u64 = 64 << 20;
 
 /// A joint range bound of at least this magnitude is no bound (SDFormat's "no limit" is
 /// +-1e16), rad or m.
@@ -308,6 +327,29 @@ fn from_robot(
     options: &UrdfOptions,
 ) -> Result<Model, ModelError> {
     let org = || origin.to_string();
+    for (what, names) in [
+        (
+            "link",
+            robot
+                .links
+                .iter()
+                .map(|l| l.name.as_str())
+                .collect::<Vec<_>>(),
+        ),
+        (
+            "joint",
+            robot.joints.iter().map(|j| j.name.as_str()).collect(),
+        ),
+    ] {
+        let mut seen = std::collections::HashSet::new();
+        if let Some(name) = names.into_iter().find(|n| !seen.insert(*n)) {
+            return Err(ModelError::DuplicateName {
+                origin: org(),
+                what,
+                name: name.to_string(),
+            });
+        }
+    }
     let link_index: HashMap<&str, usize> = robot
         .links
         .iter()

@@ -763,3 +763,36 @@ fn urdfs_that_ros_accepts_load_with_a_warning_where_repaired() {
     );
     assert!(tidy.warnings().is_empty());
 }
+
+/// A URDF path that names a device, a FIFO-like endless file or a folder is refused at once,
+/// naming the path, never read until memory runs out.
+#[test]
+fn a_urdf_path_that_is_no_regular_file_is_refused() {
+    for path in ["/dev/zero", "/proc/self/status", "/tmp"] {
+        let e = Model::from_urdf_file(path).unwrap_err().to_string();
+        assert!(e.contains(path) && e.contains("not a regular file"), "{e}");
+    }
+}
+
+/// Two links or two joints with one name are refused, as urdfdom refuses them, naming it.
+#[test]
+fn a_name_given_twice_is_an_error() {
+    let twice_joint = format!(
+        "{}{}{}{}",
+        link("base"),
+        link("a"),
+        link("b"),
+        revolute("j", "base", "a") + &revolute("j", "a", "b")
+    );
+    let e = load(&twice_joint).unwrap_err().to_string();
+    assert!(e.contains("two joints are named `j`"), "{e}");
+    let twice_link = format!(
+        "{}{}{}{}",
+        link("base"),
+        link("a"),
+        link("a"),
+        revolute("j", "base", "a")
+    );
+    let e = load(&twice_link).unwrap_err().to_string();
+    assert!(e.contains("two links are named `a`"), "{e}");
+}

@@ -156,6 +156,19 @@ fn deprecated_step_keys_still_work_with_a_warning() {
         "record_rate = 1000.0\nplant_step = 20e-6\nrapier_step = 40e-6",
         1,
     );
+    // Beside the table that replaced it, a deprecated key is an error naming both.
+    let both = text.replacen(
+        "record_rate = 1000.0",
+        "record_rate = 1000.0\nplant_step = 20e-6",
+        1,
+    );
+    let e = Scenario::from_toml(&both, Path::new(PAPER))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("simulation.plant_step") && e.contains("[plant.analytic]"),
+        "{e}"
+    );
     let s = Scenario::from_toml(&old, Path::new(PAPER)).unwrap();
     assert_eq!(s.plants.analytic.step, 20e-6);
     assert_eq!(s.plants.rapier.step, 40e-6);

@@ -328,6 +328,22 @@ fn sweep_files_are_checked_with_clear_errors() {
         let e = Sweep::load(&path).unwrap_err().to_string();
         assert!(e.contains(needle) && e.contains("bad.toml"), "{body}: {e}");
     }
+    // A name that is not one plain path component (the default output folder is
+    // sweep_<name>): refused, so that no sweep file writes outside the current folder.
+    for name in ["x/../../../escaped", "..", "", "a b", "tab\t"] {
+        let path = dir.join("bad.toml");
+        std::fs::write(
+            &path,
+            head.replace("name = \"bad\"", &format!("name = {name:?}")),
+        )
+        .unwrap();
+        let e = Sweep::load(&path).unwrap_err().to_string();
+        assert!(e.contains("`name`") || e.contains("name"), "{name}: {e}");
+        assert!(
+            e.contains("one to 100") || e.contains("1 to 100"),
+            "{name}: {e}"
+        );
+    }
     // A gain that the law does not have: an error when the file is read.
     let path = dir.join("bad.toml");
     std::fs::write(

@@ -537,6 +537,33 @@ fn plant_settings(
     warnings: &mut Vec<String>,
 ) -> Result<PlantSettings, ScenarioError> {
     let sim = &file.simulation;
+    // A deprecated key beside the table that replaced it: which one holds would be a guess.
+    for (old, new, given, table) in [
+        (
+            "simulation.plant_step",
+            "plant.analytic",
+            sim.plant_step.is_some(),
+            file.plant.analytic.is_some(),
+        ),
+        (
+            "simulation.rapier_step",
+            "plant.rapier",
+            sim.rapier_step.is_some(),
+            file.plant.rapier.is_some(),
+        ),
+    ] {
+        if given && table {
+            return Err(ScenarioError::Invalid {
+                path: path.to_path_buf(),
+                line: None,
+                key: old.into(),
+                value: format!("set, beside a [{new}] table"),
+                expected: format!(
+                    "one of them: `step` in [{new}] (the deprecated `{old}` cannot be set beside it)"
+                ),
+            });
+        }
+    }
     let mut plants = PlantSettings {
         analytic: file.plant.analytic.clone().unwrap_or_default(),
         rapier: file.plant.rapier.clone().unwrap_or_default(),

@@ -134,6 +134,20 @@ impl Sweep {
             }
             .into()
         };
+        // The name becomes the default output folder `sweep_<name>`: one plain path component,
+        // so that a sweep file never writes outside the current folder.
+        let plain = |c: char| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.');
+        if file.name.is_empty()
+            || file.name.len() > 100
+            || !file.name.chars().all(plain)
+            || file.name.chars().all(|c| c == '.')
+        {
+            return Err(invalid(
+                "name",
+                format!("{:?}", file.name),
+                "1 to 100 letters, digits, `_`, `-` or `.` (the default output folder is sweep_<name>)".into(),
+            ));
+        }
         let base = path.parent().unwrap_or(Path::new("."));
         let scenario = Scenario::load_with(base.join(&file.scenario), registry)?;
         let plant = match file.plant.as_deref() {
