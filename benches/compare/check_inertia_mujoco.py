@@ -23,6 +23,8 @@ import tempfile
 import mujoco
 import numpy as np
 
+import check_models
+
 MASS_TOLERANCE = 0.01
 TERMS_TOLERANCE = 1e-6
 
@@ -49,16 +51,10 @@ def mujoco_model(urdf, packages):
     with tempfile.NamedTemporaryFile("w", suffix=".urdf", delete=False) as f:
         f.write(text)
     try:
-        model = mujoco.MjModel.from_xml_path(f.name)
+        # The same settings as the CRS A465's check: gravity, no contacts, limits or solver.
+        return check_models.mujoco_model(f.name)
     finally:
         os.unlink(f.name)
-    model.opt.gravity[:] = [0.0, 0.0, -9.81]
-    model.opt.disableflags |= (
-        mujoco.mjtDisableBit.mjDSBL_CONTACT
-        | mujoco.mjtDisableBit.mjDSBL_LIMIT
-        | mujoco.mjtDisableBit.mjDSBL_CONSTRAINT
-    )
-    return model, mujoco.MjData(model)
 
 
 def main():
