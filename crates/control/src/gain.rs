@@ -4,13 +4,45 @@
 use serde::{Deserialize, Serialize};
 
 /// A gain given as one value for every joint or as one value per joint.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum Gain {
     /// The same value on every joint.
     Scalar(f64),
     /// One value per joint.
     PerJoint(Vec<f64>),
+}
+
+/// Read by hand rather than as serde's untagged enum, whose error for a wrong value (`kv =
+/// "abc"`) says only "data did not match any variant of untagged enum Gain": this one names what
+/// was found and what is expected.
+impl<'de> Deserialize<'de> for Gain {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct Visitor;
+        impl<'de> serde::de::Visitor<'de> for Visitor {
+            type Value = Gain;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("a number, or an array of numbers (one per joint)")
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<Gain, E> {
+                Ok(Gain::Scalar(v))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<Gain, E> {
+                Ok(Gain::Scalar(v as f64))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<Gain, E> {
+                Ok(Gain::Scalar(v as f64))
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Gain, A::Error> {
+                let mut values = Vec::with_capacity(seq.size_hint().unwrap_or(0).min(1024));
+                while let Some(v) = seq.next_element::<f64>()? {
+                    values.push(v);
+                }
+                Ok(Gain::PerJoint(values))
+            }
+        }
+        deserializer.deserialize_any(Visitor)
+    }
 }
 
 impl From<f64> for Gain {

@@ -53,7 +53,17 @@ fn message(r: Result<Scenario, ScenarioError>, case: &str) -> String {
 
 #[test]
 fn scenario_errors_name_file_key_and_value() {
-    let cases: [(&str, &str, &[&str]); 16] = [
+    let cases: [(&str, &str, &[&str]); 18] = [
+        (
+            "kv = [700.0, 200.0, 200.0]",
+            "kv = \"abc\"",
+            &["kv", "string \"abc\"", "a number, or an array of numbers"],
+        ),
+        (
+            "q_offset_deg = -10.0",
+            "q_offset_deg = [1.0, \"x\", 2.0]",
+            &["q_offset_deg", "string \"x\"", "expected f64"],
+        ),
         (
             "duration = 10.0",
             "duration = 10.0\nspeed = 3",
