@@ -59,6 +59,7 @@ mod mesh_path;
 mod model;
 pub mod physical_range;
 mod regressor;
+mod regular_file;
 mod rigid_body;
 mod rnea;
 pub mod sample;

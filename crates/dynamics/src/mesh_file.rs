@@ -7,8 +7,9 @@
 //! what its unit is). A panic inside the decoder on a malformed file is caught and reported as
 //! that file's error, and every face index is checked against the vertex count.
 
-use std::io::Read;
 use std::path::{Path, PathBuf};
+
+use crate::regular_file::{Refusal, read_regular};
 
 /// The largest mesh file read, bytes: far above any robot description's meshes (the largest in
 /// the public collections are tens of MB) and far below what could exhaust memory once decoded.
@@ -81,59 +82,6 @@ pub struct MeshData {
     pub normals: Option<Vec<[f32; 3]>>,
     /// The first material's diffuse colour, when the file has one.
     pub color: Option<[f32; 4]>,
-}
-
-/// Why a file was not read by [`read_regular`].
-#[derive(Debug)]
-pub(crate) enum Refusal {
-    /// Not a regular file, or under /proc, /sys or /dev.
-    NotRegular,
-    /// Larger than the limit: its size, bytes.
-    TooLarge(u64),
-    /// The operating system's error.
-    Io(std::io::Error),
-}
-
-impl std::fmt::Display for Refusal {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Self::NotRegular => write!(
-                f,
-                "not a regular file (devices, FIFOs and /proc, /sys, /dev are never read)"
-            ),
-            Self::TooLarge(size) => write!(f, "{size} bytes, beyond the limit"),
-            Self::Io(e) => write!(f, "{e}"),
-        }
-    }
-}
-
-/// The bytes of the regular file at `path`, at most `limit` of them: never a device, FIFO or
-/// a file of the kernel's pseudo file systems (which could block or never end), and the cap
-/// holds even if the file grows between the check and the read.
-pub(crate) fn read_regular(path: &Path, limit: u64) -> Result<Vec<u8>, Refusal> {
-    let canonical = std::fs::canonicalize(path).map_err(Refusal::Io)?;
-    if ["/proc", "/sys", "/dev"]
-        .iter()
-        .any(|root| canonical.starts_with(root))
-    {
-        return Err(Refusal::NotRegular);
-    }
-    let meta = std::fs::metadata(&canonical).map_err(Refusal::Io)?;
-    if !meta.is_file() {
-        return Err(Refusal::NotRegular);
-    }
-    if meta.len() > limit {
-        return Err(Refusal::TooLarge(meta.len()));
-    }
-    let file = std::fs::File::open(&canonical).map_err(Refusal::Io)?;
-    let mut bytes = Vec::with_capacity(meta.len() as usize);
-    file.take(limit + 1)
-        .read_to_end(&mut bytes)
-        .map_err(Refusal::Io)?;
-    if bytes.len() as u64 > limit {
-        return Err(Refusal::TooLarge(bytes.len() as u64));
-    }
-    Ok(bytes)
 }
 
 /// The bytes of the mesh file at `path`, checked as the module says.

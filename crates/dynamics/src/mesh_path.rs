@@ -92,6 +92,16 @@ impl PackagePaths {
         self
     }
 
+    /// [`PackagePaths::with_package`] for each `(name, dir)`, in order (earlier ones first).
+    pub fn with_packages<'a>(
+        self,
+        packages: impl IntoIterator<Item = &'a (String, PathBuf)>,
+    ) -> Self {
+        packages.into_iter().fold(self, |paths, (name, dir)| {
+            paths.with_package(name.clone(), dir.clone())
+        })
+    }
+
     /// Adds `dir` as one more entry of `ROS_PACKAGE_PATH` (after the environment's).
     pub fn with_search_root(mut self, dir: impl Into<PathBuf>) -> Self {
         self.ros_package_path.push(dir.into());

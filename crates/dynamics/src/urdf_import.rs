@@ -11,8 +11,8 @@
 //! base) are out of scope and refused.
 //! Modelling assumptions: URDF `<dynamics friction>` (Coulomb) is not modelled; `damping` is
 //! the viscous coefficient of D; a link without `<inertial>` is massless unless
-//! [`UrdfOptions::inertia_from_geometry`] estimates it; `<mimic>` is ignored (a mimic joint is an independent joint);
-//! gravity is 9.81 m/s^2 along the root's -z. A joint whose range is empty (`lower = upper`)
+//! [`UrdfOptions::inertia_from_geometry`] estimates it; `<mimic>` is ignored (a mimic joint is
+//! an independent joint); gravity is 9.81 m/s^2 along the root's -z. A joint whose range is empty (`lower = upper`)
 //! loads with a warning ([`crate::ModelWarning`]); its range then counts as unknown. A link
 //! fixed to the world takes no part in the dynamics: its inertia is not checked for a physical
 //! body. A moving link's inertia that no rigid body has is an error, or balanced with a warning
@@ -68,9 +68,9 @@ impl Model {
             path: path.to_path_buf(),
             source,
         };
-        let bytes = crate::mesh_file::read_regular(path, MAX_URDF_BYTES).map_err(|refusal| {
+        let bytes = crate::regular_file::read_regular(path, MAX_URDF_BYTES).map_err(|refusal| {
             read_error(match refusal {
-                crate::mesh_file::Refusal::Io(e) => e,
+                crate::regular_file::Refusal::Io(e) => e,
                 other => std::io::Error::new(
                     std::io::ErrorKind::InvalidInput,
                     format!("{other} (expected a URDF file of at most {MAX_URDF_BYTES} bytes)"),
@@ -148,7 +148,11 @@ impl Model {
                 },
             }
         })?;
-        let with_inertial = geometry_inertia::links_with_inertial(&text);
+        // Which links have an `<inertial>` matters only to the inertia from geometry.
+        let with_inertial = match options.inertia_from_geometry {
+            Some(_) => geometry_inertia::links_with_inertial(&text),
+            None => Vec::new(),
+        };
         let mut model = from_robot(&robot, &with_inertial, origin, urdf_dir, options)?;
         for repair in repairs {
             model.add_warning(ModelWarning::Repaired {
@@ -317,7 +321,8 @@ fn convert_geometry(g: &urdf_rs::Geometry) -> Geometry {
     }
 }
 
-/// The model of `robot`; `with_inertial` says which of its links have an `<inertial>` (in the
+/// The model of `robot`; `with_inertial` says which of its links have an `<inertial>` (read
+/// only with an inertia from geometry; in the
 /// order of `robot.links`).
 fn from_robot(
     robot: &urdf_rs::Robot,

@@ -26,41 +26,6 @@ pub(crate) struct Repair {
     pub(crate) what: String,
 }
 
-/// The attribute names of the start tag `tag` (the bytes between its name and `>`), outside
-/// quoted values.
-fn attribute_names(tag: &[u8]) -> Vec<&[u8]> {
-    let mut names = Vec::new();
-    let mut k = 1;
-    // Skip the element's name.
-    while k < tag.len() && !tag[k].is_ascii_whitespace() && tag[k] != b'>' && tag[k] != b'/' {
-        k += 1;
-    }
-    while k < tag.len() {
-        let b = tag[k];
-        if b == b'"' || b == b'\'' {
-            k += 1 + tag[k + 1..]
-                .iter()
-                .position(|&c| c == b)
-                .unwrap_or(tag.len());
-            k += 1;
-            continue;
-        }
-        if b.is_ascii_whitespace() || b == b'/' || b == b'>' || b == b'=' {
-            k += 1;
-            continue;
-        }
-        let start = k;
-        while k < tag.len()
-            && !tag[k].is_ascii_whitespace()
-            && !matches!(tag[k], b'=' | b'>' | b'/')
-        {
-            k += 1;
-        }
-        names.push(&tag[start..k]);
-    }
-    names
-}
-
 /// The prefix of a qualified name (`sensor` of `sensor:camera`), if it has one.
 fn prefix(name: &[u8]) -> Option<&[u8]> {
     let colon = name.iter().position(|&b| b == b':')?;
@@ -92,8 +57,7 @@ pub(crate) fn repaired(text: &str) -> (Cow<'_, str>, Vec<Repair>) {
                 {
                     used.push((p.to_vec(), tag.start));
                 }
-                let raw = &bytes[tag.start..tag.end];
-                for attribute in attribute_names(raw) {
+                for attribute in tag.attribute_names(text) {
                     if let Some(p) = attribute.strip_prefix(b"xmlns:") {
                         declared.push(p.to_vec());
                     } else if let Some(p) = prefix(attribute)

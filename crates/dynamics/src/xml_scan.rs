@@ -33,31 +33,44 @@ impl Tag {
         &bytes[..len]
     }
 
-    /// Whether the start tag has an attribute `attribute` (outside quoted values).
-    pub(crate) fn has_attribute(&self, text: &str, attribute: &[u8]) -> bool {
+    /// The names of the start tag's attributes (each followed by `=`), outside quoted values,
+    /// in order.
+    pub(crate) fn attribute_names<'t>(&self, text: &'t str) -> Vec<&'t [u8]> {
         let bytes = &text.as_bytes()[self.start..self.end];
-        let mut quote = None;
+        let mut names = Vec::new();
         let mut k = 1 + self.name(text).len();
         while k < bytes.len() {
             let b = bytes[k];
-            match quote {
-                Some(q) if b == q => quote = None,
-                Some(_) => {}
-                None if b == b'"' || b == b'\'' => quote = Some(b),
-                None if bytes[k..].starts_with(attribute)
-                    && bytes[k - 1].is_ascii_whitespace()
-                    && bytes[k + attribute.len()..]
-                        .iter()
-                        .find(|c| !c.is_ascii_whitespace())
-                        == Some(&b'=') =>
-                {
-                    return true;
-                }
-                None => {}
+            if b == b'"' || b == b'\'' {
+                // The quoted value, to its closing quote.
+                k += 2 + bytes[k + 1..]
+                    .iter()
+                    .position(|&c| c == b)
+                    .unwrap_or(bytes.len());
+                continue;
             }
-            k += 1;
+            if b.is_ascii_whitespace() || matches!(b, b'/' | b'>' | b'=') {
+                k += 1;
+                continue;
+            }
+            let start = k;
+            while k < bytes.len()
+                && !bytes[k].is_ascii_whitespace()
+                && !matches!(bytes[k], b'=' | b'>' | b'/' | b'"' | b'\'')
+            {
+                k += 1;
+            }
+            let valued = bytes[k..].iter().find(|c| !c.is_ascii_whitespace()) == Some(&b'=');
+            if valued {
+                names.push(&bytes[start..k]);
+            }
         }
-        false
+        names
+    }
+
+    /// Whether the start tag has an attribute `attribute` (outside quoted values).
+    pub(crate) fn has_attribute(&self, text: &str, attribute: &[u8]) -> bool {
+        self.attribute_names(text).contains(&attribute)
     }
 }
 

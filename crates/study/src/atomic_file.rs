@@ -91,6 +91,12 @@ fn resolve(path: &Path) -> std::io::Result<Target> {
     }
 }
 
+/// Whether `path` (its links followed) is a character device, which [`write_replacing`] writes
+/// through instead of replacing.
+pub fn writes_through(path: &Path) -> bool {
+    matches!(resolve(path), Ok(Target::Device(_)))
+}
+
 /// Writes `bytes` to `path`, replacing what is there (renamed into place: atomic); a symbolic
 /// link is followed, a character device written through (see the module's documentation).
 pub fn write_replacing(path: &Path, bytes: &[u8]) -> std::io::Result<()> {

@@ -99,10 +99,8 @@ fn log_all(
         None
     };
     // The command line's package folders first, then the scenario's, then the environment.
-    let mut packages = dynamics::PackagePaths::from_env();
-    for (name, dir) in args.package_paths.iter().chain(&scenario.package_paths) {
-        packages = packages.with_package(name.clone(), dir.clone());
-    }
+    let packages = dynamics::PackagePaths::from_env()
+        .with_packages(args.package_paths.iter().chain(&scenario.package_paths));
     let urdf_dir = scenario
         .urdf
         .parent()

@@ -265,7 +265,8 @@ fn log_mesh(
 /// Every found mesh of a moving link, drawn once for all arms (`world/meshes/arm/...`) and
 /// once for all ghosts (`world/meshes/ghost/...`) by instancing: the file's geometry is in the
 /// recording twice however many controllers run, and each arm's pose at each logged sample
-/// (every `stride`-th recorded one, [`pose_stride`]) is an instance pose (the arm's place, then the link's pose, then the URDF's origin and scale).
+/// (every `stride`-th recorded one, [`pose_stride`]) is an instance pose (the arm's place, then
+/// the link's pose, then the URDF's origin and scale).
 /// A run that stopped early keeps its last pose. Meshes on the base are drawn once for all
 /// arms too, at one static pose per arm (the ghosts' bases would coincide with them).
 pub(crate) fn log_shared_meshes(

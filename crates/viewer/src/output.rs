@@ -219,11 +219,7 @@ pub fn deliver(
         write_atomic(&bytes, path)?;
         let size = bytes.len() as f64 / 1e6;
         let lead = why.map(|w| format!("{w}\n")).unwrap_or_default();
-        let device = {
-            use std::os::unix::fs::FileTypeExt;
-            std::fs::metadata(path).is_ok_and(|m| m.file_type().is_char_device())
-        };
-        if device {
+        if study::atomic_file::writes_through(path) {
             return Ok(format!(
                 "{lead}wrote the recording ({size:.1} MB) to the device {}",
                 path.display()

@@ -421,10 +421,7 @@ fn load_model(
             Some(mode)
         }
     };
-    let mut packages = dynamics::PackagePaths::from_env();
-    for (name, dir) in package_paths {
-        packages = packages.with_package(name.clone(), dir.clone());
-    }
+    let packages = dynamics::PackagePaths::from_env().with_packages(package_paths);
     let options = dynamics::UrdfOptions {
         balance_inertia: file.model.balance_inertia,
         inertia_from_geometry,
