@@ -1,5 +1,6 @@
 //! Prints the dynamic terms of a URDF robot at one state, as one JSON object: the joints
-//! (name, kind, parent, units), `H` (n x n), `C` (n x n), `g` (n), `D` (n), and with `--bounds`
+//! (name, kind, parent, units; the joints that mimic another listed apart under `mimic_joints`,
+//! with the coordinate they follow), `H` (n x n), `C` (n x n), `g` (n), `D` (n), and with `--bounds`
 //! the model bounds of Properties 2.1-2.4 with how many states they rest on.
 //!
 //! cargo run --release --example model_terms -- --urdf PATH [--q=0.1,0.2,...] [--dq=...]
@@ -113,7 +114,7 @@ fn run() -> Result<()> {
             serde_json::json!({
                 "name": j.name,
                 "kind": j.kind,
-                "parent": j.parent.map(|p| model.joints()[p].name.clone()),
+                "parent": j.parent.map(|p| model.tree_joints()[p].name.clone()),
                 "position_unit": j.kind.position_unit(),
                 "effort_unit": j.kind.effort_unit(),
                 "lower": j.limits.lower,
@@ -125,9 +126,26 @@ fn run() -> Result<()> {
             })
         })
         .collect();
+    // The joints that mimic another: no coordinate of their own, named with the coordinate they
+    // follow (position = multiplier q[coordinate] + offset).
+    let mimic_joints: Vec<_> = model
+        .tree_joints()
+        .iter()
+        .zip(model.tree_coordinates())
+        .filter(|(j, _)| j.mimic.is_some())
+        .map(|(j, (c, multiplier, offset))| {
+            serde_json::json!({
+                "name": j.name,
+                "follows": model.joints()[c].name,
+                "multiplier": multiplier,
+                "offset": offset,
+            })
+        })
+        .collect();
     let mut out = serde_json::json!({
         "urdf": args.urdf.display().to_string(),
         "joints": joints,
+        "mimic_joints": mimic_joints,
         "q": q,
         "dq": dq,
         "H": h,

@@ -9,7 +9,9 @@ state and the term. Meshes are not needed (Pinocchio builds the model without ge
 
 usage: python check_urdf_pinocchio.py URDF MODEL_TERMS_BINARY [STATES]
 
-The joints of `model_terms` are the URDF's moving joints in Pinocchio's depth-first order;
+The joints of `model_terms` are the URDF's moving joints in Pinocchio's depth-first order, but
+those with a `<mimic>` (both sides model them as following their leader: Pinocchio's
+`buildModelFromUrdf(path, mimic=True)`, whose bias C dq + g comes from its RNEA);
 a URDF with a floating or planar joint is refused by model_terms, and a URDF this project
 loads only with --balance-inertia is not the same model as Pinocchio's.
 """
@@ -48,11 +50,14 @@ def ours(binary, urdf, q, dq):
 def main():
     urdf, binary = sys.argv[1], sys.argv[2]
     states = int(sys.argv[3]) if len(sys.argv) > 3 else 5
-    model = pin.buildModelFromUrdf(urdf)
+    # mimic=True: a <mimic> joint follows its leader (Pinocchio's JointModelMimic, no
+    # coordinate of its own), as in this project's model.
+    model = pin.buildModelFromUrdf(urdf, mimic=True)
     model.gravity.linear = np.array([0.0, 0.0, -9.81])
     data = model.createData()
-    names = [model.names[i] for i in range(1, model.njoints)]
-    joints = [model.joints[i] for i in range(1, model.njoints)]
+    coordinates = [i for i in range(1, model.njoints) if model.joints[i].shortname() != "JointModelMimic"]
+    names = [model.names[i] for i in coordinates]
+    joints = [model.joints[i] for i in coordinates]
     if any(j.nv != 1 for j in joints):
         sys.exit(f"{urdf}: a joint of Pinocchio's model has other than one velocity; not compared")
     # One angle or offset per joint (this project's q); Pinocchio writes a continuous joint's

@@ -225,7 +225,12 @@ impl<const N: usize> ChainKernel<N> {
     /// The kernel of `model`, or `None` when the model is not a serial chain of exactly `N`
     /// joints (or `N` is 0 or beyond [`MAX_CHAIN_KERNEL`]).
     pub fn new(model: &Model) -> Option<Self> {
-        if N == 0 || N > MAX_CHAIN_KERNEL || model.dof() != N || !model.is_chain() {
+        if N == 0
+            || N > MAX_CHAIN_KERNEL
+            || model.dof() != N
+            || !model.is_chain()
+            || model.has_mimic()
+        {
             return None;
         }
         let c = model.constants();

@@ -272,7 +272,7 @@ impl<const N: usize> ClosedFormKernel<N> {
     /// give dense forms (951 terms for four joints of the 7-joint test arm), correct but slower
     /// than the chain kernel.
     pub fn with_max_terms(model: &Model, max_terms: usize) -> Option<Self> {
-        if N == 0 || N > MAX_CLOSED_FORM || model.dof() != N {
+        if N == 0 || N > MAX_CLOSED_FORM || model.dof() != N || model.has_mimic() {
             return None;
         }
         // The ends of the outputs' terms are held in 16 bits.

@@ -27,6 +27,13 @@ impl Model {
     ) -> Result<&'d [nalgebra::DMatrix<f64>], ModelError> {
         self.check_data(data)?;
         self.check_len("q", q.len())?;
+        if let (Some(c), Some(t)) = (self.coupling(), data.tree.as_deref_mut()) {
+            c.expand_positions(q, t.q.as_mut_slice());
+            crate::kinematics::forward_kinematics_unchecked(self, &mut t.data, t.q.as_slice());
+            inertia_derivatives_unchecked(self, &mut t.data);
+            c.project_derivatives(&t.data.dh_dq, &mut t.square, &mut data.dh_dq);
+            return Ok(&data.dh_dq);
+        }
         crate::kinematics::forward_kinematics_unchecked(self, data, q);
         inertia_derivatives_unchecked(self, data);
         Ok(&data.dh_dq)
@@ -144,22 +151,37 @@ impl Model {
         self.check_len("q", q.len())?;
         self.check_len("x", x.len())?;
         self.check_len("y", y.len())?;
+        if let (Some(c), Some(t)) = (self.coupling(), data.tree.as_deref_mut()) {
+            // C(q, x) y = G^T C_tree(q_tree, G x) G y: the polarisation on the tree.
+            c.expand_positions(q, t.q.as_mut_slice());
+            c.expand_rates(x, t.dq.as_mut_slice());
+            c.expand_rates(y, t.ddq.as_mut_slice());
+            crate::kinematics::forward_kinematics_unchecked(self, &mut t.data, t.q.as_slice());
+            coriolis_product_unchecked(self, &mut t.data, t.dq.as_slice(), t.ddq.as_slice());
+            c.project(t.data.tau.as_slice(), data.tau.as_mut_slice());
+            return Ok(data.tau.as_slice());
+        }
         crate::kinematics::forward_kinematics_unchecked(self, data, q);
-        let n = data.n;
-        let mut sum = std::mem::take(&mut data.scratch.sum);
-        let mut diff = std::mem::take(&mut data.scratch.diff);
-        for i in 0..n {
-            sum[i] = x[i] + y[i];
-            diff[i] = x[i] - y[i];
-        }
-        crate::rnea::rnea_unchecked(self, data, sum.as_slice(), None, false);
-        sum.copy_from(&data.tau);
-        crate::rnea::rnea_unchecked(self, data, diff.as_slice(), None, false);
-        for i in 0..n {
-            data.tau[i] = 0.25 * (sum[i] - data.tau[i]);
-        }
-        data.scratch.sum = sum;
-        data.scratch.diff = diff;
+        coriolis_product_unchecked(self, data, x, y);
         Ok(data.tau.as_slice())
     }
+}
+
+/// C(q, x) y into `data.tau`, after the kinematics pass at q.
+fn coriolis_product_unchecked(model: &Model, data: &mut Data, x: &[f64], y: &[f64]) {
+    let n = data.n;
+    let mut sum = std::mem::take(&mut data.scratch.sum);
+    let mut diff = std::mem::take(&mut data.scratch.diff);
+    for i in 0..n {
+        sum[i] = x[i] + y[i];
+        diff[i] = x[i] - y[i];
+    }
+    crate::rnea::rnea_unchecked(model, data, sum.as_slice(), None, false);
+    sum.copy_from(&data.tau);
+    crate::rnea::rnea_unchecked(model, data, diff.as_slice(), None, false);
+    for i in 0..n {
+        data.tau[i] = 0.25 * (sum[i] - data.tau[i]);
+    }
+    data.scratch.sum = sum;
+    data.scratch.diff = diff;
 }

@@ -23,6 +23,13 @@ impl Model {
     ) -> Result<&'d nalgebra::DMatrix<f64>, ModelError> {
         self.check_data(data)?;
         self.check_len("q", q.len())?;
+        if let (Some(c), Some(t)) = (self.coupling(), data.tree.as_deref_mut()) {
+            c.expand_positions(q, t.q.as_mut_slice());
+            forward_kinematics_unchecked(self, &mut t.data, t.q.as_slice());
+            crba_unchecked(self, &mut t.data);
+            c.project_matrix(&t.data.h, &mut data.h);
+            return Ok(&data.h);
+        }
         forward_kinematics_unchecked(self, data, q);
         crba_unchecked(self, data);
         Ok(&data.h)

@@ -73,15 +73,28 @@ pub struct Data {
     pub(crate) c: DMatrix<f64>,
     pub(crate) dh_dq: Vec<DMatrix<f64>>,
     pub(crate) ddq: DVector<f64>,
-    /// The last regressor, n x 10n.
+    /// The last regressor, n x 10 n_tree (ten parameters per body).
     pub(crate) regressor: DMatrix<f64>,
     pub(crate) scratch: Scratch,
+    /// For a model with mimic joints, the algorithms' memory over every moving joint; the
+    /// results above are over the coordinates, projected from it.
+    pub(crate) tree: Option<Box<crate::mimic::TreeData>>,
 }
 
 impl Data {
-    /// Memory for the algorithms on `model` (or any model with as many joints).
+    /// Memory for the algorithms on `model` (or any model with as many joints and mimic
+    /// joints).
     pub fn new(model: &Model) -> Self {
-        let n = model.dof();
+        let (n, n_tree) = (model.dof(), model.tree_joints().len());
+        let mut data = Self::of_size(n, n_tree);
+        if model.has_mimic() {
+            data.tree = Some(Box::new(crate::mimic::TreeData::new(n_tree, n)));
+        }
+        data
+    }
+
+    /// Memory for `n` coordinates of a tree of `n_tree` bodies, without the tree's own.
+    pub(crate) fn of_size(n: usize, n_tree: usize) -> Self {
         let body = BodyKinematics {
             world_from_body_rot: Matrix3::identity(),
             world_from_body_pos: Vector3::zeros(),
@@ -98,7 +111,7 @@ impl Data {
             c: DMatrix::zeros(n, n),
             dh_dq: vec![DMatrix::zeros(n, n); n],
             ddq: DVector::zeros(n),
-            regressor: DMatrix::zeros(n, crate::regressor::PARAMETERS_PER_BODY * n),
+            regressor: DMatrix::zeros(n, crate::regressor::PARAMETERS_PER_BODY * n_tree),
             scratch: Scratch {
                 dynamics: vec![BodyDynamics::default(); n],
                 chol: DMatrix::zeros(n, n),
@@ -108,17 +121,22 @@ impl Data {
                 zeros: DVector::zeros(n),
                 tensor: crate::tensor_scratch::TensorScratch::new(n),
             },
+            tree: None,
         }
     }
 
-    /// The number of joints this data was made for.
+    /// The number of coordinates this data was made for.
     pub fn dof(&self) -> usize {
         self.n
     }
 
-    /// Every body's kinematics at the last kinematics pass (any algorithm runs one).
+    /// Every body's kinematics at the last kinematics pass (any algorithm runs one), one per
+    /// moving joint ([`Model::tree_joints`]), mimic joints included.
     pub fn bodies(&self) -> &[BodyKinematics] {
-        &self.bodies
+        match &self.tree {
+            Some(tree) => &tree.data.bodies,
+            None => &self.bodies,
+        }
     }
 
     /// Joint torques from the last `rnea`, `bias` or `coriolis_product`.

@@ -26,10 +26,11 @@ impl Model {
     /// Gravitational potential energy -sum_b m_b g . c_b (zero at the world origin), J.
     pub fn potential_energy(&self, data: &mut Data, q: &[f64]) -> Result<f64, ModelError> {
         self.forward_kinematics(data, q)?;
-        Ok((0..self.dof())
-            .map(|b| {
-                -self.constants()[b].mass * self.world_gravity().dot(&data.bodies[b].world_com)
-            })
+        Ok(self
+            .constants()
+            .iter()
+            .zip(data.bodies())
+            .map(|(body, kinematics)| -body.mass * self.world_gravity().dot(&kinematics.world_com))
             .sum())
     }
 }

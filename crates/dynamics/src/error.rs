@@ -169,6 +169,18 @@ pub enum ModelError {
         /// What is wrong.
         what: String,
     },
+    /// A lock names a joint that mimics another: its position is its leader's to set.
+    #[error(
+        "{origin}: joint `{joint}` cannot be locked on its own: it mimics `{leader}` (lock `{leader}`, and `{joint}` is locked where it puts it)"
+    )]
+    LockedMimic {
+        /// Where the model came from (a file path or `"<string>"`).
+        origin: String,
+        /// The mimic joint named.
+        joint: String,
+        /// The joint it follows.
+        leader: String,
+    },
     /// A joint attribute out of range.
     #[error("URDF {origin}: joint `{joint}` has an invalid {field} = {value}: expected {expected}")]
     BadJointValue {

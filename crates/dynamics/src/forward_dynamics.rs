@@ -19,12 +19,35 @@ impl Model {
         self.check_len("q", q.len())?;
         self.check_len("dq", dq.len())?;
         self.check_len("tau", tau.len())?;
-        forward_dynamics_unchecked(self, data, q, dq, tau).map_err(|(pivot, value)| {
-            ModelError::NotPositiveDefinite {
-                q: q.to_vec(),
-                pivot,
-                value,
+        let solved = match (self.coupling(), data.tree.as_deref_mut()) {
+            (Some(c), Some(t)) => {
+                // H ddq = tau - G^T (C_tree dq_tree + D_tree dq_tree + g_tree), with
+                // H = G^T H_tree G: dense, as the coupling joins branches.
+                c.expand_positions(q, t.q.as_mut_slice());
+                c.expand_rates(dq, t.dq.as_mut_slice());
+                let tree = &mut t.data;
+                crate::kinematics::forward_kinematics_unchecked(self, tree, t.q.as_slice());
+                crate::crba::crba_unchecked(self, tree);
+                crate::rnea::rnea_unchecked(self, tree, t.dq.as_slice(), None, true);
+                for (k, j) in self.constants().iter().enumerate() {
+                    tree.tau[k] += j.damping * t.dq[k];
+                }
+                c.project_matrix(&tree.h, &mut data.h);
+                let s = &mut data.scratch;
+                c.project(tree.tau.as_slice(), s.rhs.as_mut_slice());
+                for (r, t) in s.rhs.iter_mut().zip(tau) {
+                    *r = t - *r;
+                }
+                let solved = cholesky_solve(&data.h, &mut s.chol, &mut s.rhs);
+                data.ddq.copy_from(&s.rhs);
+                solved
             }
+            _ => forward_dynamics_unchecked(self, data, q, dq, tau),
+        };
+        solved.map_err(|(pivot, value)| ModelError::NotPositiveDefinite {
+            q: q.to_vec(),
+            pivot,
+            value,
         })?;
         Ok(data.ddq.as_slice())
     }

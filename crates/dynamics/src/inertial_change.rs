@@ -11,8 +11,8 @@ use crate::physical_range::{MAX_DAMPING, MAX_INERTIA, MAX_LENGTH, MAX_MASS, with
 use crate::rigid_body::RigidBodyInertia;
 
 impl Model {
-    /// The model with a point-mass payload of `mass` kg rigidly attached to body `body` (a
-    /// joint index) at `com`, m, in that body's frame (the joint frame). Zero mass gives the same
+    /// The model with a point-mass payload of `mass` kg rigidly attached to body `body` (an
+    /// index into [`Model::tree_joints`]) at `com`, m, in that body's frame (the joint frame). Zero mass gives the same
     /// model.
     pub fn with_payload(
         &self,
@@ -34,7 +34,7 @@ impl Model {
         com: Vector3<f64>,
         inertia: f64,
     ) -> Result<Model, ModelError> {
-        let n = self.dof();
+        let n = self.tree_joints().len();
         if body >= n {
             return Err(ModelError::Dimension {
                 what: "the payload's body index",
@@ -44,7 +44,7 @@ impl Model {
         }
         let bad = |what: String| ModelError::BadInertial {
             origin: self.origin().to_string(),
-            link: self.joints()[body].link.clone(),
+            link: self.tree_joints()[body].link.clone(),
             what,
         };
         if !(0.0..=MAX_MASS).contains(&mass) {
@@ -68,7 +68,7 @@ impl Model {
             com,
             inertia_com: Matrix3::identity() * inertia,
         };
-        let mut joints = self.joints().to_vec();
+        let mut joints = self.tree_joints().to_vec();
         joints[body].inertia = joints[body].inertia.combined(&payload);
         self.rebuilt(joints)
     }
@@ -84,7 +84,7 @@ impl Model {
                 what: format!("inertia scale {factor:e}, expected a value in (0, 1e3]"),
             });
         }
-        let mut joints = self.joints().to_vec();
+        let mut joints = self.tree_joints().to_vec();
         for joint in &mut joints {
             joint.inertia.mass *= factor;
             joint.inertia.inertia_com *= factor;

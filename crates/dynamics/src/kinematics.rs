@@ -53,6 +53,11 @@ impl Model {
     pub fn forward_kinematics(&self, data: &mut Data, q: &[f64]) -> Result<(), ModelError> {
         self.check_data(data)?;
         self.check_len("q", q.len())?;
+        if let (Some(c), Some(t)) = (self.coupling(), data.tree.as_deref_mut()) {
+            c.expand_positions(q, t.q.as_mut_slice());
+            forward_kinematics_unchecked(self, &mut t.data, t.q.as_slice());
+            return Ok(());
+        }
         forward_kinematics_unchecked(self, data, q);
         Ok(())
     }
@@ -60,6 +65,7 @@ impl Model {
     /// `world_from_link` for every URDF link, after [`Model::forward_kinematics`] on `data`.
     pub fn world_from_links(&self, data: &Data) -> Result<Vec<Isometry3<f64>>, ModelError> {
         self.check_data(data)?;
+        let bodies = data.bodies();
         Ok(self
             .links()
             .iter()
@@ -67,9 +73,9 @@ impl Model {
                 let world_from_body = match link.body {
                     None => Isometry3::identity(),
                     Some(k) => Isometry3::from_parts(
-                        Translation3::from(data.bodies[k].world_from_body_pos),
+                        Translation3::from(bodies[k].world_from_body_pos),
                         UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(
-                            data.bodies[k].world_from_body_rot,
+                            bodies[k].world_from_body_rot,
                         )),
                     ),
                 };

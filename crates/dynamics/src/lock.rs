@@ -27,21 +27,30 @@ fn joint_motion(joint: &Joint, q: f64) -> Isometry3<f64> {
 
 impl Model {
     /// The model with the joints named in `lock` turned into fixed joints at the given
-    /// positions (rad or m). Errors name an unknown joint, a position outside the joint's range,
-    /// or a lock of every joint (no joint left).
+    /// positions (rad or m); the joints that mimic a locked joint are locked where it puts them.
+    /// Errors name an unknown joint, a mimic joint (lock the joint it follows), a position
+    /// outside the joint's range, or a lock of every joint (no joint left).
     pub fn locked<S: AsRef<str>>(&self, lock: &[(S, f64)]) -> Result<Model, ModelError> {
         let origin = self.origin().to_string();
-        let mut position: Vec<Option<f64>> = vec![None; self.dof()];
+        let tree = self.tree_joints();
+        let mut position: Vec<Option<f64>> = vec![None; tree.len()];
         for (name, value) in lock {
             let name = name.as_ref();
-            let Some(k) = self.joints().iter().position(|j| j.name == name) else {
+            let Some(k) = tree.iter().position(|j| j.name == name) else {
                 return Err(ModelError::UnknownJoint {
                     origin,
                     joint: name.to_string(),
                     known: self.joints().iter().map(|j| j.name.clone()).collect(),
                 });
             };
-            let joint = &self.joints()[k];
+            let joint = &tree[k];
+            if let Some(mimic) = &joint.mimic {
+                return Err(ModelError::LockedMimic {
+                    origin,
+                    joint: name.to_string(),
+                    leader: tree[mimic.leader].name.clone(),
+                });
+            }
             let limits = &joint.limits;
             let in_range = value.is_finite()
                 && (!limits.lower.is_finite() || *value >= limits.lower)
@@ -58,12 +67,19 @@ impl Model {
             }
             position[k] = Some(*value);
         }
+        // A follower of a locked coordinate is locked where the coordinate puts it.
+        for (k, (c, m, o)) in self.tree_coordinates().into_iter().enumerate() {
+            if let Some(q) = position[self.tree_index(c)] {
+                position[k] = Some(m * q + o);
+            }
+        }
+        let mut new_index: Vec<Option<usize>> = vec![None; tree.len()];
         // Where every old body ends up: the new body (None = base) and the old body's frame in
         // the new body's frame.
-        let mut place: Vec<(Option<usize>, Isometry3<f64>)> = Vec::with_capacity(self.dof());
+        let mut place: Vec<(Option<usize>, Isometry3<f64>)> = Vec::with_capacity(tree.len());
         let mut joints: Vec<Joint> = Vec::new();
         let mut merged: Vec<(Option<usize>, crate::RigidBodyInertia)> = Vec::new();
-        for (k, joint) in self.joints().iter().enumerate() {
+        for (k, joint) in tree.iter().enumerate() {
             let (new_parent, new_from_parent) = match joint.parent {
                 None => (None, Isometry3::identity()),
                 Some(p) => place[p],
@@ -79,6 +95,10 @@ impl Model {
                     let mut kept = joint.clone();
                     kept.parent = new_parent;
                     kept.parent_from_joint = new_from_joint;
+                    // A kept follower's leader is kept (a locked leader locks its followers);
+                    // leaders come before or after their followers, so indices are remapped
+                    // once every joint has its new one.
+                    new_index[k] = Some(joints.len());
                     place.push((Some(joints.len()), Isometry3::identity()));
                     joints.push(kept);
                 }
@@ -86,6 +106,14 @@ impl Model {
         }
         if joints.is_empty() {
             return Err(ModelError::NoJoints { origin });
+        }
+        for joint in &mut joints {
+            if let Some(mimic) = &mut joint.mimic {
+                match new_index[mimic.leader] {
+                    Some(leader) => mimic.leader = leader,
+                    None => unreachable!("a follower of a locked joint is locked"),
+                }
+            }
         }
         // A locked body's mass joins the body it is now fixed to (on the base it leaves the
         // dynamics, as any link fixed to the base does).

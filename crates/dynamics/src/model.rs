@@ -8,6 +8,8 @@ use nalgebra::{Isometry3, Matrix3, Unit, Vector3};
 use crate::axis::Axis;
 use crate::error::ModelError;
 use crate::geometry::LinkShape;
+use crate::mimic::Coupling;
+pub use crate::mimic::Mimic;
 use crate::physical_range::{MAX_DAMPING, MAX_LENGTH, within};
 use crate::rigid_body::RigidBodyInertia;
 use crate::warning::ModelWarning;
@@ -115,6 +117,9 @@ pub struct Joint {
     pub armature: f64,
     /// Range and ratings.
     pub limits: JointLimits,
+    /// `Some` for a joint whose position follows another joint's (URDF `<mimic>`): it is no
+    /// coordinate of its own ([`Model::dof`] does not count it).
+    pub mimic: Option<Mimic>,
 }
 
 /// A URDF link and the body it is rigidly attached to, for kinematics and viewing.
@@ -190,6 +195,9 @@ pub struct Model {
     supports: Vec<Vec<usize>>,
     /// Whether every joint hangs from the one before.
     chain: bool,
+    /// The independent coordinates and how every joint follows them, when some joint mimics
+    /// another; `None` when every joint is a coordinate.
+    coupling: Option<Box<Coupling>>,
     warnings: Vec<ModelWarning>,
 }
 
@@ -295,7 +303,18 @@ impl Model {
                 subtree_mass[parent] += subtree_mass[k];
             }
         }
-        if let Some(k) = (0..joints.len()).find(|&k| !(subtree_mass[k] > 0.0)) {
+        // With mimic joints, H's row of a coordinate gathers every joint that follows it: the
+        // coordinate needs mass below one of them.
+        let coupling = Coupling::of(&joints, &origin)?.map(Box::new);
+        let massless = match &coupling {
+            None => (0..joints.len()).find(|&k| !(subtree_mass[k] > 0.0)),
+            Some(c) => c.leaders.iter().copied().find(|&leader| {
+                (0..joints.len())
+                    .filter(|&k| c.leaders[c.coordinate[k]] == leader)
+                    .all(|k| !(subtree_mass[k] > 0.0))
+            }),
+        };
+        if let Some(k) = massless {
             return Err(ModelError::MissingInertial {
                 origin: origin.clone(),
                 joint: joints[k].name.clone(),
@@ -361,6 +380,7 @@ impl Model {
             constants,
             supports,
             chain,
+            coupling,
             warnings,
         })
     }
@@ -380,9 +400,64 @@ impl Model {
         &self.base_link
     }
 
-    /// The moving joints, in topological order (every joint after its parent).
+    /// The joints of the model's coordinates (q, dq, tau and every per-joint input are over
+    /// these), in topological order: every moving joint but those that mimic another. A joint
+    /// that others follow carries their damping and armature reduced to its coordinate
+    /// (d + sum of multiplier^2 d over its followers).
     pub fn joints(&self) -> &[Joint] {
+        match &self.coupling {
+            Some(c) => &c.joints,
+            None => &self.joints,
+        }
+    }
+
+    /// Every moving joint, mimic joints included, in topological order: the bodies of the
+    /// kinematic tree (a link's [`LinkFrame::body`] and a joint's `parent` index these). Equal
+    /// to [`Model::joints`] when no joint mimics another.
+    pub fn tree_joints(&self) -> &[Joint] {
         &self.joints
+    }
+
+    /// Whether some joint mimics another (its position a function of another's).
+    pub fn has_mimic(&self) -> bool {
+        self.coupling.is_some()
+    }
+
+    /// For every moving joint (as [`Model::tree_joints`]), the coordinate it follows, its
+    /// multiplier and its offset: joint k is at `multiplier q[coordinate] + offset`. A
+    /// coordinate's own joint has multiplier 1 and offset 0.
+    pub fn tree_coordinates(&self) -> Vec<(usize, f64, f64)> {
+        match &self.coupling {
+            Some(c) => (0..self.joints.len())
+                .map(|k| (c.coordinate[k], c.multiplier[k], c.offset[k]))
+                .collect(),
+            None => (0..self.joints.len()).map(|k| (k, 1.0, 0.0)).collect(),
+        }
+    }
+
+    /// The positions of every moving joint (as [`Model::tree_joints`]) at the coordinates `q`.
+    pub fn tree_positions(&self, q: &[f64]) -> Result<Vec<f64>, ModelError> {
+        self.check_len("q", q.len())?;
+        Ok(match &self.coupling {
+            Some(c) => {
+                let mut out = vec![0.0; self.joints.len()];
+                c.expand_positions(q, &mut out);
+                out
+            }
+            None => q.to_vec(),
+        })
+    }
+
+    /// The index among [`Model::tree_joints`] of coordinate `coordinate`'s joint.
+    pub fn tree_index(&self, coordinate: usize) -> usize {
+        match &self.coupling {
+            Some(c) => c.leaders[coordinate],
+            None => coordinate,
+        }
+    }
+
+    pub(crate) fn coupling(&self) -> Option<&Coupling> {
+        self.coupling.as_deref()
     }
 
     /// Every URDF link, in file order.
@@ -410,9 +485,9 @@ impl Model {
         self.warnings.push(warning);
     }
 
-    /// The number of moving joints.
+    /// The number of coordinates: the moving joints but those that mimic another.
     pub fn dof(&self) -> usize {
-        self.joints.len()
+        self.joints().len()
     }
 
     /// Whether every joint hangs from the one before it (a serial chain, the paper's case).
@@ -429,11 +504,12 @@ impl Model {
     /// The viscous friction matrix D (diagonal), as its diagonal, N m s/rad (N s/m for a
     /// prismatic joint).
     pub fn damping(&self) -> Vec<f64> {
-        self.joints.iter().map(|j| j.damping).collect()
+        self.joints().iter().map(|j| j.damping).collect()
     }
 
-    /// Sets the rotor inertia of every joint (kg m^2): an optional model term that no URDF
-    /// carries.
+    /// Sets the rotor inertia of every coordinate (kg m^2): an optional model term that no
+    /// URDF carries. A coordinate's joint takes the value and the joints that mimic it none, so
+    /// that the reduced diagonal is `armature`.
     pub fn set_armature(&mut self, armature: &[f64]) -> Result<(), ModelError> {
         self.check_len("armature", armature.len())?;
         for (index, &value) in armature.iter().enumerate() {
@@ -441,19 +517,16 @@ impl Model {
                 return Err(ModelError::BadArmature { index, value });
             }
         }
-        for ((joint, c), &a) in self
-            .joints
-            .iter_mut()
-            .zip(&mut self.constants)
-            .zip(armature)
-        {
+        self.set_per_coordinate(armature, |joint, c, a| {
             joint.armature = a;
             c.armature = a;
-        }
+        });
         Ok(())
     }
 
-    /// Sets every joint's viscous damping (N m s/rad).
+    /// Sets every coordinate's viscous damping (N m s/rad, N s/m for a prismatic joint). A
+    /// coordinate's joint takes the value and the joints that mimic it none, so that the
+    /// reduced D is `damping`.
     pub fn set_damping(&mut self, damping: &[f64]) -> Result<(), ModelError> {
         self.check_len("damping", damping.len())?;
         for (index, &value) in damping.iter().enumerate() {
@@ -461,11 +534,32 @@ impl Model {
                 return Err(ModelError::BadDamping { index, value });
             }
         }
-        for ((joint, c), &d) in self.joints.iter_mut().zip(&mut self.constants).zip(damping) {
+        self.set_per_coordinate(damping, |joint, c, d| {
             joint.damping = d;
             c.damping = d;
-        }
+        });
         Ok(())
+    }
+
+    /// `set(joint, constants, value)` on every moving joint, with a coordinate's joint given
+    /// `values[coordinate]` and a mimic joint 0; the coupling's reduced joints follow.
+    fn set_per_coordinate(
+        &mut self,
+        values: &[f64],
+        set: impl Fn(&mut Joint, &mut JointConstants, f64),
+    ) {
+        let leaders: Vec<Option<usize>> = match &self.coupling {
+            Some(c) => (0..self.joints.len())
+                .map(|k| (c.leaders[c.coordinate[k]] == k).then_some(c.coordinate[k]))
+                .collect(),
+            None => (0..self.joints.len()).map(Some).collect(),
+        };
+        for ((joint, c), leader) in self.joints.iter_mut().zip(&mut self.constants).zip(leaders) {
+            set(joint, c, leader.map_or(0.0, |i| values[i]));
+        }
+        if let Some(coupling) = &mut self.coupling {
+            coupling.reduce_joints(&self.joints);
+        }
     }
 
     /// Sets gravity in the world frame, m/s^2.
@@ -502,13 +596,20 @@ impl Model {
 
     /// Checks that `data` was made for a model of this size.
     pub(crate) fn check_data(&self, data: &crate::Data) -> Result<(), ModelError> {
-        if data.dof() == self.dof() {
+        let same_tree = match &data.tree {
+            Some(tree) => self.has_mimic() && tree.data.dof() == self.joints.len(),
+            None => !self.has_mimic(),
+        };
+        if data.dof() == self.dof() && same_tree {
             Ok(())
         } else {
-            Err(ModelError::DataMismatch {
-                data: data.dof(),
-                model: self.dof(),
-            })
+            // Same coordinates but another tree: name the moving joints (mimic ones included).
+            let (data, model) = if data.dof() == self.dof() {
+                (data.bodies().len(), self.joints.len())
+            } else {
+                (data.dof(), self.dof())
+            };
+            Err(ModelError::DataMismatch { data, model })
         }
     }
 }

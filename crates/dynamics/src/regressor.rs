@@ -45,10 +45,11 @@ const INERTIA_BASIS: [[(usize, usize); 2]; 6] = [
 
 impl Model {
     /// pi: every body's ten inertial parameters ([`PARAMETERS_PER_BODY`]), body 0 first,
-    /// 10n entries (kg, kg m, kg m^2).
+    /// 10 n_tree entries (kg, kg m, kg m^2), one body per moving joint ([`Model::tree_joints`],
+    /// mimic joints included).
     pub fn inertial_parameters(&self) -> DVector<f64> {
-        let mut pi = DVector::zeros(PARAMETERS_PER_BODY * self.dof());
-        for (i, joint) in self.joints().iter().enumerate() {
+        let mut pi = DVector::zeros(PARAMETERS_PER_BODY * self.tree_joints().len());
+        for (i, joint) in self.tree_joints().iter().enumerate() {
             let body = &joint.inertia;
             let first = body.com * body.mass;
             let io = body.inertia_origin();
@@ -70,7 +71,7 @@ impl Model {
         pi
     }
 
-    /// Y(q, dq, ddq), n x 10n, with Y pi = H(q) ddq + C(q, dq) dq + g(q) (the RNEA without the
+    /// Y(q, dq, ddq), n x 10 n_tree, with Y pi = H(q) ddq + C(q, dq) dq + g(q) (the RNEA without the
     /// armature term); the result is `data`'s regressor.
     pub fn regressor<'d>(
         &self,
@@ -83,6 +84,18 @@ impl Model {
         self.check_len("q", q.len())?;
         self.check_len("dq", dq.len())?;
         self.check_len("ddq", ddq.len())?;
+        if let (Some(c), Some(t)) = (self.coupling(), data.tree.as_deref_mut()) {
+            c.expand_positions(q, t.q.as_mut_slice());
+            c.expand_rates(dq, t.dq.as_mut_slice());
+            c.expand_rates(ddq, t.ddq.as_mut_slice());
+            let tree = &mut t.data;
+            forward_kinematics_unchecked(self, tree, t.q.as_slice());
+            tree.regressor.fill(0.0);
+            body_motions(self, tree, t.dq.as_slice(), Some(t.ddq.as_slice()), true);
+            accumulate(self, tree, 1.0);
+            c.project_rows(&tree.regressor, &mut data.regressor);
+            return Ok(&data.regressor);
+        }
         forward_kinematics_unchecked(self, data, q);
         data.regressor.fill(0.0);
         body_motions(self, data, dq, Some(ddq), true);
@@ -90,7 +103,7 @@ impl Model {
         Ok(&data.regressor)
     }
 
-    /// Y(q, dq, dq_r, ddq_r), n x 10n, with Y pi = H(q) ddq_r + C(q, dq) dq_r + g(q) and C the
+    /// Y(q, dq, dq_r, ddq_r), n x 10 n_tree, with Y pi = H(q) ddq_r + C(q, dq) dq_r + g(q) and C the
     /// Christoffel-symbol Coriolis matrix (Slotine and Li's adaptive law); the result is
     /// `data`'s regressor.
     pub fn slotine_li_regressor<'d>(
@@ -106,28 +119,50 @@ impl Model {
         self.check_len("dq", dq.len())?;
         self.check_len("dq_r", dq_r.len())?;
         self.check_len("ddq_r", ddq_r.len())?;
+        if let (Some(c), Some(t)) = (self.coupling(), data.tree.as_deref_mut()) {
+            c.expand_positions(q, t.q.as_mut_slice());
+            c.expand_rates(dq, t.dq.as_mut_slice());
+            c.expand_rates(dq_r, t.rate.as_mut_slice());
+            c.expand_rates(ddq_r, t.ddq.as_mut_slice());
+            let tree = &mut t.data;
+            forward_kinematics_unchecked(self, tree, t.q.as_slice());
+            slotine_li_unchecked(
+                self,
+                tree,
+                t.dq.as_slice(),
+                t.rate.as_slice(),
+                t.ddq.as_slice(),
+            );
+            c.project_rows(&tree.regressor, &mut data.regressor);
+            return Ok(&data.regressor);
+        }
         forward_kinematics_unchecked(self, data, q);
-        data.regressor.fill(0.0);
-        let zeros = std::mem::take(&mut data.scratch.zeros);
-        let mut sum = std::mem::take(&mut data.scratch.sum);
-        let mut diff = std::mem::take(&mut data.scratch.diff);
-        // H ddq_r + g.
-        body_motions(self, data, zeros.as_slice(), Some(ddq_r), true);
-        accumulate(self, data, 1.0);
-        // C(q, dq) dq_r = (c(dq + dq_r) - c(dq - dq_r)) / 4, c without gravity.
-        for i in 0..data.n {
-            sum[i] = dq[i] + dq_r[i];
-            diff[i] = dq[i] - dq_r[i];
-        }
-        for (v, scale) in [(sum.as_slice(), 0.25), (diff.as_slice(), -0.25)] {
-            body_motions(self, data, v, None, false);
-            accumulate(self, data, scale);
-        }
-        data.scratch.zeros = zeros;
-        data.scratch.sum = sum;
-        data.scratch.diff = diff;
+        slotine_li_unchecked(self, data, dq, dq_r, ddq_r);
         Ok(&data.regressor)
     }
+}
+
+/// Slotine and Li's regressor into `data.regressor`, after the kinematics pass at q.
+fn slotine_li_unchecked(model: &Model, data: &mut Data, dq: &[f64], dq_r: &[f64], ddq_r: &[f64]) {
+    data.regressor.fill(0.0);
+    let zeros = std::mem::take(&mut data.scratch.zeros);
+    let mut sum = std::mem::take(&mut data.scratch.sum);
+    let mut diff = std::mem::take(&mut data.scratch.diff);
+    // H ddq_r + g.
+    body_motions(model, data, zeros.as_slice(), Some(ddq_r), true);
+    accumulate(model, data, 1.0);
+    // C(q, dq) dq_r = (c(dq + dq_r) - c(dq - dq_r)) / 4, c without gravity.
+    for i in 0..data.n {
+        sum[i] = dq[i] + dq_r[i];
+        diff[i] = dq[i] - dq_r[i];
+    }
+    for (v, scale) in [(sum.as_slice(), 0.25), (diff.as_slice(), -0.25)] {
+        body_motions(model, data, v, None, false);
+        accumulate(model, data, scale);
+    }
+    data.scratch.zeros = zeros;
+    data.scratch.sum = sum;
+    data.scratch.diff = diff;
 }
 
 /// Adds `scale` times the regressor of the motion in `data`'s body records (from

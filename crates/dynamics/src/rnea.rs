@@ -23,6 +23,21 @@ impl Model {
         self.check_len("q", q.len())?;
         self.check_len("dq", dq.len())?;
         self.check_len("ddq", ddq.len())?;
+        if let (Some(c), Some(t)) = (self.coupling(), data.tree.as_deref_mut()) {
+            c.expand_positions(q, t.q.as_mut_slice());
+            c.expand_rates(dq, t.dq.as_mut_slice());
+            c.expand_rates(ddq, t.ddq.as_mut_slice());
+            forward_kinematics_unchecked(self, &mut t.data, t.q.as_slice());
+            rnea_unchecked(
+                self,
+                &mut t.data,
+                t.dq.as_slice(),
+                Some(t.ddq.as_slice()),
+                true,
+            );
+            c.project(t.data.tau.as_slice(), data.tau.as_mut_slice());
+            return Ok(data.tau.as_slice());
+        }
         forward_kinematics_unchecked(self, data, q);
         rnea_unchecked(self, data, dq, Some(ddq), true);
         Ok(data.tau.as_slice())
@@ -32,6 +47,14 @@ impl Model {
     pub fn gravity<'d>(&self, data: &'d mut Data, q: &[f64]) -> Result<&'d [f64], ModelError> {
         self.check_data(data)?;
         self.check_len("q", q.len())?;
+        if let (Some(c), Some(t)) = (self.coupling(), data.tree.as_deref_mut()) {
+            c.expand_positions(q, t.q.as_mut_slice());
+            t.dq.fill(0.0);
+            forward_kinematics_unchecked(self, &mut t.data, t.q.as_slice());
+            rnea_unchecked(self, &mut t.data, t.dq.as_slice(), None, true);
+            c.project(t.data.tau.as_slice(), data.g.as_mut_slice());
+            return Ok(data.g.as_slice());
+        }
         forward_kinematics_unchecked(self, data, q);
         let zeros = std::mem::take(&mut data.scratch.zeros);
         rnea_unchecked(self, data, zeros.as_slice(), None, true);
@@ -50,6 +73,14 @@ impl Model {
         self.check_data(data)?;
         self.check_len("q", q.len())?;
         self.check_len("dq", dq.len())?;
+        if let (Some(c), Some(t)) = (self.coupling(), data.tree.as_deref_mut()) {
+            c.expand_positions(q, t.q.as_mut_slice());
+            c.expand_rates(dq, t.dq.as_mut_slice());
+            forward_kinematics_unchecked(self, &mut t.data, t.q.as_slice());
+            rnea_unchecked(self, &mut t.data, t.dq.as_slice(), None, true);
+            c.project(t.data.tau.as_slice(), data.tau.as_mut_slice());
+            return Ok(data.tau.as_slice());
+        }
         forward_kinematics_unchecked(self, data, q);
         rnea_unchecked(self, data, dq, None, true);
         Ok(data.tau.as_slice())

@@ -11,8 +11,8 @@
 //! base) are out of scope and refused.
 //! Modelling assumptions: URDF `<dynamics friction>` (Coulomb) is not modelled; `damping` is
 //! the viscous coefficient of D; a link without `<inertial>` is massless unless
-//! [`UrdfOptions::inertia_from_geometry`] estimates it; `<mimic>` is ignored (a mimic joint is
-//! an independent joint); gravity is 9.81 m/s^2 along the root's -z. A joint whose range is empty (`lower = upper`)
+//! [`UrdfOptions::inertia_from_geometry`] estimates it; a `<mimic>` joint follows its leader
+//! (no coordinate of its own: [`crate::Model::joints`] and [`crate::Model::tree_joints`]); gravity is 9.81 m/s^2 along the root's -z. A joint whose range is empty (`lower = upper`)
 //! loads with a warning ([`crate::ModelWarning`]); its range then counts as unknown. A link
 //! fixed to the world takes no part in the dynamics: its inertia is not checked for a physical
 //! body. A moving link's inertia that no rigid body has is an error, or balanced with a warning
@@ -163,6 +163,51 @@ impl Model {
         }
         Ok(model)
     }
+}
+
+/// Every moving joint's `<mimic>`, its leader named by index among the moving joints. A
+/// `<mimic>` on a fixed joint moves nothing and is ignored; one naming a joint the URDF does not
+/// have, or a fixed joint, is an error (urdfdom accepts the first and Pinocchio refuses it).
+fn resolve_mimics(
+    robot: &urdf_rs::Robot,
+    joints: &mut [Joint],
+    origin: &str,
+) -> Result<(), ModelError> {
+    let index: HashMap<String, usize> = joints
+        .iter()
+        .enumerate()
+        .map(|(k, j)| (j.name.clone(), k))
+        .collect();
+    for urdf in robot
+        .joints
+        .iter()
+        .filter(|j| j.joint_type != JointType::Fixed)
+    {
+        let Some(mimic) = &urdf.mimic else { continue };
+        let Some(&k) = index.get(&urdf.name) else {
+            continue;
+        };
+        let Some(&leader) = index.get(&mimic.joint) else {
+            let what = if robot.joints.iter().any(|j| j.name == mimic.joint) {
+                "a fixed joint"
+            } else {
+                "no joint of the URDF"
+            };
+            return Err(bad_joint(
+                origin,
+                urdf,
+                "mimic joint",
+                format!("`{}` ({what})", mimic.joint),
+                "the name of a revolute, continuous or prismatic joint",
+            ));
+        };
+        joints[k].mimic = Some(crate::Mimic {
+            leader,
+            multiplier: mimic.multiplier.unwrap_or(1.0),
+            offset: mimic.offset.unwrap_or(0.0),
+        });
+    }
+    Ok(())
 }
 
 fn pose_to_isometry(pose: &urdf_rs::Pose) -> Isometry3<f64> {
@@ -475,6 +520,7 @@ fn from_robot(
     if joints.is_empty() {
         return Err(ModelError::NoJoints { origin: org() });
     }
+    resolve_mimics(robot, &mut joints, origin)?;
 
     // Every link's shapes, then the inertia of every link merged into its body.
     let mut links = Vec::with_capacity(robot.links.len());
@@ -671,6 +717,7 @@ fn build_joint(
         inertia: RigidBodyInertia::zero(),
         damping,
         armature: 0.0,
+        mimic: None,
         limits: JointLimits {
             lower,
             upper,

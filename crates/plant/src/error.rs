@@ -20,6 +20,17 @@ pub enum RapierBuildError {
         /// The joint's name.
         joint: String,
     },
+    /// A joint that mimics another: rapier's multibody joints are independent (it has no
+    /// coupling between joint coordinates), so the model's dynamics would not be simulated.
+    #[error(
+        "joint `{joint}` mimics `{leader}`: the rapier plant has no coupled joints (rapier's multibody joints are independent); simulate this robot on the analytic plant"
+    )]
+    Mimic {
+        /// The mimic joint.
+        joint: String,
+        /// The joint it follows.
+        leader: String,
+    },
     /// A joint value out of range.
     #[error("joint `{joint}`: {what} = {value}, expected {expected}")]
     BadJoint {

@@ -154,6 +154,14 @@ impl RapierPlant {
                 value: max_step,
             });
         }
+        let tree = model.tree_joints();
+        if let Some((joint, mimic)) = tree.iter().find_map(|j| j.mimic.map(|m| (j, m))) {
+            return Err(RapierBuildError::Mimic {
+                joint: joint.name.clone(),
+                leader: tree[mimic.leader].name.clone(),
+            }
+            .into());
+        }
         let mut world = PhysicsWorld::new();
         world.gravity = vec3(&model.world_gravity());
         let params = &mut world.integration_parameters;

@@ -287,8 +287,9 @@ pub(crate) fn apply(
         }
     }
     if payload_mass.is_some() || payload_inertia.is_some() {
-        let last = n - 1;
-        let com = base.model.joints()[last].inertia.com;
+        // The body of the last coordinate's joint (the end effector of a chain).
+        let last = base.model.tree_index(n - 1);
+        let com = base.model.tree_joints()[last].inertia.com;
         // An error names the first setting given, as the loop's errors do.
         let (setting, value) = match (payload_mass, payload_inertia) {
             (Some(m), _) => (Setting::PayloadMass, m),
