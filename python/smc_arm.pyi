@@ -37,6 +37,9 @@ class Model:
     @property
     def joint_names(self) -> list[str]: ...
     @property
+    def mimic_joints(self) -> list[tuple[str, str, float, float]]:
+        """(name, follows, multiplier, offset) of every joint with a URDF <mimic>."""
+    @property
     def damping(self) -> Vector: ...
     @property
     def effort(self) -> Vector: ...

@@ -375,3 +375,19 @@ fn rotated_frames_and_general_axes_agree_with_rapier() {
         "the chain moved"
     );
 }
+
+#[test]
+fn a_model_with_mimic_joints_is_refused_naming_the_joint() {
+    let model = Model::from_urdf_str(&robots::mimic_gripper()).unwrap();
+    let err = RapierPlant::new(&model, 1e-4)
+        .err()
+        .expect("refused")
+        .to_string();
+    assert!(
+        err.contains("`finger_right`") && err.contains("`finger_left`") && err.contains("analytic"),
+        "{err}"
+    );
+    // Locking the fingers leaves no coupling: rapier builds it.
+    let locked = model.locked(&[("finger_left", 0.01)]).unwrap();
+    assert!(RapierPlant::new(&locked, 1e-4).is_ok());
+}

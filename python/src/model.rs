@@ -83,16 +83,30 @@ impl Model {
         Ok(Self::new(dynamics::sample::crs_a465().map_err(error)?))
     }
 
-    /// The number of joints.
+    /// The number of coordinates: the moving joints but those that mimic another.
     #[getter]
     fn dof(&self) -> usize {
         self.inner.dof()
     }
 
-    /// The joints' names, in order.
+    /// The coordinates' joint names, in order (a joint with a URDF `<mimic>` is none of them).
     #[getter]
     fn joint_names(&self) -> Vec<String> {
         self.inner.joints().iter().map(|j| j.name.clone()).collect()
+    }
+
+    /// The joints that mimic another, as `(name, follows, multiplier, offset)`: joint `name`
+    /// is at `multiplier * q[joint_names.index(follows)] + offset`. Empty without mimic joints.
+    #[getter]
+    fn mimic_joints(&self) -> Vec<(String, String, f64, f64)> {
+        let model = &self.inner;
+        model
+            .tree_joints()
+            .iter()
+            .zip(model.tree_coordinates())
+            .filter(|(j, _)| j.mimic.is_some())
+            .map(|(j, (c, m, o))| (j.name.clone(), model.joints()[c].name.clone(), m, o))
+            .collect()
     }
 
     /// Each joint's viscous damping D (N m s/rad or N s/m).

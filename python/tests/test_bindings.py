@@ -218,3 +218,57 @@ def test_a_kinematic_urdf_loads_with_inertia_from_geometry(tmp_path):
     assert np.allclose(heavy.mass_matrix(q), 2.0 * light.mass_matrix(q), rtol=1e-12)
     with pytest.raises(ValueError, match="not both"):
         smc_arm.Model.from_urdf(urdf, density=1000.0, mass=3.0)
+
+
+MIMIC_GRIPPER = """<robot name="mimic_gripper">
+  <link name="base"/>
+  {upper}{palm}{finger1}{finger2}{knuckle}
+  <joint name="arm" type="revolute"><parent link="base"/><child link="upper"/>
+    <origin xyz="0 0 0.3"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="50" velocity="2"/></joint>
+  <joint name="wrist" type="revolute"><parent link="upper"/><child link="palm"/>
+    <origin xyz="0 0.05 0.4" rpy="0.2 0 0"/><axis xyz="1 0 0"/><limit lower="-2" upper="2" effort="30" velocity="2"/></joint>
+  <joint name="f1" type="prismatic"><parent link="palm"/><child link="finger1"/>
+    <origin xyz="0 0.02 0.05"/><axis xyz="0 1 0"/><limit lower="0" upper="0.04" effort="20" velocity="0.2"/></joint>
+  <joint name="f2" type="prismatic"><parent link="palm"/><child link="finger2"/>
+    <origin xyz="0 -0.02 0.05"/><axis xyz="0 1 0"/><limit lower="-0.04" upper="0.01" effort="20" velocity="0.2"/>
+    <mimic joint="f1" multiplier="-1" offset="0.01"/></joint>
+  <joint name="knuckle" type="revolute"><parent link="palm"/><child link="knuckle_link"/>
+    <origin xyz="0.03 0 0.05" rpy="0 0.3 0"/><axis xyz="0.6 0 0.8"/><limit lower="-1" upper="1.5" effort="5" velocity="2"/>
+    <mimic joint="f1" multiplier="20" offset="0.1"/></joint>
+</robot>"""
+
+
+def _link(name, mass):
+    return (
+        f'<link name="{name}"><inertial><origin xyz="0.01 0.005 0.02"/><mass value="{mass}"/>'
+        f'<inertia ixx="{0.01 * mass}" iyy="{0.012 * mass}" izz="{0.008 * mass}" '
+        f'ixy="{1e-4 * mass}" ixz="{-2e-4 * mass}" iyz="{5e-5 * mass}"/></inertial></link>'
+    )
+
+
+def test_mimic_joints_equal_pinocchio_mimic_model(tmp_path):
+    """A gripper whose second finger and knuckle follow the first finger (<mimic>): its terms
+    over the independent joints equal Pinocchio's mimic model (buildModelFromUrdf(...,
+    mimic=True)) at random states."""
+    pin = pytest.importorskip("pinocchio")
+    urdf = tmp_path / "mimic_gripper.urdf"
+    urdf.write_text(MIMIC_GRIPPER.format(
+        upper=_link("upper", 3.0), palm=_link("palm", 0.6), finger1=_link("finger1", 0.1),
+        finger2=_link("finger2", 0.12), knuckle=_link("knuckle_link", 0.05),
+    ))
+    model = smc_arm.Model.from_urdf(urdf)
+    assert model.joint_names == ["arm", "wrist", "f1"]
+    assert model.mimic_joints == [("f2", "f1", -1.0, 0.01), ("knuckle", "f1", 20.0, 0.1)]
+    ref = pin.buildModelFromUrdf(str(urdf), mimic=True)
+    ref.gravity.linear = np.array([0.0, 0.0, -9.81])
+    assert ref.nv == 3
+    data = ref.createData()
+    rng = np.random.default_rng(5)
+    for _ in range(5):
+        q = rng.uniform([-2, -2, 0], [2, 2, 0.04])
+        dq = rng.uniform(-1, 1, 3)
+        h = pin.crba(ref, data, q)
+        h = np.triu(h) + np.triu(h, 1).T
+        assert np.allclose(model.mass_matrix(q), h, rtol=0, atol=1e-12 * np.abs(h).max())
+        bias = pin.rnea(ref, data, q, dq, np.zeros(3))
+        assert np.allclose(model.bias(q, dq), bias, rtol=0, atol=1e-12 * np.abs(bias).max())

@@ -565,3 +565,115 @@ pub fn humanoid() -> String {
     s += "</robot>\n";
     s
 }
+
+/// A 3-joint arm with a two-finger gripper whose fingers are coupled (a Panda's hand): the
+/// prismatic `finger_right` mimics `finger_left` (multiplier -1, offset 0.04 m), and a knuckle
+/// turns with the left finger (10 rad/m) carrying a tip that turns back with the knuckle
+/// (-0.5: a mimic of a mimic). Four coordinates: `j1`, `j2`, `j3`, `finger_left`.
+pub fn mimic_gripper() -> String {
+    let mut s = String::from("<robot name=\"mimic_gripper\">\n");
+    s += &bare_link("base");
+    s += &link("l1", 3.0, [0.0, 0.0, 0.1], [0.0; 3], [0.03, 0.03, 0.02]);
+    s += &link("l2", 2.0, [0.02, 0.0, 0.15], [0.0; 3], [0.03, 0.025, 0.01]);
+    s += &link(
+        "hand",
+        0.8,
+        [0.0, 0.0, 0.04],
+        [0.0; 3],
+        [0.002, 0.002, 0.001],
+    );
+    s += &link("left", 0.1, [0.0, 0.0, 0.02], [0.0; 3], [4e-5, 4e-5, 2e-5]);
+    s += &link("right", 0.1, [0.0, 0.0, 0.02], [0.0; 3], [4e-5, 4e-5, 2e-5]);
+    s += &link(
+        "knuckle",
+        0.05,
+        [0.0, 0.0, 0.01],
+        [0.0; 3],
+        [1e-5, 1e-5, 5e-6],
+    );
+    s += &link("tip", 0.03, [0.0, 0.0, 0.01], [0.0; 3], [5e-6, 5e-6, 3e-6]);
+    s += &joint(
+        "j1",
+        "revolute",
+        "base",
+        "l1",
+        [0.0, 0.0, 0.1],
+        [0.0; 3],
+        [0.0, 0.0, 1.0],
+        Some((-2.5, 2.5)),
+    );
+    s += &joint(
+        "j2",
+        "revolute",
+        "l1",
+        "l2",
+        [0.0, 0.0, 0.2],
+        [0.0; 3],
+        [0.0, 1.0, 0.0],
+        Some((-1.5, 1.5)),
+    );
+    s += &joint(
+        "j3",
+        "revolute",
+        "l2",
+        "hand",
+        [0.3, 0.0, 0.0],
+        [0.0; 3],
+        [0.0, 1.0, 0.0],
+        Some((-2.0, 2.0)),
+    );
+    s += &joint(
+        "finger_left",
+        "prismatic",
+        "hand",
+        "left",
+        [0.0, 0.0, 0.08],
+        [0.0; 3],
+        [0.0, 1.0, 0.0],
+        Some((0.0, 0.04)),
+    );
+    let right = joint(
+        "finger_right",
+        "prismatic",
+        "hand",
+        "right",
+        [0.0, 0.0, 0.08],
+        [0.0; 3],
+        [0.0, 1.0, 0.0],
+        Some((0.0, 0.04)),
+    );
+    s += &right.replace(
+        "</joint>",
+        r#"<mimic joint="finger_left" multiplier="-1" offset="0.04"/></joint>"#,
+    );
+    let knuckle = joint(
+        "knuckle_joint",
+        "revolute",
+        "hand",
+        "knuckle",
+        [0.03, 0.0, 0.05],
+        [0.0; 3],
+        [1.0, 0.0, 0.0],
+        Some((-1.0, 1.0)),
+    );
+    s += &knuckle.replace(
+        "</joint>",
+        r#"<mimic joint="finger_left" multiplier="10"/></joint>"#,
+    );
+    let tip = joint(
+        "tip_joint",
+        "revolute",
+        "knuckle",
+        "tip",
+        [0.0, 0.0, 0.03],
+        [0.0; 3],
+        [1.0, 0.0, 0.0],
+        Some((-1.0, 1.0)),
+    );
+    s += &tip.replace(
+        "</joint>",
+        r#"<mimic joint="knuckle_joint" multiplier="-0.5"/></joint>"#,
+    );
+    s += "</robot>\n";
+    s
+}

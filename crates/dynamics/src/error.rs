@@ -169,17 +169,26 @@ pub enum ModelError {
         /// What is wrong.
         what: String,
     },
-    /// A lock names a joint that mimics another: its position is its leader's to set.
+    /// A lock names a joint that mimics another, without its leader's lock putting it there:
+    /// its position is its leader's to set.
     #[error(
-        "{origin}: joint `{joint}` cannot be locked on its own: it mimics `{leader}` (lock `{leader}`, and `{joint}` is locked where it puts it)"
+        "{origin}: joint `{joint}` cannot be locked at {value}: it mimics `{leader}`, {} (lock `{leader}`, and `{joint}` is locked where it puts it)",
+        match placed {
+            Some(p) => format!("whose lock puts it at {p}"),
+            None => "which is not locked".to_string(),
+        }
     )]
     LockedMimic {
         /// Where the model came from (a file path or `"<string>"`).
         origin: String,
         /// The mimic joint named.
         joint: String,
-        /// The joint it follows.
+        /// The coordinate's joint it follows.
         leader: String,
+        /// The position asked for (rad or m).
+        value: f64,
+        /// Where the leader's lock puts it, if the leader is locked.
+        placed: Option<f64>,
     },
     /// A joint attribute out of range.
     #[error("URDF {origin}: joint `{joint}` has an invalid {field} = {value}: expected {expected}")]

@@ -34,6 +34,8 @@ impl Model {
         let origin = self.origin().to_string();
         let tree = self.tree_joints();
         let mut position: Vec<Option<f64>> = vec![None; tree.len()];
+        // Locks of mimic joints, checked once their leaders' locks place them.
+        let mut follower_locks: Vec<(usize, f64)> = Vec::new();
         for (name, value) in lock {
             let name = name.as_ref();
             let Some(k) = tree.iter().position(|j| j.name == name) else {
@@ -44,12 +46,9 @@ impl Model {
                 });
             };
             let joint = &tree[k];
-            if let Some(mimic) = &joint.mimic {
-                return Err(ModelError::LockedMimic {
-                    origin,
-                    joint: name.to_string(),
-                    leader: tree[mimic.leader].name.clone(),
-                });
+            if joint.mimic.is_some() {
+                follower_locks.push((k, *value));
+                continue;
             }
             let limits = &joint.limits;
             let in_range = value.is_finite()
@@ -71,6 +70,22 @@ impl Model {
         for (k, (c, m, o)) in self.tree_coordinates().into_iter().enumerate() {
             if let Some(q) = position[self.tree_index(c)] {
                 position[k] = Some(m * q + o);
+            }
+        }
+        // A mimic joint named in `lock` too is accepted where its leader's lock puts it (a
+        // file that locks both fingers of a gripper at one opening), and is an error otherwise.
+        for (k, value) in follower_locks {
+            let placed = position[k];
+            let agrees = placed.is_some_and(|p| (p - value).abs() <= 1e-12 * value.abs().max(1.0));
+            if !agrees {
+                let (c, _, _) = self.tree_coordinates()[k];
+                return Err(ModelError::LockedMimic {
+                    origin,
+                    joint: tree[k].name.clone(),
+                    leader: self.joints()[c].name.clone(),
+                    value,
+                    placed,
+                });
             }
         }
         let mut new_index: Vec<Option<usize>> = vec![None; tree.len()];

@@ -142,17 +142,42 @@ impl Coupling {
         Ok(Some(coupling))
     }
 
-    /// Rebuilds the coordinates' joints from every joint's current damping and armature.
+    /// Rebuilds the coordinates' joints from every joint's current damping and armature. A
+    /// coordinate's range and rated speed are those that keep every follower inside its own
+    /// too (the intersection of the leader's with each follower's mapped back through
+    /// q = (q_k - o_k) / m_k); where that intersection is empty the leader's own are kept. Its
+    /// effort is its own joint's (the actuator that drives the coupling).
     pub(crate) fn reduce_joints(&mut self, joints: &[Joint]) {
         let mut reduced: Vec<Joint> = self.leaders.iter().map(|&k| joints[k].clone()).collect();
         for r in &mut reduced {
             r.damping = 0.0;
             r.armature = 0.0;
         }
+        let mut range: Vec<(f64, f64, f64)> = reduced
+            .iter()
+            .map(|r| (r.limits.lower, r.limits.upper, r.limits.velocity))
+            .collect();
         for (k, joint) in joints.iter().enumerate() {
-            let (c, m) = (self.coordinate[k], self.multiplier[k]);
+            let (c, m, o) = (self.coordinate[k], self.multiplier[k], self.offset[k]);
             reduced[c].damping += m * m * joint.damping;
             reduced[c].armature += m * m * joint.armature;
+            if joint.mimic.is_some() && m != 0.0 {
+                let l = &joint.limits;
+                let (a, b) = ((l.lower - o) / m, (l.upper - o) / m);
+                let (lo, hi) = if m > 0.0 { (a, b) } else { (b, a) };
+                let r = &mut range[c];
+                // A NaN (an unlimited side: inf - inf) constrains nothing.
+                r.0 = if lo > r.0 { lo } else { r.0 };
+                r.1 = if hi < r.1 { hi } else { r.1 };
+                r.2 = r.2.min(l.velocity / m.abs());
+            }
+        }
+        for (r, (lo, hi, v)) in reduced.iter_mut().zip(range) {
+            if lo <= hi {
+                r.limits.lower = lo;
+                r.limits.upper = hi;
+            }
+            r.limits.velocity = v;
         }
         self.joints = reduced;
     }

@@ -51,7 +51,7 @@ fn gripper_urdf(mimic: bool) -> String {
     <origin xyz="0 -0.02 0.05"/><axis xyz="0 1 0"/><limit lower="-0.04" upper="0.01" effort="20" velocity="0.2"/>
     <dynamics damping="0.4"/>{m2}</joint>
   <joint name="knuckle" type="revolute"><parent link="palm"/><child link="knuckle_link"/>
-    <origin xyz="0.03 0 0.05" rpy="0 0.3 0"/><axis xyz="1 0 0"/><limit lower="-1" upper="1.5" effort="5" velocity="2"/>
+    <origin xyz="0.03 0 0.05" rpy="0 0.3 0"/><axis xyz="1 0 0"/><limit lower="-1" upper="0.7" effort="5" velocity="2"/>
     <dynamics damping="0.1"/>{mk}</joint>
   <joint name="tip" type="revolute"><parent link="knuckle_link"/><child link="tip_link"/>
     <origin xyz="0 0 0.04"/><axis xyz="0.6 0 0.8"/><limit lower="-1" upper="1" effort="5" velocity="2"/>
@@ -127,6 +127,13 @@ fn the_coordinates_are_the_joints_that_mimic_none() {
     for (c, d) in coupled.damping().iter().enumerate() {
         assert!((d - d_reduced[(c, c)]).abs() < 1e-12, "coordinate {c}: {d}");
     }
+    // The coordinate's range keeps every follower in its own: the knuckle's upper 0.7 rad is
+    // f1 = (0.7 - 0.1) / 20 = 0.03 m; its rated 2 rad/s is 0.1 m/s of f1.
+    let f1 = &coupled.joints()[2].limits;
+    assert_eq!(f1.lower, 0.0);
+    assert!((f1.upper - 0.03).abs() < 1e-15, "{}", f1.upper);
+    assert!((f1.velocity - 0.1).abs() < 1e-15, "{}", f1.velocity);
+    assert_eq!(free.joints()[2].limits.upper, 0.04);
     // No fixed-size kernel models the coupling: the general path runs it.
     assert!(Kernel::of(&coupled).is_none());
 }
@@ -321,12 +328,23 @@ fn locking_a_coordinate_locks_its_followers() {
 }
 
 #[test]
-fn a_mimic_joint_cannot_be_locked_alone() {
+fn a_mimic_joint_is_locked_through_its_leader() {
     let (coupled, _) = models();
-    let err = coupled.locked(&[("f2", 0.0)]).unwrap_err();
-    let text = err.to_string();
-    assert!(matches!(err, ModelError::LockedMimic { .. }), "{text}");
-    assert!(text.contains("`f2`") && text.contains("`f1`"), "{text}");
+    for lock in [vec![("f2", 0.0)], vec![("f1", 0.02), ("f2", 0.0)]] {
+        let err = coupled.locked(&lock).unwrap_err();
+        let text = err.to_string();
+        assert!(matches!(err, ModelError::LockedMimic { .. }), "{text}");
+        assert!(text.contains("`f2`") && text.contains("`f1`"), "{text}");
+    }
+    // Where the leader's lock puts it (f2 = -f1 + 0.01), naming it too is the same model.
+    let both = coupled.locked(&[("f1", 0.02), ("f2", -0.01)]).unwrap();
+    let one = coupled.locked(&[("f1", 0.02)]).unwrap();
+    let (mut a, mut b) = (Data::new(&both), Data::new(&one));
+    let q = [0.3, -0.4];
+    assert_eq!(
+        both.crba(&mut a, &q).unwrap(),
+        one.crba(&mut b, &q).unwrap()
+    );
 }
 
 #[test]

@@ -30,6 +30,7 @@ fn test_urdfs(tag: &str) -> Vec<(&'static str, PathBuf)> {
     for (name, text) in [
         ("seven_joint_arm", robots::seven_joint_arm()),
         ("branching_tree", robots::branching_tree()),
+        ("mimic_gripper", robots::mimic_gripper()),
     ] {
         let path = dir.join(format!("{name}.urdf"));
         std::fs::write(&path, text).unwrap();

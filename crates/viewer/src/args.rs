@@ -60,9 +60,10 @@ pub(crate) struct Args {
     /// Override the scenario's control rate, Hz.
     #[arg(long, value_name = "HZ")]
     pub(crate) control_rate: Option<f64>,
-    /// The plant the controllers run on.
-    #[arg(long, value_enum, default_value_t = PlantKind::Rapier)]
-    pub(crate) plant: PlantKind,
+    /// The plant the controllers run on. Default: rapier, or analytic for a robot with mimic
+    /// joints (rapier's multibody joints cannot be coupled).
+    #[arg(long, value_enum)]
+    pub(crate) plant: Option<PlantKind>,
     /// Display rate, Hz: how often the arm and the time series are logged (at most the control
     /// rate).
     #[arg(long, value_name = "HZ", default_value_t = 1000.0)]

@@ -79,10 +79,21 @@ fn run() -> Result<()> {
     for w in &scenario.warnings {
         eprintln!("warning: {w}");
     }
+    let plant = match args.plant {
+        Some(plant) => plant,
+        None if scenario.model.has_mimic() => {
+            eprintln!(
+                "note: {} has mimic joints, which rapier's independent multibody joints cannot follow: running on the analytic plant",
+                scenario.model.name()
+            );
+            study::PlantKind::Analytic
+        }
+        None => study::PlantKind::Rapier,
+    };
     // The work is estimated before anything runs: a slip such as `--duration 1e9` is an error.
     study::WorkEstimate::new(
         &scenario.config,
-        args.plant,
+        plant,
         &scenario.plants,
         scenario.model.dof(),
         sections.len(),
@@ -92,7 +103,7 @@ fn run() -> Result<()> {
     let runs = study::run_controllers_interruptible(
         &scenario,
         &sections,
-        args.plant,
+        plant,
         &scenario.config,
         &INTERRUPTED,
     )?;
