@@ -6,7 +6,7 @@
 //! [`crate::UrdfOptions::inertia_from_geometry`] each moving link without one (a link fixed to
 //! the world takes no part in the dynamics) gets the body of its collision shapes (its visual
 //! shapes where it has no collision shape) filled with a uniform density: boxes, cylinders,
-//! spheres and capsules by their closed forms, meshes (STL, OBJ, Collada) by
+//! spheres and capsules by their closed forms, meshes (STL, OBJ, Collada, glTF) by
 //! [`crate::mass_properties::solid_mesh`]. Shapes of one link are added as separate bodies, so
 //! overlapping shapes count their common volume twice, as MuJoCo counts it. Each such link is
 //! named in a [`crate::ModelWarning::InertiaFromGeometry`].

@@ -4,7 +4,10 @@
 //! A mesh file is read only when it is a regular file of at most [`MAX_MESH_BYTES`] (never a
 //! device, FIFO or procfs file, which could block or never end), and decoded with `mesh-loader`
 //! (STL, OBJ, Collada; Collada's `<unit>` applied, so positions are in metres when the file says
-//! what its unit is). A panic inside the decoder on a malformed file is caught and reported as
+//! what its unit is) or the `gltf` crate (glTF 2.0, `.gltf` with its buffers in data URIs or in
+//! files beside it, read by the same bounded reader, or `.glb`; the default scene's triangles
+//! with every node's transform applied, in the file's metres and axes: a glTF's +Y up is not
+//! turned, as the viewer's Rerun `Asset3D` does not turn it). A panic inside the decoder on a malformed file is caught and reported as
 //! that file's error, and every face index is checked against the vertex count.
 
 use std::path::{Path, PathBuf};
@@ -48,7 +51,7 @@ pub enum MeshFileError {
     },
     /// Not a format the decoder reads.
     #[error(
-        "mesh {path}: not a format that can be decoded here (expected STL, OBJ or Collada .dae)"
+        "mesh {path}: not a format that can be decoded here (expected STL, OBJ, Collada .dae or glTF .gltf/.glb)"
     )]
     Format {
         /// The resolved path.
@@ -114,6 +117,9 @@ fn extension(path: &Path) -> String {
 /// into one triangle mesh.
 pub fn decode_mesh(bytes: &[u8], path: &Path) -> Result<MeshData, MeshFileError> {
     let ext = extension(path);
+    if matches!(ext.as_str(), "gltf" | "glb") {
+        return decode_gltf(bytes, path);
+    }
     if !matches!(ext.as_str(), "stl" | "obj" | "dae") {
         return Err(MeshFileError::Format {
             path: path.to_path_buf(),
@@ -169,6 +175,162 @@ pub fn decode_mesh(bytes: &[u8], path: &Path) -> Result<MeshData, MeshFileError>
         normals,
         color,
     })
+}
+
+/// Decodes a glTF 2.0 file (`.gltf` or `.glb`) at `path`: every triangle primitive of the
+/// default scene (the first scene, or every mesh at the identity when there is none), placed by
+/// its node's transform.
+fn decode_gltf(bytes: &[u8], path: &Path) -> Result<MeshData, MeshFileError> {
+    let decode_error = |why: String| MeshFileError::Decode {
+        path: path.to_path_buf(),
+        why,
+    };
+    let document = gltf::Gltf::from_slice(bytes).map_err(|e| decode_error(e.to_string()))?;
+    let mut buffers: Vec<Vec<u8>> = Vec::new();
+    for buffer in document.buffers() {
+        let data = match buffer.source() {
+            gltf::buffer::Source::Bin => document.blob.clone().ok_or_else(|| {
+                decode_error("a buffer names the GLB's BIN chunk, which it does not have".into())
+            })?,
+            gltf::buffer::Source::Uri(uri) => buffer_from_uri(uri, path)?,
+        };
+        if data.len() < buffer.length() {
+            return Err(decode_error(format!(
+                "buffer {} holds {} bytes, its declared length is {}",
+                buffer.index(),
+                data.len(),
+                buffer.length()
+            )));
+        }
+        buffers.push(data);
+    }
+    let mut mesh = MeshData::default();
+    let mut add = |node_mesh: gltf::Mesh,
+                   world: nalgebra::Matrix4<f64>|
+     -> Result<(), MeshFileError> {
+        for primitive in node_mesh.primitives() {
+            if primitive.mode() != gltf::mesh::Mode::Triangles {
+                continue;
+            }
+            let reader = primitive.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
+            let Some(positions) = reader.read_positions() else {
+                continue;
+            };
+            let base = mesh.positions.len();
+            for p in positions {
+                let v = world * nalgebra::Vector4::new(p[0] as f64, p[1] as f64, p[2] as f64, 1.0);
+                mesh.positions.push([v.x as f32, v.y as f32, v.z as f32]);
+            }
+            let count = mesh.positions.len() - base;
+            let indices: Vec<u32> = match reader.read_indices() {
+                Some(indices) => indices.into_u32().collect(),
+                None => (0..count as u32).collect(),
+            };
+            if let Some(&index) = indices.iter().find(|&&i| i as usize >= count) {
+                return Err(decode_error(format!(
+                    "a triangle names vertex {index}, but its primitive has {count} vertices"
+                )));
+            }
+            let base = base as u32;
+            mesh.indices.extend(
+                indices
+                    .chunks_exact(3)
+                    .map(|t| [base + t[0], base + t[1], base + t[2]]),
+            );
+        }
+        Ok(())
+    };
+    let walked = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        match document
+            .default_scene()
+            .or_else(|| document.scenes().next())
+        {
+            Some(scene) => {
+                let mut stack: Vec<(gltf::Node, nalgebra::Matrix4<f64>)> = scene
+                    .nodes()
+                    .map(|n| (n, nalgebra::Matrix4::identity()))
+                    .collect();
+                // glTF node hierarchies are trees (the validator refuses cycles); the walk
+                // stops at a depth no real file reaches anyway.
+                let mut visited = 0usize;
+                while let Some((node, parent)) = stack.pop() {
+                    visited += 1;
+                    if visited > 1 << 20 {
+                        return Err(decode_error("more than 2^20 nodes in its scene".into()));
+                    }
+                    let m = node.transform().matrix();
+                    let local = nalgebra::Matrix4::from_fn(|r, c| m[c][r] as f64);
+                    let world = parent * local;
+                    if let Some(node_mesh) = node.mesh() {
+                        add(node_mesh, world)?;
+                    }
+                    stack.extend(node.children().map(|c| (c, world)));
+                }
+                Ok(())
+            }
+            None => document
+                .meshes()
+                .try_for_each(|m| add(m, nalgebra::Matrix4::identity())),
+        }
+    }));
+    match walked {
+        Ok(result) => result?,
+        Err(_) => {
+            return Err(decode_error(
+                "the decoder (gltf) failed on malformed content".into(),
+            ));
+        }
+    }
+    if mesh.indices.is_empty() {
+        return Err(MeshFileError::Empty {
+            path: path.to_path_buf(),
+        });
+    }
+    mesh.color = document
+        .materials()
+        .next()
+        .map(|m| m.pbr_metallic_roughness().base_color_factor());
+    Ok(mesh)
+}
+
+/// A glTF buffer's bytes from its URI: a `data:` URI's base64 payload, or a file relative to
+/// the glTF's folder (percent-escapes decoded), read as any mesh file is.
+fn buffer_from_uri(uri: &str, gltf_path: &Path) -> Result<Vec<u8>, MeshFileError> {
+    use base64::Engine as _;
+    if let Some(rest) = uri.strip_prefix("data:") {
+        let payload =
+            rest.split_once(";base64,")
+                .map(|(_, p)| p)
+                .ok_or_else(|| MeshFileError::Decode {
+                    path: gltf_path.to_path_buf(),
+                    why: "a buffer's data URI is not base64 (expected data:...;base64,...)".into(),
+                })?;
+        return base64::engine::general_purpose::STANDARD
+            .decode(payload)
+            .map_err(|e| MeshFileError::Decode {
+                path: gltf_path.to_path_buf(),
+                why: format!("a buffer's data URI: {e}"),
+            });
+    }
+    let mut name = Vec::with_capacity(uri.len());
+    let raw = uri.as_bytes();
+    let mut i = 0;
+    while i < raw.len() {
+        let hex = |b: u8| (b as char).to_digit(16);
+        if raw[i] == b'%'
+            && i + 2 < raw.len()
+            && let (Some(h), Some(l)) = (hex(raw[i + 1]), hex(raw[i + 2]))
+        {
+            name.push((h * 16 + l) as u8);
+            i += 3;
+        } else {
+            name.push(raw[i]);
+            i += 1;
+        }
+    }
+    let name = String::from_utf8_lossy(&name).into_owned();
+    let dir = gltf_path.parent().unwrap_or(Path::new("."));
+    read_mesh_bytes(&dir.join(name))
 }
 
 /// Reads and decodes the mesh file at `path`.

@@ -40,6 +40,70 @@ fn box_stl(size: [f64; 3], centre: [f64; 3]) -> Vec<u8> {
     out
 }
 
+/// The corners (f32, little-endian) and triangles (u16) of an axis-aligned box of full extents
+/// `size` centred at the origin, as one glTF buffer: positions in bytes 0..96, indices after.
+fn box_gltf_buffer(size: [f64; 3]) -> Vec<u8> {
+    let h = size.map(|s| s / 2.0);
+    let mut out = Vec::new();
+    for k in 0..8 {
+        for (axis, bit) in [(0, 1), (1, 2), (2, 4)] {
+            let c = if k & bit == 0 { -h[axis] } else { h[axis] };
+            out.extend_from_slice(&(c as f32).to_le_bytes());
+        }
+    }
+    for q in [
+        [0u16, 2, 3, 1],
+        [4, 5, 7, 6],
+        [0, 1, 5, 4],
+        [2, 6, 7, 3],
+        [0, 4, 6, 2],
+        [1, 3, 7, 5],
+    ] {
+        for i in [q[0], q[1], q[2], q[0], q[2], q[3]] {
+            out.extend_from_slice(&i.to_le_bytes());
+        }
+    }
+    out
+}
+
+/// The glTF document of that box, placed at `centre` by a child node's translation under a
+/// root node, its buffer at `uri` (`None`: a GLB's BIN chunk).
+fn box_gltf_json(size: [f64; 3], centre: [f64; 3], uri: Option<&str>) -> String {
+    let h = size.map(|s| s / 2.0);
+    let uri = uri.map_or(String::new(), |u| format!(r#","uri":"{u}""#));
+    format!(
+        r#"{{"asset":{{"version":"2.0"}},"scene":0,"scenes":[{{"nodes":[0]}}],
+        "nodes":[{{"children":[1]}},{{"mesh":0,"translation":[{},{},{}]}}],
+        "meshes":[{{"primitives":[{{"attributes":{{"POSITION":0}},"indices":1}}]}}],
+        "buffers":[{{"byteLength":168{uri}}}],
+        "bufferViews":[{{"buffer":0,"byteOffset":0,"byteLength":96}},{{"buffer":0,"byteOffset":96,"byteLength":72}}],
+        "accessors":[{{"bufferView":0,"componentType":5126,"count":8,"type":"VEC3","min":[{},{},{}],"max":[{},{},{}]}},
+          {{"bufferView":1,"componentType":5123,"count":36,"type":"SCALAR"}}]}}"#,
+        centre[0], centre[1], centre[2], -h[0], -h[1], -h[2], h[0], h[1], h[2]
+    )
+}
+
+/// A binary glTF (GLB) of the box: header, JSON chunk, BIN chunk.
+fn box_glb(size: [f64; 3], centre: [f64; 3]) -> Vec<u8> {
+    let mut json = box_gltf_json(size, centre, None).into_bytes();
+    while !json.len().is_multiple_of(4) {
+        json.push(b' ');
+    }
+    let bin = box_gltf_buffer(size);
+    let total = 12 + 8 + json.len() + 8 + bin.len();
+    let mut out = Vec::new();
+    out.extend_from_slice(b"glTF");
+    out.extend_from_slice(&2u32.to_le_bytes());
+    out.extend_from_slice(&(total as u32).to_le_bytes());
+    out.extend_from_slice(&(json.len() as u32).to_le_bytes());
+    out.extend_from_slice(&0x4E4F_534Au32.to_le_bytes());
+    out.extend_from_slice(&json);
+    out.extend_from_slice(&(bin.len() as u32).to_le_bytes());
+    out.extend_from_slice(&0x004E_4942u32.to_le_bytes());
+    out.extend_from_slice(&bin);
+    out
+}
+
 fn joint(name: &str, parent: &str, child: &str, xyz: &str, axis: &str) -> String {
     format!(
         r#"<joint name="{name}" type="revolute"><parent link="{parent}"/><child link="{child}"/><origin xyz="{xyz}"/><axis xyz="{axis}"/><limit lower="-3" upper="3" effort="10" velocity="1"/></joint>"#
@@ -184,6 +248,68 @@ fn a_kinematic_urdf_is_the_model_of_its_shapes_inertials() {
     let ratio = spread.joints()[0].inertia.mass / model.joints()[0].inertia.mass;
     let hand_total: f64 = hand.joints().iter().map(|j| j.inertia.mass).sum();
     assert!((ratio - total / hand_total).abs() < tol * ratio, "{ratio}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn gltf_meshes_are_the_same_body_as_the_stl() {
+    use base64::Engine as _;
+    let dir = temp_dir("gltf");
+    let (size, centre) = ([0.08, 0.06, 0.1], [0.02, 0.01, -0.05]);
+    std::fs::write(dir.join("part.stl"), box_stl(size, centre)).unwrap();
+    let payload = base64::engine::general_purpose::STANDARD.encode(box_gltf_buffer(size));
+    let data_uri = format!("data:application/octet-stream;base64,{payload}");
+    std::fs::write(
+        dir.join("embedded.gltf"),
+        box_gltf_json(size, centre, Some(&data_uri)),
+    )
+    .unwrap();
+    // A buffer in a file beside it, its name percent-escaped in the URI.
+    std::fs::write(dir.join("box data.bin"), box_gltf_buffer(size)).unwrap();
+    std::fs::write(
+        dir.join("separate.gltf"),
+        box_gltf_json(size, centre, Some("box%20data.bin")),
+    )
+    .unwrap();
+    std::fs::write(dir.join("binary.glb"), box_glb(size, centre)).unwrap();
+    let load = |mesh: &str| {
+        let urdf = dir.join(format!("{mesh}.urdf"));
+        std::fs::write(&urdf, kinematic(mesh)).unwrap();
+        Model::from_urdf_file_with(&urdf, &options(InertiaFromGeometry::Density(1000.0))).unwrap()
+    };
+    let stl = load("part.stl");
+    let hand = Model::from_urdf_str(&by_hand(1000.0)).unwrap();
+    for mesh in ["embedded.gltf", "separate.gltf", "binary.glb"] {
+        let model = load(mesh);
+        for (a, b) in model.joints().iter().zip(hand.joints()) {
+            let (ia, ib) = (&a.inertia, &b.inertia);
+            assert!(
+                (ia.mass - ib.mass).abs() < 1e-7 * ib.mass,
+                "{mesh}: {ia:?} vs {ib:?}"
+            );
+            assert!((ia.com - ib.com).amax() < 1e-7, "{mesh}: {ia:?} vs {ib:?}");
+            let scale = ib.inertia_com.amax();
+            assert!(
+                (ia.inertia_com - ib.inertia_com).amax() < 1e-6 * scale,
+                "{mesh}: {ia:?} vs {ib:?}"
+            );
+        }
+        // The same f32 corners as the STL's: the same body to rounding.
+        let (ma, mb) = (&model.joints()[1].inertia, &stl.joints()[1].inertia);
+        assert!((ma.mass - mb.mass).abs() < 1e-12 * mb.mass, "{mesh}");
+    }
+    // A glTF whose buffer file is missing names it.
+    std::fs::write(
+        dir.join("lost.gltf"),
+        box_gltf_json(size, centre, Some("nowhere.bin")),
+    )
+    .unwrap();
+    let urdf = dir.join("lost.urdf");
+    std::fs::write(&urdf, kinematic("lost.gltf")).unwrap();
+    let e = Model::from_urdf_file_with(&urdf, &options(InertiaFromGeometry::Density(1000.0)))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("nowhere.bin"), "{e}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
