@@ -752,6 +752,25 @@ fn starter_text(
             1,
         );
     }
+    // The joints that mimic another are no coordinates: every per-joint list of the file is over
+    // the others; say which follow which, and that rapier cannot run them.
+    let followers: Vec<String> = model
+        .tree_joints()
+        .iter()
+        .zip(model.tree_coordinates())
+        .filter(|(j, _)| j.mimic.is_some())
+        .map(|(j, (c, m, o))| format!("# {} = {m:?} {} + {o:?}", j.name, model.joints()[c].name))
+        .collect();
+    if !followers.is_empty() {
+        text = text.replacen(
+            "[model]\n",
+            &format!(
+                "[model]\n# Mimic joints (URDF <mimic>), no coordinates of their own: every per-joint list\n# here is over the other joints. Run on the analytic plant (rapier cannot couple joints).\n{}\n",
+                followers.join("\n")
+            ),
+            1,
+        );
+    }
     if options.balance_inertia {
         text = text.replacen(
             "[model]\n",

@@ -58,6 +58,15 @@ fn starter_scenarios_run_every_controller_without_divergence() {
             control::Registry::builtin().names().len(),
             "{text}"
         );
+        if name == "mimic_gripper" {
+            // Coordinates only, the followers named with what they follow.
+            assert_eq!(scenario.model.dof(), 4);
+            assert!(
+                text.contains("# finger_right = -1.0 finger_left + 0.04")
+                    && text.contains("# tip_joint = -5.0 finger_left + 0.0"),
+                "{text}"
+            );
+        }
         let runs = run_on_analytic(&scenario, &scenario.controllers);
         for run in &runs {
             eprintln!(
