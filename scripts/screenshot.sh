@@ -15,13 +15,19 @@ for tool in rerun xvfb-run python3; do
   command -v "$tool" >/dev/null || { echo "screenshot.sh: $tool not found (see the header of this script)" >&2; exit 1; }
 done
 tmp=$(mktemp --suffix=.png)
-trap 'rm -f "$tmp"' EXIT
+log=$(mktemp --suffix=.log)
+trap 'rm -f "$tmp" "$log"' EXIT
+# A port of its own: rerun's default 9876 may be held by a viewer already open, and rerun then
+# hands the recording to that one and takes no screenshot.
+port=$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
 set +e
-timeout 300 xvfb-run -a -s "-screen 0 3840x2160x24" rerun "$rrd" --window-size "$size" --screenshot-to "$tmp" >/dev/null 2>&1
+timeout 300 xvfb-run -a -s "-screen 0 3840x2160x24" \
+  rerun "$rrd" --port "$port" --window-size "$size" --screenshot-to "$tmp" >"$log" 2>&1
 code=$?
 set -e
 if [[ $code -ne 0 && $code -ne 102 ]] || [[ ! -s "$tmp" ]]; then
-  echo "screenshot.sh: rerun exited with $code and wrote no image" >&2
+  echo "screenshot.sh: rerun exited with $code and wrote no image; its output:" >&2
+  tail -n 40 "$log" >&2
   exit 1
 fi
 python3 - "$tmp" "$out" "$size" <<'PY'

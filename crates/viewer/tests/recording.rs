@@ -783,18 +783,16 @@ fn a_viewer_that_never_answers_costs_the_timeout_not_the_run() {
 
 /// Streaming to a real rerun 0.36.3 server (`rerun --save`, no display needed) delivers every
 /// chunk: once 148-170 of 240 arrived in 3 of 8 runs, because the process ended before the
-/// gRPC stream was closed. Needs `rerun` on PATH (`pip install rerun-sdk==0.36.3`); CI sets
-/// SMC_ARM_REQUIRE_RERUN=1 so that its absence there is a failure, not a skip.
+/// gRPC stream was closed. Needs `rerun` 0.36.3 on PATH (`pip install rerun-sdk==0.36.3`), so
+/// it is ignored by default (`cargo test` lists it as ignored, never as a pass) and CI runs it
+/// with `--ignored`, where a missing `rerun` is a failure.
 #[test]
+#[ignore = "needs rerun 0.36.3 on PATH: cargo test -p viewer --test recording -- --ignored"]
 fn every_chunk_reaches_a_real_rerun_server() {
-    let Ok(version) = Command::new("rerun").arg("--version").output() else {
-        assert!(
-            std::env::var_os("SMC_ARM_REQUIRE_RERUN").is_none(),
-            "SMC_ARM_REQUIRE_RERUN is set but no `rerun` is on PATH"
-        );
-        eprintln!("no `rerun` on PATH: skipped");
-        return;
-    };
+    let version = Command::new("rerun")
+        .arg("--version")
+        .output()
+        .expect("`rerun` 0.36.3 on PATH (pip install rerun-sdk==0.36.3)");
     assert!(String::from_utf8_lossy(&version.stdout).contains("0.36.3"));
     let dir = temp_dir("realserver");
     let args = ["--duration", "0.5", "--plant", "analytic"];
