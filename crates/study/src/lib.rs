@@ -34,6 +34,7 @@ pub mod figure;
 #[cfg(feature = "interrupt")]
 mod interrupt;
 pub mod optimise;
+pub mod palette;
 mod paper;
 mod plant_kind;
 mod run_report;

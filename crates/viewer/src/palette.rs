@@ -2,18 +2,9 @@
 
 use rerun::Color;
 
-const CONTROLLER_COLORS: [[u8; 3]; 6] = [
-    [31, 119, 180], // blue: the first controller (the proposed law, in the paper scenario)
-    [255, 127, 14], // orange
-    [44, 160, 44],  // green
-    [214, 39, 40],  // red
-    [148, 103, 189], // purple
-    [140, 86, 75],  // brown
-];
-
-/// The colour of the `index`-th controller.
+/// The colour of the `index`-th controller: [`study::palette`], shared with the figures.
 pub(crate) fn controller(index: usize) -> Color {
-    let [r, g, b] = CONTROLLER_COLORS[index % CONTROLLER_COLORS.len()];
+    let [r, g, b] = study::palette::controller_rgb(index);
     Color::from_rgb(r, g, b)
 }
 

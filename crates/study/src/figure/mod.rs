@@ -38,18 +38,8 @@ pub(crate) fn register_font() -> Result<(), String> {
     .clone()
 }
 
-/// The colour of controller number `k` in figures (the same order as the viewer's palette:
-/// blue, orange, green, red, purple, ...).
+/// The colour of controller number `k` in figures ([`crate::palette`], as in the viewer).
 pub fn controller_color(k: usize) -> RGBColor {
-    const COLORS: [RGBColor; 8] = [
-        RGBColor(31, 119, 180),
-        RGBColor(255, 127, 14),
-        RGBColor(44, 160, 44),
-        RGBColor(214, 39, 40),
-        RGBColor(148, 103, 189),
-        RGBColor(140, 86, 75),
-        RGBColor(227, 119, 194),
-        RGBColor(127, 127, 127),
-    ];
-    COLORS[k % COLORS.len()]
+    let [r, g, b] = crate::palette::controller_rgb(k);
+    RGBColor(r, g, b)
 }
