@@ -194,7 +194,15 @@ fn deprecated_step_keys_still_work_with_a_warning() {
 #[test]
 fn out_of_rating_trajectory_warns_or_fails_when_strict() {
     let s = with("offset = [0.0, 0.3, 0.6]", "offset = [0.0, 1.5, 0.6]").unwrap();
-    assert_eq!(s.warnings.len(), 1, "{:?}", s.warnings);
+    // The trajectory leaves the shoulder's range, and so does its start (10 deg off it).
+    assert_eq!(s.warnings.len(), 2, "{:?}", s.warnings);
+    assert!(
+        s.warnings.iter().any(|w| w.contains("initial_state")
+            && w.contains("joint `shoulder` starts at")
+            && w.contains("outside its range")),
+        "{:?}",
+        s.warnings
+    );
     assert!(
         s.warnings
             .iter()
@@ -212,6 +220,22 @@ fn out_of_rating_trajectory_warns_or_fails_when_strict() {
         );
     let e = Scenario::from_toml(&text, Path::new(PAPER)).unwrap_err();
     assert!(e.to_string().contains("shoulder"), "{e}");
+    // A trajectory inside the ranges but a start outside: the start is the error.
+    let text = std::fs::read_to_string(PAPER)
+        .unwrap()
+        .replacen("q_offset_deg = -10.0", "q_offset_deg = -1000.0", 1)
+        .replacen(
+            "saturation = false",
+            "saturation = false\nstrict_limits = true",
+            1,
+        );
+    let e = Scenario::from_toml(&text, Path::new(PAPER))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("initial_state") && e.contains("inside the joint's range"),
+        "{e}"
+    );
 }
 
 #[test]

@@ -204,7 +204,6 @@ impl Scenario {
         let mut r0 = Reference::zeros(n);
         trajectory.sample(sim.t0, &mut r0);
         let (q0, dq0) = initial_state::resolve(&file.initial_state, &r0, path)?;
-
         warnings.extend(
             trajectory
                 .check_limits(&model, sim.t0, sim.t0 + sim.duration, sim.strict_limits)
@@ -218,6 +217,31 @@ impl Scenario {
                 .iter()
                 .map(|e| e.to_string()),
         );
+
+        // A start outside a joint's range, as a trajectory that leaves it: a warning, an error
+        // with `strict_limits` (the ranges are ratings; no plant here has joint stops).
+        for (joint, &q) in model.joints().iter().zip(&q0) {
+            let l = &joint.limits;
+            let slack = 1e-9 * (l.upper - l.lower).abs().max(1.0);
+            if l.has_finite_range() && !(q >= l.lower - slack && q <= l.upper + slack) {
+                let unit = joint.kind.position_unit();
+                let what = format!(
+                    "initial_state: joint `{}` starts at {q} {unit}, outside its range [{}, {}] {unit}",
+                    joint.name, l.lower, l.upper
+                );
+                if sim.strict_limits {
+                    return Err(invalid(
+                        "initial_state",
+                        format!("joint `{}` at {q} {unit}", joint.name),
+                        format!(
+                            "a start inside the joint's range [{}, {}] {unit} (strict_limits = true)",
+                            l.lower, l.upper
+                        ),
+                    ));
+                }
+                warnings.push(what);
+            }
+        }
 
         if file.controllers.is_empty() {
             return Err(invalid(
@@ -509,6 +533,15 @@ fn simulation_config(
             seed: nz.seed,
         }),
     };
+    if sim.saturation && model.joints().iter().all(|j| !j.limits.effort.is_finite()) {
+        return Err(ScenarioError::Invalid {
+            path: path.to_path_buf(),
+            line: None,
+            key: "simulation.saturation".into(),
+            value: "true".into(),
+            expected: "a model with a rated effort on some joint (every joint's URDF <limit effort> is 0 or absent, which means unlimited: nothing would be saturated); set the efforts in the URDF or saturation = false".into(),
+        });
+    }
     Ok(SimulationConfig {
         t0,
         duration,
