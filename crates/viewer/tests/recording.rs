@@ -787,7 +787,7 @@ fn a_viewer_that_never_answers_costs_the_timeout_not_the_run() {
 /// it is ignored by default (`cargo test` lists it as ignored, never as a pass) and CI runs it
 /// with `--ignored`, where a missing `rerun` is a failure.
 #[test]
-#[ignore = "needs rerun 0.36.3 on PATH: cargo test -p viewer --test recording -- --ignored"]
+#[ignore = "needs rerun 0.36.3 on PATH: cargo test --workspace --test recording -- --ignored"]
 fn every_chunk_reaches_a_real_rerun_server() {
     let version = Command::new("rerun")
         .arg("--version")
