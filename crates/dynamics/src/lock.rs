@@ -67,7 +67,8 @@ impl Model {
             position[k] = Some(*value);
         }
         // A follower of a locked coordinate is locked where the coordinate puts it.
-        for (k, (c, m, o)) in self.tree_coordinates().into_iter().enumerate() {
+        let coordinates = self.tree_coordinates();
+        for (k, &(c, m, o)) in coordinates.iter().enumerate() {
             if let Some(q) = position[self.tree_index(c)] {
                 position[k] = Some(m * q + o);
             }
@@ -78,7 +79,7 @@ impl Model {
             let placed = position[k];
             let agrees = placed.is_some_and(|p| (p - value).abs() <= 1e-12 * value.abs().max(1.0));
             if !agrees {
-                let (c, _, _) = self.tree_coordinates()[k];
+                let (c, _, _) = coordinates[k];
                 return Err(ModelError::LockedMimic {
                     origin,
                     joint: tree[k].name.clone(),

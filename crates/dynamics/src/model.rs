@@ -435,19 +435,6 @@ impl Model {
         }
     }
 
-    /// The positions of every moving joint (as [`Model::tree_joints`]) at the coordinates `q`.
-    pub fn tree_positions(&self, q: &[f64]) -> Result<Vec<f64>, ModelError> {
-        self.check_len("q", q.len())?;
-        Ok(match &self.coupling {
-            Some(c) => {
-                let mut out = vec![0.0; self.joints.len()];
-                c.expand_positions(q, &mut out);
-                out
-            }
-            None => q.to_vec(),
-        })
-    }
-
     /// The index among [`Model::tree_joints`] of coordinate `coordinate`'s joint.
     pub fn tree_index(&self, coordinate: usize) -> usize {
         match &self.coupling {
