@@ -125,13 +125,6 @@ fn bench(c: &mut Criterion) {
                 .map(|a| a[0][0])
         })
     });
-    c.bench_function("forward_dynamics_chain_kernel_aba", |b| {
-        b.iter(|| {
-            kernel
-                .forward_dynamics_aba(black_box(&q), black_box(&dq), black_box(&tau))
-                .map(|a| a[0])
-        })
-    });
     let q8 = [[0.1; 8], [0.2; 8], [0.3; 8]];
     let dq8 = [[0.4; 8], [-0.5; 8], [0.6; 8]];
     let tau8 = [[1.0; 8], [2.0; 8], [-1.0; 8]];
@@ -162,13 +155,6 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             kernel7
                 .forward_dynamics(black_box(&q7), black_box(&dq7), black_box(&tau7))
-                .map(|a| a[0])
-        })
-    });
-    c.bench_function("forward_dynamics_chain_kernel_aba_7", |b| {
-        b.iter(|| {
-            kernel7
-                .forward_dynamics_aba(black_box(&q7), black_box(&dq7), black_box(&tau7))
                 .map(|a| a[0])
         })
     });

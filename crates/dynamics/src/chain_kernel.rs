@@ -18,168 +18,192 @@
 //! Spatial vectors are pairs of 3-vectors in body coordinates, about the body origin: motion
 //! (angular w, linear v of the point at the origin), force (moment n about the origin, force f).
 
+//!
+//! The recursions are written once over [`Lane`]: `f64` for one state
+//! ([`ChainKernel::forward_dynamics`]) and `W` lanes for `W` states of models of one structure
+//! ([`crate::ChainKernelLanes`]), each lane bit for bit the single state's result.
+
 use nalgebra::{Matrix3, Vector3};
 
 use crate::axis::Axis;
 use crate::kinematics::joint_rotation;
+use crate::lanes::{Lane, M, V};
 use crate::model::Model;
 use crate::simd::avx2_dispatch;
 
 /// e_K * d.
 #[inline(always)]
-fn unit_scaled<const K: usize>(d: f64) -> Vector3<f64> {
-    let mut v = Vector3::zeros();
-    v[K] = d;
+fn unit_scaled<const K: usize, T: Lane>(d: T) -> V<T> {
+    let mut v = V::zero();
+    v.0[K] = d;
     v
 }
 
 /// w x (e_K d).
 #[inline(always)]
-fn cross_unit<const K: usize>(w: &Vector3<f64>, d: f64) -> Vector3<f64> {
+fn cross_unit<const K: usize, T: Lane>(w: &V<T>, d: T) -> V<T> {
+    let z = T::splat(0.0);
+    let [x, y, zz] = w.0;
     match K {
-        0 => Vector3::new(0.0, w.z * d, -w.y * d),
-        1 => Vector3::new(-w.z * d, 0.0, w.x * d),
-        _ => Vector3::new(w.y * d, -w.x * d, 0.0),
+        0 => V([z, zz * d, -(y * d)]),
+        1 => V([-(zz * d), z, x * d]),
+        _ => V([y * d, -(x * d), z]),
     }
 }
 
 impl Axis {
     /// axis * d.
     #[inline(always)]
-    pub(crate) fn scaled(&self, d: f64) -> Vector3<f64> {
+    pub(crate) fn scaled<T: Lane>(&self, d: T) -> V<T> {
         match *self {
-            Axis::X(s) => unit_scaled::<0>(s * d),
-            Axis::Y(s) => unit_scaled::<1>(s * d),
-            Axis::Z(s) => unit_scaled::<2>(s * d),
-            Axis::General(a) => a * d,
+            Axis::X(s) => unit_scaled::<0, T>(d * s),
+            Axis::Y(s) => unit_scaled::<1, T>(d * s),
+            Axis::Z(s) => unit_scaled::<2, T>(d * s),
+            Axis::General(a) => V::splat(&a).scale(d),
         }
     }
 
     /// axis . v.
     #[inline(always)]
-    pub(crate) fn dot(&self, v: &Vector3<f64>) -> f64 {
+    pub(crate) fn dot<T: Lane>(&self, v: &V<T>) -> T {
         match *self {
-            Axis::X(s) => s * v.x,
-            Axis::Y(s) => s * v.y,
-            Axis::Z(s) => s * v.z,
-            Axis::General(a) => a.dot(v),
+            Axis::X(s) => v.0[0] * s,
+            Axis::Y(s) => v.0[1] * s,
+            Axis::Z(s) => v.0[2] * s,
+            Axis::General(a) => v.dot_f(&a),
         }
     }
 
     /// w x (axis d).
     #[inline(always)]
-    pub(crate) fn cross_after(&self, w: &Vector3<f64>, d: f64) -> Vector3<f64> {
+    pub(crate) fn cross_after<T: Lane>(&self, w: &V<T>, d: T) -> V<T> {
         match *self {
-            Axis::X(s) => cross_unit::<0>(w, s * d),
-            Axis::Y(s) => cross_unit::<1>(w, s * d),
-            Axis::Z(s) => cross_unit::<2>(w, s * d),
-            Axis::General(a) => w.cross(&(a * d)),
+            Axis::X(s) => cross_unit::<0, T>(w, d * s),
+            Axis::Y(s) => cross_unit::<1, T>(w, d * s),
+            Axis::Z(s) => cross_unit::<2, T>(w, d * s),
+            Axis::General(a) => w.cross(V::splat(&a).scale(d)),
         }
     }
 
     /// I axis for a symmetric I (a column for a coordinate axis).
     #[inline(always)]
-    pub(crate) fn times(&self, i: &Matrix3<f64>) -> Vector3<f64> {
+    fn times<T: Lane>(&self, i: &M<T>) -> V<T> {
         match *self {
-            Axis::X(s) => i.column(0) * s,
-            Axis::Y(s) => i.column(1) * s,
-            Axis::Z(s) => i.column(2) * s,
-            Axis::General(a) => i * a,
+            Axis::X(s) => i.column(0).scale_f(s),
+            Axis::Y(s) => i.column(1).scale_f(s),
+            Axis::Z(s) => i.column(2).scale_f(s),
+            Axis::General(a) => i.mul_v(V::splat(&a)),
         }
     }
 }
 
 /// A body's rotation in its parent: the identity, a rotation about a coordinate axis (a joint
 /// about that axis with no placement rotation) by the angle with sine and cosine (s, c), or a
-/// general matrix.
+/// general matrix. The variant is the same in every lane (it depends on the structure).
 #[derive(Clone, Copy, Debug)]
-pub(crate) enum Rot {
+pub(crate) enum Rot<T> {
     Identity,
-    X(f64, f64),
-    Y(f64, f64),
-    Z(f64, f64),
-    General(Matrix3<f64>),
+    X(T, T),
+    Y(T, T),
+    Z(T, T),
+    General(M<T>),
 }
 
 /// The rotation in the plane (A, B) by (s, c): a' = c a - s b, b' = s a + c b; its transpose
 /// with -s.
 #[inline(always)]
-fn plane<const A: usize, const B: usize>(v: &Vector3<f64>, s: f64, c: f64) -> Vector3<f64> {
+fn plane<const A: usize, const B: usize, T: Lane>(v: &V<T>, s: T, c: T) -> V<T> {
     let mut out = *v;
-    out[A] = c * v[A] - s * v[B];
-    out[B] = s * v[A] + c * v[B];
+    out.0[A] = c * v.0[A] - s * v.0[B];
+    out.0[B] = s * v.0[A] + c * v.0[B];
     out
 }
 
 /// R I R^T for the rotation in the plane (A, B) by (s, c), I symmetric.
 #[inline(always)]
-fn plane_sandwich<const A: usize, const B: usize>(
-    i: &Matrix3<f64>,
-    s: f64,
-    c: f64,
-) -> Matrix3<f64> {
+fn plane_sandwich<const A: usize, const B: usize, T: Lane>(i: &M<T>, s: T, c: T) -> M<T> {
     let k = 3 - A - B;
-    let (iaa, ibb, iab) = (i[(A, A)], i[(B, B)], i[(A, B)]);
-    let (iak, ibk) = (i[(A, k)], i[(B, k)]);
+    let (iaa, ibb, iab) = (i.at(A, A), i.at(B, B), i.at(A, B));
+    let (iak, ibk) = (i.at(A, k), i.at(B, k));
     let (cc, ss, cs) = (c * c, s * s, c * s);
     let mut o = *i;
-    o[(A, A)] = cc * iaa - 2.0 * cs * iab + ss * ibb;
-    o[(B, B)] = ss * iaa + 2.0 * cs * iab + cc * ibb;
+    o.set(A, A, cc * iaa - cs * iab * 2.0 + ss * ibb);
+    o.set(B, B, ss * iaa + cs * iab * 2.0 + cc * ibb);
     let ab = cs * (iaa - ibb) + (cc - ss) * iab;
-    o[(A, B)] = ab;
-    o[(B, A)] = ab;
+    o.set(A, B, ab);
+    o.set(B, A, ab);
     let ak = c * iak - s * ibk;
     let bk = s * iak + c * ibk;
-    o[(A, k)] = ak;
-    o[(k, A)] = ak;
-    o[(B, k)] = bk;
-    o[(k, B)] = bk;
+    o.set(A, k, ak);
+    o.set(k, A, ak);
+    o.set(B, k, bk);
+    o.set(k, B, bk);
     o
 }
 
-impl Rot {
+impl<T: Lane> Rot<T> {
     /// parent_from_body * v.
     #[inline(always)]
-    pub(crate) fn apply(&self, v: &Vector3<f64>) -> Vector3<f64> {
-        match *self {
+    pub(crate) fn apply(&self, v: &V<T>) -> V<T> {
+        match self {
             Rot::Identity => *v,
-            Rot::X(s, c) => plane::<1, 2>(v, s, c),
-            Rot::Y(s, c) => plane::<2, 0>(v, s, c),
-            Rot::Z(s, c) => plane::<0, 1>(v, s, c),
-            Rot::General(m) => m * v,
+            Rot::X(s, c) => plane::<1, 2, T>(v, *s, *c),
+            Rot::Y(s, c) => plane::<2, 0, T>(v, *s, *c),
+            Rot::Z(s, c) => plane::<0, 1, T>(v, *s, *c),
+            Rot::General(m) => m.mul_v(*v),
         }
     }
 
     /// body_from_parent * v.
     #[inline(always)]
-    pub(crate) fn apply_t(&self, v: &Vector3<f64>) -> Vector3<f64> {
-        match *self {
+    pub(crate) fn apply_t(&self, v: &V<T>) -> V<T> {
+        match self {
             Rot::Identity => *v,
-            Rot::X(s, c) => plane::<1, 2>(v, -s, c),
-            Rot::Y(s, c) => plane::<2, 0>(v, -s, c),
-            Rot::Z(s, c) => plane::<0, 1>(v, -s, c),
-            Rot::General(m) => m.tr_mul(v),
+            Rot::X(s, c) => plane::<1, 2, T>(v, -*s, *c),
+            Rot::Y(s, c) => plane::<2, 0, T>(v, -*s, *c),
+            Rot::Z(s, c) => plane::<0, 1, T>(v, -*s, *c),
+            Rot::General(m) => m.tr_mul_v(*v),
         }
     }
 
     /// R I R^T for a symmetric I.
     #[inline(always)]
-    pub(crate) fn sandwich(&self, i: &Matrix3<f64>) -> Matrix3<f64> {
-        match *self {
+    pub(crate) fn sandwich(&self, i: &M<T>) -> M<T> {
+        match self {
             Rot::Identity => *i,
-            Rot::X(s, c) => plane_sandwich::<1, 2>(i, s, c),
-            Rot::Y(s, c) => plane_sandwich::<2, 0>(i, s, c),
-            Rot::Z(s, c) => plane_sandwich::<0, 1>(i, s, c),
-            Rot::General(m) => crate::kinematics::rotate_symmetric(&m, i),
+            Rot::X(s, c) => plane_sandwich::<1, 2, T>(i, *s, *c),
+            Rot::Y(s, c) => plane_sandwich::<2, 0, T>(i, *s, *c),
+            Rot::Z(s, c) => plane_sandwich::<0, 1, T>(i, *s, *c),
+            Rot::General(m) => m.sandwich(i),
         }
     }
+}
+
+/// `m (|p|^2 1 - p p^T) + 2 (p . h) 1 - h p^T - p h^T`: what moving a body of mass m and first
+/// moment h (about its origin) by p adds to its inertia about the new origin.
+#[inline(always)]
+fn shift<T: Lane>(m: T, h: &V<T>, p: &V<T>) -> M<T> {
+    let d = p.dot(*p) * m + p.dot(*h) * 2.0;
+    let z = T::splat(0.0);
+    let mut s = M::zero();
+    for i in 0..3 {
+        for j in 0..3 {
+            let diag = if i == j { d } else { z };
+            s.set(
+                i,
+                j,
+                diag - (p.0[i] * m * p.0[j] + h.0[i] * p.0[j] + p.0[i] * h.0[j]),
+            );
+        }
+    }
+    s
 }
 
 /// The longest chain the fixed-size kernel is built for.
 pub const MAX_CHAIN_KERNEL: usize = 8;
 
-/// One joint and its body, in the kernel's layout: the body's inertia about its own origin, in
-/// its own frame.
+/// One joint and its body's placement, in the kernel's layout: the structure, which every lane
+/// of a batch shares.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct KernelJoint {
     pub(crate) placement_rot: Matrix3<f64>,
@@ -189,13 +213,46 @@ pub(crate) struct KernelJoint {
     /// The axis, with coordinate axes singled out.
     pub(crate) s: Axis,
     pub(crate) prismatic: bool,
-    pub(crate) mass: f64,
-    /// First moment m c, body frame.
-    pub(crate) h: Vector3<f64>,
-    /// Rotational inertia about the body origin, body frame.
-    pub(crate) inertia_o: Matrix3<f64>,
-    pub(crate) armature: f64,
-    pub(crate) damping: f64,
+}
+
+/// The inertial constants of each joint and its body, in `T`'s lanes (one model per lane, of
+/// one structure): the body's mass, first moment m c and rotational inertia about its own
+/// origin in its own frame, the joint's armature and viscous friction.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Inertials<const N: usize, T> {
+    pub(crate) mass: [T; N],
+    pub(crate) h: [V<T>; N],
+    pub(crate) inertia: [M<T>; N],
+    pub(crate) armature: [T; N],
+    pub(crate) damping: [T; N],
+}
+
+impl<const N: usize, T: Lane> Inertials<N, T> {
+    /// `one`'s constants in every lane.
+    pub(crate) fn splat(one: &Inertials<N, f64>) -> Self {
+        Self {
+            mass: one.mass.map(T::splat),
+            h: one.h.map(|v| V(v.0.map(T::splat))),
+            inertia: one.inertia.map(|m| M(m.0.map(|r| r.map(T::splat)))),
+            armature: one.armature.map(T::splat),
+            damping: one.damping.map(T::splat),
+        }
+    }
+
+    /// Lane `lane` takes `one`'s constants.
+    pub(crate) fn set(&mut self, lane: usize, one: &Inertials<N, f64>) {
+        for i in 0..N {
+            self.mass[i].set_lane(lane, one.mass[i]);
+            self.armature[i].set_lane(lane, one.armature[i]);
+            self.damping[i].set_lane(lane, one.damping[i]);
+            for r in 0..3 {
+                self.h[i].0[r].set_lane(lane, one.h[i].0[r]);
+                for c in 0..3 {
+                    self.inertia[i].0[r][c].set_lane(lane, one.inertia[i].0[r][c]);
+                }
+            }
+        }
+    }
 }
 
 /// The fixed-size forward dynamics of a serial chain of `N` joints. Two kernels are equal when
@@ -203,22 +260,9 @@ pub(crate) struct KernelJoint {
 #[derive(Clone, Debug, PartialEq)]
 pub struct ChainKernel<const N: usize> {
     pub(crate) joints: [KernelJoint; N],
+    pub(crate) inertials: Inertials<N, f64>,
     /// The base's linear acceleration that stands for gravity: -g, world frame.
     pub(crate) base_accel: Vector3<f64>,
-}
-
-/// `m (|p|^2 1 - p p^T) + 2 (p . h) 1 - h p^T - p h^T`: what moving a body of mass m and first
-/// moment h (about its origin) by p adds to its inertia about the new origin.
-#[inline(always)]
-fn shift(m: f64, h: &Vector3<f64>, p: &Vector3<f64>) -> Matrix3<f64> {
-    let d = m * p.norm_squared() + 2.0 * p.dot(h);
-    let mut s = Matrix3::from_diagonal_element(d);
-    for i in 0..3 {
-        for j in 0..3 {
-            s[(i, j)] -= m * p[i] * p[j] + h[i] * p[j] + p[i] * h[j];
-        }
-    }
-    s
 }
 
 impl<const N: usize> ChainKernel<N> {
@@ -236,12 +280,6 @@ impl<const N: usize> ChainKernel<N> {
         let c = model.constants();
         let joints = std::array::from_fn(|i| {
             let j = &c[i];
-            let h = j.com * j.mass;
-            // Parallel axis: about the origin, I_o = I_com + m (|c|^2 1 - c c^T).
-            let inertia_o = j.inertia_com
-                + (Matrix3::from_diagonal_element(j.com.norm_squared())
-                    - j.com * j.com.transpose())
-                    * j.mass;
             KernelJoint {
                 placement_rot: j.placement_rot,
                 placement_rot_is_identity: j.placement_rot_is_identity,
@@ -249,15 +287,25 @@ impl<const N: usize> ChainKernel<N> {
                 axis: j.axis,
                 s: Axis::of(&j.axis),
                 prismatic: j.prismatic,
-                mass: j.mass,
-                h,
-                inertia_o,
-                armature: j.armature,
-                damping: j.damping,
             }
         });
+        // Parallel axis: about the origin, I_o = I_com + m (|c|^2 1 - c c^T).
+        let inertia_o = |i: usize| {
+            let j = &c[i];
+            j.inertia_com
+                + (Matrix3::from_diagonal_element(j.com.norm_squared()) - j.com * j.com.transpose())
+                    * j.mass
+        };
+        let inertials = Inertials {
+            mass: std::array::from_fn(|i| c[i].mass),
+            h: std::array::from_fn(|i| V::splat(&(c[i].com * c[i].mass))),
+            inertia: std::array::from_fn(|i| M::splat(&inertia_o(i))),
+            armature: std::array::from_fn(|i| c[i].armature),
+            damping: std::array::from_fn(|i| c[i].damping),
+        };
         Some(Self {
             joints,
+            inertials,
             base_accel: -model.world_gravity(),
         })
     }
@@ -271,6 +319,12 @@ impl<const N: usize> ChainKernel<N> {
         self.joints
             .iter()
             .all(|j| j.placement_rot_is_identity && !matches!(j.s, Axis::General(_)))
+    }
+
+    /// Whether `other` has this kernel's structure (joints, axes, placements, gravity), its
+    /// inertial constants aside.
+    pub fn same_structure(&self, other: &ChainKernel<N>) -> bool {
+        self.base_accel == other.base_accel && self.joints == other.joints
     }
 
     avx2_dispatch! {
@@ -288,7 +342,10 @@ impl<const N: usize> ChainKernel<N> {
             tau: &[f64; N],
         ) -> Result<[f64; N], (usize, f64)>
         where true, avx2 = forward_dynamics_avx2
-        { self.scalar_body::<true>(q, dq, tau) }
+        {
+            self.body::<f64, true>(&self.inertials, q, dq, tau)
+                .map_err(|(_, pivot, value)| (pivot, value))
+        }
     }
 
     avx2_dispatch! {
@@ -300,23 +357,30 @@ impl<const N: usize> ChainKernel<N> {
         where true, avx2 = bias_avx2
         {
             let zero = [0.0; N];
-            self.scalar_body::<false>(q, dq, &zero).unwrap_or(zero)
+            self.body::<f64, false>(&self.inertials, q, dq, &zero).unwrap_or(zero)
         }
     }
 
     /// Each body's rotation in its parent (`parent_from_body`) and its origin in the parent, at
     /// q.
     #[inline(always)]
-    pub(crate) fn kinematics(&self, q: &[f64; N], rot: &mut [Rot; N], pos: &mut [Vector3<f64>; N]) {
+    pub(crate) fn kinematics<T: Lane>(
+        &self,
+        q: &[T::Array; N],
+        rot: &mut [Rot<T>; N],
+        pos: &mut [V<T>; N],
+    ) {
         for i in 0..N {
             let j = &self.joints[i];
+            let qi = T::load(&q[i]);
             if j.prismatic {
                 if !j.placement_rot_is_identity {
-                    rot[i] = Rot::General(j.placement_rot);
+                    rot[i] = Rot::General(M::splat(&j.placement_rot));
                 }
-                pos[i] = j.placement_pos + j.placement_rot * j.s.scaled(q[i]);
+                pos[i] =
+                    V::splat(&j.placement_pos) + M::const_mul_v(&j.placement_rot, j.s.scaled(qi));
             } else {
-                let sc = |sign: f64| crate::trig::sin_cos(sign * q[i]);
+                let sc = |sign: f64| (qi * sign).sin_cos();
                 rot[i] = match (j.placement_rot_is_identity, j.s) {
                     (true, Axis::X(sign)) => {
                         let (sn, cs) = sc(sign);
@@ -330,69 +394,76 @@ impl<const N: usize> ChainKernel<N> {
                         let (sn, cs) = sc(sign);
                         Rot::Z(sn, cs)
                     }
-                    _ => Rot::General(j.placement_rot * joint_rotation(&j.s, q[i])),
+                    _ => Rot::General(M::from_lanes(|k| {
+                        j.placement_rot * joint_rotation(&j.s, qi.lane(k))
+                    })),
                 };
-                pos[i] = j.placement_pos;
+                pos[i] = V::splat(&j.placement_pos);
             }
         }
     }
 
-    /// The recursions, inlined into each compiled variant: with `SOLVE`, ddq; without, the
-    /// bias C dq + g (the Newton-Euler passes only; `tau` unused).
+    /// The recursions, inlined into each compiled variant: the structure from `self`, the
+    /// inertial constants from `c`; with `SOLVE`, ddq; without, the bias C dq + g (the
+    /// Newton-Euler passes only; `tau` unused). `Err((lane, pivot, value))` for the first lane
+    /// whose H is not positive definite.
     #[inline(always)]
-    pub(crate) fn scalar_body<const SOLVE: bool>(
+    pub(crate) fn body<T: Lane, const SOLVE: bool>(
         &self,
-        q: &[f64; N],
-        dq: &[f64; N],
-        tau: &[f64; N],
-    ) -> Result<[f64; N], (usize, f64)> {
-        let zero = Vector3::zeros();
-        let mut rot = [Rot::Identity; N];
+        c: &Inertials<N, T>,
+        q: &[T::Array; N],
+        dq: &[T::Array; N],
+        tau: &[T::Array; N],
+    ) -> Result<[T; N], (usize, usize, f64)> {
+        let zero = V::<T>::zero();
+        let mut rot = [Rot::<T>::Identity; N];
         let mut pos = [zero; N];
         self.kinematics(q, &mut rot, &mut pos);
         // Newton-Euler, outward: velocities and accelerations (ddq = 0, gravity as the base's
         // acceleration), then each body's force F = I a + v x* (I v).
-        let (mut w, mut v, mut al, mut a) = (zero, zero, zero, self.base_accel);
+        let (mut w, mut v, mut al, mut a) = (zero, zero, zero, V::splat(&self.base_accel));
         let mut n_body = [zero; N];
         let mut f_body = [zero; N];
         for i in 0..N {
             let j = &self.joints[i];
             let r = &rot[i];
-            let p = &pos[i];
+            let p = pos[i];
+            let dqi = T::load(&dq[i]);
+            let h = c.h[i];
             // The first body's parent is the base, at rest: its motion is the joint's own and
             // the base acceleration (the terms of the general case that vanish are skipped; a
             // zero's sign is all they could change).
             let (w_i, v_i, al_i, a_i) = if i == 0 {
                 let a_i = r.apply_t(&a);
                 if j.prismatic {
-                    (zero, j.s.scaled(dq[i]), zero, a_i)
+                    (zero, j.s.scaled(dqi), zero, a_i)
                 } else {
-                    (j.s.scaled(dq[i]), zero, zero, a_i)
+                    (j.s.scaled(dqi), zero, zero, a_i)
                 }
             } else if j.prismatic {
-                let sv = j.s.scaled(dq[i]);
+                let sv = j.s.scaled(dqi);
                 let w_i = r.apply_t(&w);
                 let v_i = r.apply_t(&(v + w.cross(p))) + sv;
                 let al_i = r.apply_t(&al);
                 // a_i = X a_parent + v_i x (S dq_i), the spatial cross product of motions.
-                let a_i = r.apply_t(&(a + al.cross(p))) + j.s.cross_after(&w_i, dq[i]);
+                let a_i = r.apply_t(&(a + al.cross(p))) + j.s.cross_after(&w_i, dqi);
                 (w_i, v_i, al_i, a_i)
             } else {
-                let w_i = r.apply_t(&w) + j.s.scaled(dq[i]);
+                let w_i = r.apply_t(&w) + j.s.scaled(dqi);
                 let v_i = r.apply_t(&(v + w.cross(p)));
-                let al_i = r.apply_t(&al) + j.s.cross_after(&w_i, dq[i]);
-                let a_i = r.apply_t(&(a + al.cross(p))) + j.s.cross_after(&v_i, dq[i]);
+                let al_i = r.apply_t(&al) + j.s.cross_after(&w_i, dqi);
+                let a_i = r.apply_t(&(a + al.cross(p))) + j.s.cross_after(&v_i, dqi);
                 (w_i, v_i, al_i, a_i)
             };
             // Momentum I v and force I a + v x* (I v).
-            let n_v = j.inertia_o * w_i + j.h.cross(&v_i);
-            let f_v = v_i * j.mass + w_i.cross(&j.h);
-            n_body[i] = j.inertia_o * al_i + j.h.cross(&a_i) + w_i.cross(&n_v) + v_i.cross(&f_v);
-            f_body[i] = a_i * j.mass + al_i.cross(&j.h) + w_i.cross(&f_v);
+            let n_v = c.inertia[i].mul_v(w_i) + h.cross(v_i);
+            let f_v = v_i.scale(c.mass[i]) + w_i.cross(h);
+            n_body[i] = c.inertia[i].mul_v(al_i) + h.cross(a_i) + w_i.cross(n_v) + v_i.cross(f_v);
+            f_body[i] = a_i.scale(c.mass[i]) + al_i.cross(h) + w_i.cross(f_v);
             (w, v, al, a) = (w_i, v_i, al_i, a_i);
         }
         // Inward: each joint's bias effort, and its body's force carried to the parent.
-        let mut rhs = [0.0; N];
+        let mut rhs = [T::splat(0.0); N];
         for i in (0..N).rev() {
             let j = &self.joints[i];
             let bias = if j.prismatic {
@@ -401,13 +472,13 @@ impl<const N: usize> ChainKernel<N> {
                 j.s.dot(&n_body[i])
             };
             rhs[i] = if SOLVE {
-                tau[i] - bias - j.damping * dq[i]
+                T::load(&tau[i]) - bias - T::load(&dq[i]) * c.damping[i]
             } else {
                 bias
             };
             if i > 0 {
                 let f_p = rot[i].apply(&f_body[i]);
-                let n_p = rot[i].apply(&n_body[i]) + pos[i].cross(&f_p);
+                let n_p = rot[i].apply(&n_body[i]) + pos[i].cross(f_p);
                 f_body[i - 1] += f_p;
                 n_body[i - 1] += n_p;
             }
@@ -416,40 +487,43 @@ impl<const N: usize> ChainKernel<N> {
             return Ok(rhs);
         }
         // Composite inertias, inward, each in its body's frame about its origin.
-        let mut cm = [0.0; N];
+        let mut cm = [T::splat(0.0); N];
         let mut ch = [zero; N];
-        let mut ci = [Matrix3::zeros(); N];
+        let mut ci = [M::<T>::zero(); N];
+        // Joint by joint, not as whole-array copies: those measured 10 % slower in the sweep.
+        #[allow(clippy::manual_memcpy)]
         for i in 0..N {
-            cm[i] = self.joints[i].mass;
-            ch[i] = self.joints[i].h;
-            ci[i] = self.joints[i].inertia_o;
+            cm[i] = c.mass[i];
+            ch[i] = c.h[i];
+            ci[i] = c.inertia[i];
         }
         for i in (1..N).rev() {
-            let p = &pos[i];
+            let p = pos[i];
             let h_rot = rot[i].apply(&ch[i]);
-            let moved = rot[i].sandwich(&ci[i]) + shift(cm[i], &h_rot, p);
+            let moved = rot[i].sandwich(&ci[i]) + shift(cm[i], &h_rot, &p);
             cm[i - 1] += cm[i];
-            ch[i - 1] += h_rot + p * cm[i];
+            ch[i - 1] += h_rot + p.scale(cm[i]);
             ci[i - 1] += moved;
         }
         // H: column i is the composite's force under a unit motion of joint i, carried inward.
-        let mut hm = [[0.0; N]; N];
+        let one = T::splat(1.0);
+        let mut hm = [[T::splat(0.0); N]; N];
         for i in 0..N {
             let j = &self.joints[i];
             let (mut n, mut f) = if j.prismatic {
-                (j.s.cross_after(&ch[i], 1.0), j.s.scaled(cm[i]))
+                (j.s.cross_after(&ch[i], one), j.s.scaled(cm[i]))
             } else {
-                (j.s.times(&ci[i]), -j.s.cross_after(&ch[i], 1.0))
+                (j.s.times(&ci[i]), -j.s.cross_after(&ch[i], one))
             };
             let own = if j.prismatic {
                 j.s.dot(&f)
             } else {
                 j.s.dot(&n)
             };
-            hm[i][i] = own + j.armature;
+            hm[i][i] = own + c.armature[i];
             for k in (0..i).rev() {
                 let fp = rot[k + 1].apply(&f);
-                n = rot[k + 1].apply(&n) + pos[k + 1].cross(&fp);
+                n = rot[k + 1].apply(&n) + pos[k + 1].cross(fp);
                 f = fp;
                 let jk = &self.joints[k];
                 let value = if jk.prismatic {
@@ -462,22 +536,22 @@ impl<const N: usize> ChainKernel<N> {
             }
         }
         // Cholesky H = L L^T (lower), then L y = rhs, L^T ddq = y.
-        let mut l = [[0.0; N]; N];
+        let mut l = [[T::splat(0.0); N]; N];
         for c in 0..N {
             let mut d = hm[c][c];
             for k in 0..c {
-                d -= l[c][k] * l[c][k];
+                d = d - l[c][k] * l[c][k];
             }
-            if !(d > 0.0) {
-                return Err((c, d));
+            if let Some(lane) = (0..T::WIDTH).find(|&k| !(d.lane(k) > 0.0)) {
+                return Err((lane, c, d.lane(lane)));
             }
             let d = d.sqrt();
             l[c][c] = d;
-            let inv = 1.0 / d;
+            let inv = one / d;
             for r in c + 1..N {
                 let mut s = hm[r][c];
                 for k in 0..c {
-                    s -= l[r][k] * l[c][k];
+                    s = s - l[r][k] * l[c][k];
                 }
                 l[r][c] = s * inv;
             }
@@ -485,14 +559,14 @@ impl<const N: usize> ChainKernel<N> {
         for r in 0..N {
             let mut s = rhs[r];
             for k in 0..r {
-                s -= l[r][k] * rhs[k];
+                s = s - l[r][k] * rhs[k];
             }
             rhs[r] = s / l[r][r];
         }
         for r in (0..N).rev() {
             let mut s = rhs[r];
             for k in r + 1..N {
-                s -= l[k][r] * rhs[k];
+                s = s - l[k][r] * rhs[k];
             }
             rhs[r] = s / l[r][r];
         }

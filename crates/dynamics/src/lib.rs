@@ -34,6 +34,7 @@
 mod axis;
 mod bounds;
 mod chain_kernel;
+#[cfg(test)]
 mod chain_kernel_aba;
 mod chain_kernel_lanes;
 mod closed_form;
@@ -66,6 +67,14 @@ mod rnea;
 pub mod sample;
 pub mod simd;
 mod tensor_scratch;
+// The test robots name this crate `dynamics`, as the integration tests do.
+#[cfg(test)]
+extern crate self as dynamics;
+/// The workspace's test robots (URDF text), for the crate's unit tests.
+#[cfg(test)]
+#[path = "../../../tests/support/robots.rs"]
+#[allow(clippy::unwrap_used, clippy::expect_used)]
+mod test_robots;
 mod trig;
 mod urdf_import;
 mod urdf_locate;

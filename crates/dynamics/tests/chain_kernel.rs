@@ -1,6 +1,6 @@
-//! The fixed-size chain kernel against the general path: three formulations of model (1)
-//! (world-frame algorithms, body-frame composite-rigid-body recursions, the articulated-body
-//! algorithm) agree on ddq at random
+//! The fixed-size chain kernel against the general path: two formulations of model (1)
+//! (world-frame algorithms, body-frame composite-rigid-body recursions; the articulated-body
+//! algorithm, a third, is the crate's unit test) agree on ddq at random
 //! states of the bundled arm and of the 7-joint test arm (rotated frames, a general axis, a
 //! continuous and a prismatic joint, damping, armature); the kernel refuses trees and chains of
 //! another length.
@@ -38,11 +38,6 @@ fn check<const N: usize>(model: &Model, seed: u64) {
         let fixed = kernel.forward_dynamics(&qa, &dqa, &taua).unwrap();
         let scale = general.iter().fold(1.0_f64, |m, v| m.max(v.abs()));
         for (a, b) in fixed.iter().zip(&general) {
-            worst = worst.max((a - b).abs() / scale);
-        }
-        // The articulated-body algorithm on the same state.
-        let aba = kernel.forward_dynamics_aba(&qa, &dqa, &taua).unwrap();
-        for (a, b) in aba.iter().zip(&general) {
             worst = worst.max((a - b).abs() / scale);
         }
         // The bias C dq + g alone, against the general RNEA at zero acceleration.
