@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::nominal::Nominal;
 use crate::plant::{Plant, PlantError, check_state, check_step, substeps};
+use crate::rk4::Stages;
 
 /// The analytic plant's settings, the `[plant.analytic]` table of a scenario file.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -30,11 +31,8 @@ pub struct AnalyticPlant {
     t: f64,
     q: Vec<f64>,
     dq: Vec<f64>,
-    // RK4 scratch: stage states and derivatives.
-    qs: Vec<f64>,
-    dqs: Vec<f64>,
-    k_q: [Vec<f64>; 4],
-    k_dq: [Vec<f64>; 4],
+    /// The general path's RK4 memory.
+    stages: Stages<Vec<f64>>,
     tau_total: Vec<f64>,
     /// The fixed-size kernel (closed form or chain kernel; same model, computed on the stack);
     /// `None`: the general path.
@@ -61,8 +59,8 @@ fn state_terms<const N: usize, K: FixedDynamics<N>>(
     kernel.state_terms(q, dq, terms)
 }
 
-/// One classical RK4 step of `h` on the stack: the same stages, weights and order of
-/// operations as [`AnalyticPlant`]'s general path, with a fixed-size kernel's forward dynamics;
+/// One classical RK4 step of `h` on the stack ([`crate::rk4::step`], as the general path),
+/// with a fixed-size kernel's forward dynamics;
 /// with `FROM_TERMS`, the first stage finished from `first`, the kernel's terms at (q, dq)
 /// (a constant, so that the step without them compiles as if the option did not exist: the
 /// forward dynamics inlined once, into the loop).
@@ -88,52 +86,38 @@ fn rk4_fixed<const N: usize, K: FixedDynamics<N>, const FROM_TERMS: bool>(
             expected: N,
         }));
     };
-    let mut k_q = [[0.0; N]; 4];
-    let mut k_dq = [[0.0; N]; 4];
-    let stages = [0.0, 0.5, 0.5, 1.0];
+    let (mut q1, mut dq1) = (q0, dq0);
     let mut base = None;
-    for s in 0..4 {
-        let (mut qs, mut dqs) = (q0, dq0);
-        let mut delta = [0.0; N];
-        if s > 0 {
-            let a = stages[s] * h;
-            for i in 0..N {
-                delta[i] = a * k_q[s - 1][i];
-                qs[i] = q0[i] + delta[i];
-                dqs[i] = dq0[i] + a * k_dq[s - 1][i];
-            }
-        }
-        if qs.iter().chain(&dqs).any(|v| !v.is_finite()) {
+    crate::rk4::step(&mut q1, &mut dq1, h, &mut Stages::new([0.0; N]), |stage| {
+        let (qs, dqs) = (&*stage.q, &*stage.dq);
+        if qs.iter().chain(dqs).any(|v| !v.is_finite()) {
             return Err(PlantError::NonFinite {
                 t,
                 q: qs.to_vec(),
                 dq: dqs.to_vec(),
             });
         }
-        // The first stage's angles (a closed form's sines and cosines), carried to the later
-        // stages by angle addition.
-        let ddq = if FROM_TERMS && s == 0 {
+        // The first stage's angles (a closed form's sines and cosines), carried to the
+        // later stages by angle addition.
+        let ddq = if FROM_TERMS && stage.index == 0 {
             base = Some(kernel.terms_angles(first));
-            kernel.forward_dynamics_from(first, &qs, &dqs, &tau)
+            kernel.forward_dynamics_from(first, qs, dqs, &tau)
         } else {
             let angles = match &base {
-                None => *base.insert(kernel.angles(&qs)),
-                Some(base) => kernel.angles_moved(base, &delta, &qs),
+                None => *base.insert(kernel.angles(qs)),
+                Some(base) => kernel.angles_moved(base, stage.delta, qs),
             };
-            kernel.forward_dynamics_at(&angles, &qs, &dqs, &tau)
+            kernel.forward_dynamics_at(&angles, qs, dqs, &tau)
         };
-        k_dq[s] = ddq.map_err(|(pivot, value)| dynamics::ModelError::NotPositiveDefinite {
+        *stage.ddq = ddq.map_err(|(pivot, value)| dynamics::ModelError::NotPositiveDefinite {
             q: qs.to_vec(),
             pivot,
             value,
         })?;
-        k_q[s] = dqs;
-    }
-    let h6 = h / 6.0;
-    for i in 0..N {
-        q[i] += h6 * (k_q[0][i] + 2.0 * k_q[1][i] + 2.0 * k_q[2][i] + k_q[3][i]);
-        dq[i] += h6 * (k_dq[0][i] + 2.0 * k_dq[1][i] + 2.0 * k_dq[2][i] + k_dq[3][i]);
-    }
+        Ok(())
+    })?;
+    q.copy_from_slice(&q1);
+    dq.copy_from_slice(&dq1);
     Ok(())
 }
 
@@ -200,10 +184,7 @@ impl AnalyticPlant {
             t: 0.0,
             q: vec![0.0; n],
             dq: vec![0.0; n],
-            qs: vec![0.0; n],
-            dqs: vec![0.0; n],
-            k_q: std::array::from_fn(|_| vec![0.0; n]),
-            k_dq: std::array::from_fn(|_| vec![0.0; n]),
+            stages: Stages::new(vec![0.0; n]),
             tau_total: vec![0.0; n],
             kernel,
             prepared: StateTerms::default(),
@@ -237,46 +218,24 @@ impl AnalyticPlant {
                 }
             };
         }
-        let n = self.q.len();
-        let stages = [0.0, 0.5, 0.5, 1.0];
-        for s in 0..4 {
-            if s == 0 {
-                self.qs.copy_from_slice(&self.q);
-                self.dqs.copy_from_slice(&self.dq);
-            } else {
-                let a = stages[s] * h;
-                for i in 0..n {
-                    self.qs[i] = self.q[i] + a * self.k_q[s - 1][i];
-                    self.dqs[i] = self.dq[i] + a * self.k_dq[s - 1][i];
-                }
-            }
-            if self.qs.iter().chain(&self.dqs).any(|v| !v.is_finite()) {
+        let (model, data, tau, t) = (&self.model, &mut self.data, &self.tau_total, self.t);
+        crate::rk4::step(&mut self.q, &mut self.dq, h, &mut self.stages, |stage| {
+            if stage
+                .q
+                .iter()
+                .chain(stage.dq.iter())
+                .any(|v| !v.is_finite())
+            {
                 return Err(PlantError::NonFinite {
-                    t: self.t,
-                    q: self.qs.clone(),
-                    dq: self.dqs.clone(),
+                    t,
+                    q: stage.q.clone(),
+                    dq: stage.dq.clone(),
                 });
             }
-            let ddq = self.model.forward_dynamics(
-                &mut self.data,
-                &self.qs,
-                &self.dqs,
-                &self.tau_total,
-            )?;
-            self.k_dq[s].copy_from_slice(ddq);
-            self.k_q[s].copy_from_slice(&self.dqs);
-        }
-        let h6 = h / 6.0;
-        for i in 0..n {
-            self.q[i] += h6
-                * (self.k_q[0][i] + 2.0 * self.k_q[1][i] + 2.0 * self.k_q[2][i] + self.k_q[3][i]);
-            self.dq[i] += h6
-                * (self.k_dq[0][i]
-                    + 2.0 * self.k_dq[1][i]
-                    + 2.0 * self.k_dq[2][i]
-                    + self.k_dq[3][i]);
-        }
-        Ok(())
+            let ddq = model.forward_dynamics(data, stage.q, stage.dq, tau)?;
+            stage.ddq.copy_from_slice(ddq);
+            Ok(())
+        })
     }
 }
 

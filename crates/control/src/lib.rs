@@ -62,6 +62,7 @@ mod plant;
 pub mod random;
 mod recording;
 mod registry;
+mod rk4;
 mod simulation;
 mod trajectory;
 

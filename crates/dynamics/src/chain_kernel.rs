@@ -29,7 +29,7 @@ use crate::axis::Axis;
 use crate::kinematics::joint_rotation;
 use crate::lanes::{Lane, M, V};
 use crate::model::Model;
-use crate::simd::avx2_dispatch;
+use crate::simd::avx_dispatch;
 
 /// e_K * d.
 #[inline(always)]
@@ -327,7 +327,7 @@ impl<const N: usize> ChainKernel<N> {
         self.base_accel == other.base_accel && self.joints == other.joints
     }
 
-    avx2_dispatch! {
+    avx_dispatch! {
         /// Joint accelerations under the joint efforts `tau` (N m or N, input plus perturbation),
         /// with the model's viscous friction; `Err((pivot, value))` when H is not positive definite.
         ///
@@ -348,7 +348,7 @@ impl<const N: usize> ChainKernel<N> {
         }
     }
 
-    avx2_dispatch! {
+    avx_dispatch! {
         /// C(q, dq) dq + g(q), the efforts that hold the chain at zero acceleration (no
         /// friction): what a model-based law adds to its feedback. The forward dynamics' own
         /// Newton-Euler passes (and the same AVX2 dispatch).

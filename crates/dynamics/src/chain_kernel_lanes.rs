@@ -6,7 +6,7 @@
 
 use crate::chain_kernel::{ChainKernel, Inertials};
 use crate::lanes::S;
-use crate::simd::avx2_dispatch;
+use crate::simd::avx_dispatch;
 
 /// The chain kernel over `W` lanes whose models may differ in their inertial constants
 /// (masses, first moments, inertias, armature, friction: a payload, an inertia error per run)
@@ -74,7 +74,7 @@ impl<const N: usize> ChainKernel<N> {
         ChainKernelLanes::new(self).forward_dynamics(q, dq, tau)
     }
 
-    avx2_dispatch! {
+    avx_dispatch! {
         #[inline]
         fn lanes_dispatch[const W: usize](
             &self,

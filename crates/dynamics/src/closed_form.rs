@@ -52,7 +52,7 @@ use nalgebra::SMatrix;
 
 use crate::data::Data;
 use crate::model::{JointKind, Model};
-use crate::simd::avx2_dispatch;
+use crate::simd::avx_dispatch;
 
 /// The most joints a closed form is built for: beyond, the grid (5^N points) and the terms grow
 /// faster than the recursions' cost.
@@ -695,61 +695,38 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
         true
     }
 
-    /// The forward dynamics of lane k's model at state k, for every lane: lane k is bit for
-    /// bit [`ClosedFormKernel::forward_dynamics`] of its model. `Err((lane, pivot, value))`
-    /// when a lane's H is not positive definite (the first such lane).
-    #[inline]
-    pub fn forward_dynamics(
-        &self,
-        q: &[[f64; W]; N],
-        dq: &[[f64; W]; N],
-        tau: &[[f64; W]; N],
-    ) -> Result<[[f64; W]; N], (usize, usize, f64)> {
-        #[cfg(target_arch = "x86_64")]
-        if W > 1 && crate::simd::has_avx2() {
-            // SAFETY: the CPU supports AVX2, checked just above.
-            return unsafe { self.forward_dynamics_avx2(None, q, dq, tau) };
-        }
-        self.forward_dynamics_body(&self.angles_body(q), q, dq, tau)
+    avx_dispatch! {
+        /// The forward dynamics of lane k's model at state k, for every lane: lane k is bit for
+        /// bit [`ClosedFormKernel::forward_dynamics`] of its model. `Err((lane, pivot, value))`
+        /// when a lane's H is not positive definite (the first such lane).
+        #[inline]
+        pub fn forward_dynamics(
+            &self,
+            q: &[[f64; W]; N],
+            dq: &[[f64; W]; N],
+            tau: &[[f64; W]; N],
+        ) -> Result<[[f64; W]; N], (usize, usize, f64)>
+        where W > 1, avx2 = forward_dynamics_avx2
+        { self.forward_dynamics_body(&self.angles_body(q), q, dq, tau) }
     }
 
-    /// [`Self::forward_dynamics`] at a state whose angles' sines and cosines are `angles`
-    /// (from [`Self::angles`] or [`Self::angles_moved`]): the RK4 stages after the first
-    /// carry the first stage's by angle addition instead of computing them anew.
-    #[inline(always)]
-    pub fn forward_dynamics_at(
-        &self,
-        angles: &Angles<N, W>,
-        q: &[[f64; W]; N],
-        dq: &[[f64; W]; N],
-        tau: &[[f64; W]; N],
-    ) -> Result<[[f64; W]; N], (usize, usize, f64)> {
-        #[cfg(target_arch = "x86_64")]
-        if W > 1 && crate::simd::has_avx2() {
-            // SAFETY: the CPU supports AVX2, checked just above.
-            return unsafe { self.forward_dynamics_avx2(Some(angles), q, dq, tau) };
-        }
-        self.forward_dynamics_body(angles, q, dq, tau)
+    avx_dispatch! {
+        /// [`Self::forward_dynamics`] at a state whose angles' sines and cosines are `angles`
+        /// (from [`Self::angles`] or [`Self::angles_moved`]): the RK4 stages after the first
+        /// carry the first stage's by angle addition instead of computing them anew.
+        #[inline(always)]
+        pub fn forward_dynamics_at(
+            &self,
+            angles: &Angles<N, W>,
+            q: &[[f64; W]; N],
+            dq: &[[f64; W]; N],
+            tau: &[[f64; W]; N],
+        ) -> Result<[[f64; W]; N], (usize, usize, f64)>
+        where W > 1, avx2 = forward_dynamics_at_avx2
+        { self.forward_dynamics_body(angles, q, dq, tau) }
     }
 
-    /// [`Self::forward_dynamics`] and [`Self::forward_dynamics_at`] compiled for AVX2 (without
-    /// `angles`, computing them).
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn forward_dynamics_avx2(
-        &self,
-        angles: Option<&Angles<N, W>>,
-        q: &[[f64; W]; N],
-        dq: &[[f64; W]; N],
-        tau: &[[f64; W]; N],
-    ) -> Result<[[f64; W]; N], (usize, usize, f64)> {
-        match angles {
-            Some(angles) => self.forward_dynamics_body(angles, q, dq, tau),
-            None => self.forward_dynamics_body(&self.angles_body(q), q, dq, tau),
-        }
-    }
-
-    avx2_dispatch! {
+    avx_dispatch! {
         /// The sines and cosines of the angles the terms depend on, at `q`.
         #[inline(always)]
         pub fn angles(&self, q: &[[f64; W]; N]) -> Angles<N, W>
@@ -771,7 +748,7 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
         angles
     }
 
-    avx2_dispatch! {
+    avx_dispatch! {
         /// The angles of `base` moved by `delta` (the state `q` = base + delta): by angle addition
         /// where |delta| <= 1e-3 rad (sin and cos of delta by their series to the first neglected
         /// term below 1e-17 absolute), by `sin_cos(q)` elsewhere, lane by lane.
@@ -821,7 +798,7 @@ impl<const N: usize, const W: usize> ClosedFormLanes<N, W> {
         moved
     }
 
-    avx2_dispatch! {
+    avx_dispatch! {
         /// C(q, dq) dq + g(q) in every lane: lane k is bit for bit [`ClosedFormKernel::bias`] of
         /// its model at state k (AVX2 code for several lanes where the CPU has it, without fused
         /// multiply-add, as [`Self::forward_dynamics`]).
