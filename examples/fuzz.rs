@@ -574,9 +574,13 @@ fn scenario_case(text: &str) {
     if work.check(false).is_err() || work.plant_steps > 2e6 {
         return;
     }
-    let Ok(runs) =
-        study::run_controllers(&scenario, &scenario.controllers, plant, &scenario.config)
-    else {
+    let Ok(runs) = study::run_controllers(
+        &scenario,
+        &scenario.controllers,
+        plant,
+        &scenario.config,
+        &std::sync::atomic::AtomicBool::new(false),
+    ) else {
         return;
     };
     for run in &runs {
@@ -705,7 +709,7 @@ fn urdf_case(text: &str) {
         refine_sweeps: 2,
         refine_states: 64,
     };
-    if let Ok(b) = model.bounds(&search) {
+    if let Ok(Some(b)) = model.bounds(&search, &std::sync::atomic::AtomicBool::new(false)) {
         finite_all("bounds", &[b.lambda_h, b.lambda_big_h, b.k_g, b.k_c]);
     }
     let first = &model.joints()[0].name;

@@ -155,7 +155,14 @@ fn run() -> Result<()> {
     });
     if args.bounds {
         let started = Instant::now();
-        let bounds = model.bounds(&BoundsSearch::default())?;
+        // No interrupt is installed here: the search runs to its end.
+        let Some(bounds) = model.bounds(
+            &BoundsSearch::default(),
+            &std::sync::atomic::AtomicBool::new(false),
+        )?
+        else {
+            anyhow::bail!("the model bounds' search stopped before its end");
+        };
         out["bounds"] = serde_json::json!({
             "lambda_h": bounds.lambda_h,
             "lambda_H": bounds.lambda_big_h,

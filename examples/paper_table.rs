@@ -183,7 +183,7 @@ fn run() -> Result<()> {
         }
     }
     let study_start = std::time::Instant::now();
-    let runs = study::run_controllers_interruptible(
+    let runs = study::run_controllers(
         &scenario,
         &scenario.controllers,
         args.plant,
@@ -211,7 +211,7 @@ fn run() -> Result<()> {
     let theorem = match scenario.controller("proposed") {
         Some(_) => {
             let started = std::time::Instant::now();
-            let bounds = study::model_bounds_interruptible(&scenario, &INTERRUPTED)?;
+            let bounds = study::model_bounds(&scenario, &INTERRUPTED)?;
             let seconds = started.elapsed().as_secs_f64();
             if bounds.is_none() {
                 eprintln!("interrupted: Theorem 3.1 left out (its model bounds were not done)");

@@ -230,11 +230,17 @@ fn paper_scenario_rmse_agrees_with_the_analytic_plant() {
     ))
     .unwrap();
     let run = |kind: PlantKind| {
-        study::run_controllers(&scenario, &scenario.controllers, kind, &scenario.config)
-            .unwrap()
-            .into_iter()
-            .map(|run| run.completed().unwrap())
-            .collect::<Vec<_>>()
+        study::run_controllers(
+            &scenario,
+            &scenario.controllers,
+            kind,
+            &scenario.config,
+            &std::sync::atomic::AtomicBool::new(false),
+        )
+        .unwrap()
+        .into_iter()
+        .map(|run| run.completed().unwrap())
+        .collect::<Vec<_>>()
     };
     let analytic = run(PlantKind::Analytic);
     let rapier = run(PlantKind::Rapier);

@@ -173,7 +173,7 @@ fn run_one(
     match entry {
         Entry::Law(c) => match c.build(model) {
             Ok(mut law) => {
-                let run = control::simulate_interruptible(
+                let run = control::simulate(
                     plant.as_mut(),
                     law.as_mut(),
                     &scenario.task,
@@ -190,7 +190,7 @@ fn run_one(
             // Attached once and detached for the run, the thread keeps its Python thread state:
             // each sample's attach then only takes the GIL back.
             let work = SameThread(|| {
-                control::simulate_interruptible(
+                control::simulate(
                     plant.as_mut(),
                     &mut python,
                     &scenario.task,

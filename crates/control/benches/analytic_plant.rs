@@ -158,7 +158,16 @@ fn runs_alone_and_batched(
         b.iter(|| {
             for (law, task) in laws.iter_mut().zip(tasks) {
                 let mut plant = AnalyticPlant::new(model.clone(), 25e-6).expect("plant");
-                black_box(simulate(&mut plant, law.as_mut(), task, config).expect("run"));
+                black_box(
+                    simulate(
+                        &mut plant,
+                        law.as_mut(),
+                        task,
+                        config,
+                        &std::sync::atomic::AtomicBool::new(false),
+                    )
+                    .expect("run"),
+                );
             }
         })
     });

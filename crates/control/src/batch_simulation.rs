@@ -26,7 +26,7 @@ pub struct BatchRun<'a> {
 /// running lane computes its torque exactly as [`crate::simulate`] does (the same code; the
 /// nominal C(q, dq) dq + g(q) of a law that names its model, [`Controller::nominal`], computed
 /// for all such lanes at once, to the bits each law computes alone), then the batch integrates every lane's period at once. Each run's result is the one
-/// [`crate::simulate_interruptible`] gives for it on a [`crate::AnalyticPlant`] of its lane's
+/// [`crate::simulate`] gives for it on a [`crate::AnalyticPlant`] of its lane's
 /// model and the batch's step, to the last bit (a run that stops early stops alone, the others go on),
 /// except [`Run::wall_s`], which is the batch's wall time shared equally between its runs.
 ///

@@ -35,7 +35,9 @@
 //!     transient_end: 1.5,
 //!     ..SimulationConfig::default()
 //! };
-//! let run = simulate(&mut plant, controller.as_mut(), &task, &sim)?.completed()?;
+//! // No Ctrl-C handler here: a flag nobody sets.
+//! let never = std::sync::atomic::AtomicBool::new(false);
+//! let run = simulate(&mut plant, controller.as_mut(), &task, &sim, &never)?.completed()?;
 //! assert!(run.metrics.max_abs_e_after[2] < 0.01_f64.to_radians());
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
@@ -84,7 +86,7 @@ pub use recording::Recording;
 pub use registry::{LawConfig, LawSpec, Registry, RegistryError};
 pub use simulation::{
     DEFAULT_TAIL_SAMPLES, MAX_CONTROL_SAMPLES, MAX_POSITION, MeasurementNoise, Run,
-    SimulationConfig, SimulationError, TrackingTask, simulate, simulate_interruptible,
+    SimulationConfig, SimulationError, TrackingTask, simulate,
 };
 pub use trajectory::{Reference, Trajectory, TrajectoryBounds, TrajectoryError, TrajectorySampler};
 

@@ -306,19 +306,11 @@ impl Run {
 /// the run with an error that says when and in what state.
 /// Bad settings, mismatched dimensions or a bad initial state are errors before the run
 /// starts; a stop during the run is [`Run::stop`].
+///
+/// The run stops at the next control sample once `interrupt` is set (from a signal handler or
+/// another thread; pass `&AtomicBool::new(false)` for none): it ends with
+/// [`SimulationError::Interrupted`] as its [`Run::stop`], and keeps what it recorded.
 pub fn simulate(
-    plant: &mut dyn Plant,
-    controller: &mut dyn Controller,
-    task: &TrackingTask,
-    config: &SimulationConfig,
-) -> Result<Run, SimulationError> {
-    simulate_interruptible(plant, controller, task, config, &AtomicBool::new(false))
-}
-
-/// [`simulate`], stopping at the next control sample once `interrupt` is set (from a signal
-/// handler or another thread): the run ends with [`SimulationError::Interrupted`] as its
-/// [`Run::stop`], and keeps what it recorded.
-pub fn simulate_interruptible(
     plant: &mut dyn Plant,
     controller: &mut dyn Controller,
     task: &TrackingTask,

@@ -100,7 +100,16 @@ fn each_run_of_a_batch_equals_the_run_alone() {
         .map(|(&(name, _, _), (task, config))| {
             let mut plant = AnalyticPlant::new(model.clone(), 25e-6).unwrap();
             let mut controller = law(name).build(&model).unwrap();
-            fingerprint(&simulate(&mut plant, controller.as_mut(), task, config).unwrap())
+            fingerprint(
+                &simulate(
+                    &mut plant,
+                    controller.as_mut(),
+                    task,
+                    config,
+                    &std::sync::atomic::AtomicBool::new(false),
+                )
+                .unwrap(),
+            )
         })
         .collect();
     assert!(
@@ -169,7 +178,16 @@ fn lanes_of_different_models_equal_their_runs_alone() {
         .map(|m| {
             let mut plant = AnalyticPlant::new(m.clone(), 25e-6).unwrap();
             let mut law = spec.build(&model).unwrap();
-            fingerprint(&simulate(&mut plant, law.as_mut(), &task, &config).unwrap())
+            fingerprint(
+                &simulate(
+                    &mut plant,
+                    law.as_mut(),
+                    &task,
+                    &config,
+                    &std::sync::atomic::AtomicBool::new(false),
+                )
+                .unwrap(),
+            )
         })
         .collect();
     assert_ne!(
@@ -244,7 +262,16 @@ fn model_based_laws_on_their_own_nominal_models_equal_their_runs_alone() {
     let alone: Vec<String> = (0..names.len())
         .map(|k| {
             let mut plant = AnalyticPlant::new(model.clone(), 25e-6).unwrap();
-            fingerprint(&simulate(&mut plant, law(k).as_mut(), &task, &config).unwrap())
+            fingerprint(
+                &simulate(
+                    &mut plant,
+                    law(k).as_mut(),
+                    &task,
+                    &config,
+                    &std::sync::atomic::AtomicBool::new(false),
+                )
+                .unwrap(),
+            )
         })
         .collect();
     assert_ne!(
@@ -363,14 +390,8 @@ fn an_interrupted_batch_stops_every_run_as_alone() {
     let spec = LawSpec::default_for("sfssmc").unwrap().check(3).unwrap();
     let mut alone_plant = AnalyticPlant::new(model.clone(), 25e-6).unwrap();
     let mut alone_law = spec.build(&model).unwrap();
-    let alone = control::simulate_interruptible(
-        &mut alone_plant,
-        alone_law.as_mut(),
-        &task,
-        &config,
-        &stop,
-    )
-    .unwrap();
+    let alone =
+        control::simulate(&mut alone_plant, alone_law.as_mut(), &task, &config, &stop).unwrap();
     assert!(
         alone
             .stop
@@ -528,7 +549,16 @@ fn sfssmc_runs_of_different_gains_equal_their_runs_alone() {
     let alone: Vec<String> = (0..cases.len())
         .map(|k| {
             let mut plant = AnalyticPlant::new(model.clone(), 25e-6).unwrap();
-            fingerprint(&simulate(&mut plant, law(k).as_mut(), &tasks[k], &config).unwrap())
+            fingerprint(
+                &simulate(
+                    &mut plant,
+                    law(k).as_mut(),
+                    &tasks[k],
+                    &config,
+                    &std::sync::atomic::AtomicBool::new(false),
+                )
+                .unwrap(),
+            )
         })
         .collect();
     for (k, run) in alone.iter().enumerate() {

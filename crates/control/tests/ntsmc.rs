@@ -84,7 +84,14 @@ fn an_absurd_start_is_a_divergence_not_a_complete_run() {
         control_period: 1e-3,
         ..control::SimulationConfig::default()
     };
-    let run = control::simulate(&mut plant, &mut c, &task, &config).unwrap();
+    let run = control::simulate(
+        &mut plant,
+        &mut c,
+        &task,
+        &config,
+        &std::sync::atomic::AtomicBool::new(false),
+    )
+    .unwrap();
     match run.stop {
         Some(control::SimulationError::Diverged { reason, .. }) => {
             assert!(reason.contains("position"), "{reason}")

@@ -38,10 +38,16 @@ fn hold(model: &Model, controller: &mut dyn Controller) -> f64 {
         transient_end: 19.0,
         ..SimulationConfig::default()
     };
-    let run = simulate(&mut plant, controller, &task, &config)
-        .unwrap()
-        .completed()
-        .unwrap();
+    let run = simulate(
+        &mut plant,
+        controller,
+        &task,
+        &config,
+        &std::sync::atomic::AtomicBool::new(false),
+    )
+    .unwrap()
+    .completed()
+    .unwrap();
     let e = &run.recording.e;
     e[e.len() - 1]
 }

@@ -108,7 +108,14 @@ fn a_run_of_more_than_10_to_the_12_control_samples_is_refused_before_it_starts()
         ..SimulationConfig::default()
     };
     let started = std::time::Instant::now();
-    let e = control::simulate(&mut plant, controller.as_mut(), &task, &config).unwrap_err();
+    let e = control::simulate(
+        &mut plant,
+        controller.as_mut(),
+        &task,
+        &config,
+        &std::sync::atomic::AtomicBool::new(false),
+    )
+    .unwrap_err();
     assert!(e.to_string().contains("10^12"), "{e}");
     assert!(started.elapsed().as_secs_f64() < 1.0);
 }

@@ -76,7 +76,14 @@ fn a_loop_too_weak_for_its_funnel_stops_with_the_joint_named() {
         control_period: 1e-4,
         ..SimulationConfig::default()
     };
-    let run = simulate(&mut plant, &mut c, &task, &config).unwrap();
+    let run = simulate(
+        &mut plant,
+        &mut c,
+        &task,
+        &config,
+        &std::sync::atomic::AtomicBool::new(false),
+    )
+    .unwrap();
     match run.stop {
         Some(SimulationError::Control(ControlError::Funnel {
             joint: 0, t, xi, ..

@@ -46,7 +46,14 @@ fn the_last_samples_of_a_run_that_stops_are_the_samples_it_took() {
             .build(&model)
             .unwrap();
         let mut plant = AnalyticPlant::new(model.clone(), 25e-6).unwrap();
-        simulate(&mut plant, controller.as_mut(), &task, &config).unwrap()
+        simulate(
+            &mut plant,
+            controller.as_mut(),
+            &task,
+            &config,
+            &std::sync::atomic::AtomicBool::new(false),
+        )
+        .unwrap()
     };
     let tail = control::DEFAULT_TAIL_SAMPLES;
     let (every, decimated) = (run(1, tail), run(50, tail));

@@ -122,10 +122,24 @@ fn runs_with_the_plants_terms_are_the_bits_of_runs_without() {
             name == "sfssmc" && std::ptr::eq(nominal, &model),
             "{name} on its nominal model"
         );
-        let shared = simulate(&mut plant, controller.as_mut(), &task(), &config).unwrap();
+        let shared = simulate(
+            &mut plant,
+            controller.as_mut(),
+            &task(),
+            &config,
+            &std::sync::atomic::AtomicBool::new(false),
+        )
+        .unwrap();
         assert!(shared.is_complete(), "{name} at {period} s");
         let mut unshared = Unshared(AnalyticPlant::new(model.clone(), 25e-6).unwrap());
-        let alone = simulate(&mut unshared, law(name, nominal).as_mut(), &task(), &config).unwrap();
+        let alone = simulate(
+            &mut unshared,
+            law(name, nominal).as_mut(),
+            &task(),
+            &config,
+            &std::sync::atomic::AtomicBool::new(false),
+        )
+        .unwrap();
         assert!(
             fingerprint(&shared) == fingerprint(&alone),
             "{name} at {period} s (noise: {noisy}): the shared terms changed the run"

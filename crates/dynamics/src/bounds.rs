@@ -222,17 +222,11 @@ fn better(m: usize, a: f64, b: f64) -> bool {
 
 impl Model {
     /// Estimates the model bounds of Properties 2.1, 2.3 and 2.4 over the joint ranges (see the
-    /// module documentation for the method and what the figures mean).
-    pub fn bounds(&self, search: &BoundsSearch) -> Result<ModelBounds, ModelError> {
-        let never = AtomicBool::new(false);
-        let bounds = self.bounds_interruptible(search, &never)?;
-        // `never` is never set, so that the search ran to its end.
-        Ok(bounds.unwrap_or_else(|| unreachable!("the search stopped without an interrupt")))
-    }
-
-    /// [`Model::bounds`], stopping at the next evaluated state once `interrupt` is set (a
-    /// Ctrl-C: on a robot of some tens of joints the search takes minutes): `None` then.
-    pub fn bounds_interruptible(
+    /// module documentation for the method and what the figures mean), stopping at the next
+    /// evaluated state once `interrupt` is set (a Ctrl-C: on a robot of some tens of joints the
+    /// search takes minutes): `None` then. Pass `&AtomicBool::new(false)` for a search that
+    /// runs to its end.
+    pub fn bounds(
         &self,
         search: &BoundsSearch,
         interrupt: &AtomicBool,

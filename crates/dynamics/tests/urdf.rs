@@ -6,6 +6,7 @@ mod common;
 
 use common::crs_a465;
 use dynamics::{BoundsSearch, Model, ModelError};
+use std::sync::atomic::AtomicBool;
 
 fn rel(a: f64, b: f64) -> f64 {
     ((a - b) / b).abs()
@@ -50,7 +51,10 @@ fn bundled_urdf_is_the_spec_model() {
 
 #[test]
 fn bounds_match_the_spec_figures() {
-    let b = crs_a465().bounds(&BoundsSearch::default()).unwrap();
+    let b = crs_a465()
+        .bounds(&BoundsSearch::default(), &AtomicBool::new(false))
+        .unwrap()
+        .unwrap();
     assert!(rel(b.lambda_h, 0.0307) < 0.01, "lambda_h = {}", b.lambda_h);
     assert!(
         rel(b.lambda_big_h, 1.113) < 0.01,
@@ -129,22 +133,24 @@ fn min_max_eig_and_gravity(model: &Model, q: &[f64]) -> (f64, f64, f64) {
     )
 }
 
-/// The interruptible search: an interrupt stops it before its next state (`None`); without
-/// one it gives the plain search's figures, bit for bit.
+/// An interrupt stops the search before its next state (`None`); an unset flag lets it run to
+/// its end, with the same figures each time.
 #[test]
 fn an_interrupt_stops_the_bounds_search() {
-    use std::sync::atomic::AtomicBool;
     let model = crs_a465();
     let search = BoundsSearch::default();
-    let plain = model.bounds(&search).unwrap();
+    let plain = model
+        .bounds(&search, &AtomicBool::new(false))
+        .unwrap()
+        .unwrap();
     let unset = model
-        .bounds_interruptible(&search, &AtomicBool::new(false))
+        .bounds(&search, &AtomicBool::new(false))
         .unwrap()
         .unwrap();
     assert_eq!(format!("{plain:?}"), format!("{unset:?}"));
     assert!(
         model
-            .bounds_interruptible(&search, &AtomicBool::new(true))
+            .bounds(&search, &AtomicBool::new(true))
             .unwrap()
             .is_none()
     );
@@ -157,7 +163,10 @@ fn an_interrupt_stops_the_bounds_search() {
 fn bounds_of_large_models_stay_in_budget_and_are_not_beaten() {
     for (name, model) in common::test_models().into_iter().skip(1) {
         let search = BoundsSearch::default();
-        let b = model.bounds(&search).unwrap();
+        let b = model
+            .bounds(&search, &AtomicBool::new(false))
+            .unwrap()
+            .unwrap();
         let refine_cap = search.refine_states;
         assert!(
             b.states <= search.samples + refine_cap,

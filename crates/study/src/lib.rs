@@ -17,7 +17,8 @@
 //! use study::{PlantKind, Scenario, run_controllers};
 //!
 //! let scenario = Scenario::load("assets/scenarios/paper.toml")?;
-//! let runs = run_controllers(&scenario, &scenario.controllers, PlantKind::Analytic, &scenario.config)?;
+//! let never = std::sync::atomic::AtomicBool::new(false); // no Ctrl-C handler here
+//! let runs = run_controllers(&scenario, &scenario.controllers, PlantKind::Analytic, &scenario.config, &never)?;
 //! for run in &runs {
 //!     // In SI units inside (rad, or m for a prismatic joint); reports convert.
 //!     let deg: Vec<f64> = run.metrics.rmse.iter().map(|e| e.to_degrees()).collect();
@@ -55,14 +56,12 @@ pub use interrupt::install_interrupt_handler;
 pub use paper::PAPER_TABLE_I;
 pub use plant_kind::{PlantKind, PlantSettings};
 pub use run_report::{ReportedMetrics, RunReport, RunStatus, gains_text};
-pub use runner::{
-    controller_labels, run_controllers, run_controllers_interruptible, unique_labels,
-};
+pub use runner::{controller_labels, run_controllers, unique_labels};
 pub use sampling::{RateResult, sampling_study};
 pub use scenario::Scenario;
 pub use starter::{
     BASELINE_BANDWIDTH, StarterOptions, model_gains, starter_scenario, starter_toml,
     write_starter_scenario,
 };
-pub use theorem_report::{TheoremReport, model_bounds, model_bounds_interruptible, theorem_report};
+pub use theorem_report::{TheoremReport, model_bounds, theorem_report};
 pub use work::WorkEstimate;

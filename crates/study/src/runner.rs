@@ -2,7 +2,7 @@
 
 use std::sync::atomic::AtomicBool;
 
-use control::{LawConfig, Run, SimulationConfig, simulate_interruptible};
+use control::{LawConfig, Run, SimulationConfig, simulate};
 
 use crate::error::StudyError;
 use crate::plant_kind::PlantKind;
@@ -38,25 +38,11 @@ pub fn unique_labels<'a>(names: impl IntoIterator<Item = &'a str>) -> Vec<String
 /// order given, each run named by [`controller_labels`]; a run that stops early is a [`Run`] with its [`Run::stop`], holding what it
 /// recorded up to the stop. Errors are only for runs that cannot start (a plant or controller
 /// that cannot be built, bad settings).
+///
+/// Each run stops at its next control sample once `interrupt` is set (a Ctrl-C handler sets
+/// it; pass `&AtomicBool::new(false)` for none): those runs end with
+/// [`control::SimulationError::Interrupted`] and keep what they recorded.
 pub fn run_controllers(
-    scenario: &Scenario,
-    controllers: &[LawConfig],
-    plant: PlantKind,
-    config: &SimulationConfig,
-) -> Result<Vec<Run>, StudyError> {
-    run_controllers_interruptible(
-        scenario,
-        controllers,
-        plant,
-        config,
-        &AtomicBool::new(false),
-    )
-}
-
-/// [`run_controllers`], each run stopping at its next control sample once `interrupt` is set
-/// (a Ctrl-C handler sets it): those runs end with [`control::SimulationError::Interrupted`]
-/// and keep what they recorded.
-pub fn run_controllers_interruptible(
     scenario: &Scenario,
     controllers: &[LawConfig],
     plant: PlantKind,
@@ -102,7 +88,7 @@ fn run_one(
             plant: kind.name(),
             source,
         })?;
-    simulate_interruptible(
+    simulate(
         plant.as_mut(),
         controller.as_mut(),
         &scenario.task,

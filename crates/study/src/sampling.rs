@@ -5,7 +5,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use crate::error::StudyError;
 use crate::plant_kind::PlantKind;
 use crate::run_report::ReportedMetrics;
-use crate::runner::run_controllers_interruptible;
+use crate::runner::run_controllers;
 use crate::scenario::Scenario;
 use crate::units::joint_kinds;
 
@@ -44,7 +44,7 @@ pub fn sampling_study(
         let mut config = scenario.config.clone();
         config.control_period = 1.0 / rate;
         config.record_metrics_only();
-        let runs = run_controllers_interruptible(scenario, laws, plant, &config, interrupt)?;
+        let runs = run_controllers(scenario, laws, plant, &config, interrupt)?;
         if interrupt.load(Ordering::SeqCst) {
             return Ok(None);
         }

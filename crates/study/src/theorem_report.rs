@@ -50,17 +50,11 @@ pub fn theorem_report(scenario: &Scenario, bounds: &ModelBounds) -> Option<Theor
     Some(TheoremReport { inputs, figures })
 }
 
-/// The model bounds of the scenario's model, with the default search.
-pub fn model_bounds(scenario: &Scenario) -> Result<ModelBounds, StudyError> {
-    Ok(scenario.model.bounds(&BoundsSearch::default())?)
-}
-
-/// [`model_bounds`], or `None` when `interrupt` is set before the search ends.
-pub fn model_bounds_interruptible(
+/// The model bounds of the scenario's model, with the default search; `None` when `interrupt`
+/// is set before the search ends.
+pub fn model_bounds(
     scenario: &Scenario,
     interrupt: &AtomicBool,
 ) -> Result<Option<ModelBounds>, StudyError> {
-    Ok(scenario
-        .model
-        .bounds_interruptible(&BoundsSearch::default(), interrupt)?)
+    Ok(scenario.model.bounds(&BoundsSearch::default(), interrupt)?)
 }

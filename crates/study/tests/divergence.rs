@@ -25,6 +25,7 @@ fn a_diverging_controller_is_reported_and_the_others_still_run() {
         &scenario.controllers,
         PlantKind::Analytic,
         &scenario.config,
+        &std::sync::atomic::AtomicBool::new(false),
     )
     .unwrap();
     let reports: Vec<RunReport> = runs
@@ -73,6 +74,7 @@ fn a_stopped_run_records_its_last_control_samples_and_the_stop_state() {
         std::slice::from_ref(&proposed),
         PlantKind::Analytic,
         &scenario.config,
+        &std::sync::atomic::AtomicBool::new(false),
     )
     .unwrap()
     .remove(0);
@@ -117,6 +119,7 @@ fn reports_say_which_gains_ran() {
         std::slice::from_ref(law),
         PlantKind::Analytic,
         &short.config,
+        &std::sync::atomic::AtomicBool::new(false),
     )
     .unwrap()
     .remove(0);
@@ -142,6 +145,7 @@ fn two_gain_sets_of_one_law_get_distinct_labels() {
         &scenario.controllers,
         PlantKind::Analytic,
         &scenario.config,
+        &std::sync::atomic::AtomicBool::new(false),
     )
     .unwrap();
     let names: Vec<&str> = runs.iter().map(|r| r.controller.as_str()).collect();

@@ -40,6 +40,7 @@ fn the_paper_figures_are_written_from_a_study() {
         &scenario.controllers,
         study::PlantKind::Analytic,
         &scenario.config,
+        &std::sync::atomic::AtomicBool::new(false),
     )
     .unwrap();
     let dir = std::env::temp_dir().join(format!("smc_arm_paper_figures_{}", std::process::id()));

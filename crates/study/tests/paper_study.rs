@@ -22,6 +22,7 @@ fn run_all(scenario: &Scenario) -> Vec<Run> {
         &scenario.controllers,
         PlantKind::Analytic,
         &scenario.config,
+        &std::sync::atomic::AtomicBool::new(false),
     )
     .unwrap()
 }
@@ -33,6 +34,7 @@ fn run_one(scenario: &Scenario, law: &LawConfig, config: &SimulationConfig) -> R
         std::slice::from_ref(law),
         PlantKind::Analytic,
         config,
+        &std::sync::atomic::AtomicBool::new(false),
     )
     .unwrap()
     .remove(0)
@@ -79,7 +81,9 @@ fn reaching_happens_before_theorem_3_1_bound_when_its_condition_holds() {
     // Kv = diag(700, 200, 200). With a 0.5 deg initial error it holds; then s must reach its
     // band before T_max.
     let mut scenario = paper();
-    let bounds = study::model_bounds(&scenario).unwrap();
+    let bounds = study::model_bounds(&scenario, &std::sync::atomic::AtomicBool::new(false))
+        .unwrap()
+        .unwrap();
     let paper_theorem = study::theorem_report(&scenario, &bounds).unwrap();
     assert!(!paper_theorem.figures.condition_12);
     assert!(paper_theorem.figures.t_max.is_none());
@@ -192,7 +196,14 @@ fn bad_configs_are_errors() {
     let mut c = scenario.controllers[0].build(&scenario.model).unwrap();
     let mut config = scenario.config.clone();
     config.control_period = 0.0;
-    let e = simulate(&mut plant, c.as_mut(), &scenario.task, &config).unwrap_err();
+    let e = simulate(
+        &mut plant,
+        c.as_mut(),
+        &scenario.task,
+        &config,
+        &std::sync::atomic::AtomicBool::new(false),
+    )
+    .unwrap_err();
     assert!(
         matches!(
             e,
@@ -234,7 +245,9 @@ fn readme_headline_figures_hold() {
             );
         }
     }
-    let b = study::model_bounds(&scenario).unwrap();
+    let b = study::model_bounds(&scenario, &std::sync::atomic::AtomicBool::new(false))
+        .unwrap()
+        .unwrap();
     for (what, got, readme) in [
         ("lambda_h", b.lambda_h, 0.03073),
         ("lambda_H", b.lambda_big_h, 1.1128),

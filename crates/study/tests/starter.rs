@@ -41,7 +41,14 @@ fn test_urdfs(tag: &str) -> Vec<(&'static str, PathBuf)> {
 
 /// `laws` of `scenario` run on the analytic plant.
 fn run_on_analytic(scenario: &study::Scenario, laws: &[control::LawConfig]) -> Vec<control::Run> {
-    study::run_controllers(scenario, laws, PlantKind::Analytic, &scenario.config).unwrap()
+    study::run_controllers(
+        scenario,
+        laws,
+        PlantKind::Analytic,
+        &scenario.config,
+        &std::sync::atomic::AtomicBool::new(false),
+    )
+    .unwrap()
 }
 
 #[test]

@@ -409,6 +409,7 @@ values = [-5.0, -10.0]
             &scenario.controllers,
             study::PlantKind::Analytic,
             &scenario.config,
+            &std::sync::atomic::AtomicBool::new(false),
         )
         .unwrap();
         let run = runs
@@ -570,6 +571,7 @@ fn a_prismatic_joint_is_written_in_its_own_units() {
         &scenario.controllers,
         study::PlantKind::Analytic,
         &scenario.config,
+        &std::sync::atomic::AtomicBool::new(false),
     )
     .unwrap();
     assert_eq!(rows.len(), runs.len());

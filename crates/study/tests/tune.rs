@@ -115,6 +115,7 @@ fn a_faster_loop_wins_and_the_best_reruns_to_the_reported_metrics() {
         std::slice::from_ref(best.config.as_ref().unwrap()),
         study::PlantKind::Analytic,
         &scenario.config,
+        &std::sync::atomic::AtomicBool::new(false),
     )
     .unwrap();
     let rmse: Vec<f64> = runs[0]

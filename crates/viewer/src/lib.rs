@@ -84,8 +84,7 @@ fn log_all(
     // every controller beside it) and Theorem 3.1: computed only when that law runs.
     let bounds = if runs.iter().any(|r| r.controller == "proposed") {
         let started = Instant::now();
-        let bounds =
-            study::model_bounds_interruptible(scenario, interrupt).context("model bounds")?;
+        let bounds = study::model_bounds(scenario, interrupt).context("model bounds")?;
         match &bounds {
             Some(b) => eprintln!(
                 "model bounds (Theorem 3.1): {} states, {:.2} s",

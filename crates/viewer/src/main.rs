@@ -100,13 +100,7 @@ fn run() -> Result<()> {
     )
     .check(args.allow_long)?;
     let start = Instant::now();
-    let runs = study::run_controllers_interruptible(
-        &scenario,
-        &sections,
-        plant,
-        &scenario.config,
-        &INTERRUPTED,
-    )?;
+    let runs = study::run_controllers(&scenario, &sections, plant, &scenario.config, &INTERRUPTED)?;
     let sim_wall = start.elapsed().as_secs_f64();
     for (run, law) in runs.iter().zip(&sections) {
         eprintln!("{}", study::RunReport::of(run, &scenario.model).summary());

@@ -163,6 +163,7 @@ fn saved_recording_holds_the_simulated_values() {
             controller.as_mut(),
             &scenario.task,
             &scenario.config,
+            &std::sync::atomic::AtomicBool::new(false),
         )
         .unwrap()
         .completed()

@@ -120,6 +120,7 @@ fn main() -> Result<()> {
         &scenario.controllers,
         PlantKind::Analytic,
         &scenario.config,
+        &std::sync::atomic::AtomicBool::new(false),
     )?;
     println!(
         "{}: RMSE of e over the run, deg per joint (the paper's Table I measure)",
@@ -193,8 +194,14 @@ mod tests {
             .unwrap();
         let mut laws = scenario.controllers.clone();
         laws.push(pd);
-        let runs = study::run_controllers(&scenario, &laws, PlantKind::Analytic, &scenario.config)
-            .unwrap();
+        let runs = study::run_controllers(
+            &scenario,
+            &laws,
+            PlantKind::Analytic,
+            &scenario.config,
+            &std::sync::atomic::AtomicBool::new(false),
+        )
+        .unwrap();
         assert!(runs.iter().all(|r| r.is_complete()), "{:?}", runs[2].stop);
         let (mine, builtin) = (&runs[2].recording, &runs[3].recording);
         assert!(mine.len() > 100);

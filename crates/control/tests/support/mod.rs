@@ -86,11 +86,17 @@ pub(crate) fn run(
         transient_end: duration / 2.0,
         ..SimulationConfig::default()
     };
-    simulate(&mut plant, controller, &task, &config)
-        .unwrap()
-        .completed()
-        .unwrap()
-        .recording
+    simulate(
+        &mut plant,
+        controller,
+        &task,
+        &config,
+        &std::sync::atomic::AtomicBool::new(false),
+    )
+    .unwrap()
+    .completed()
+    .unwrap()
+    .recording
 }
 
 /// The largest |x| of `series` (n values per sample) over samples whose time is in

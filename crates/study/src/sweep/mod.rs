@@ -18,9 +18,7 @@ use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::Instant;
 
-use control::{
-    AnalyticBatch, BATCH_LANES, BatchRun, LawConfig, simulate_batch, simulate_interruptible,
-};
+use control::{AnalyticBatch, BATCH_LANES, BatchRun, LawConfig, simulate, simulate_batch};
 
 use crate::error::{ScenarioError, StudyError};
 use crate::plant_kind::PlantKind;
@@ -648,7 +646,7 @@ impl Sweep {
                     setup.scenario.config.control_period,
                 )
                 .map_err(|e| e.to_string())?;
-            simulate_interruptible(
+            simulate(
                 plant.as_mut(),
                 controller.as_mut(),
                 &setup.scenario.task,
