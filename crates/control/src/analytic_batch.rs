@@ -18,7 +18,6 @@ use dynamics::{
 };
 
 use crate::plant::{PlantError, check_state, substeps};
-use crate::rk4::Stages;
 
 /// Up to [`BATCH_LANES`] analytic plants of one structure ([`AnalyticBatch::set_model`] gives a
 /// lane its own model), integrated together by RK4 at a fixed substep no larger than
@@ -394,94 +393,117 @@ impl<const W: usize> Lanes<W> {
                 }
             }
         }
+        let mut k_q = [[[0.0; W]; N]; 4];
+        let mut k_dq = [[[0.0; W]; N]; 4];
         let mut base = None;
-        let t = &self.t;
-        let stepped: Result<(), ()> = crate::rk4::step(
-            &mut q0,
-            &mut dq0,
-            h,
-            &mut Stages::new([[0.0; W]; N]),
-            |stage| {
-                let (qs, dqs, delta) = (stage.q, stage.dq, stage.delta);
-                let s = stage.index;
-                // Every lane's check at once (no branch per joint), then the lanes that fail:
-                // x 0 is 0 for a finite x and NaN otherwise, so a lane's sum of them is 0
-                // exactly when its stage state is finite (in vector registers, unlike a test
-                // per entry).
-                let mut zero = [0.0; W];
+        for s in 0..4 {
+            let (mut qs, mut dqs) = (q0, dq0);
+            let mut delta = [[0.0; W]; N];
+            if s > 0 {
+                let a = crate::rk4::NODES[s] * h;
                 for i in 0..N {
                     for lane in 0..W {
-                        zero[lane] += qs[i][lane] * 0.0 + dqs[i][lane] * 0.0;
+                        delta[i][lane] = a * k_q[s - 1][i][lane];
+                        qs[i][lane] = q0[i][lane] + delta[i][lane];
+                        dqs[i][lane] = dq0[i][lane] + a * k_dq[s - 1][i][lane];
                     }
                 }
-                // One test for the whole batch in the common case (NaN != 0 holds).
-                let mut any_failed = false;
+            }
+            // Every lane's check at once (no branch per joint), then the lanes that fail: x 0
+            // is 0 for a finite x and NaN otherwise, so a lane's sum of them is 0 exactly when
+            // its stage state is finite (in vector registers, unlike a test per entry).
+            let mut zero = [0.0; W];
+            for i in 0..N {
                 for lane in 0..W {
-                    any_failed |= alive[lane] & (zero[lane] != 0.0);
+                    zero[lane] += qs[i][lane] * 0.0 + dqs[i][lane] * 0.0;
                 }
-                if any_failed {
-                    for lane in 0..W {
-                        if alive[lane] && zero[lane] != 0.0 {
-                            failed[lane] = Some(PlantError::NonFinite {
-                                t: t[lane],
-                                q: (0..N).map(|i| qs[i][lane]).collect(),
-                                dq: (0..N).map(|i| dqs[i][lane]).collect(),
-                            });
-                            alive[lane] = false;
-                        }
+            }
+            // One test for the whole batch in the common case (NaN != 0 holds).
+            let mut any_failed = false;
+            for lane in 0..W {
+                any_failed |= alive[lane] & (zero[lane] != 0.0);
+            }
+            if any_failed {
+                for lane in 0..W {
+                    if alive[lane] && zero[lane] != 0.0 {
+                        failed[lane] = Some(PlantError::NonFinite {
+                            t: self.t[lane],
+                            q: (0..N).map(|i| qs[i][lane]).collect(),
+                            dq: (0..N).map(|i| dqs[i][lane]).collect(),
+                        });
+                        alive[lane] = false;
                     }
                 }
-                *stage.ddq = loop {
-                    // None running: every lane failed in this step.
-                    let source = (0..W).find(|&l| alive[l]).ok_or(())?;
-                    for lane in 0..W {
-                        if !alive[lane] {
-                            for i in 0..N {
-                                (qs[i][lane], dqs[i][lane], tau[i][lane], delta[i][lane]) = (
-                                    qs[i][source],
-                                    dqs[i][source],
-                                    tau[i][source],
-                                    delta[i][source],
-                                );
-                            }
-                        }
-                    }
-                    // As the single plant: the first stage's angles computed (again, when a lane
-                    // failed and took a live lane's copy), carried to the later stages (a dead
-                    // lane's copy of a live lane's state takes that lane's base too).
-                    let angles = match base.as_mut().filter(|_| s > 0) {
-                        Some(base) => {
-                            for lane in 0..W {
-                                if !alive[lane] {
-                                    K::copy_lane(base, lane, source);
-                                }
-                            }
-                            kernel.angles_moved(base, delta, qs)
-                        }
-                        None => *base.insert(kernel.angles(qs)),
-                    };
-                    match kernel.forward_dynamics_at(&angles, qs, dqs, &tau) {
-                        Ok(ddq) => break ddq,
-                        Err((lane, pivot, value)) => {
-                            // A copied lane fails as its source does.
-                            let lane = if alive[lane] { lane } else { source };
-                            failed[lane] = Some(PlantError::Model(
-                                dynamics::ModelError::NotPositiveDefinite {
-                                    q: (0..N).map(|i| qs[i][lane]).collect(),
-                                    pivot,
-                                    value,
-                                },
-                            ));
-                            alive[lane] = false;
-                        }
-                    }
+            }
+            let ddq = loop {
+                let Some(source) = (0..W).find(|&l| alive[l]) else {
+                    // Every lane failed in this step.
+                    self.alive = [false; W];
+                    return [true; W];
                 };
-                Ok(())
-            },
-        );
-        if stepped.is_err() {
-            self.alive = [false; W];
-            return [true; W];
+                for lane in 0..W {
+                    if !alive[lane] {
+                        for i in 0..N {
+                            (qs[i][lane], dqs[i][lane], tau[i][lane], delta[i][lane]) = (
+                                qs[i][source],
+                                dqs[i][source],
+                                tau[i][source],
+                                delta[i][source],
+                            );
+                        }
+                    }
+                }
+                // As the single plant: the first stage's angles computed (again, when a lane
+                // failed and took a live lane's copy), carried to the later stages (a dead
+                // lane's copy of a live lane's state takes that lane's base too).
+                let angles = match base.as_mut().filter(|_| s > 0) {
+                    Some(base) => {
+                        for lane in 0..W {
+                            if !alive[lane] {
+                                K::copy_lane(base, lane, source);
+                            }
+                        }
+                        kernel.angles_moved(base, &delta, &qs)
+                    }
+                    None => *base.insert(kernel.angles(&qs)),
+                };
+                match kernel.forward_dynamics_at(&angles, &qs, &dqs, &tau) {
+                    Ok(ddq) => break ddq,
+                    Err((lane, pivot, value)) => {
+                        // A copied lane fails as its source does.
+                        let lane = if alive[lane] { lane } else { source };
+                        failed[lane] = Some(PlantError::Model(
+                            dynamics::ModelError::NotPositiveDefinite {
+                                q: (0..N).map(|i| qs[i][lane]).collect(),
+                                pivot,
+                                value,
+                            },
+                        ));
+                        alive[lane] = false;
+                    }
+                }
+            };
+            k_dq[s] = ddq;
+            k_q[s] = dqs;
+        }
+        // The step's sum, as `rk4::step` takes it (WEIGHTS are 1, 2, 2, 1), written out here:
+        // the batch through `rk4::step` was 1.46x slower (throughput_64, eight lanes).
+        let h6 = h / crate::rk4::WEIGHT_DIVISOR;
+        for i in 0..N {
+            for lane in 0..W {
+                // Dead lanes compute too (their values are never read), so that the loop over
+                // lanes has no branch and vectorises.
+                q0[i][lane] += h6
+                    * (k_q[0][i][lane]
+                        + 2.0 * k_q[1][i][lane]
+                        + 2.0 * k_q[2][i][lane]
+                        + k_q[3][i][lane]);
+                dq0[i][lane] += h6
+                    * (k_dq[0][i][lane]
+                        + 2.0 * k_dq[1][i][lane]
+                        + 2.0 * k_dq[2][i][lane]
+                        + k_dq[3][i][lane]);
+            }
         }
         // Every lane's end state checked at once, as the stages' (the caller stops the lanes
         // that are not finite).

@@ -1,7 +1,8 @@
-//! Classical fourth-order Runge-Kutta, written once: its Butcher tableau is data (as MuJoCo's
-//! `mj_RungeKutta` keeps its own), and one step function serves the three kinds of state the
-//! analytic plants integrate: a model of any size (`Vec<f64>`), a fixed-size kernel's state on
-//! the stack (`[f64; N]`) and a batch's lanes (`[[f64; W]; N]`, joint-major).
+//! Classical fourth-order Runge-Kutta: its Butcher tableau is data (as MuJoCo's `mj_RungeKutta`
+//! keeps its own), and one step function serves the single plant's two kinds of state: a model
+//! of any size (`Vec<f64>`) and a fixed-size kernel's state on the stack (`[f64; N]`); a batch's
+//! lanes (`[[f64; W]; N]`) implement [`Entries`] too, but the batch keeps its own stage loop
+//! over the same constants (through `step` it measured 1.46x slower: docs/performance.md).
 //!
 //! The system is the model (1) as a first-order system: q' = dq, dq' = ddq(q, dq), where the
 //! caller's `derivative` gives ddq at each stage (and checks the stage state). Classical RK4's
@@ -12,14 +13,14 @@
 
 /// The nodes c_s: where stage s is evaluated, as a fraction of the step along the previous
 /// stage's slope.
-const NODES: [f64; 4] = [0.0, 0.5, 0.5, 1.0];
+pub(crate) const NODES: [f64; 4] = [0.0, 0.5, 0.5, 1.0];
 
 /// The weights b_s, times [`WEIGHT_DIVISOR`] (exact small integers, so that a weight of one
 /// costs no rounding: 1 x k is k).
 const WEIGHTS: [f64; 4] = [1.0, 2.0, 2.0, 1.0];
 
 /// The divisor of [`WEIGHTS`]: b = WEIGHTS / 6. The step divides h by it (h / 6, rounded once).
-const WEIGHT_DIVISOR: f64 = 6.0;
+pub(crate) const WEIGHT_DIVISOR: f64 = 6.0;
 
 /// A state (or a slope) of one of the kinds above, seen as its flat list of entries.
 pub(crate) trait Entries {
