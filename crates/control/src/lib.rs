@@ -48,7 +48,6 @@
 
 mod analytic_batch;
 mod analytic_plant;
-mod batch_simulation;
 mod bias_lanes;
 mod controller;
 mod event;
@@ -70,7 +69,6 @@ mod trajectory;
 
 pub use analytic_batch::AnalyticBatch;
 pub use analytic_plant::{AnalyticPlant, AnalyticSettings};
-pub use batch_simulation::{BatchRun, simulate_batch};
 pub use controller::{ControlError, Controller, check_inputs, check_torque, sig};
 pub use dynamics::BATCH_LANES;
 pub use event::{Event, EventKind};
@@ -85,8 +83,8 @@ pub use plant::{MAX_SUBSTEPS, Plant, PlantError, check_state, check_step, subste
 pub use recording::Recording;
 pub use registry::{LawConfig, LawSpec, Registry, RegistryError};
 pub use simulation::{
-    DEFAULT_TAIL_SAMPLES, MAX_CONTROL_SAMPLES, MAX_POSITION, MeasurementNoise, Run,
-    SimulationConfig, SimulationError, TrackingTask, simulate,
+    BatchRun, DEFAULT_TAIL_SAMPLES, MAX_CONTROL_SAMPLES, MAX_POSITION, MeasurementNoise, Run,
+    SimulationConfig, SimulationError, TrackingTask, simulate, simulate_batch,
 };
 pub use trajectory::{Reference, Trajectory, TrajectoryBounds, TrajectoryError, TrajectorySampler};
 

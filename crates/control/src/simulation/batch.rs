@@ -6,11 +6,13 @@ use std::time::Instant;
 
 use dynamics::BATCH_LANES;
 
+use super::config::{SimulationConfig, TrackingTask};
+use super::run::{Run, SimulationError};
+use super::state::RunState;
 use crate::analytic_batch::AnalyticBatch;
 use crate::bias_lanes::BiasLanes;
 use crate::controller::Controller;
 use crate::plant::PlantError;
-use crate::simulation::{Run, RunState, SimulationConfig, SimulationError, TrackingTask};
 
 /// One run of a batch: its controller, what it tracks and how it runs.
 pub struct BatchRun<'a> {
