@@ -320,6 +320,22 @@ fn sweep_files_are_checked_with_clear_errors() {
             "low <= high",
         ),
         ("samples = 0\n", "samples"),
+        // Work bounded before anything is built: an axis of 10^9 or i64::MAX values, and
+        // 10^8 samples, are refused as they are read (they allocated gigabytes, or panicked).
+        (
+            "[[grid]]\nkey = \"simulation.duration\"\nfrom = 1.0\nto = 2.0\ncount = 1000000000\n",
+            "grid[0].count",
+        ),
+        (
+            "[[grid]]\nkey = \"simulation.duration\"\nfrom = 1.0\nto = 2.0\ncount = 9223372036854775807\n",
+            "at most 10000000",
+        ),
+        ("samples = 100000000\n", "samples"),
+        // Two axes on one key: the first axis's column would be false.
+        (
+            "[[grid]]\nkey = \"simulation.duration\"\nvalues = [1.0]\n[[random]]\nkey = \"simulation.duration\"\nuniform = [1.0, 2.0]\n",
+            "axis 1 sets it",
+        ),
         ("plant = \"mujoco\"\n", "analytic"),
         ("speed = 3\n", "unknown field"),
     ] {

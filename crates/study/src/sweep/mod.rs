@@ -197,6 +197,15 @@ impl Sweep {
             let key = format!("grid[{i}]");
             let setting = Setting::parse(&g.key, &labels)
                 .map_err(|e| invalid(&format!("{key}.key"), g.key.clone(), e))?;
+            // Checked before the values are built: a count of 10^9 would allocate gigabytes
+            // before the case limit below refused it.
+            if let Some(count) = g.count.filter(|&c| c > MAX_CASES) {
+                return Err(invalid(
+                    &format!("{key}.count"),
+                    count.to_string(),
+                    format!("at most {MAX_CASES} (the most cases a sweep runs)"),
+                ));
+            }
             let values = match (&g.values, g.from, g.to, g.count) {
                 (Some(v), None, None, None) if !v.is_empty() => v.clone(),
                 (None, Some(from), Some(to), Some(count)) if count >= 1 => {
@@ -266,6 +275,17 @@ impl Sweep {
                 values,
             });
         }
+        // Two axes on one key would both set it, the later one winning: the first axis's
+        // column in the results would then be false.
+        for (i, axis) in axes.iter().enumerate() {
+            if let Some(j) = axes[..i].iter().position(|a| a.key == axis.key) {
+                return Err(invalid(
+                    &format!("axis {} (`{}`)", i + 1, axis.key),
+                    axis.key.clone(),
+                    format!("a key no other axis sets (axis {} sets it)", j + 1),
+                ));
+            }
+        }
         // A gain the law does not have is an error here, not in every case.
         for (i, axis) in axes.iter().enumerate() {
             if let Setting::Gain {
@@ -285,8 +305,12 @@ impl Sweep {
             }
         }
         let samples = file.samples.unwrap_or(1);
-        if samples == 0 {
-            return Err(invalid("samples", "0".into(), "at least 1".into()));
+        if samples == 0 || samples > MAX_CASES {
+            return Err(invalid(
+                "samples",
+                samples.to_string(),
+                format!("at least 1 and at most {MAX_CASES}"),
+            ));
         }
         let sweep = Self {
             path: path.to_path_buf(),
