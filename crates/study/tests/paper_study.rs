@@ -216,35 +216,141 @@ fn bad_configs_are_errors() {
     );
 }
 
-/// The headline figures of the README and docs/results.md, pinned: a change that moves them fails here. SFSSMC's RMSE to
-/// 1e-3 relative; the proposed law's to 1e-2 (its sampled sliding mode moves in the fourth
-/// digit with any change of floating-point rounding); the model bounds to 1 %.
+/// `x` written as `quoted` is written: as many decimals, or in the same exponent form (`1.6e7`).
+fn as_quoted(x: f64, quoted: &str) -> String {
+    let digits = |t: &str| t.split_once('.').map_or(0, |(_, d)| d.len());
+    match quoted.split_once('e') {
+        Some((mantissa, _)) => format!("{x:.*e}", digits(mantissa)),
+        None => format!("{x:.*}", digits(quoted)),
+    }
+}
+
+/// The cells of the row of the Markdown tables in `text` that starts with `label`.
+fn row<'t>(text: &'t str, file: &str, label: &str) -> Vec<&'t str> {
+    let start = format!("| {label} |");
+    let line = text
+        .lines()
+        .find(|l| l.starts_with(&start))
+        .unwrap_or_else(|| panic!("{file}: no table row `{label}`"));
+    // After the label (which may hold escaped pipes), the cells.
+    line[start.len()..]
+        .trim_end_matches('|')
+        .split('|')
+        .map(str::trim)
+        .collect()
+}
+
+/// The numbers the README and docs/results.md quote from the paper study are what the code
+/// gives, at the precision they are printed with: read from the pages themselves, so that a
+/// change that moves a figure fails here until the pages say the new one (and a page edited by
+/// hand fails too). Table I in both pages (and the paper's columns against
+/// [`study::PAPER_TABLE_I`]), docs/results.md's table of metrics, the README's RMS torque.
 #[test]
-fn readme_headline_figures_hold() {
+fn quoted_figures_are_what_the_code_gives() {
     let scenario = paper();
     let runs = run_all(&scenario);
-    let readme = [
-        ("proposed", [0.7093, 0.7149, 0.7087], 1e-2),
-        ("sfssmc", [1.0009, 1.0429, 0.9478], 1e-3),
-    ];
-    for (name, rmse, tolerance) in readme {
-        let run = runs.iter().find(|r| r.controller == name).unwrap();
-        for (i, (got, readme)) in run
-            .metrics
-            .rmse
+    let run = |name: &str| runs.iter().find(|r| r.controller == name).unwrap();
+    let (proposed, sfssmc) = (&run("proposed").metrics, &run("sfssmc").metrics);
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../../");
+    let read = |file: &str| std::fs::read_to_string(format!("{root}{file}")).unwrap();
+    let check = |file: &str, what: &str, got: f64, quoted: &str| {
+        let quoted = quoted.trim_end_matches(" s");
+        assert_eq!(
+            as_quoted(got, quoted),
+            quoted,
+            "{file}: {what} is quoted as {quoted}, the code gives {got}"
+        );
+    };
+    let paper_i = |name: &str| {
+        study::PAPER_TABLE_I
             .iter()
-            .map(|e| e.to_degrees())
-            .zip(rmse)
-            .enumerate()
-        {
-            let rel = (got - readme).abs() / readme;
-            assert!(
-                rel < tolerance,
-                "{name} e{}: RMSE {got:.5} deg, README {readme}",
-                i + 1
+            .find(|(n, _)| *n == name)
+            .unwrap()
+            .1
+    };
+    for file in ["README.md", "docs/results.md"] {
+        let text = read(file);
+        for i in 0..3 {
+            let cells = row(&text, file, &format!("e{}", i + 1));
+            let what = |law: &str| format!("Table I, {law} e{}", i + 1);
+            check(
+                file,
+                &what("proposed"),
+                proposed.rmse[i].to_degrees(),
+                cells[0],
+            );
+            check(
+                file,
+                &what("the paper's proposed"),
+                paper_i("proposed")[i],
+                cells[1],
+            );
+            check(file, &what("sfssmc"), sfssmc.rmse[i].to_degrees(), cells[2]);
+            check(
+                file,
+                &what("the paper's sfssmc"),
+                paper_i("sfssmc")[i],
+                cells[3],
             );
         }
     }
+    let file = "docs/results.md";
+    let text = read(file);
+    let deg = |v: &[f64]| v.iter().map(|x| x.to_degrees()).collect::<Vec<_>>();
+    let rows: [(&str, Vec<f64>, Vec<f64>); 4] = [
+        (
+            "max \\|e\\| over the last 2 s, deg",
+            deg(&proposed.max_abs_e_after),
+            deg(&sfssmc.max_abs_e_after),
+        ),
+        (
+            "RMS torque, N m",
+            proposed.rms_tau.clone(),
+            sfssmc.rms_tau.clone(),
+        ),
+        (
+            "peak \\|torque\\|, N m",
+            proposed.max_abs_tau.clone(),
+            sfssmc.max_abs_tau.clone(),
+        ),
+        (
+            "torque total variation, N m/s",
+            proposed.torque_tv_per_s.clone(),
+            sfssmc.torque_tv_per_s.clone(),
+        ),
+    ];
+    for (label, p, s) in rows {
+        let cells = row(&text, file, label);
+        for (law, values, cell) in [("proposed", p, cells[0]), ("sfssmc", s, cells[1])] {
+            let quoted: Vec<&str> = cell.split(", ").collect();
+            assert_eq!(quoted.len(), values.len(), "{file}: {label}, {law}: {cell}");
+            for (got, q) in values.iter().zip(quoted) {
+                check(file, &format!("{label}, {law}"), *got, q);
+            }
+        }
+    }
+    let cells = row(&text, file, "reaching time, band 0.5 rad/s");
+    check(
+        file,
+        "reaching time, proposed",
+        proposed.reach_time_s.unwrap(),
+        cells[0],
+    );
+    check(
+        file,
+        "reaching time, sfssmc",
+        sfssmc.reach_time_s.unwrap(),
+        cells[1],
+    );
+    let readme = read("README.md");
+    let rms = format!("RMS {:.0} N m on the", proposed.rms_tau[0]);
+    assert!(readme.contains(&rms), "README.md: no `{rms}`");
+}
+
+/// The model bounds that the README and docs/results.md quote, to 1 %.
+#[test]
+fn model_bounds_hold() {
+    let scenario = paper();
     let b = study::model_bounds(&scenario, &std::sync::atomic::AtomicBool::new(false))
         .unwrap()
         .unwrap();
