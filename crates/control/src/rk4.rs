@@ -1,8 +1,8 @@
 //! Classical fourth-order Runge-Kutta: its Butcher tableau is data (as MuJoCo's `mj_RungeKutta`
 //! keeps its own), and one step function serves the single plant's two kinds of state: a model
-//! of any size (`Vec<f64>`) and a fixed-size kernel's state on the stack (`[f64; N]`); a batch's
-//! lanes (`[[f64; W]; N]`) implement [`Entries`] too, but the batch keeps its own stage loop
-//! over the same constants (through `step` it measured 1.46x slower: docs/performance.md).
+//! of any size (`Vec<f64>`) and a fixed-size kernel's state on the stack (`[f64; N]`). A batch's
+//! lanes (`[[f64; W]; N]`) keep their own stage loop over the same constants: through `step`
+//! the batch measured 1.46x slower (docs/performance.md).
 //!
 //! The system is the model (1) as a first-order system: q' = dq, dq' = ddq(q, dq), where the
 //! caller's `derivative` gives ddq at each stage (and checks the stage state). Classical RK4's
@@ -47,17 +47,6 @@ impl<const N: usize> Entries for [f64; N] {
     #[inline(always)]
     fn entries_mut(&mut self) -> &mut [f64] {
         self
-    }
-}
-
-impl<const N: usize, const W: usize> Entries for [[f64; W]; N] {
-    #[inline(always)]
-    fn entries(&self) -> &[f64] {
-        self.as_flattened()
-    }
-    #[inline(always)]
-    fn entries_mut(&mut self) -> &mut [f64] {
-        self.as_flattened_mut()
     }
 }
 
