@@ -75,7 +75,7 @@ fn rk4_fixed<const N: usize, K: FixedDynamics<N>, const FROM_TERMS: bool>(
     t: f64,
     first: &StateTerms,
 ) -> Result<(), PlantError> {
-    let (Ok(q0), Ok(dq0), Ok(tau)) = (
+    let (Ok(mut q0), Ok(mut dq0), Ok(tau)) = (
         <[f64; N]>::try_from(&*q),
         <[f64; N]>::try_from(&*dq),
         <[f64; N]>::try_from(tau),
@@ -86,10 +86,9 @@ fn rk4_fixed<const N: usize, K: FixedDynamics<N>, const FROM_TERMS: bool>(
             expected: N,
         }));
     };
-    let (mut q1, mut dq1) = (q0, dq0);
     let mut base = None;
-    crate::rk4::step(&mut q1, &mut dq1, h, &mut Stages::new([0.0; N]), |stage| {
-        let (qs, dqs) = (&*stage.q, &*stage.dq);
+    crate::rk4::step(&mut q0, &mut dq0, h, &mut Stages::new([0.0; N]), |stage| {
+        let (qs, dqs) = (stage.q, stage.dq);
         if qs.iter().chain(dqs).any(|v| !v.is_finite()) {
             return Err(PlantError::NonFinite {
                 t,
@@ -116,8 +115,8 @@ fn rk4_fixed<const N: usize, K: FixedDynamics<N>, const FROM_TERMS: bool>(
         })?;
         Ok(())
     })?;
-    q.copy_from_slice(&q1);
-    dq.copy_from_slice(&dq1);
+    q.copy_from_slice(&q0);
+    dq.copy_from_slice(&dq0);
     Ok(())
 }
 

@@ -54,9 +54,9 @@ impl<const N: usize> Entries for [f64; N] {
 /// (`delta`, which a closed form carries its angles by) and the four stages' slopes.
 #[derive(Clone, Debug)]
 pub(crate) struct Stages<X> {
-    pub(crate) qs: X,
-    pub(crate) dqs: X,
-    pub(crate) delta: X,
+    qs: X,
+    dqs: X,
+    delta: X,
     k_q: [X; 4],
     k_dq: [X; 4],
 }
@@ -78,13 +78,11 @@ impl<X: Clone> Stages<X> {
 pub(crate) struct Stage<'a, X> {
     /// 0 to 3.
     pub(crate) index: usize,
-    /// The stage state: q, dq. The caller may change them before it computes ddq (a batch's
-    /// stopped lanes take a running lane's state); the slope k_q of the stage is `dq` as it
-    /// leaves `derivative`.
-    pub(crate) q: &'a mut X,
-    pub(crate) dq: &'a mut X,
+    /// The stage state: q, dq (the stage's slope k_q is this dq).
+    pub(crate) q: &'a X,
+    pub(crate) dq: &'a X,
     /// q - q0 (zero at the first stage).
-    pub(crate) delta: &'a mut X,
+    pub(crate) delta: &'a X,
     /// Where ddq goes.
     pub(crate) ddq: &'a mut X,
 }
