@@ -633,7 +633,7 @@ fn sweep_case(text: &str) {
         &sweep,
         &options,
         &std::sync::atomic::AtomicBool::new(false),
-        &|_, _| {},
+        &|_, _, _| {},
     ) else {
         return;
     };

@@ -163,6 +163,150 @@ fn a_run_interrupted_by_ctrl_c_and_resumed_equals_an_uninterrupted_one() {
     assert!(String::from_utf8_lossy(&again.stderr).contains("--resume"));
 }
 
+/// Runs `sweep` and returns its output, whatever its status.
+fn attempt(args: &[&str]) -> Output {
+    Command::new(SWEEP).args(args).output().unwrap()
+}
+
+#[test]
+fn a_run_killed_outright_loses_only_the_runs_under_way_and_a_second_run_is_refused() {
+    let dir = folder("kill");
+    let file = sweep_file(&dir, 150, 0.5);
+    let f = file.to_str().unwrap();
+    let whole = dir.join("whole");
+    run(&[f, "--out", whole.to_str().unwrap(), "--threads", "2"]);
+    let expected = rows(&whole.join("results.csv"));
+    let out = dir.join("killed");
+    let o = out.to_str().unwrap();
+    let mut child = Command::new(SWEEP)
+        .args([f, "--out", o, "--threads", "1"])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(600));
+    // A second sweep into the same folder while the first holds it: refused at once, naming
+    // the first's process.
+    let second = attempt(&[f, "--out", o, "--resume", "--threads", "1"]);
+    let journal = out.join("results.journal.csv");
+    let killed_midway = child.try_wait().unwrap().is_none();
+    if killed_midway {
+        let stderr = String::from_utf8_lossy(&second.stderr);
+        assert!(!second.status.success(), "{stderr}");
+        assert!(
+            stderr.contains(&format!("PID {}", child.id())),
+            "the refusal names the running sweep: {stderr}"
+        );
+        child.kill().unwrap();
+        child.wait().unwrap();
+        // SIGKILL: no handler ran, yet the journal holds every run that ended.
+        let kept = std::fs::read_to_string(&journal).unwrap();
+        assert!(
+            kept.lines().count() > 1,
+            "rows were journaled as they ended"
+        );
+        assert!(
+            !out.join("results.csv").exists(),
+            "nothing was written at the end"
+        );
+        // A line cut by the kill (simulated: half a row appended) is dropped on resume.
+        let mut cut = kept.clone();
+        cut.push_str(&kept.lines().nth(1).unwrap()[..20]);
+        std::fs::write(&journal, cut).unwrap();
+    } else {
+        child.wait().unwrap();
+        eprintln!("note: the sweep finished before the kill");
+    }
+    run(&[f, "--out", o, "--resume"]);
+    assert_eq!(rows(&out.join("results.csv")), expected);
+    assert!(
+        !journal.exists(),
+        "the journal is gone once the file holds its rows"
+    );
+    assert!(out.join("summary.json").exists());
+}
+
+#[test]
+fn resume_and_merge_refuse_rows_of_another_sweep_cut_files_and_duplicates() {
+    let dir = folder("refuse");
+    let file = sweep_file(&dir, 3, 0.1);
+    let f = file.to_str().unwrap();
+    let first = dir.join("first");
+    run(&[f, "--out", first.to_str().unwrap()]);
+    let results = first.join("results.csv");
+    let text = std::fs::read_to_string(&results).unwrap();
+    let refused = |args: &[&str], says: &str| {
+        let o = attempt(args);
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success(), "{args:?} was accepted");
+        assert!(
+            stderr.contains(says),
+            "{args:?}: expected `{says}` in: {stderr}"
+        );
+    };
+    let part = |tag: &str, body: &str| {
+        let p = dir.join(format!("{tag}.csv"));
+        std::fs::write(&p, body).unwrap();
+        p.to_str().unwrap().to_string()
+    };
+    let merged = dir.join("merged");
+    let m = merged.to_str().unwrap();
+    let cut = part("cut", &text[..text.len() - 10]);
+    refused(&[f, "--merge", &cut, "--out", m], "cut");
+    let twice = part(
+        "twice",
+        &format!("{text}{}\n", text.lines().nth(2).unwrap()),
+    );
+    refused(&[f, "--merge", &twice, "--out", m], "twice");
+    let banana = part("banana", &text.replacen(",complete,", ",banana,", 1));
+    refused(&[f, "--merge", &banana, "--out", m], "banana");
+    let r = results.to_str().unwrap();
+    refused(&[f, "--merge", r, "--shard", "1/2", "--out", m], "--shard");
+    refused(&[f, "--merge", r, "--resume", "--out", m], "--resume");
+    refused(
+        &[f, "--shard", "1/2", "--figures", m, "--out", m],
+        "--figures",
+    );
+    // Another sweep: the same file with one axis's range changed. Its rows, resumed or merged,
+    // are refused by their fingerprint before anything runs.
+    let other = dir.join("other.toml");
+    std::fs::write(
+        &other,
+        std::fs::read_to_string(&file)
+            .unwrap()
+            .replace("[0.0, 2.0]", "[0.0, 3.0]"),
+    )
+    .unwrap();
+    let g = other.to_str().unwrap();
+    refused(&[g, "--merge", r, "--out", m], "another sweep");
+    refused(
+        &[g, "--out", first.to_str().unwrap(), "--resume"],
+        "another sweep",
+    );
+    // A row of a case the sweep does not have.
+    let fingerprint = text.lines().nth(1).unwrap().split(',').nth(2).unwrap();
+    let beyond = part(
+        "beyond",
+        &text.replacen(
+            &format!("\n0,proposed,{fingerprint}"),
+            &format!("\n99,proposed,{fingerprint}"),
+            1,
+        ),
+    );
+    refused(
+        &[f, "--merge", &beyond, "--out", m],
+        "case 99, but this sweep has 3 cases",
+    );
+    // The merge never replaces a results file that is not one of its parts.
+    let copy = part("copy", &text);
+    refused(
+        &[f, "--merge", &copy, "--out", first.to_str().unwrap()],
+        "is not one of the parts",
+    );
+    run(&[f, "--merge", r, "--out", first.to_str().unwrap()]);
+    assert!(!merged.join("results.csv").exists());
+}
+
 const CLUSTER: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/cluster");
 
 /// The cluster scripts as Slurm and Kubernetes call them (the index in the environment):

@@ -392,7 +392,7 @@ pub(crate) fn sweep(
         options.threads = t.max(1);
     }
     let rows = detached(py, |interrupt| {
-        study::sweep::run_sweep(&sweep, &options, interrupt, &|_, _| {})
+        study::sweep::run_sweep(&sweep, &options, interrupt, &|_, _, _| {})
     })?
     .map_err(error)?;
     let bytes = study::sweep::rows_arrow(&sweep, &rows).map_err(error)?;

@@ -9,18 +9,26 @@
 //!
 //! Writes DIR/results.csv and DIR/results.arrow (DIR/results-K-of-N.* for a shard) and, for a
 //! whole sweep, DIR/summary.json and, with --figures, the figures; DIR defaults to
-//! `sweep_<name>` in the current folder. Files are written whole (nothing half-written on any
-//! stop). Ctrl-C stops taking runs, keeps every completed row, writes the files, and exits 130;
-//! `--resume` then runs only what is missing (and, on a complete file, only redraws).
+//! `sweep_<name>` in the current folder. Every row carries the sweep's fingerprint, and
+//! `--resume` and `--merge` refuse rows of another sweep, unknown cases or statuses, duplicates
+//! and cut files before anything runs. While it runs, the output is locked (a second sweep into
+//! the folder is refused) and each row is appended to DIR/results.journal.csv as its run ends,
+//! so that even a SIGKILL loses only the runs under way. Files are written whole (nothing
+//! half-written on any stop). Ctrl-C stops taking runs, keeps every completed row, writes the
+//! files, and exits 130; `--resume` then runs only what is missing (and, on a complete file,
+//! only redraws).
 
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
 use clap::Parser;
+use study::output_lock::OutputLock;
 use study::sweep::{
-    Sweep, SweepOptions, SweepRow, merge_rows, read_rows, rows_arrow, rows_csv, summary_json,
+    Sweep, SweepOptions, SweepRow, header_line, merge_rows, read_rows, row_line, rows_arrow,
+    rows_csv, summary_json, whole_lines,
 };
 
 #[derive(Parser)]
@@ -32,23 +40,25 @@ struct Args {
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
     /// Worker threads (default: every core).
-    #[arg(long, value_parser = smc_arm::threads_arg)]
+    #[arg(long, value_parser = smc_arm::threads_arg, conflicts_with = "merge")]
     threads: Option<usize>,
     /// Runs advanced together in lock step on the analytic plant, 1 to 8 (1: each run alone).
     /// The rows are the same bits either way; only the speed changes.
-    #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u8).range(1..=8))]
+    #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u8).range(1..=8), conflicts_with = "merge")]
     lanes: u8,
     /// Run only shard K of N (1-based): the cases c with c mod N = K - 1.
-    #[arg(long, value_name = "K/N", value_parser = shard)]
+    #[arg(long, value_name = "K/N", value_parser = shard, conflicts_with = "merge")]
     shard: Option<(usize, usize)>,
-    /// Keep the rows already in the output file and run only the missing ones.
-    #[arg(long)]
+    /// Keep the rows already in the output file (and its journal, when a run was killed) and
+    /// run only the missing ones.
+    #[arg(long, conflicts_with = "merge")]
     resume: bool,
     /// Run even when the estimated work is beyond 6e8 joint steps (plant steps x joints: 2e8 steps of a 3-joint arm).
-    #[arg(long)]
+    #[arg(long, conflicts_with = "merge")]
     allow_long: bool,
-    /// Write the sweep's figures (PNG and SVG) to DIR once every run is in.
-    #[arg(long, value_name = "DIR")]
+    /// Write the sweep's figures (PNG and SVG) to DIR once every run is in (not with --shard:
+    /// give it to the --merge that joins the shards).
+    #[arg(long, value_name = "DIR", conflicts_with = "shard")]
     figures: Option<PathBuf>,
     /// Join shard files (or any parts) into the file the unsharded run writes, and its summary.
     #[arg(long, num_args = 1.., value_name = "PART.csv")]
@@ -77,15 +87,12 @@ fn main() -> std::process::ExitCode {
             "\ninterrupted: finishing, keeping every completed row (Ctrl-C again to quit at once)",
         ),
     );
-    let result = run();
     // 130 (the shell's code for SIGINT) only when the interrupt cut the sweep short: one that
     // arrives after every run is in changes nothing, and the files are whole.
-    let whole = matches!(result, Ok(Whole::Yes));
-    let code = study::exit_code(result.map(|_| ()));
-    if INTERRUPTED.load(Ordering::SeqCst) && !whole {
-        return std::process::ExitCode::from(130);
+    match run() {
+        Ok(Whole::No) if INTERRUPTED.load(Ordering::SeqCst) => std::process::ExitCode::from(130),
+        result => study::exit_code(result.map(|_| ())),
     }
-    code
 }
 
 /// Whether the run left every row of its file in (a merge of every shard, or a sweep or shard
@@ -95,18 +102,15 @@ enum Whole {
     No,
 }
 
-fn write(path: &Path, bytes: &[u8]) -> Result<()> {
-    study::atomic_file::write_replacing(path, bytes)
-        .with_context(|| format!("cannot write {}", path.display()))
-}
-
-/// Writes the rows as `<csv>` and as the Arrow IPC file beside it (`.arrow`); returns its path.
+/// Writes the rows as `<csv>` and as the Arrow IPC file beside it (`.arrow`), as one set (a
+/// failure replaces neither); returns the Arrow file's path.
 fn write_rows(sweep: &Sweep, csv: &Path, rows: &[SweepRow]) -> Result<PathBuf> {
     let arrow = csv.with_extension("arrow");
     let bytes = rows_arrow(sweep, rows)
         .with_context(|| format!("cannot form the Arrow table {}", arrow.display()))?;
-    write(csv, rows_csv(sweep, rows).as_bytes())?;
-    write(&arrow, &bytes)?;
+    let text = rows_csv(sweep, rows);
+    study::atomic_file::write_set_replacing(&[(csv, text.as_bytes()), (&arrow, &bytes)])
+        .with_context(|| format!("cannot write {} and {}", csv.display(), arrow.display()))?;
     Ok(arrow)
 }
 
@@ -117,10 +121,11 @@ fn write_summary(
     summary: &Path,
     figures: Option<&Path>,
 ) -> Result<()> {
-    write(
+    study::atomic_file::write_replacing(
         summary,
         format!("{:#}\n", summary_json(sweep, rows)).as_bytes(),
-    )?;
+    )
+    .with_context(|| format!("cannot write {}", summary.display()))?;
     smc_arm::notice!("wrote {}", summary.display());
     if let Some(dir) = figures {
         for path in study::figure::sweep_figures(sweep, rows, dir)? {
@@ -128,6 +133,102 @@ fn write_summary(
         }
     }
     Ok(())
+}
+
+/// Reads a results file of `sweep` (every check of [`read_rows`]); `what` names the option it
+/// came from in errors.
+fn read_file(sweep: &Sweep, path: &Path, what: &str) -> Result<Vec<SweepRow>> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("{what}: cannot read {}", path.display()))?;
+    read_rows(sweep, &text).map_err(|e| anyhow::anyhow!("{what}: {}: {e}", path.display()))
+}
+
+/// Refuses rows that are not of shard `shard` of `shards` (a file of another shard).
+fn check_shard(rows: &[SweepRow], (shard, shards): (usize, usize), path: &Path) -> Result<()> {
+    if let Some(r) = rows.iter().find(|r| r.case % shards != shard) {
+        bail!(
+            "--resume: {}: a row of case {}, which is not in shard {}/{shards}",
+            path.display(),
+            r.case,
+            shard + 1
+        );
+    }
+    Ok(())
+}
+
+/// The journal: the rows of the runs done since the results file was last written, appended
+/// whole as each run ends, so that a run killed at any moment loses only the runs under way.
+/// Opened for appending: a new one gets the header; an existing one (on `--resume`) is read,
+/// a last line cut by a kill dropped, and appending goes on after its last whole line.
+fn open_journal(sweep: &Sweep, path: &Path) -> Result<(Vec<SweepRow>, std::fs::File)> {
+    use std::io::Write;
+    let context = || format!("cannot write the journal {}", path.display());
+    if !path.exists() {
+        let mut file = std::fs::File::create_new(path).with_context(context)?;
+        file.write_all(header_line(sweep).as_bytes())
+            .with_context(context)?;
+        file.sync_all().with_context(context)?;
+        return Ok((Vec::new(), file));
+    }
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("--resume: cannot read {}", path.display()))?;
+    let (whole, cut) = whole_lines(&text);
+    if cut {
+        smc_arm::notice!(
+            "{}: dropped its last line, cut by a run that was killed while writing it",
+            path.display()
+        );
+    }
+    let rows = if whole.is_empty() {
+        Vec::new()
+    } else {
+        read_rows(sweep, whole).map_err(|e| anyhow::anyhow!("--resume: {}: {e}", path.display()))?
+    };
+    let mut file = std::fs::OpenOptions::new()
+        .append(true)
+        .open(path)
+        .with_context(context)?;
+    file.set_len(whole.len() as u64).with_context(context)?;
+    if whole.is_empty() {
+        file.write_all(header_line(sweep).as_bytes())
+            .with_context(context)?;
+    }
+    Ok((rows, file))
+}
+
+/// `--merge`: the parts joined into the file the unsharded run writes, and its summary.
+fn merge(args: &Args, sweep: &Sweep, whole: &Path, summary: &Path) -> Result<Whole> {
+    let _lock =
+        OutputLock::acquire(whole).with_context(|| format!("--merge: {}", whole.display()))?;
+    let canonical = |p: &Path| std::fs::canonicalize(p).ok();
+    if whole.exists() && !args.merge.iter().any(|p| canonical(p) == canonical(whole)) {
+        bail!(
+            "--merge: {} exists and is not one of the parts: remove it, or choose another --out",
+            whole.display()
+        );
+    }
+    let mut parts = Vec::new();
+    for part in &args.merge {
+        parts.push(read_file(sweep, part, "--merge")?);
+    }
+    let rows = merge_rows(sweep, parts).map_err(|e| anyhow::anyhow!("--merge: {e}"))?;
+    let arrow = write_rows(sweep, whole, &rows)?;
+    smc_arm::notice!(
+        "merged {} rows into {} and {}",
+        rows.len(),
+        whole.display(),
+        arrow.display()
+    );
+    let expected = sweep.cases() * sweep.laws.len();
+    if rows.len() < expected {
+        smc_arm::notice!(
+            "{} of {expected} runs missing: the summary and figures wait for every shard",
+            expected - rows.len()
+        );
+        return Ok(Whole::No);
+    }
+    write_summary(sweep, &rows, summary, args.figures.as_deref())?;
+    Ok(Whole::Yes)
 }
 
 fn run() -> Result<Whole> {
@@ -148,32 +249,7 @@ fn run() -> Result<Whole> {
             .with_context(|| format!("--figures: cannot write in {}", dir.display()))?;
     }
     if !args.merge.is_empty() {
-        let mut parts = Vec::new();
-        for part in &args.merge {
-            let text = std::fs::read_to_string(part)
-                .with_context(|| format!("cannot read {}", part.display()))?;
-            parts.push(
-                read_rows(&sweep, &text).map_err(|e| anyhow::anyhow!("{}: {e}", part.display()))?,
-            );
-        }
-        let rows = merge_rows(&sweep, parts).map_err(|e| anyhow::anyhow!("--merge: {e}"))?;
-        let arrow = write_rows(&sweep, &whole, &rows)?;
-        smc_arm::notice!(
-            "merged {} rows into {} and {}",
-            rows.len(),
-            whole.display(),
-            arrow.display()
-        );
-        let expected = sweep.cases() * sweep.laws.len();
-        if rows.len() < expected {
-            smc_arm::notice!(
-                "{} of {expected} runs missing: the summary and figures wait for every shard",
-                expected - rows.len()
-            );
-            return Ok(Whole::No);
-        }
-        write_summary(&sweep, &rows, &summary, args.figures.as_deref())?;
-        return Ok(Whole::Yes);
+        return merge(&args, &sweep, &whole, &summary);
     }
     let (shard, shards) = args.shard.unwrap_or((0, 1));
     let file = if shards > 1 {
@@ -181,26 +257,47 @@ fn run() -> Result<Whole> {
     } else {
         whole.clone()
     };
+    let journal_path = file.with_extension("journal.csv");
     // Checked before the run: a typo in --out costs nothing.
     study::atomic_file::check_writable(&file)
         .with_context(|| format!("cannot write {}", file.display()))?;
-    let previous: Vec<SweepRow> = if args.resume && file.exists() {
-        let text = std::fs::read_to_string(&file)
-            .with_context(|| format!("--resume: cannot read {}", file.display()))?;
-        read_rows(&sweep, &text)
-            .map_err(|e| anyhow::anyhow!("--resume: {}: {e}", file.display()))?
-    } else {
-        if file.exists() && !args.resume {
-            bail!(
-                "{} exists: pass --resume to complete it, or choose another --out",
-                file.display()
-            );
+    // Held until the files are written: a second sweep into this folder is refused now, not
+    // after its runs.
+    let _lock =
+        OutputLock::acquire(&file).with_context(|| format!("cannot lock {}", file.display()))?;
+    if !args.resume {
+        for existing in [&file, &journal_path] {
+            if existing.exists() {
+                bail!(
+                    "{} exists: pass --resume to complete it, or choose another --out",
+                    existing.display()
+                );
+            }
         }
+    }
+    let previous = if file.exists() {
+        read_file(&sweep, &file, "--resume")?
+    } else {
         Vec::new()
     };
+    check_shard(&previous, (shard, shards), &file)?;
+    let (journaled, journal) = open_journal(&sweep, &journal_path)?;
+    check_shard(&journaled, (shard, shards), &journal_path)?;
+    // The journal's rows that the results file lacks (a run killed before it wrote the file;
+    // one killed after has both, equal but for the wall time).
+    let written: std::collections::HashSet<(usize, &str)> = previous
+        .iter()
+        .map(|r| (r.case, r.controller.as_str()))
+        .collect();
+    let journaled: Vec<SweepRow> = journaled
+        .into_iter()
+        .filter(|r| !written.contains(&(r.case, r.controller.as_str())))
+        .collect();
+    let known = merge_rows(&sweep, vec![previous, journaled])
+        .map_err(|e| anyhow::anyhow!("--resume: {e}"))?;
     let mut options = SweepOptions {
         shard: (shard, shards),
-        done: previous
+        done: known
             .iter()
             .map(|r| (r.case, r.controller.clone()))
             .collect(),
@@ -212,8 +309,9 @@ fn run() -> Result<Whole> {
         options.threads = t.max(1);
     }
     eprintln!(
-        "sweep `{}`: {} cases x {} controllers on the {} plant{}, {} threads{}",
+        "sweep `{}` ({}): {} cases x {} controllers on the {} plant{}, {} threads{}",
         sweep.name,
+        sweep.fingerprint(),
         sweep.cases(),
         sweep.laws.len(),
         sweep.plant,
@@ -223,20 +321,43 @@ fn run() -> Result<Whole> {
             String::new()
         },
         options.threads,
-        if previous.is_empty() {
+        if known.is_empty() {
             String::new()
         } else {
-            format!(", {} rows already done", previous.len())
+            format!(", {} rows already done", known.len())
         }
     );
     let started = Instant::now();
     let display = smc_arm::progress::Progress::new("runs", false);
-    let progress = |done: usize, total: usize| display.update(done, total, "");
+    let fingerprint = sweep.fingerprint();
+    let journal = Mutex::new(journal);
+    let journal_error: Mutex<Option<std::io::Error>> = Mutex::new(None);
+    let progress = |done: usize, total: usize, rows: &[SweepRow]| {
+        use std::io::Write;
+        let lines: String = rows.iter().map(|r| row_line(&fingerprint, r)).collect();
+        // One write of whole lines per run or batch: a kill cuts at most the last line.
+        let appended = match journal.lock() {
+            Ok(mut file) => file.write_all(lines.as_bytes()),
+            Err(_) => Ok(()),
+        };
+        if let Err(e) = appended {
+            if let Ok(mut slot) = journal_error.lock() {
+                slot.get_or_insert(e);
+            }
+            // Stop taking runs: their rows could not be kept if the process died.
+            INTERRUPTED.store(true, Ordering::SeqCst);
+        }
+        display.update(done, total, "");
+    };
     let rows = study::sweep::run_sweep(&sweep, &options, &INTERRUPTED, &progress)?;
     display.finish();
     let new = rows.len();
-    let rows = merge_rows(&sweep, vec![previous, rows]).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let rows = merge_rows(&sweep, vec![known, rows]).map_err(|e| anyhow::anyhow!("{e}"))?;
     let arrow = write_rows(&sweep, &file, &rows)?;
+    // Every journaled row is in the file now.
+    drop(journal);
+    std::fs::remove_file(&journal_path)
+        .with_context(|| format!("cannot remove the journal {}", journal_path.display()))?;
     let stable = rows.iter().filter(|r| r.status == "complete").count();
     smc_arm::notice!(
         "wrote {} and {} ({} rows, {new} new, {stable} complete) in {:.1} s",
@@ -245,6 +366,16 @@ fn run() -> Result<Whole> {
         rows.len(),
         started.elapsed().as_secs_f64()
     );
+    if let Some(e) = journal_error
+        .into_inner()
+        .unwrap_or_else(|e| e.into_inner())
+    {
+        bail!(
+            "stopped taking runs: cannot append to the journal {}: {e}; the rows done are in {}, run again with --resume for the rest",
+            journal_path.display(),
+            file.display()
+        );
+    }
     let expected = (0..sweep.cases()).filter(|c| c % shards == shard).count() * sweep.laws.len();
     if rows.len() < expected {
         smc_arm::notice!(

@@ -112,6 +112,44 @@ pub fn write_replacing(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     }
 }
 
+/// Writes several files as one set, each as [`write_replacing`] would: every temporary is
+/// written and synced first, and only then is each moved into place, so that a failure while
+/// writing (a full disk) replaces none of them and never leaves a new file beside an old one
+/// of the same set.
+pub fn write_set_replacing(files: &[(&Path, &[u8])]) -> std::io::Result<()> {
+    let mut ready: Vec<(PathBuf, Option<PathBuf>)> = Vec::with_capacity(files.len());
+    let result = (|| {
+        for (path, bytes) in files {
+            match resolve(path)? {
+                // Written through last, with the moves: nothing to prepare.
+                Target::Device(device) => ready.push((device, None)),
+                Target::File(file) => {
+                    let temporary = temporary_beside(&file);
+                    ready.push((file, Some(temporary.clone())));
+                    let mut out = std::fs::File::create_new(&temporary)?;
+                    out.write_all(bytes)?;
+                    out.sync_all()?;
+                }
+            }
+        }
+        for ((target, temporary), (_, bytes)) in ready.iter().zip(files) {
+            match temporary {
+                Some(temporary) => std::fs::rename(temporary, target)?,
+                None => {
+                    let mut out = std::fs::OpenOptions::new().write(true).open(target)?;
+                    out.write_all(bytes)?;
+                    out.flush()?;
+                }
+            }
+        }
+        Ok(())
+    })();
+    for temporary in ready.iter().filter_map(|(_, t)| t.as_ref()) {
+        let _ = std::fs::remove_file(temporary);
+    }
+    result
+}
+
 /// Checks, before a long computation, that `path` can be written later: its folder exists (it
 /// is created if not) and a temporary file can be made there (and is removed at once).
 pub fn check_writable(path: &Path) -> std::io::Result<()> {

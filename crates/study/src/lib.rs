@@ -35,6 +35,7 @@ pub mod figure;
 #[cfg(feature = "interrupt")]
 mod interrupt;
 pub mod optimise;
+pub mod output_lock;
 pub mod palette;
 mod paper;
 mod plant_kind;

@@ -50,7 +50,7 @@ fn run_all(s: &Sweep) -> Vec<study::sweep::SweepRow> {
         s,
         &SweepOptions::default(),
         &AtomicBool::new(false),
-        &|_, _| {},
+        &|_, _, _| {},
     )
     .unwrap()
 }
@@ -78,7 +78,7 @@ fn rows_do_not_depend_on_threads_or_shards_and_read_back() {
             shard,
             ..SweepOptions::default()
         };
-        run_sweep(&s, &options, &stop, &|_, _| {}).unwrap()
+        run_sweep(&s, &options, &stop, &|_, _, _| {}).unwrap()
     };
     let one = run(1, (0, 1));
     assert_eq!(one.len(), 16, "8 cases x 2 controllers");
@@ -93,7 +93,7 @@ fn rows_do_not_depend_on_threads_or_shards_and_read_back() {
             ..SweepOptions::default()
         },
         &stop,
-        &|_, _| {},
+        &|_, _, _| {},
     )
     .unwrap();
     assert_eq!(no_wall(&csv), no_wall(&rows_csv(&s, &alone)));
@@ -102,6 +102,31 @@ fn rows_do_not_depend_on_threads_or_shards_and_read_back() {
     assert_eq!(no_wall(&csv), no_wall(&rows_csv(&s, &merged)));
     // The CSV reads back to itself, byte for byte.
     assert_eq!(rows_csv(&s, &read_rows(&s, &csv).unwrap()), csv);
+    // The fingerprint depends on what sets the rows, not on where the sweep file is.
+    let moved = {
+        let text = std::fs::read_to_string(&s.path).unwrap();
+        let path = s.path.with_file_name("threads_moved.toml");
+        std::fs::write(
+            &path,
+            text.replace("name = \"threads\"", "name = \"renamed\""),
+        )
+        .unwrap();
+        Sweep::load(&path).unwrap()
+    };
+    assert_eq!(moved.fingerprint(), s.fingerprint());
+    assert_eq!(rows_csv(&moved, &read_rows(&moved, &csv).unwrap()), csv);
+    let mut other = s.clone();
+    other.seed += 1;
+    assert_ne!(other.fingerprint(), s.fingerprint());
+    let e = read_rows(&other, &csv).unwrap_err();
+    assert!(e.contains("another sweep") && e.contains("line 2"), "{e}");
+    let mut gains = s.clone();
+    gains.laws.reverse();
+    assert_ne!(
+        gains.fingerprint(),
+        s.fingerprint(),
+        "the controllers' order is a row's order"
+    );
     // A resumed run skips what is done.
     let done: Vec<(usize, String)> = one[..5]
         .iter()
@@ -114,7 +139,7 @@ fn rows_do_not_depend_on_threads_or_shards_and_read_back() {
             ..SweepOptions::default()
         },
         &stop,
-        &|_, _| {},
+        &|_, _, _| {},
     )
     .unwrap();
     assert_eq!(rest.len(), 11);
@@ -173,13 +198,18 @@ uniform = [0.0, 2e-3]
             shard,
             ..SweepOptions::default()
         };
-        run_sweep(&s, &options, &stop, &|_, _| {}).unwrap()
+        run_sweep(&s, &options, &stop, &|_, _, _| {}).unwrap()
     };
     let alone = rows_csv(&s, &run(1, 1, (0, 1)));
+    let column = alone
+        .lines()
+        .next()
+        .and_then(|h| h.split(',').position(|c| c == "status"))
+        .unwrap();
     let statuses: Vec<&str> = alone
         .lines()
         .skip(1)
-        .map(|l| l.split(',').nth(3).unwrap_or(""))
+        .map(|l| l.split(',').nth(column).unwrap_or(""))
         .collect();
     assert!(
         alone.contains("diverged") && alone.contains("complete"),
@@ -338,6 +368,11 @@ fn sweep_files_are_checked_with_clear_errors() {
         ),
         ("plant = \"mujoco\"\n", "analytic"),
         ("speed = 3\n", "unknown field"),
+        // A label twice in `controllers`: two rows of one (case, label) could not be told apart.
+        (
+            "controllers = [\"sfssmc\", \"proposed\", \"sfssmc\"]\n",
+            "listed twice",
+        ),
     ] {
         let path = dir.join("bad.toml");
         std::fs::write(&path, format!("{head}{body}")).unwrap();
@@ -656,7 +691,7 @@ values = [0.0, 0.3]
             lanes,
             ..SweepOptions::default()
         };
-        run_sweep(&s, &options, &stop, &|_, _| {}).unwrap()
+        run_sweep(&s, &options, &stop, &|_, _, _| {}).unwrap()
     };
     let rows = run(1);
     assert_eq!(
@@ -691,7 +726,7 @@ values = [0.0, 0.3]
         "[[grid]]\nkey = \"simulation.saturation\"\nvalues = [-1.0]\n",
     ))
     .unwrap();
-    let rows = run_sweep(&bad, &SweepOptions::default(), &stop, &|_, _| {}).unwrap();
+    let rows = run_sweep(&bad, &SweepOptions::default(), &stop, &|_, _, _| {}).unwrap();
     assert!(!rows.is_empty());
     for r in &rows {
         assert!(

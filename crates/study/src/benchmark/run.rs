@@ -179,7 +179,7 @@ pub fn run_benchmark(
                 allow_long: options.allow_long,
                 ..SweepOptions::default()
             };
-            let rows = run_sweep(&sweep, &sweep_options, interrupt, &|_, _| {})?;
+            let rows = run_sweep(&sweep, &sweep_options, interrupt, &|_, _, _| {})?;
             if interrupt.load(Ordering::SeqCst) {
                 result.interrupted = true;
                 return Ok(result);

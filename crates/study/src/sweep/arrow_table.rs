@@ -30,9 +30,14 @@ pub fn rows_arrow(sweep: &Sweep, rows: &[SweepRow]) -> Result<Vec<u8>, ArrowErro
         Field::new(names[1].clone(), DataType::Utf8, false),
         text(rows.iter().map(|r| Some(r.controller.as_str())).collect()),
     ));
+    let fingerprint = sweep.fingerprint();
+    columns.push((
+        Field::new(names[2].clone(), DataType::Utf8, false),
+        text(rows.iter().map(|_| Some(fingerprint.as_str())).collect()),
+    ));
     for k in 0..a {
         columns.push((
-            Field::new(names[2 + k].clone(), DataType::Float64, false),
+            Field::new(names[3 + k].clone(), DataType::Float64, false),
             float(rows.iter().map(|r| Some(r.values[k])).collect()),
         ));
     }

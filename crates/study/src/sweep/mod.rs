@@ -9,6 +9,7 @@
 pub(crate) mod arrow_table;
 mod batching;
 mod file;
+mod fingerprint;
 pub(crate) mod setting;
 pub(crate) mod spread;
 pub(crate) mod table;
@@ -27,8 +28,12 @@ use crate::scenario::Scenario;
 use crate::work::WorkEstimate;
 pub use arrow_table::rows_arrow;
 use batching::{Batching, GroupKey};
+pub use fingerprint::RESULTS_VERSION;
 pub use setting::{SETTING_KEYS, Setting};
-pub use table::{SweepRow, headline_kind, merge_rows, read_rows, rows_csv, summary_json};
+pub use table::{
+    SweepRow, header_line, headline_kind, merge_rows, read_rows, row_line, rows_csv, summary_json,
+    whole_lines,
+};
 
 /// How an axis draws its values.
 #[derive(Clone, Debug, PartialEq)]
@@ -167,7 +172,14 @@ impl Sweep {
             None => all,
             Some(names) => {
                 let mut chosen = Vec::new();
-                for name in names {
+                for (i, name) in names.iter().enumerate() {
+                    if names[..i].contains(name) {
+                        return Err(invalid(
+                            "controllers",
+                            name.clone(),
+                            "each label once (it is listed twice)".into(),
+                        ));
+                    }
                     match all.iter().find(|(l, _)| l == name) {
                         Some(law) => chosen.push(law.clone()),
                         None => {
@@ -423,25 +435,27 @@ impl Default for SweepOptions {
 }
 
 /// Runs the sweep's (case, controller) pairs that `options` selects on `options.threads`
-/// threads, calling `progress(done, total)` after each run; stops taking new runs once
+/// threads, calling `progress(done, total, rows)` with the rows of each run or batch as it
+/// ends (for a file written as the runs go, or a progress display); stops taking new runs once
 /// `interrupt` is set (runs under way stop at their next control sample and are not
 /// returned). The rows come sorted by case, then controller order.
 pub fn run_sweep(
     sweep: &Sweep,
     options: &SweepOptions,
     interrupt: &AtomicBool,
-    progress: &(dyn Fn(usize, usize) + Sync),
+    progress: &(dyn Fn(usize, usize, &[SweepRow]) + Sync),
 ) -> Result<Vec<SweepRow>, StudyError> {
     let (shard, shards) = options.shard;
+    // A set, so that resuming costs O(jobs + done), not O(jobs x done).
+    let done: std::collections::HashSet<(usize, &str)> = options
+        .done
+        .iter()
+        .map(|(c, label)| (*c, label.as_str()))
+        .collect();
     let jobs: Vec<(usize, usize)> = (0..sweep.cases())
         .filter(|c| c % shards.max(1) == shard)
         .flat_map(|c| (0..sweep.laws.len()).map(move |l| (c, l)))
-        .filter(|(c, l)| {
-            !options
-                .done
-                .iter()
-                .any(|(dc, dl)| dc == c && *dl == sweep.laws[*l].0)
-        })
+        .filter(|&(c, l)| !done.contains(&(c, sweep.laws[l].0.as_str())))
         .collect();
     // The work of every selected run, added up and checked before anything runs.
     let mut total = WorkEstimate {
@@ -529,14 +543,16 @@ pub fn run_sweep(
                         .filter(|(_, r)| r.status != "interrupted")
                         .collect();
                     let count = kept.len();
-                    if let Ok(mut rows) = rows.lock() {
-                        rows.extend(kept);
-                    }
                     if count > 0 {
+                        let new: Vec<SweepRow> = kept.iter().map(|(_, r)| r.clone()).collect();
                         progress(
                             finished.fetch_add(count, Ordering::Relaxed) + count,
                             jobs.len(),
+                            &new,
                         );
+                    }
+                    if let Ok(mut rows) = rows.lock() {
+                        rows.extend(kept);
                     }
                     if interrupted {
                         return;

@@ -163,9 +163,14 @@ fn optional(x: Option<f64>) -> String {
     x.map(number).unwrap_or_default()
 }
 
-/// The CSV header of `sweep`'s rows: the axes' keys as written, then [`run_header`].
+/// The CSV header of `sweep`'s rows: case, controller, the sweep's fingerprint
+/// ([`Sweep::fingerprint`]), the axes' keys as written, then [`run_header`].
 pub(crate) fn header(sweep: &Sweep) -> Vec<String> {
-    let mut h = vec!["case".to_string(), "controller".to_string()];
+    let mut h = vec![
+        "case".to_string(),
+        "controller".to_string(),
+        "fingerprint".to_string(),
+    ];
     h.extend(sweep.axes.iter().map(|a| a.key.clone()));
     h.extend(run_header(&sweep.scenario.model));
     h
@@ -277,17 +282,37 @@ pub(crate) const METRICS: [(&str, Unit, Series); 5] = [
 
 /// The rows as CSV text, with the header.
 pub fn rows_csv(sweep: &Sweep, rows: &[SweepRow]) -> String {
-    let mut out = header(sweep).join(",");
-    out.push('\n');
+    let fingerprint = sweep.fingerprint();
+    let mut out = header_line(sweep);
     for r in rows {
-        let mut f = vec![r.case.to_string(), text_field(&r.controller)];
-        f.extend(r.values.iter().map(|v| number(*v)));
-        f.extend(run_fields(r));
-        out.push_str(&f.join(","));
-        out.push('\n');
+        out.push_str(&row_line(&fingerprint, r));
     }
     out
 }
+
+/// The CSV header line of `sweep`'s rows, with its line break.
+pub fn header_line(sweep: &Sweep) -> String {
+    let mut line = header(sweep).join(",");
+    line.push('\n');
+    line
+}
+
+/// One row as a CSV line, with its line break; `fingerprint` is its sweep's.
+pub fn row_line(fingerprint: &str, r: &SweepRow) -> String {
+    let mut f = vec![
+        r.case.to_string(),
+        text_field(&r.controller),
+        fingerprint.to_string(),
+    ];
+    f.extend(r.values.iter().map(|v| number(*v)));
+    f.extend(run_fields(r));
+    let mut line = f.join(",");
+    line.push('\n');
+    line
+}
+
+/// The statuses a row can have in a results file.
+const STATUSES: [&str; 3] = ["complete", "diverged", "invalid"];
 
 /// Splits one CSV line into fields (quotes as [`rows_csv`] writes them).
 pub(crate) fn split_line(line: &str) -> Vec<String> {
@@ -310,9 +335,19 @@ pub(crate) fn split_line(line: &str) -> Vec<String> {
     fields
 }
 
-/// The rows of a CSV that [`rows_csv`] wrote for `sweep`, or why it is not one: the header
-/// must match the sweep's (same axes, same joint count).
+/// The rows of a CSV that [`rows_csv`] wrote for `sweep`, or why it is not one. Checked, so
+/// that rows of another sweep are never taken for this one's: the header (same axes, same
+/// joints); every row's fingerprint ([`Sweep::fingerprint`]), case (one of the sweep's), axis
+/// values (the case's own), controller (one of the sweep's) and status; no (case, controller)
+/// pair twice; and the last line ends with a line break (a file cut by a stopped copy or a
+/// killed run is refused: [`whole_lines`] keeps what precedes the cut).
 pub fn read_rows(sweep: &Sweep, text: &str) -> Result<Vec<SweepRow>, String> {
+    if !text.is_empty() && !text.ends_with('\n') {
+        return Err(format!(
+            "its last line (line {}) ends without a line break: the file was cut",
+            text.lines().count()
+        ));
+    }
     let mut lines = text.lines();
     let expected = header(sweep).join(",");
     match lines.next() {
@@ -326,9 +361,12 @@ pub fn read_rows(sweep: &Sweep, text: &str) -> Result<Vec<SweepRow>, String> {
         }
         None => return Err("it is empty".into()),
     }
+    let fingerprint = sweep.fingerprint();
     let a = sweep.axes.len();
     let kinds = joint_kinds(&sweep.scenario.model);
-    let width = 2 + a + run_width(kinds.len());
+    let width = 3 + a + run_width(kinds.len());
+    let cases = sweep.cases();
+    let mut seen = std::collections::HashSet::new();
     let mut rows = Vec::new();
     for (k, line) in lines.enumerate() {
         let f = split_line(line);
@@ -336,23 +374,66 @@ pub fn read_rows(sweep: &Sweep, text: &str) -> Result<Vec<SweepRow>, String> {
         if f.len() != width {
             return Err(bad(&format!("{} fields, expected {width}", f.len())));
         }
+        if f[2] != fingerprint {
+            return Err(bad(&format!(
+                "a row of another sweep (fingerprint {}, this sweep's is {fingerprint}): the sweep \
+                 file, its scenario, the model or the code's results changed since it was written",
+                f[2].chars().take(40).collect::<String>()
+            )));
+        }
         let case = f[0]
             .parse::<usize>()
             .map_err(|_| bad("the case is not a number"))?;
-        let values = f[2..2 + a]
+        if case >= cases {
+            return Err(bad(&format!(
+                "case {case}, but this sweep has {cases} cases (0 to {})",
+                cases - 1
+            )));
+        }
+        let Some(law) = sweep.laws.iter().position(|(l, _)| *l == f[1]) else {
+            return Err(bad(&format!(
+                "controller `{}`, which this sweep does not run",
+                f[1]
+            )));
+        };
+        if !seen.insert((case, law)) {
+            return Err(bad(&format!("case {case} of `{}` appears twice", f[1])));
+        }
+        let values = f[3..3 + a]
             .iter()
             .map(|s| {
                 s.parse::<f64>()
                     .map_err(|_| bad(&format!("`{s}` is not a number")))
             })
             .collect::<Result<Vec<_>, _>>()?;
-        let mut row = read_run(&f[2 + a..], &kinds).map_err(|e| bad(&e))?;
+        let own = sweep.case(case).values;
+        if let Some(i) = (0..a).find(|&i| values[i].to_bits() != own[i].to_bits()) {
+            return Err(bad(&format!(
+                "`{}` = {} in case {case}, where this sweep gives {}",
+                sweep.axes[i].key, values[i], own[i]
+            )));
+        }
+        let mut row = read_run(&f[3 + a..], &kinds).map_err(|e| bad(&e))?;
+        if !STATUSES.contains(&row.status.as_str()) {
+            return Err(bad(&format!(
+                "status `{}`, expected one of {}",
+                row.status,
+                STATUSES.join(", ")
+            )));
+        }
         row.case = case;
         row.controller = f[1].clone();
         row.values = values;
         rows.push(row);
     }
     Ok(rows)
+}
+
+/// `text` up to the end of its last whole line, and whether anything followed it (a line cut
+/// by a killed run).
+pub fn whole_lines(text: &str) -> (&str, bool) {
+    let end = text.rfind('\n').map_or(0, |i| i + 1);
+    (&text[..end], end < text.len())
 }
 
 /// Rows of several parts (shards, or a resumed run's old and new rows) as the unsharded run
@@ -472,6 +553,7 @@ pub fn summary_json(sweep: &Sweep, rows: &[SweepRow]) -> serde_json::Value {
         .collect();
     serde_json::json!({
         "sweep": sweep.name,
+        "fingerprint": sweep.fingerprint(),
         "cases": sweep.cases(),
         "rows": rows.len(),
         "seed": sweep.seed,

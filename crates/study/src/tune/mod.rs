@@ -878,7 +878,7 @@ fn run_cases(
                 samples: 1,
                 axes,
             };
-            run_sweep(&sweep, options, interrupt, &|_, _| {})?
+            run_sweep(&sweep, options, interrupt, &|_, _, _| {})?
         }
         .into_iter();
         if interrupt.load(std::sync::atomic::Ordering::SeqCst) {
