@@ -28,6 +28,23 @@ pub struct Metrics {
     pub samples: usize,
 }
 
+impl Metrics {
+    /// The first per-joint figure that is not finite, as (its name, the joint's index), or
+    /// `None` when every one is finite (as in any run whose errors and torques stay within
+    /// about 1e150; beyond, their squares overflow).
+    pub fn first_non_finite(&self) -> Option<(&'static str, usize)> {
+        [
+            ("RMS error", &self.rmse),
+            ("max |e| after the transient", &self.max_abs_e_after),
+            ("RMS torque", &self.rms_tau),
+            ("peak torque", &self.max_abs_tau),
+            ("torque variation", &self.torque_tv_per_s),
+        ]
+        .into_iter()
+        .find_map(|(name, v)| v.iter().position(|x| !x.is_finite()).map(|j| (name, j)))
+    }
+}
+
 /// Online accumulator of [`Metrics`].
 #[derive(Clone, Debug)]
 pub struct MetricsAccumulator {

@@ -276,6 +276,28 @@ pub enum ModelError {
         /// The moving joints the model has.
         known: Vec<String>,
     },
+    /// Locks that leave no joint moving.
+    #[error("{origin}: the {locked} locks leave no moving joint: unlock at least one")]
+    LockedAll {
+        /// Where the model came from.
+        origin: String,
+        /// How many locks were given.
+        locked: usize,
+    },
+    /// One joint locked twice (two `--lock` of one name, or two keys of one table).
+    #[error(
+        "{origin}: joint `{joint}` is locked twice, at {first} and at {second}: lock each joint once"
+    )]
+    LockedTwice {
+        /// Where the model came from.
+        origin: String,
+        /// The joint's name.
+        joint: String,
+        /// The first lock's position.
+        first: f64,
+        /// The second's.
+        second: f64,
+    },
     /// A lock position outside the joint's range, or not finite.
     #[error(
         "{origin}: cannot lock joint `{joint}` at {value} {unit}: expected a finite position in its range [{lower}, {upper}]"

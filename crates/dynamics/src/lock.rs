@@ -36,8 +36,16 @@ impl Model {
         let mut position: Vec<Option<f64>> = vec![None; tree.len()];
         // Locks of mimic joints, checked once their leaders' locks place them.
         let mut follower_locks: Vec<(usize, f64)> = Vec::new();
-        for (name, value) in lock {
+        for (i, (name, value)) in lock.iter().enumerate() {
             let name = name.as_ref();
+            if let Some((_, first)) = lock[..i].iter().find(|(n, _)| n.as_ref() == name) {
+                return Err(ModelError::LockedTwice {
+                    origin,
+                    joint: name.to_string(),
+                    first: *first,
+                    second: *value,
+                });
+            }
             let Some(k) = tree.iter().position(|j| j.name == name) else {
                 return Err(ModelError::UnknownJoint {
                     origin,
@@ -121,7 +129,10 @@ impl Model {
             }
         }
         if joints.is_empty() {
-            return Err(ModelError::NoJoints { origin });
+            return Err(ModelError::LockedAll {
+                origin,
+                locked: lock.len(),
+            });
         }
         for joint in &mut joints {
             if let Some(mimic) = &mut joint.mimic {

@@ -76,8 +76,30 @@ const SHARE: [f64; 3] = [0.5, 0.3, 0.2];
 const SAMPLES: usize = 200;
 
 fn vector(v: &[f64]) -> String {
-    let items: Vec<String> = v.iter().map(|x| format!("{}", round(*x))).collect();
+    let items: Vec<String> = v.iter().map(|x| float(round(*x))).collect();
     format!("[{}]", items.join(", "))
+}
+
+// Every value the file takes from the robot or the user (names, paths, numbers) is written by
+// `toml`'s own serializer, never spliced in raw: a robot named `arm "v2"`, a joint name with a
+// line break or a gain of 1e19 (which `{}` prints as an integer literal TOML cannot hold) would
+// otherwise give a file that does not parse.
+
+/// A TOML float literal of `x` (`1.0`, `1e19`), never an integer literal.
+fn float(x: f64) -> String {
+    toml::Value::Float(x).to_string()
+}
+
+/// A TOML basic string of `s`, quoted and escaped; also a quoted key.
+fn string(s: &str) -> String {
+    toml::Value::String(s.to_string()).to_string()
+}
+
+/// `s` for a comment line: control characters (a line break would end the comment) as spaces.
+fn plain(s: &str) -> String {
+    s.chars()
+        .map(|c| if c.is_control() { ' ' } else { c })
+        .collect()
 }
 
 /// Six significant digits: the file is for people to read and edit.
@@ -277,7 +299,7 @@ fn mode_joints(model: &Model, x: &DVector<f64>) -> Vec<(String, f64)> {
 /// `joint weight, ...` of a motion.
 fn mode_text(mode: &[(String, f64)]) -> String {
     mode.iter()
-        .map(|(joint, w)| format!("{joint} {w:.2}"))
+        .map(|(joint, w)| format!("{} {w:.2}", plain(joint)))
         .collect::<Vec<_>>()
         .join(", ")
 }
@@ -524,7 +546,7 @@ fn render(
     let units = model
         .joints()
         .iter()
-        .map(|j| format!("{} ({})", j.name, j.kind.position_unit()))
+        .map(|j| format!("{} ({})", plain(&j.name), j.kind.position_unit()))
         .collect::<Vec<_>>()
         .join(", ");
 
@@ -543,7 +565,7 @@ fn render(
          # raised from 2 kHz until it is at most 0.1, up to 20 kHz),\n\
          # M = max_t diag H(q_d) = {m},\n\
          # tau = max_t |RNEA(q_d, dq_d, ddq_d) + D dq_d| = {tau}.\n",
-        model.name(),
+        plain(model.name()),
         period = round(period),
         w = round(w),
         kappa = round(context.kappa),
@@ -551,15 +573,15 @@ fn render(
         m = vector(m),
         tau = vector(&context.torque),
     );
-    let _ = writeln!(s, "name = \"{name}\"");
-    let _ = writeln!(
-        s,
-        "description = \"{} ({n} joints): sum of three sines per joint inside the ranges, perturbation from t = {} s, {} kHz control\"\n",
+    let _ = writeln!(s, "name = {}", string(&name));
+    let description = format!(
+        "{} ({n} joints): sum of three sines per joint inside the ranges, perturbation from t = {} s, {} kHz control",
         model.name(),
         duration / 2.0,
         rate / 1e3
     );
-    let _ = writeln!(s, "[model]\nurdf = \"{urdf_text}\"\n");
+    let _ = writeln!(s, "description = {}\n", string(&description));
+    let _ = writeln!(s, "[model]\nurdf = {}\n", string(&urdf_text));
     let _ = writeln!(
         s,
         "# q_d,i(t) = offset_i + sum_k amplitude_ik sin(omega_k t + phase_ik): centred in each range,\n\
@@ -581,7 +603,7 @@ fn render(
         "# tau_p,i = p_i sin(2 t + i) from t = {}, p = 5 % of the tracking torque (at least\n\
          # 5 % of 0.05 w^2 M_i).\n[[perturbation]]\nkind = \"sinusoid\"\nstart = {}\namplitude = {}\nomega = {}\nphase = {}\n",
         duration / 2.0,
-        duration / 2.0,
+        float(duration / 2.0),
         vector(&context.perturbation),
         vector(&vec![2.0; n]),
         vector(&(0..n).map(|i| i as f64).collect::<Vec<_>>()),
@@ -594,13 +616,14 @@ fn render(
     );
     let _ = writeln!(
         s,
-        "[simulation]\nt0 = 0.0\nduration = {duration}\ncontrol_rate = {}\nsaturation = false\nrecord_rate = 500.0\n\
+        "[simulation]\nt0 = 0.0\nduration = {}\ncontrol_rate = {}\nsaturation = false\nrecord_rate = 500.0\n\
          max_speed = {}          # beyond this joint speed the run counts as diverged\n\
          transient_end = {}\nreach_band = {}         # 25 % of ||s(0)|| = ||w e(0)||\n",
-        rate,
-        round(max_speed),
-        (duration - 2.0).max(0.0),
-        round((0.25 * s0).max(1e-3)),
+        float(duration),
+        float(rate),
+        float(round(max_speed)),
+        float((duration - 2.0).max(0.0)),
+        float(round((0.25 * s0).max(1e-3))),
     );
     // RK4 at a quarter of the control period, or finer where the joint damping is stiffer:
     // h lambda_max(H^-1 D) <= 2 (RK4 is stable on the negative real axis up to about 2.79).
@@ -612,7 +635,7 @@ fn render(
             "{}              # RK4: {substeps} steps a control period, so that h lambda_max(H^-1 D) <= {RK4_DAMPING_STEP}\n\
              # (the joint damping: lambda_max(H^-1 D) = {} 1/s along the reference, the motion\n\
              # {}){}",
-            round(period / substeps),
+            float(round(period / substeps)),
             round(stats.damping_rate),
             mode_text(&stats.damping_mode),
             if substeps > STIFF_SUBSTEPS {
@@ -625,13 +648,13 @@ fn render(
     } else {
         format!(
             "{}              # RK4, a quarter of the control period",
-            round(period / 4.0)
+            float(round(period / 4.0))
         )
     };
     let _ = writeln!(
         s,
         "[plant.analytic]\nstep = {analytic_step}\n\n[plant.rapier]\nstep = {}              # first order: at most 50 us\n",
-        round(period.min(50e-6)),
+        float(round(period.min(50e-6))),
     );
     s.push_str(laws.trim_end());
     s.push('\n');
@@ -733,7 +756,7 @@ fn starter_text(
     if !lock.is_empty() {
         let entries: Vec<String> = lock
             .iter()
-            .map(|(name, value)| format!("\"{name}\" = {value}"))
+            .map(|(name, value)| format!("{} = {}", string(name), float(*value)))
             .collect();
         text = text.replacen(
             "[model]\n",
@@ -743,8 +766,8 @@ fn starter_text(
     }
     if let Some(mode) = options.inertia_from_geometry {
         let value = match mode {
-            dynamics::InertiaFromGeometry::Density(d) => format!("{{ density = {d:?} }}"),
-            dynamics::InertiaFromGeometry::TotalMass(m) => format!("{{ mass = {m:?} }}"),
+            dynamics::InertiaFromGeometry::Density(d) => format!("{{ density = {} }}", float(d)),
+            dynamics::InertiaFromGeometry::TotalMass(m) => format!("{{ mass = {} }}", float(m)),
         };
         text = text.replacen(
             "[model]\n",
@@ -759,7 +782,13 @@ fn starter_text(
         .iter()
         .zip(model.tree_coordinates())
         .filter(|(j, _)| j.mimic.is_some())
-        .map(|(j, (c, m, o))| format!("# {} = {m:?} {} + {o:?}", j.name, model.joints()[c].name))
+        .map(|(j, (c, m, o))| {
+            format!(
+                "# {} = {m:?} {} + {o:?}",
+                plain(&j.name),
+                plain(&model.joints()[c].name)
+            )
+        })
         .collect();
     if !followers.is_empty() {
         text = text.replacen(

@@ -454,3 +454,66 @@ fn a_starter_with_inertia_from_geometry_writes_the_key_and_reloads_the_same_mode
         );
     }
 }
+
+/// Names and numbers from a stranger's URDF or the command line reach the starter's TOML
+/// escaped: a robot named `arm "v2"`, a joint name with a quote and one with a line break, a
+/// lock of the quoted joint and a velocity rating of 1e19 (a `max_speed` that `{}` would print
+/// as an integer literal beyond TOML's) give a file that loads, with the names intact; one
+/// joint locked twice is an error that names it.
+#[test]
+fn the_starter_escapes_what_it_takes_from_the_urdf_and_the_command_line() {
+    let dir = test_dir("escape");
+    let urdf = dir.join("odd.urdf");
+    let text = robots::seven_joint_arm()
+        .replace(
+            "<robot name=\"seven_joint_arm\">",
+            "<robot name=\"arm &quot;v2&quot;\">",
+        )
+        .replace("name=\"j2\"", "name=\"j&quot;2\"")
+        .replace("name=\"j5\"", "name=\"j&#10;5\"")
+        .replacen("velocity=\"2\"", "velocity=\"1e19\"", 1);
+    assert!(
+        text.contains("j&#10;5") && text.contains("1e19"),
+        "the edits took"
+    );
+    std::fs::write(&urdf, text).unwrap();
+    let lock = vec![("j\"2".to_string(), 0.25)];
+    let (scenario, toml) = starter_scenario(&urdf, &lock, &StarterOptions::default()).unwrap();
+    assert_eq!(scenario.name, "arm \"v2\"_starter");
+    let names: Vec<&str> = scenario
+        .model
+        .joints()
+        .iter()
+        .map(|j| j.name.as_str())
+        .collect();
+    assert!(names.contains(&"j\n5"), "{names:?}");
+    assert!(!names.contains(&"j\"2"), "locked: {names:?}");
+    let max_speed: f64 = toml
+        .lines()
+        .find_map(|l| l.strip_prefix("max_speed = "))
+        .and_then(|v| v.split('#').next())
+        .map(|v| v.trim().parse().unwrap())
+        .unwrap();
+    assert_eq!(
+        max_speed, 1e20,
+        "ten times the 1e19 rating, written as a float"
+    );
+    // Every comment stays one line: no line of the file is a bare fragment of a name.
+    assert!(toml.lines().all(|l| !l.starts_with('5')), "{toml}");
+    let twice = vec![("j1".to_string(), 0.0), ("j1".to_string(), 0.5)];
+    let e = starter_scenario(&urdf, &twice, &StarterOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("`j1`") && e.contains("locked twice") && e.contains("0.5"),
+        "{e}"
+    );
+    let every: Vec<(String, f64)> = ["j1", "j\"2", "j3", "j4", "j\n5", "j6", "j7"]
+        .iter()
+        .map(|j| (j.to_string(), 0.0))
+        .collect();
+    let e = starter_scenario(&urdf, &every, &StarterOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("7 locks leave no moving joint"), "{e}");
+}

@@ -284,6 +284,21 @@ impl<'a> RunState<'a> {
     ) -> Run {
         let (n, config) = (self.n, self.config);
         let metrics = self.metrics.finish(config.duration);
+        // A run whose errors or torques overflow f64 in its metrics (a torque of 1e160 squares
+        // to infinity) while every state stayed finite has no figure to report: it counts as
+        // diverged, with the first metric that overflowed, never as complete.
+        let stopped = stopped.or_else(|| {
+            let (name, joint) = metrics.first_non_finite()?;
+            Some(SimulationError::Diverged {
+                t: t_stop,
+                reason: format!(
+                    "its {name} on joint {} is not finite (the errors or torques overflowed f64)",
+                    joint + 1
+                ),
+                q: q.to_vec(),
+                dq: dq.to_vec(),
+            })
+        });
         let mut recording = self.recording;
         if stopped.is_some() {
             // A run that stops early shows its last control samples (the reference and
