@@ -43,7 +43,7 @@ mod robots;
 
 #[derive(Parser)]
 #[command(
-    about = "Fuzz the scenario loader, the URDF loader and model calls, the controllers and the sweep loader"
+    about = "Fuzz the scenario loader, the URDF loader and model calls, the controllers, the sweep loader, results files, mesh decoders and output paths"
 )]
 struct Args {
     /// Total time budget, s (split evenly between the targets).
@@ -52,7 +52,7 @@ struct Args {
     /// The seed of the mutator: the same seed gives the same cases.
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// The target: scenario, urdf, controllers, sweep or all.
+    /// The target: scenario, urdf, controllers, sweep, results, mesh, outputs or all.
     #[arg(long, default_value = "all")]
     target: String,
     /// Time limit of one case, s.
@@ -74,7 +74,15 @@ struct Args {
     first: u64,
 }
 
-const TARGETS: [&str; 4] = ["scenario", "urdf", "controllers", "sweep"];
+const TARGETS: [&str; 7] = [
+    "scenario",
+    "urdf",
+    "controllers",
+    "sweep",
+    "results",
+    "mesh",
+    "outputs",
+];
 
 fn main() -> std::process::ExitCode {
     match run() {
@@ -109,8 +117,9 @@ fn run() -> Result<bool> {
         vec![args.target.as_str()]
     } else {
         bail!(
-            "--target {}: expected scenario, urdf, controllers or all",
-            args.target
+            "--target {}: expected one of {} or all",
+            args.target,
+            TARGETS.join(", ")
         );
     };
     if !(args.seconds > 0.0 && args.seconds.is_finite() && args.case_timeout > 0.0) {
@@ -360,7 +369,15 @@ const SPECIALS: [&str; 16] = [
 
 /// The input of `case` of `target`: a seed input with 1-4 mutations.
 fn generate(target: &str, seed: u64, case: u64) -> Result<String> {
-    let seeds = seed_inputs(target)?;
+    // A worker runs one target: its seeds are made once (the results target's run a sweep).
+    static SEEDS: std::sync::OnceLock<(String, Vec<String>)> = std::sync::OnceLock::new();
+    let seeds = match SEEDS.get() {
+        Some((t, seeds)) if t == target => seeds,
+        _ => {
+            let made = seed_inputs(target)?;
+            &SEEDS.get_or_init(|| (target.to_string(), made)).1
+        }
+    };
     if target == "controllers" {
         // The controller target reads its input as a list of draws.
         let mut rng = Rng::new(seed, target, case);
@@ -426,9 +443,65 @@ fn seed_inputs(target: &str) -> Result<Vec<String>> {
             );
             seeds
         }
+        "results" => {
+            let sweep = results_sweep();
+            let rows = study::sweep::run_sweep(
+                &sweep,
+                &study::sweep::SweepOptions {
+                    threads: 1,
+                    ..Default::default()
+                },
+                &std::sync::atomic::AtomicBool::new(false),
+                &|_, _, _| {},
+            )?;
+            let csv = study::sweep::rows_csv(&sweep, &rows);
+            // Also a journal cut mid-line, as a killed run leaves it.
+            let cut = csv[..csv.len() * 2 / 3].to_string();
+            vec![csv, cut]
+        }
+        "mesh" => vec![
+            format!("stl\n{STL}"),
+            format!("obj\n{OBJ}"),
+            format!("dae\n{COLLADA}"),
+            format!("gltf\n{GLTF}"),
+        ],
+        // A path kind and the bytes to write (see outputs_case).
+        "outputs" => (0..7)
+            .map(|k| format!("{k}\nsome rows,1,2.5\nmore,3,4\n"))
+            .collect(),
         other => bail!("unknown target {other}"),
     })
 }
+
+/// The results target's sweep: 4 cases of 10 ms, every axis kind.
+fn results_sweep() -> study::sweep::Sweep {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/sweeps/fuzz.toml");
+    let text = "name = \"results\"\nscenario = \"../scenarios/paper.toml\"\nseed = 3\nsamples = 2\n\
+                [[grid]]\nkey = \"simulation.duration\"\nvalues = [0.01]\n\
+                [[grid]]\nkey = \"controllers.proposed.kv_scale\"\nvalues = [0.5, 1.0]\n\
+                [[random]]\nkey = \"payload.mass\"\nuniform = [0.0, 2.0]\n";
+    match study::sweep::Sweep::from_toml(text, &path) {
+        Ok(sweep) => sweep,
+        Err(e) => panic!("the results target's own sweep does not load: {e}"),
+    }
+}
+
+const STL: &str = "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nfacet normal 0 0 1\nouter loop\nvertex 0 0 1\nvertex 1 0 1\nvertex 0 1 1\nendloop\nendfacet\nendsolid t\n";
+const OBJ: &str = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 2 4\nf 1 3 4\nf 2 3 4\n";
+const COLLADA: &str = r##"<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+<library_geometries><geometry id="g"><mesh>
+<source id="pos"><float_array id="pa" count="12">0 0 0 1 0 0 0 1 0 0 0 1</float_array>
+<technique_common><accessor source="#pa" count="4" stride="3"><param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/></accessor></technique_common></source>
+<vertices id="v"><input semantic="POSITION" source="#pos"/></vertices>
+<triangles count="4"><input semantic="VERTEX" source="#v" offset="0"/><p>0 2 1 0 1 3 0 3 2 1 2 3</p></triangles>
+</mesh></geometry></library_geometries>
+<library_visual_scenes><visual_scene id="s"><node><instance_geometry url="#g"/></node></visual_scene></library_visual_scenes>
+<scene><instance_visual_scene url="#s"/></scene>
+</COLLADA>
+"##;
+/// One triangle: three f32 positions (36 bytes) in a data URI.
+const GLTF: &str = r#"{"asset":{"version":"2.0"},"scenes":[{"nodes":[0]}],"scene":0,"nodes":[{"mesh":0,"translation":[0.5,0,0]}],"meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],"accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]}],"bufferViews":[{"buffer":0,"byteLength":36}],"buffers":[{"byteLength":36,"uri":"data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}]}"#;
 
 /// One random edit of `text`.
 fn mutate(text: &str, rng: &mut Rng) -> String {
@@ -547,8 +620,152 @@ fn run_case(target: &str, input: &str) {
         "urdf" => urdf_case(input),
         "controllers" => controllers_case(input),
         "sweep" => sweep_case(input),
+        "results" => results_case(input),
+        "mesh" => mesh_case(input),
+        "outputs" => outputs_case(input),
         _ => {}
     }
+}
+
+/// A results file (or journal) of the results target's sweep, as `--resume` and `--merge`
+/// read it: refused with a reason, or rows that write back and read back to themselves.
+fn results_case(text: &str) {
+    let sweep = results_sweep();
+    let (whole, _) = study::sweep::whole_lines(text);
+    let _ = study::sweep::read_rows(&sweep, whole);
+    let Ok(rows) = study::sweep::read_rows(&sweep, text) else {
+        return;
+    };
+    assert!(
+        rows.len() <= sweep.cases() * sweep.laws.len(),
+        "{} rows",
+        rows.len()
+    );
+    let csv = study::sweep::rows_csv(&sweep, &rows);
+    let back = study::sweep::read_rows(&sweep, &csv)
+        .unwrap_or_else(|e| panic!("accepted rows, written again, do not read back: {e}"));
+    assert_eq!(
+        study::sweep::rows_csv(&sweep, &back),
+        csv,
+        "the rows read back to themselves"
+    );
+    if let Err(e) = study::sweep::merge_rows(&sweep, vec![back]) {
+        panic!("accepted rows do not merge: {e}");
+    }
+    let _ = study::sweep::summary_json(&sweep, &rows);
+    if let Err(e) = study::sweep::rows_arrow(&sweep, &rows) {
+        panic!("accepted rows do not form an Arrow table: {e}");
+    }
+}
+
+/// A mesh file: the first line names its format (stl, obj, dae, gltf), the rest is the file.
+/// Decoded to a mesh whose every index is in range, or refused with a reason; never a panic,
+/// an abort on a huge reservation or a hang. A decoded mesh's solid is integrated too.
+fn mesh_case(text: &str) {
+    let Some((ext, body)) = text.split_once('\n') else {
+        return;
+    };
+    if !matches!(ext, "stl" | "obj" | "dae" | "gltf") {
+        return;
+    }
+    let path = PathBuf::from(format!("fuzz/mesh.{ext}"));
+    let Ok(mesh) = dynamics::mesh_file::decode_mesh(body.as_bytes(), &path) else {
+        return;
+    };
+    let n = mesh.positions.len();
+    assert!(
+        mesh.indices.iter().flatten().all(|&i| (i as usize) < n),
+        "an index beyond the {n} vertices"
+    );
+    let vertices: Vec<nalgebra::Vector3<f64>> = mesh
+        .positions
+        .iter()
+        .map(|p| nalgebra::Vector3::new(p[0] as f64, p[1] as f64, p[2] as f64))
+        .collect();
+    if let Ok((inertia, _)) = dynamics::mass_properties::solid_mesh(&vertices, &mesh.indices) {
+        assert!(
+            inertia.mass.is_finite() && inertia.inertia_com.iter().all(|x| x.is_finite()),
+            "a solid with non-finite mass properties: {inertia:?}"
+        );
+    }
+}
+
+/// An output path of one kind (the first line: 0 a new file, 1 an existing file, 2 a link to a
+/// file, 3 a link into a missing folder, 4 a folder, 5 a FIFO, 6 /dev/null) written with the
+/// rest as its bytes, as every program's outputs are: a file holds exactly the bytes and no
+/// temporary is left, a link is followed and stays a link, a device stays a device, and a
+/// folder or FIFO is refused at once (a FIFO with no reader would block: the case timeout
+/// finds that).
+fn outputs_case(text: &str) {
+    use std::os::unix::fs::FileTypeExt;
+    let (kind, bytes) = text.split_once('\n').unwrap_or((text, ""));
+    let Ok(kind) = kind.trim().parse::<u8>() else {
+        return;
+    };
+    let dir = std::env::temp_dir().join(format!("smc_arm_fuzz_outputs_{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    if std::fs::create_dir_all(&dir).is_err() {
+        return;
+    }
+    let file = dir.join("out.csv");
+    let target = dir.join("target.csv");
+    let path = match kind {
+        0 => file.clone(),
+        1 => {
+            let _ = std::fs::write(&file, "old");
+            file.clone()
+        }
+        2 => {
+            let _ = std::fs::write(&target, "old");
+            let _ = std::os::unix::fs::symlink(&target, &file);
+            file.clone()
+        }
+        3 => {
+            let _ = std::os::unix::fs::symlink(dir.join("missing/x.csv"), &file);
+            file.clone()
+        }
+        4 => dir.clone(),
+        5 => {
+            let made = Command::new("mkfifo").arg(&file).status();
+            if !made.is_ok_and(|s| s.success()) {
+                return;
+            }
+            file.clone()
+        }
+        6 => PathBuf::from("/dev/null"),
+        _ => return,
+    };
+    let written = study::atomic_file::write_replacing(&path, bytes.as_bytes());
+    match kind {
+        0 | 1 => {
+            assert!(written.is_ok(), "{written:?}");
+            assert_eq!(std::fs::read(&file).ok().as_deref(), Some(bytes.as_bytes()));
+        }
+        2 => {
+            assert!(written.is_ok(), "{written:?}");
+            assert_eq!(
+                std::fs::read(&target).ok().as_deref(),
+                Some(bytes.as_bytes())
+            );
+            let link = std::fs::symlink_metadata(&file).map(|m| m.file_type().is_symlink());
+            assert!(matches!(link, Ok(true)), "the link stays a link");
+        }
+        3..=5 => assert!(written.is_err(), "kind {kind} was written"),
+        _ => {
+            assert!(written.is_ok(), "{written:?}");
+            let device = std::fs::metadata("/dev/null").map(|m| m.file_type().is_char_device());
+            assert!(matches!(device, Ok(true)), "/dev/null stays a device");
+        }
+    }
+    let leftovers = std::fs::read_dir(&dir)
+        .map(|d| {
+            d.filter_map(|e| e.ok())
+                .filter(|e| e.file_name().to_string_lossy().ends_with(".partial"))
+                .count()
+        })
+        .unwrap_or(0);
+    assert_eq!(leftovers, 0, "a temporary was left beside the output");
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 fn scenario_case(text: &str) {
@@ -594,7 +811,7 @@ fn scenario_case(text: &str) {
 }
 
 fn sweep_case(text: &str) {
-    use study::sweep::{AxisValues, Setting, Sweep, SweepOptions};
+    use study::sweep::{Sweep, SweepOptions};
     // Anchored in assets/sweeps/ so that the seeds' relative scenario paths resolve.
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/sweeps/fuzz.toml");
     let Ok(sweep) = Sweep::from_toml(text, &path) else {
@@ -610,25 +827,19 @@ fn sweep_case(text: &str) {
         assert_eq!(case.index, c);
         assert_eq!(case.values.len(), sweep.axes.len());
     }
-    // Only short runs are run: every duration the sweep sets (or the scenario's) at most 20 ms.
-    let durations: Vec<f64> = match sweep
-        .axes
-        .iter()
-        .find(|a| a.setting == Setting::Duration)
-        .map(|a| &a.values)
-    {
-        Some(AxisValues::Grid(v)) => v.clone(),
-        Some(_) => return,
-        None => vec![sweep.scenario.config.duration],
-    };
-    if durations.iter().any(|d| *d > 0.02) || sweep.plant != study::PlantKind::Analytic {
-        return;
-    }
+    // Only small sweeps are run: the cases the options select within 2e6 joint steps of work
+    // by the sweep's own estimate (every case's settings, as the sweep command checks them),
+    // so that a mutated rate or duration is skipped, not reported as a hang.
     let options = SweepOptions {
         threads: 1,
         shard: (0, cases),
         ..SweepOptions::default()
     };
+    let small = study::sweep::estimate(&sweep, &options)
+        .is_ok_and(|work| work.joint_steps <= 2e6 && work.record_bytes <= 1e8);
+    if !small || sweep.plant != study::PlantKind::Analytic {
+        return;
+    }
     let Ok(rows) = study::sweep::run_sweep(
         &sweep,
         &options,

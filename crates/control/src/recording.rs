@@ -23,6 +23,16 @@ pub struct Recording {
     pub s: Vec<f64>,
     /// The applied (possibly saturated) torque, N m.
     pub tau: Vec<f64>,
+    /// The least applied torque over the control samples this sample stands for (those since
+    /// the previous recorded sample, this one included), N m: with `tau_max` and `tau_mean`,
+    /// the band a torque fills between recorded samples. A recording decimated below the control
+    /// rate shows it where `tau` alone would alias (a 20 kHz chatter sampled at 1 kHz). Equal
+    /// to `tau` when every control sample is recorded.
+    pub tau_min: Vec<f64>,
+    /// The largest applied torque over the same samples, N m.
+    pub tau_max: Vec<f64>,
+    /// The mean applied torque over the same samples, N m.
+    pub tau_mean: Vec<f64>,
     /// The perturbation torque, N m.
     pub tau_p: Vec<f64>,
 }
@@ -41,6 +51,9 @@ impl Recording {
             de: series(),
             s: series(),
             tau: series(),
+            tau_min: series(),
+            tau_max: series(),
+            tau_mean: series(),
             tau_p: series(),
         }
     }
@@ -55,8 +68,9 @@ impl Recording {
         self.t.is_empty()
     }
 
-    /// Appends one sample, with e = q - q_d and de = dq - dq_d from its series.
-    pub(crate) fn push(&mut self, sample: SampleRef<'_>) {
+    /// Appends one sample, with e = q - q_d and de = dq - dq_d from its series, and the
+    /// torque's band over the samples it stands for from `spread` (its own torque without).
+    pub(crate) fn push(&mut self, sample: SampleRef<'_>, spread: Option<&Envelope>) {
         self.t.push(sample.t);
         self.q.extend_from_slice(sample.q);
         self.dq.extend_from_slice(sample.dq);
@@ -68,6 +82,19 @@ impl Recording {
             .extend(sample.dq.iter().zip(sample.dq_d).map(|(a, b)| a - b));
         self.s.extend_from_slice(sample.s);
         self.tau.extend_from_slice(sample.tau);
+        match spread {
+            Some(e) if e.count > 0 => {
+                self.tau_min.extend_from_slice(&e.min);
+                self.tau_max.extend_from_slice(&e.max);
+                let count = e.count as f64;
+                self.tau_mean.extend(e.sum.iter().map(|x| x / count));
+            }
+            _ => {
+                self.tau_min.extend_from_slice(sample.tau);
+                self.tau_max.extend_from_slice(sample.tau);
+                self.tau_mean.extend_from_slice(sample.tau);
+            }
+        }
         self.tau_p.extend_from_slice(sample.tau_p);
     }
 
@@ -75,6 +102,61 @@ impl Recording {
     pub fn joint<'a>(&self, series: &'a [f64], i: usize) -> impl Iterator<Item = f64> + 'a {
         let n = self.n;
         series.iter().skip(i).step_by(n).copied()
+    }
+}
+
+/// The applied torque's least, largest and summed values per joint over the control samples
+/// since the last recorded one (see [`Recording::tau_min`]). No allocation after construction.
+#[derive(Clone, Debug)]
+pub(crate) struct Envelope {
+    min: Vec<f64>,
+    max: Vec<f64>,
+    sum: Vec<f64>,
+    count: usize,
+}
+
+impl Envelope {
+    /// An empty band of `n` joints.
+    pub(crate) fn new(n: usize) -> Self {
+        Self {
+            min: vec![f64::INFINITY; n],
+            max: vec![f64::NEG_INFINITY; n],
+            sum: vec![0.0; n],
+            count: 0,
+        }
+    }
+
+    /// Adds one control sample's torque.
+    #[inline]
+    pub(crate) fn add(&mut self, tau: &[f64]) {
+        let n = self.min.len().min(tau.len());
+        let (min, max, sum, tau) = (
+            &mut self.min[..n],
+            &mut self.max[..n],
+            &mut self.sum[..n],
+            &tau[..n],
+        );
+        // Plain comparisons, not f64::min/max: this runs at every control sample, and a NaN
+        // torque ends the run anyway (its state check).
+        for i in 0..n {
+            let x = tau[i];
+            if x < min[i] {
+                min[i] = x;
+            }
+            if x > max[i] {
+                max[i] = x;
+            }
+            sum[i] += x;
+        }
+        self.count += 1;
+    }
+
+    /// Empties the band (its samples were recorded).
+    pub(crate) fn clear(&mut self) {
+        self.min.fill(f64::INFINITY);
+        self.max.fill(f64::NEG_INFINITY);
+        self.sum.fill(0.0);
+        self.count = 0;
     }
 }
 

@@ -117,3 +117,76 @@ fn the_last_samples_of_a_run_that_stops_are_the_samples_it_took() {
     let n_b = b.tau_p.len();
     assert!(b.tau_p[n_b - 2 * n..n_b - n].iter().all(|v| *v != 0.0));
 }
+
+/// The torque's band between decimated samples: each recorded sample's `tau_min`, `tau_max`
+/// and `tau_mean` are the least, largest and mean torque of the control samples it stands for
+/// (those since the previous recorded sample, itself included), as a run that records every
+/// sample shows them. The law is SFSSMC, whose switching term chatters sample to sample, so
+/// that the band is wide where `tau` alone would alias.
+#[test]
+fn a_decimated_recording_keeps_the_torque_band_of_the_samples_between() {
+    let model = dynamics::sample::crs_a465().unwrap();
+    let task = TrackingTask {
+        trajectory: Trajectory::SumOfSines {
+            offset: vec![0.0, 0.4, 0.9],
+            omega: vec![1.0, 2.3, 3.1],
+            amplitude: vec![vec![0.3, 0.1, 0.05]; 3],
+            phase: vec![vec![0.0, 1.0, 2.0]; 3],
+        },
+        perturbation: Perturbation::default(),
+        q0: vec![0.0, 0.41, 0.9],
+        dq0: vec![0.0; 3],
+    };
+    let every = 20;
+    let run = |record_every: usize| {
+        let config = SimulationConfig {
+            duration: 0.05,
+            control_period: 50e-6,
+            record_every,
+            ..Default::default()
+        };
+        let mut controller = LawSpec::default_for("sfssmc")
+            .unwrap()
+            .check(3)
+            .unwrap()
+            .build(&model)
+            .unwrap();
+        let mut plant = AnalyticPlant::new(model.clone(), 25e-6).unwrap();
+        simulate(
+            &mut plant,
+            controller.as_mut(),
+            &task,
+            &config,
+            &std::sync::atomic::AtomicBool::new(false),
+        )
+        .unwrap()
+        .completed()
+        .unwrap()
+    };
+    let (all, decimated) = (run(1), run(every));
+    let (a, b) = (&all.recording, &decimated.recording);
+    let n = a.n;
+    // Every control sample recorded: the band is the torque itself.
+    assert_eq!(a.tau_min, a.tau);
+    assert_eq!(a.tau_max, a.tau);
+    assert_eq!(a.tau_mean, a.tau);
+    let mut widest: f64 = 0.0;
+    for j in 0..b.len() {
+        let k = j * every;
+        assert_eq!(a.t[k].to_bits(), b.t[j].to_bits());
+        let first = if j == 0 { 0 } else { k + 1 - every };
+        for i in 0..n {
+            let window: Vec<f64> = (first..=k).map(|m| a.tau[m * n + i]).collect();
+            let lo = window.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = window.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            let mean = window.iter().sum::<f64>() / window.len() as f64;
+            assert_eq!(b.tau_min[j * n + i], lo, "sample {j}, joint {i}");
+            assert_eq!(b.tau_max[j * n + i], hi, "sample {j}, joint {i}");
+            let m = b.tau_mean[j * n + i];
+            assert!((m - mean).abs() <= 1e-12 * hi.abs().max(lo.abs()).max(1.0));
+            assert!(lo <= b.tau[j * n + i] && b.tau[j * n + i] <= hi);
+            widest = widest.max(hi - lo);
+        }
+    }
+    assert!(widest > 1.0, "the chatter fills a band of {widest} N m");
+}

@@ -136,6 +136,22 @@ pub fn decode_mesh(bytes: &[u8], path: &Path) -> Result<MeshData, MeshFileError>
             format!("{} not read (only the mesh's own file is)", p.display()),
         ))
     };
+    if ext == "dae"
+        && let Some((depth, line)) =
+            crate::xml_depth::too_deep(&String::from_utf8_lossy(bytes), COLLADA_MAX_DEPTH)
+    {
+        return Err(decode_error(format!(
+            "its elements nest {depth} deep at line {line}, beyond {COLLADA_MAX_DEPTH} (a corrupt or hostile file: the XML parser would overflow its stack)"
+        )));
+    }
+    if ext == "dae"
+        && let Some((count, at)) = collada_count_beyond(bytes)
+    {
+        return Err(decode_error(format!(
+            "a count=\"{count}\" (at byte {at}) is more elements than the file's {} bytes can write: a corrupt or hostile file (decoding it would reserve that much memory)",
+            bytes.len()
+        )));
+    }
     let loader = mesh_loader::Loader::default().merge_meshes(true);
     let decoded = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| match ext.as_str() {
         "stl" => loader.load_stl_from_slice(bytes, path),
@@ -177,6 +193,38 @@ pub fn decode_mesh(bytes: &[u8], path: &Path) -> Result<MeshData, MeshFileError>
     })
 }
 
+/// The deepest element nesting a Collada file may have: node hierarchies of real robots'
+/// meshes nest some tens deep, the recursive parser overflows a thread's stack at thousands.
+const COLLADA_MAX_DEPTH: usize = 1024;
+
+/// The first `count="N"` attribute of a Collada document that its bytes cannot hold, as (N,
+/// its offset), or `None`. Every element a Collada count counts (an array's values, a
+/// primitive's polygons, an accessor's entries) is written in the file as at least one
+/// character and a separator, so N <= (bytes + 1) / 2 in any well-formed file; mesh-loader
+/// reserves memory for N elements before reading them, so a larger N is refused before it.
+fn collada_count_beyond(bytes: &[u8]) -> Option<(u64, usize)> {
+    const KEY: &[u8] = b"count=\"";
+    let limit = (bytes.len() as u64).div_ceil(2);
+    let mut from = 0;
+    while let Some(k) = bytes[from..].windows(KEY.len()).position(|w| w == KEY) {
+        let start = from + k + KEY.len();
+        let digits = bytes[start..]
+            .iter()
+            .take_while(|b| b.is_ascii_whitespace() || b.is_ascii_digit())
+            .filter(|b| b.is_ascii_digit())
+            .try_fold(0u64, |n, b| {
+                n.checked_mul(10)?.checked_add(u64::from(b - b'0'))
+            });
+        match digits {
+            Some(n) if n <= limit => {}
+            // Beyond u64 or beyond the file: either way more than it holds.
+            n => return Some((n.unwrap_or(u64::MAX), from + k)),
+        }
+        from = start;
+    }
+    None
+}
+
 /// Decodes a glTF 2.0 file (`.gltf` or `.glb`) at `path`: every triangle primitive of the
 /// default scene (the first scene, or every mesh at the identity when there is none), placed by
 /// its node's transform.
@@ -185,7 +233,16 @@ fn decode_gltf(bytes: &[u8], path: &Path) -> Result<MeshData, MeshFileError> {
         path: path.to_path_buf(),
         why,
     };
-    let document = gltf::Gltf::from_slice(bytes).map_err(|e| decode_error(e.to_string()))?;
+    // gltf-json's validation indexes the document's arrays with the indices it validates (an
+    // accessor the file does not have panics): a panic is this file's error.
+    let document = match std::panic::catch_unwind(|| gltf::Gltf::from_slice(bytes)) {
+        Ok(parsed) => parsed.map_err(|e| decode_error(e.to_string()))?,
+        Err(_) => {
+            return Err(decode_error(
+                "the decoder (gltf) failed on malformed content".into(),
+            ));
+        }
+    };
     let mut buffers: Vec<Vec<u8>> = Vec::new();
     for buffer in document.buffers() {
         let data = match buffer.source() {
@@ -376,5 +433,63 @@ mod tests {
             Err(MeshFileError::Format { .. })
         ));
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// A one-triangle Collada document; `positions` is the float_array's count attribute and
+    /// `p` the triangle's indices.
+    fn collada(positions: &str, p: &str) -> String {
+        format!(
+            r##"<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+<library_geometries><geometry id="g"><mesh>
+<source id="pos"><float_array id="pa" count="{positions}">0 0 0 1 0 0 0 1 0</float_array>
+<technique_common><accessor source="#pa" count="3" stride="3"><param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/></accessor></technique_common></source>
+<vertices id="v"><input semantic="POSITION" source="#pos"/></vertices>
+<triangles count="1"><input semantic="VERTEX" source="#v" offset="0"/><p>{p}</p></triangles>
+</mesh></geometry></library_geometries>
+<library_visual_scenes><visual_scene id="s"><node><instance_geometry url="#g"/></node></visual_scene></library_visual_scenes>
+<scene><instance_visual_scene url="#s"/></scene>
+</COLLADA>
+"##
+        )
+    }
+
+    /// Collada from strangers: a count beyond what the file can hold (mesh-loader would reserve
+    /// 4e9 elements, 16 GB) is refused before decoding, naming the count; an index beyond the
+    /// vertices (mesh-loader panics on it) is a decode error; the well-formed file decodes.
+    #[test]
+    fn a_collada_count_beyond_the_file_or_a_bad_index_is_an_error_not_a_crash() {
+        let path = Path::new("robot/meshes/link.dae");
+        let good = decode_mesh(collada("9", "0 1 2").as_bytes(), path).unwrap();
+        assert_eq!(good.indices, vec![[0, 1, 2]]);
+        for count in ["4000000000", "99999999999999999999999"] {
+            let e = decode_mesh(collada(count, "0 1 2").as_bytes(), path).unwrap_err();
+            let text = e.to_string();
+            assert!(
+                matches!(e, MeshFileError::Decode { .. })
+                    && text.contains("link.dae")
+                    && text.contains("more elements than"),
+                "{text}"
+            );
+        }
+        let e = decode_mesh(collada("9", "0 1 7").as_bytes(), path).unwrap_err();
+        assert!(matches!(e, MeshFileError::Decode { .. }), "{e}");
+        // Elements nested 20 000 deep (a fuzz finding: the parser overflowed its stack and
+        // aborted the process).
+        let deep = collada("9", "0 1 2").replace(
+            "<library_geometries>",
+            &format!("{}<library_geometries>", "<extra>".repeat(20_000)),
+        );
+        let e = decode_mesh(deep.as_bytes(), path).unwrap_err();
+        assert!(e.to_string().contains("nest"), "{e}");
+    }
+
+    /// A glTF whose primitive names an accessor it does not have (a fuzz finding: gltf-json's
+    /// validation panicked indexing it) is a decode error.
+    #[test]
+    fn a_gltf_naming_a_missing_accessor_is_an_error_not_a_crash() {
+        let text = r#"{"asset":{"version":"2.0"},"meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}]}"#;
+        let e = decode_mesh(text.as_bytes(), Path::new("m.gltf")).unwrap_err();
+        assert!(matches!(e, MeshFileError::Decode { .. }), "{e}");
     }
 }

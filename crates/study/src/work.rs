@@ -53,8 +53,8 @@ impl WorkEstimate {
         let step = plant.step(settings).min(config.control_period);
         let substeps = (config.control_period / step - 1e-9).ceil().max(1.0);
         let recorded_samples = config.recorded_samples() * runs as f64;
-        // t and nine per-joint series (see control::Recording), f64 each.
-        let bytes_per_sample = 8.0 * (1.0 + 9.0 * dof as f64);
+        // t and twelve per-joint series (see control::Recording), f64 each.
+        let bytes_per_sample = 8.0 * (1.0 + 12.0 * dof as f64);
         let plant_steps = control_samples * substeps * runs as f64;
         Self {
             runs,

@@ -73,10 +73,14 @@ pub(crate) fn blueprint(
     };
     let mut quantities = vec![
         ("s", format!("{{c}}: s / sigma [{rate}]"), "s / sigma"),
-        ("tau", format!("{{c}}: tau [{effort}]"), "tau"),
+        (
+            "tau",
+            format!("{{c}}: tau, faint: min/max between recorded samples [{effort}]"),
+            "tau",
+        ),
     ];
     if v_s {
-        quantities.push(("V_s", "{c}: V_s of (15)".to_string(), "V_s"));
+        quantities.push(("V_s", "{c}: log10 V_s of (15)".to_string(), "V_s"));
     }
     let controller_views = |quantity: &str, title: &str| -> Vec<ContainerLike> {
         controllers

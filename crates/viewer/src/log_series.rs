@@ -1,8 +1,8 @@
 //! Time series on the `sim_time` timeline, logged as columns. Per joint, every controller in
 //! the same plot: q with q_d, e, and e after the transient (so that the steady-state errors the
 //! study reports are not flattened by the initial 10 deg). Per controller, every joint in the
-//! same plot: s (sigma for SFSSMC), tau and V_s of (15), so that one law's chatter (thousands of
-//! N m) does not flatten another's torques. Shared: tau_p and ||s||. Positions and errors in
+//! same plot: s (sigma for SFSSMC), tau with its band between recorded samples, and log10 V_s
+//! of (15), so that one law's chatter (thousands of N m) does not flatten another's torques. Shared: tau_p and ||s||. Positions and errors in
 //! degrees, or millimetres for a prismatic joint (plots are reports, `study::units`), the rest
 //! in SI units.
 
@@ -84,10 +84,25 @@ pub(crate) fn log_controller(
                 r.joint(&r.e, i).skip(after).map(unit),
             )?;
         }
-        for (quantity, series, symbol) in [("s", &r.s, sym), ("tau", &r.tau, "tau")] {
-            let path = controller_path(quantity, name, i);
-            style(rec, &path, &format!("{symbol}{}", i + 1), palette::joint(i))?;
-            send_series(rec, &path, &r.t, r.joint(series, i))?;
+        let path = controller_path("s", name, i);
+        style(rec, &path, &format!("{sym}{}", i + 1), palette::joint(i))?;
+        send_series(rec, &path, &r.t, r.joint(&r.s, i))?;
+        // The torque at each recorded sample, and under it the band of the control samples it
+        // stands for (their least and largest torque, control::Recording::tau_min/tau_max):
+        // chatter faster than the record rate shows as a band, not as aliasing.
+        let path = controller_path("tau", name, i);
+        style(rec, &path, &format!("tau{}", i + 1), palette::joint(i))?;
+        send_series(rec, &path, &r.t, r.joint(&r.tau, i))?;
+        for (bound, series) in [("min", &r.tau_min), ("max", &r.tau_max)] {
+            let band = format!("{path}/{bound}");
+            rec.log_static(
+                band.as_str(),
+                &rerun::SeriesLines::new()
+                    .with_colors([palette::faint(palette::joint(i))])
+                    .with_names([format!("tau{} {bound}", i + 1)])
+                    .with_widths([0.75f32]),
+            )?;
+            send_series(rec, &band, &r.t, r.joint(series, i))?;
         }
     }
     let norm_path = format!("plots/s_norm/{name}");
@@ -114,10 +129,13 @@ pub(crate) fn log_controller(
                 v += s[a] * h[(a, b)] * s[b];
             }
         }
-        v_s.push(v / lambda_h);
+        // On a log scale (rerun's plots have none: log10 is plotted), since V_s falls by
+        // orders of magnitude within milliseconds and is a flat zero on a linear axis after.
+        // Zero (s = 0 exactly) is drawn at the smallest positive f64.
+        v_s.push((v / lambda_h).max(f64::MIN_POSITIVE).log10());
     }
     let v_path = format!("plots/V_s/{name}");
-    style(rec, &v_path, &format!("{name} V_s"), color)?;
+    style(rec, &v_path, &format!("{name} log10 V_s"), color)?;
     send_series(rec, &v_path, &r.t, v_s)?;
     Ok(())
 }

@@ -37,3 +37,9 @@ pub(crate) fn joint(index: usize) -> Color {
     let [r, g, b] = J[index % J.len()];
     Color::from_rgb(r, g, b)
 }
+
+/// `color` faint (translucent): a band's edges under the series it bounds.
+pub(crate) fn faint(color: Color) -> Color {
+    let [r, g, b, _] = color.to_array();
+    Color::from_unmultiplied_rgba(r, g, b, 110)
+}

@@ -194,6 +194,19 @@ fn saved_recording_holds_the_simulated_values() {
             let (_, tau) = &scalars[&format!("/plots/tau/{}/joint{}", r.controller, i + 1)];
             let expected: Vec<f64> = rec.joint(&rec.tau, i).collect();
             assert_eq!(tau, &expected);
+            // The band between recorded samples (20 control samples each here).
+            for (bound, series) in [("min", &rec.tau_min), ("max", &rec.tau_max)] {
+                let (_, band) =
+                    &scalars[&format!("/plots/tau/{}/joint{}/{bound}", r.controller, i + 1)];
+                let expected: Vec<f64> = rec.joint(series, i).collect();
+                assert_eq!(band, &expected, "tau {bound}");
+            }
+            assert!(
+                rec.joint(&rec.tau_min, i)
+                    .zip(rec.joint(&rec.tau_max, i))
+                    .any(|(lo, hi)| hi > lo),
+                "a band wider than a line somewhere"
+            );
             let (_, s) = &scalars[&format!("/plots/s/{}/joint{}", r.controller, i + 1)];
             let expected: Vec<f64> = rec.joint(&rec.s, i).collect();
             assert_eq!(s, &expected);

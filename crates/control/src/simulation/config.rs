@@ -30,6 +30,9 @@ pub struct TrackingTask {
     pub dq0: Vec<f64>,
 }
 
+/// The `record_every` of [`SimulationConfig::record_metrics_only`]: beyond any run's samples.
+const METRICS_ONLY: usize = usize::MAX / 2;
+
 /// The number of samples between recorded ones that a run keeps by default
 /// ([`SimulationConfig::tail_samples`]).
 pub const DEFAULT_TAIL_SAMPLES: usize = 200;
@@ -100,8 +103,14 @@ impl SimulationConfig {
     /// Settings for a run of which only the metrics are wanted (a sweep, the sampling study):
     /// no sample recorded after the first, and no tail of samples kept.
     pub fn record_metrics_only(&mut self) {
-        self.record_every = usize::MAX / 2;
+        self.record_every = METRICS_ONLY;
         self.tail_samples = 0;
+    }
+
+    /// Whether the run records its series beyond the first sample (not
+    /// [`SimulationConfig::record_metrics_only`]).
+    pub fn records_series(&self) -> bool {
+        self.record_every < METRICS_ONLY
     }
 
     /// The number of control samples of a run: duration / control period, rounded.

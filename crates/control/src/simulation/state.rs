@@ -11,7 +11,7 @@ use crate::event::{Event, EventKind};
 use crate::metrics::MetricsAccumulator;
 use crate::perturbation::PerturbationSampler;
 use crate::random::uniform_pm1;
-use crate::recording::{Recording, SampleRef, Tail};
+use crate::recording::{Envelope, Recording, SampleRef, Tail};
 use crate::trajectory::{Reference, TrajectorySampler};
 
 /// One run between its start and its end, apart from its plant: what [`simulate`] does at each
@@ -40,6 +40,9 @@ pub(crate) struct RunState<'a> {
     e: Vec<f64>,
     saturated_once: Vec<bool>,
     tail: Tail,
+    /// The torque's band between recorded samples; `None` when every sample is recorded or
+    /// only the metrics are (nothing to spread over).
+    envelope: Option<Envelope>,
 }
 
 /// What a run's controller measures of the state (q, dq): the noisy copies `q_meas` and
@@ -118,6 +121,8 @@ impl<'a> RunState<'a> {
             saturated_once: vec![false; n],
             // The samples between recorded ones, shown if the run stops early.
             tail: Tail::new(n, (config.record_every - 1).min(config.tail_samples)),
+            envelope: (config.record_every > 1 && config.records_series())
+                .then(|| Envelope::new(n)),
         })
     }
 
@@ -250,8 +255,14 @@ impl<'a> RunState<'a> {
             tau: &self.tau,
             tau_p: &self.tau_p,
         };
+        if let Some(envelope) = &mut self.envelope {
+            envelope.add(&self.tau);
+        }
         if k.is_multiple_of(config.record_every) {
-            self.recording.push(sample);
+            self.recording.push(sample, self.envelope.as_ref());
+            if let Some(envelope) = &mut self.envelope {
+                envelope.clear();
+            }
             self.tail.clear();
         } else {
             self.tail.push(k, q, dq, s, &self.tau);
@@ -310,29 +321,35 @@ impl<'a> RunState<'a> {
                 self.sampler
                     .sample_at(kept.k, t0, period, &mut self.reference);
                 self.perturbation.sample_at(kept.k, t0, period, &mut tau_p);
-                recording.push(SampleRef {
-                    t: t0 + kept.k as f64 * period,
-                    q: kept.q,
-                    dq: kept.dq,
-                    q_d: &self.reference.q,
-                    dq_d: &self.reference.dq,
-                    s: kept.s,
-                    tau: kept.tau,
-                    tau_p: &tau_p,
-                });
+                recording.push(
+                    SampleRef {
+                        t: t0 + kept.k as f64 * period,
+                        q: kept.q,
+                        dq: kept.dq,
+                        q_d: &self.reference.q,
+                        dq_d: &self.reference.dq,
+                        s: kept.s,
+                        tau: kept.tau,
+                        tau_p: &tau_p,
+                    },
+                    None,
+                );
             }
             if recording.t.last().is_none_or(|&t| t < t_stop) {
                 self.sampler.sample(t_stop, &mut self.reference);
-                recording.push(SampleRef {
-                    t: t_stop,
-                    q,
-                    dq,
-                    q_d: &self.reference.q,
-                    dq_d: &self.reference.dq,
-                    s: controller.sliding(),
-                    tau: &self.tau,
-                    tau_p: &self.tau_p,
-                });
+                recording.push(
+                    SampleRef {
+                        t: t_stop,
+                        q,
+                        dq,
+                        q_d: &self.reference.q,
+                        dq_d: &self.reference.dq,
+                        s: controller.sliding(),
+                        tau: &self.tau,
+                        tau_p: &self.tau_p,
+                    },
+                    None,
+                );
             }
         }
         let mut events = self.events;

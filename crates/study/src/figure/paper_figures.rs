@@ -17,7 +17,7 @@ use dynamics::{JointKind, Model};
 use plotters::style::{BLACK, RGBColor};
 
 use super::bar_chart::{BarChart, BarSeries};
-use super::chart::{Chart, Legend, Line, Panel, Stroke, decimate};
+use super::chart::{Band, Chart, Legend, Line, Panel, Stroke, decimate};
 use super::{controller_color, write_figure};
 use crate::error::StudyError;
 
@@ -55,6 +55,29 @@ fn curve(rec: &Recording, series: &[f64], i: usize, scale: f64, t_from: f64) -> 
     decimate(&pts, BINS)
 }
 
+/// Joint i's torque band from `t_from` to `t_to`: (t, tau_min, tau_max) of every recorded
+/// sample, merged into [`BINS`] bins (each bin's least and largest) when there are more.
+fn torque_band(rec: &Recording, i: usize, t_from: f64, t_to: f64) -> Vec<(f64, f64, f64)> {
+    let pts: Vec<(f64, f64, f64)> = rec
+        .t
+        .iter()
+        .copied()
+        .zip(rec.joint(&rec.tau_min, i).zip(rec.joint(&rec.tau_max, i)))
+        .filter(|(t, _)| *t >= t_from && *t <= t_to)
+        .map(|(t, (lo, hi))| (t, lo, hi))
+        .collect();
+    if pts.len() <= 2 * BINS {
+        return pts;
+    }
+    pts.chunks(pts.len().div_ceil(BINS))
+        .map(|c| {
+            let lo = c.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
+            let hi = c.iter().map(|p| p.2).fold(f64::NEG_INFINITY, f64::max);
+            (c[0].0, lo, hi)
+        })
+        .collect()
+}
+
 /// One line per run: joint i of the series `series` picks from each run's recording, scaled,
 /// from `t_from` on, in the run's colour and stroke, labelled with its controller.
 fn run_lines(
@@ -83,21 +106,11 @@ fn stroke(k: usize) -> Stroke {
     }
 }
 
-/// The largest |value| of joint i of `series` from `t_from` on.
-fn peak(rec: &Recording, series: &[f64], i: usize, t_from: f64) -> f64 {
-    rec.t
-        .iter()
-        .zip(rec.joint(series, i))
-        .filter(|(t, v)| **t >= t_from && v.is_finite())
-        .map(|(_, v)| v.abs())
-        .fold(0.0, f64::max)
-}
-
 /// Writes the paper's figures for `runs` (the complete runs of one scenario on `model`) into
 /// `dir`: `fig1_positions`, `fig2_errors`, `fig3_perturbation`, `fig4_torques`,
 /// `fig_sliding` and, when `paper` gives published RMSE per joint by controller name,
 /// `table1_rmse`; each as PNG and SVG. `transient_end` (s) starts the second column of
-/// Figs. 2 and 4. Returns the paths written.
+/// Fig. 2. Returns the paths written.
 pub fn paper_figures(
     runs: &[Run],
     model: &Model,
@@ -216,46 +229,61 @@ pub fn paper_figures(
     written.extend(write_figure(&fig, dir, "fig3_perturbation")?);
 
     // Fig. 4: tau over the run, and over a representative 0.1 s window in the middle of the run
-    // on the scale of the law with the smaller torques (the paper, too, shows a window).
+    // (the paper, too, shows a window), one window per law on its own scale: on a shared scale
+    // one law's chatter flattens the other's torque, and clipping it would read as saturation.
+    // Each law's torque is drawn as its band (the least and largest torque of the control
+    // samples between recorded ones, control::Recording::tau_min/tau_max) and the mean over
+    // them: a recording decimated below a 20 kHz chatter would otherwise draw aliasing.
     let t_end = runs[0].recording.t.last().copied().unwrap_or(0.0);
     let window = (0.5 * t_end, 0.5 * t_end + 0.1_f64.min(0.5 * t_end));
-    let peaks: Vec<f64> = runs
-        .iter()
-        .map(|r| {
-            (0..n)
-                .map(|i| peak(&r.recording, &r.recording.tau, i, transient_end))
-                .sum()
-        })
-        .collect();
-    let smallest = (0..runs.len())
-        .min_by(|&a, &b| peaks[a].total_cmp(&peaks[b]))
-        .unwrap_or(0);
+    let cols = 1 + runs.len();
     let mut panels = Vec::new();
     for i in 0..n {
         let unit = effort_unit(model, i);
-        for col in 0..2 {
-            let title = if col == 0 {
-                format!("joint {}: tau{}", i + 1, i + 1)
+        for col in 0..cols {
+            let (title, shown): (String, Vec<usize>) = if col == 0 {
+                (
+                    format!("joint {}: tau{}", i + 1, i + 1),
+                    (0..runs.len()).collect(),
+                )
             } else {
-                format!(
-                    "joint {}: tau{}, {:.1}-{:.1} s, on the scale of {}",
-                    i + 1,
-                    i + 1,
-                    window.0,
-                    window.1,
-                    runs[smallest].controller
+                (
+                    format!(
+                        "joint {}: tau{} of {}, {:.1}-{:.1} s",
+                        i + 1,
+                        i + 1,
+                        runs[col - 1].controller,
+                        window.0,
+                        window.1
+                    ),
+                    vec![col - 1],
                 )
             };
             let mut p = Panel::new(title, "t (s)", format!("tau{} ({unit})", i + 1));
-            let from = if col == 0 { f64::MIN } else { window.0 };
-            p.lines = run_lines(runs, |r| &r.tau, i, 1.0, from);
-            if col == 1 {
-                let r = &runs[smallest].recording;
-                let m = 1.3 * peak(r, &r.tau, i, transient_end.min(window.0)).max(1e-9);
-                p.y_range = Some((-m, m));
+            let (from, to) = if col == 0 {
+                (f64::MIN, f64::MAX)
+            } else {
+                window
+            };
+            for &k in &shown {
+                let r = &runs[k].recording;
+                p.bands.push(Band {
+                    color: controller_color(k),
+                    points: torque_band(r, i, from, to),
+                });
+                let mut line = Line {
+                    label: format!("{} (mean; band: min-max)", runs[k].controller),
+                    color: controller_color(k),
+                    stroke: stroke(k),
+                    points: curve(r, &r.tau_mean, i, 1.0, from),
+                };
+                line.points.retain(|(t, _)| *t <= to);
+                p.lines.push(line);
+            }
+            if col > 0 {
                 p.x_range = Some(window);
             }
-            p.legend = if i == 0 && col == 1 {
+            p.legend = if i == 0 && col == 0 {
                 Legend::UpperRight
             } else {
                 Legend::None
@@ -264,11 +292,13 @@ pub fn paper_figures(
         }
     }
     let fig = Chart {
-        title: "Fig. 4: input torques tau (as recorded, at the scenario's record rate)".into(),
+        title:
+            "Fig. 4: input torques tau, each law's band (min-max between recorded samples) and mean"
+                .into(),
         rows: n,
-        cols: 2,
+        cols,
         panels,
-        size: (1400, height),
+        size: (700 * cols as u32, height),
     };
     written.extend(write_figure(&fig, dir, "fig4_torques")?);
 

@@ -434,17 +434,23 @@ impl Default for SweepOptions {
     }
 }
 
-/// Runs the sweep's (case, controller) pairs that `options` selects on `options.threads`
-/// threads, calling `progress(done, total, rows)` with the rows of each run or batch as it
-/// ends (for a file written as the runs go, or a progress display); stops taking new runs once
-/// `interrupt` is set (runs under way stop at their next control sample and are not
-/// returned). The rows come sorted by case, then controller order.
-pub fn run_sweep(
-    sweep: &Sweep,
-    options: &SweepOptions,
-    interrupt: &AtomicBool,
-    progress: &(dyn Fn(usize, usize, &[SweepRow]) + Sync),
-) -> Result<Vec<SweepRow>, StudyError> {
+/// The runs `options` selects (as (case, controller) pairs), their work added up, and the
+/// groups of them that run in one batch (indices into the pairs).
+struct Plan {
+    jobs: Vec<(usize, usize)>,
+    total: WorkEstimate,
+    groups: Vec<Vec<usize>>,
+}
+
+/// The work of the runs that `options` selects, added up from every case's own settings,
+/// without running anything: what [`run_sweep`] checks against the limits (its
+/// `allow_long`) before it starts. A case whose settings are absurd (beyond any limit on their
+/// own) is an error here too.
+pub fn estimate(sweep: &Sweep, options: &SweepOptions) -> Result<WorkEstimate, StudyError> {
+    Ok(plan(sweep, options)?.total)
+}
+
+fn plan(sweep: &Sweep, options: &SweepOptions) -> Result<Plan, StudyError> {
     let (shard, shards) = options.shard;
     // A set, so that resuming costs O(jobs + done), not O(jobs x done).
     let done: std::collections::HashSet<(usize, &str)> = options
@@ -508,7 +514,29 @@ pub fn run_sweep(
         batching.case(key);
         batching.job(k, law);
     }
-    let groups = batching.finish();
+    Ok(Plan {
+        jobs,
+        total,
+        groups: batching.finish(),
+    })
+}
+
+/// Runs the sweep's (case, controller) pairs that `options` selects on `options.threads`
+/// threads, calling `progress(done, total, rows)` with the rows of each run or batch as it
+/// ends (for a file written as the runs go, or a progress display); stops taking new runs once
+/// `interrupt` is set (runs under way stop at their next control sample and are not
+/// returned). The rows come sorted by case, then controller order.
+pub fn run_sweep(
+    sweep: &Sweep,
+    options: &SweepOptions,
+    interrupt: &AtomicBool,
+    progress: &(dyn Fn(usize, usize, &[SweepRow]) + Sync),
+) -> Result<Vec<SweepRow>, StudyError> {
+    let Plan {
+        jobs,
+        total,
+        groups,
+    } = plan(sweep, options)?;
     total.check(options.allow_long)?;
     let next = AtomicUsize::new(0);
     let finished = AtomicUsize::new(0);
