@@ -7,12 +7,14 @@ use rerun::blueprint::{
     Tabs, TextLogView, TimePanel, TimeSeriesView, Vertical,
 };
 
-/// The blueprint for `model`'s joints and the runs of `controllers` (in logging order), with
+/// The blueprint for `model`'s joints and the runs of `controllers` (in logging order) on
+/// `plant` (named in the 3D view's title, not in every arm's label), with
 /// the steady-state window from `transient_end` (s) and V_s when `v_s` (it is logged only when
 /// the proposed law runs). Each joint's plots name its unit: deg, or mm for a prismatic joint.
 pub(crate) fn blueprint(
     model: &Model,
     controllers: &[&str],
+    plant: &str,
     transient_end: f64,
     v_s: bool,
 ) -> Blueprint {
@@ -123,7 +125,7 @@ pub(crate) fn blueprint(
         1.0,
     ]);
     let left = Vertical::new([
-        Spatial3DView::new("arms (ghost: desired pose)")
+        Spatial3DView::new(format!("arms on the {plant} plant (ghost: desired pose)"))
             .with_origin("/world")
             .into(),
         TextLogView::new("events").with_origin("/events").into(),

@@ -46,8 +46,17 @@ pub fn log_runs(
     let warnings = log_all(rec, scenario, runs, laws, options, interrupt)?;
     let names: Vec<&str> = runs.iter().map(|r| r.controller.as_str()).collect();
     let v_s = runs.iter().any(|r| r.controller == "proposed");
-    blueprint::blueprint(&scenario.model, &names, scenario.config.transient_end, v_s)
-        .send(rec, rerun::blueprint::BlueprintActivation::default())?;
+    // Every run of one viewer invocation is on one plant: the 3D view's title says which.
+    let mut plants: Vec<&str> = runs.iter().map(|r| r.plant.as_str()).collect();
+    plants.dedup();
+    blueprint::blueprint(
+        &scenario.model,
+        &names,
+        &plants.join(", "),
+        scenario.config.transient_end,
+        v_s,
+    )
+    .send(rec, rerun::blueprint::BlueprintActivation::default())?;
     rec.flush_blocking()?;
     Ok(warnings)
 }

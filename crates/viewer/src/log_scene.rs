@@ -98,7 +98,13 @@ pub(crate) fn log_frame(rec: &RecordingStream, extent: RobotExtent, count: usize
     let [x_first, _] = extent.place(0, count);
     let [x_last, _] = extent.place(count.saturating_sub(1), count);
     let r = extent.reach.max(0.1) as f32;
-    let top = (1.15 * extent.height + 0.05).max(0.1) as f32;
+    // Up to the higher of the staggered labels (see `log_arm`).
+    let stagger = if count > 1 {
+        0.12 * extent.spacing()
+    } else {
+        0.0
+    };
+    let top = ((1.15 * extent.height + 0.05).max(0.1) + stagger) as f32;
     rec.log_static(
         "world/frame",
         &rerun::Points3D::new([[x_first as f32 - r, -r, 0.0], [x_last as f32 + r, r, top]])
@@ -553,7 +559,14 @@ pub(crate) fn log_arm(
     let name = &run.controller;
     let root = format!("world/{name}");
     let [x, y] = extent.place(index, count);
-    let label_height = (1.15 * extent.height + 0.05).max(0.1) as f32;
+    // Neighbours' labels at two heights, so that long names of arms side by side do not
+    // overlap.
+    let stagger = if index % 2 == 1 {
+        0.12 * extent.spacing()
+    } else {
+        0.0
+    };
+    let label_height = ((1.15 * extent.height + 0.05).max(0.1) + stagger) as f32;
     rec.log_static(
         root.as_str(),
         &rerun::Transform3D::from_translation([x as f32, y as f32, 0.0]),
@@ -561,7 +574,7 @@ pub(crate) fn log_arm(
     rec.log_static(
         format!("{root}/label").as_str(),
         &rerun::Points3D::new([[0.0f32, 0.0, label_height]])
-            .with_labels([format!("{name} ({})", run.plant)])
+            .with_labels([name.as_str()])
             .with_colors([crate::palette::controller(index)])
             .with_radii([0.01f32]),
     )?;
