@@ -8,9 +8,28 @@ use control::{
     Trajectory, simulate,
 };
 
+/// SFSSMC with its default gains on the A465 (analytic plant, 25 us RK4 step) under `config`.
+fn run_sfssmc(task: &TrackingTask, config: &SimulationConfig) -> control::Run {
+    let model = dynamics::sample::crs_a465().unwrap();
+    let mut controller = LawSpec::default_for("sfssmc")
+        .unwrap()
+        .check(3)
+        .unwrap()
+        .build(&model)
+        .unwrap();
+    let mut plant = AnalyticPlant::new(model, 25e-6).unwrap();
+    simulate(
+        &mut plant,
+        controller.as_mut(),
+        task,
+        config,
+        &std::sync::atomic::AtomicBool::new(false),
+    )
+    .unwrap()
+}
+
 #[test]
 fn the_last_samples_of_a_run_that_stops_are_the_samples_it_took() {
-    let model = dynamics::sample::crs_a465().unwrap();
     let task = TrackingTask {
         trajectory: Trajectory::SumOfSines {
             offset: vec![0.0, 0.4, 0.9],
@@ -39,21 +58,7 @@ fn the_last_samples_of_a_run_that_stops_are_the_samples_it_took() {
             max_speed: 0.6,
             ..Default::default()
         };
-        let mut controller = LawSpec::default_for("sfssmc")
-            .unwrap()
-            .check(3)
-            .unwrap()
-            .build(&model)
-            .unwrap();
-        let mut plant = AnalyticPlant::new(model.clone(), 25e-6).unwrap();
-        simulate(
-            &mut plant,
-            controller.as_mut(),
-            &task,
-            &config,
-            &std::sync::atomic::AtomicBool::new(false),
-        )
-        .unwrap()
+        run_sfssmc(&task, &config)
     };
     let tail = control::DEFAULT_TAIL_SAMPLES;
     let (every, decimated) = (run(1, tail), run(50, tail));
@@ -125,7 +130,6 @@ fn the_last_samples_of_a_run_that_stops_are_the_samples_it_took() {
 /// that the band is wide where `tau` alone would alias.
 #[test]
 fn a_decimated_recording_keeps_the_torque_band_of_the_samples_between() {
-    let model = dynamics::sample::crs_a465().unwrap();
     let task = TrackingTask {
         trajectory: Trajectory::SumOfSines {
             offset: vec![0.0, 0.4, 0.9],
@@ -145,23 +149,7 @@ fn a_decimated_recording_keeps_the_torque_band_of_the_samples_between() {
             record_every,
             ..Default::default()
         };
-        let mut controller = LawSpec::default_for("sfssmc")
-            .unwrap()
-            .check(3)
-            .unwrap()
-            .build(&model)
-            .unwrap();
-        let mut plant = AnalyticPlant::new(model.clone(), 25e-6).unwrap();
-        simulate(
-            &mut plant,
-            controller.as_mut(),
-            &task,
-            &config,
-            &std::sync::atomic::AtomicBool::new(false),
-        )
-        .unwrap()
-        .completed()
-        .unwrap()
+        run_sfssmc(&task, &config).completed().unwrap()
     };
     let (all, decimated) = (run(1), run(every));
     let (a, b) = (&all.recording, &decimated.recording);
