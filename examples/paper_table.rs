@@ -82,7 +82,7 @@ struct Args {
     /// Also run every controller at 1, 2, 5, 10, 20 and 50 kHz.
     #[arg(long)]
     sampling_study: bool,
-    /// Run even when the estimated work is beyond 6e8 joint steps (plant steps x joints: 2e8 steps of a 3-joint arm) or 4.3 GB of recordings.
+    /// Run even when the estimated work is beyond 6e8 joint steps (plant steps weighted by their cost at the model's joint count: 2e8 steps of a 3-joint arm, 1.2e6 of a 60-joint chain) or 4.3 GB of recordings.
     #[arg(long)]
     allow_long: bool,
 }

@@ -53,7 +53,7 @@ struct Args {
     /// run only the missing ones.
     #[arg(long, conflicts_with = "merge")]
     resume: bool,
-    /// Run even when the estimated work is beyond 6e8 joint steps (plant steps x joints: 2e8 steps of a 3-joint arm).
+    /// Run even when the estimated work is beyond 6e8 joint steps (plant steps weighted by their cost at the model's joint count: 2e8 steps of a 3-joint arm, 1.2e6 of a 60-joint chain).
     #[arg(long, conflicts_with = "merge")]
     allow_long: bool,
     /// Write the sweep's figures (PNG and SVG) to DIR once every run is in (not with --shard:

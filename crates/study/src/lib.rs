@@ -65,4 +65,4 @@ pub use starter::{
     write_starter_scenario,
 };
 pub use theorem_report::{TheoremReport, model_bounds, theorem_report};
-pub use work::WorkEstimate;
+pub use work::{WorkEstimate, joint_step_weight};

@@ -21,9 +21,9 @@ pub struct WorkEstimate {
     pub substeps: f64,
     /// Plant steps of all runs together.
     pub plant_steps: f64,
-    /// Plant steps times the joints of their model, of all runs together: what a step costs
-    /// grows with the joints (the recursions are linear in them on a chain, the tree solve with
-    /// the sum of the joints' depths squared), so the long-work limit counts joint steps.
+    /// Plant steps weighted by what a step of their model costs ([`joint_step_weight`]), of all
+    /// runs together, in joint steps of a 3-joint arm: the long-work limit counts these, so
+    /// that it stands for about the same wall time at any joint count.
     pub joint_steps: f64,
     /// Recorded samples of all runs together.
     pub recorded_samples: f64,
@@ -32,10 +32,11 @@ pub struct WorkEstimate {
 }
 
 impl WorkEstimate {
-    /// Joint steps (plant steps x joints) above which a study asks for confirmation: 6 x 10^8,
-    /// 2 x 10^8 plant steps of the 3-joint CRS A465 (the paper's 10 s run is 4 x 10^5 steps
-    /// per controller), 2 x 10^7 steps of the 29-joint iCub: minutes of work on the analytic
-    /// plant, more on the rapier plant (docs/reliability.md).
+    /// Joint steps (plant steps x [`joint_step_weight`]) above which a study asks for
+    /// confirmation: 6 x 10^8, 2 x 10^8 plant steps of the 3-joint CRS A465 (the paper's 10 s
+    /// run is 4 x 10^5 steps per controller), 1.2 x 10^6 steps of a 60-joint chain: about five
+    /// minutes of work on the analytic plant either way, more on the rapier plant
+    /// (docs/reliability.md).
     pub const LONG_JOINT_STEPS: f64 = 6e8;
     /// Recording memory above which a study asks for confirmation: 4 GiB.
     pub const LONG_RECORD_BYTES: f64 = 4.0 * 1024.0 * 1024.0 * 1024.0;
@@ -61,7 +62,7 @@ impl WorkEstimate {
             control_samples,
             substeps,
             plant_steps,
-            joint_steps: plant_steps * dof.max(1) as f64,
+            joint_steps: plant_steps * joint_step_weight(dof),
             recorded_samples,
             record_bytes: recorded_samples * bytes_per_sample,
         }
@@ -105,7 +106,7 @@ impl WorkEstimate {
             return Err(StudyError::TooMuchWork {
                 estimate: self.describe(),
                 limit: format!(
-                    "{:e} joint steps (plant steps x the model's joints) and {:.1} GB of recordings",
+                    "{:e} joint steps (plant steps x the cost of a step at the model's joint count, in joints of a 3-joint arm) and {:.1} GB of recordings",
                     Self::LONG_JOINT_STEPS,
                     Self::LONG_RECORD_BYTES / 1e9
                 ),
@@ -114,6 +115,16 @@ impl WorkEstimate {
         }
         Ok(())
     }
+}
+
+/// What one plant step of a `dof`-joint model costs, in steps of one joint of a 3-joint arm
+/// (so 3 for the CRS A465): n (n + 5) / 8. A step's cost grows faster than the joints: the
+/// mass matrix has n^2 entries and its factorisation n^3 / 6 operations. The form is a fit of
+/// the analytic plant's RK4 step on chains of 3 to 60 joints (0.3 n + 0.06 n^2 us; measured in
+/// docs/performance.md), conservative for trees, whose mass matrices are sparser.
+pub fn joint_step_weight(dof: usize) -> f64 {
+    let n = dof.max(1) as f64;
+    n * (n + 5.0) / 8.0
 }
 
 /// A count as an integer below a million, in scientific notation above.
@@ -149,6 +160,17 @@ mod tests {
             record_every: 20,
             ..SimulationConfig::default()
         }
+    }
+
+    /// The weight is the 3-joint arm's joints exactly, and grows faster than the joints.
+    #[test]
+    fn a_step_weighs_three_joints_on_three_and_more_than_linear_beyond() {
+        assert_eq!(joint_step_weight(3), 3.0);
+        let per_joint = |n: usize| joint_step_weight(n) / n as f64;
+        for n in 1..100 {
+            assert!(per_joint(n + 1) > per_joint(n), "{n}");
+        }
+        assert_eq!(joint_step_weight(60), 487.5);
     }
 
     #[test]
@@ -221,7 +243,7 @@ mod tests {
         assert!(humanoid.is_long(), "{}", humanoid.describe());
         let e = humanoid.check(false).unwrap_err().to_string();
         assert!(
-            e.contains("2.320e9 joint steps") && e.contains("--allow-long"),
+            e.contains("9.860e9 joint steps") && e.contains("--allow-long"),
             "{e}"
         );
     }

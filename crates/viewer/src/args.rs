@@ -77,7 +77,7 @@ pub(crate) struct Args {
     /// Stream to a running viewer over gRPC [default URL: rerun+http://127.0.0.1:9876/proxy].
     #[arg(long, value_name = "URL", num_args = 0..=1, default_missing_value = "rerun+http://127.0.0.1:9876/proxy")]
     pub(crate) connect: Option<String>,
-    /// Run even when the estimated work is beyond 6e8 joint steps (plant steps x joints: 2e8 steps of a 3-joint arm) or 4.3 GB of recordings.
+    /// Run even when the estimated work is beyond 6e8 joint steps (plant steps weighted by their cost at the model's joint count: 2e8 steps of a 3-joint arm, 1.2e6 of a 60-joint chain) or 4.3 GB of recordings.
     #[arg(long)]
     pub(crate) allow_long: bool,
     /// Seconds to wait for a viewer to accept the data before saving it instead.
