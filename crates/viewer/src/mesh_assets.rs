@@ -90,6 +90,22 @@ impl MeshAssets {
             .map_err(|e| e.to_string())?;
         let bytes = dynamics::mesh_file::read_mesh_bytes(&path)
             .map_err(|e| format!("mesh `{uri}`: {e}"))?;
+        // A vertex that is NaN or infinite would blank or stretch the whole view: such a mesh
+        // is not drawn. Checked on our own decoding of the file (the formats Rerun decodes
+        // itself too, where ours reads them).
+        let decoded = dynamics::mesh_file::decode_mesh(&bytes, &path);
+        if let Ok(mesh) = &decoded
+            && let Some(k) = mesh
+                .positions
+                .iter()
+                .position(|p| !p.iter().all(|c| c.is_finite()))
+        {
+            return Err(format!(
+                "mesh `{uri}`: {} has a vertex that is not finite (vertex {k}: {:?}): not drawn",
+                path.display(),
+                mesh.positions[k]
+            ));
+        }
         if let Some(media_type) = media_type(&path) {
             return Ok(MeshFile::Asset {
                 bytes: Arc::new(bytes),
@@ -106,8 +122,7 @@ impl MeshAssets {
                 path.display()
             ));
         }
-        let mesh = dynamics::mesh_file::decode_mesh(&bytes, &path)
-            .map_err(|e| format!("mesh `{uri}`: {e}"))?;
+        let mesh = decoded.map_err(|e| format!("mesh `{uri}`: {e}"))?;
         Ok(MeshFile::Triangles(Arc::new(Triangles {
             positions: mesh.positions,
             indices: mesh.indices,

@@ -492,6 +492,12 @@ fn mesh_robots_are_drawn_and_a_missing_mesh_is_one_warning() {
         "v 0 0 0\nv 0.05 0 0\nv 0 0.05 0\nv 0 0 0.05\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n",
     )
     .unwrap();
+    // A vertex beyond f32 (infinite once read): the mesh is not drawn, with a warning.
+    std::fs::write(
+        pkg.join("meshes/huge.obj"),
+        "v 0 0 0\nv 1e39 0 0\nv 0 0.05 0\nf 1 2 3\n",
+    )
+    .unwrap();
     let inertial = INERTIAL;
     let file_uri = format!("file://{}", pkg.join("meshes/box.stl").display());
     let urdf = format!(
@@ -501,7 +507,8 @@ fn mesh_robots_are_drawn_and_a_missing_mesh_is_one_warning() {
         <link name="b">{inertial}<visual><geometry><mesh filename="{file_uri}"/></geometry></visual>
           <visual><geometry><mesh filename="package://two_link_description/meshes/missing.stl"/></geometry></visual>
           <visual><geometry><mesh filename="package://two_link_description/meshes/box.dae"/></geometry></visual>
-          <visual><geometry><mesh filename="package://two_link_description/meshes/tetra.obj"/></geometry></visual></link>
+          <visual><geometry><mesh filename="package://two_link_description/meshes/tetra.obj"/></geometry></visual>
+          <visual><geometry><mesh filename="package://two_link_description/meshes/huge.obj"/></geometry></visual></link>
         <joint name="j1" type="revolute"><parent link="base"/><child link="a"/><origin xyz="0 0 0.1"/><axis xyz="0 0 1"/><limit lower="-2" upper="2" velocity="2" effort="20"/></joint>
         <joint name="j2" type="revolute"><parent link="a"/><child link="b"/><origin xyz="0 0 0.3"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" velocity="2" effort="20"/></joint>
         </robot>"#
@@ -531,6 +538,14 @@ fn mesh_robots_are_drawn_and_a_missing_mesh_is_one_warning() {
         stderr.lines().filter(|l| l.contains("missing.stl")).count(),
         1,
         "one warning for the missing file (arm and ghost share it): {stderr}"
+    );
+    assert_eq!(
+        stderr
+            .lines()
+            .filter(|l| l.contains("huge.obj") && l.contains("not finite"))
+            .count(),
+        1,
+        "one warning for the mesh with an infinite vertex: {stderr}"
     );
     let assets = entities_with_component(&rrd, "Asset3D:blob");
     let has = |prefix: String| assets.iter().any(|e| e.starts_with(&prefix));
