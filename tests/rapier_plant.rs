@@ -244,6 +244,7 @@ fn paper_scenario_rmse_agrees_with_the_analytic_plant() {
     };
     let analytic = run(PlantKind::Analytic);
     let rapier = run(PlantKind::Rapier);
+    let mut worst: f64 = 0.0;
     for (a, r) in analytic.iter().zip(&rapier) {
         assert_eq!(a.controller, r.controller);
         for i in 0..3 {
@@ -256,8 +257,29 @@ fn paper_scenario_rmse_agrees_with_the_analytic_plant() {
                 100.0 * rel
             );
             assert!(rel < 0.01, "{} joint {i}: {rel}", a.controller);
+            worst = worst.max(rel);
         }
     }
+    // docs/results.md quotes the largest difference: it is this run's, at the precision the
+    // page prints it with, so that the page cannot drift from the code.
+    let page =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/results.md")).unwrap();
+    let row = page
+        .lines()
+        .find(|l| l.starts_with("| the paper study's RMSE per joint, rapier"))
+        .expect("the cross-validation row of docs/results.md");
+    let quoted = row
+        .split("within ")
+        .nth(1)
+        .and_then(|rest| rest.split(" %").next())
+        .expect("`within X %` in the row");
+    let decimals = quoted.split('.').nth(1).map_or(0, str::len);
+    assert_eq!(
+        format!("{:.*}", decimals, 100.0 * worst),
+        quoted,
+        "docs/results.md says the RMSEs agree within {quoted} %; the largest difference is {:.4} %",
+        100.0 * worst
+    );
 }
 
 #[test]

@@ -348,6 +348,76 @@ fn quoted_figures_are_what_the_code_gives() {
 }
 
 /// The model bounds that the README and docs/results.md quote, to 1 %.
+/// docs/results.md's sampling-rate table is what `study::sampling_study` gives for the paper
+/// scenario on the analytic plant: every cell read from the page, a divergence time (ms) or the
+/// three RMSEs (deg) compared at the precision printed.
+#[test]
+fn the_sampling_table_is_what_the_study_gives() {
+    let scenario = paper();
+    let file = "docs/results.md";
+    let page = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../docs/results.md"
+    ))
+    .unwrap();
+    let section = page
+        .split("#### Sampling rate")
+        .nth(1)
+        .expect("the sampling-rate section of docs/results.md");
+    let rows: Vec<(f64, Vec<&str>)> = section
+        .lines()
+        .skip_while(|l| !l.starts_with("| control rate"))
+        .skip(2)
+        .take_while(|l| l.starts_with('|'))
+        .map(|l| {
+            let cells: Vec<&str> = l.trim_matches('|').split('|').map(str::trim).collect();
+            let rate: f64 = cells[0].trim_end_matches(" kHz").parse().unwrap();
+            (rate * 1e3, cells[1..].to_vec())
+        })
+        .collect();
+    assert!(rows.len() >= 5, "{file}: {} rows", rows.len());
+    let rates: Vec<f64> = rows.iter().map(|(r, _)| *r).collect();
+    let cells = study::sampling_study(
+        &scenario,
+        &rates,
+        PlantKind::Analytic,
+        &std::sync::atomic::AtomicBool::new(false),
+    )
+    .unwrap()
+    .unwrap();
+    let laws = ["proposed", "sfssmc"];
+    for (rate, quoted) in &rows {
+        for (l, law) in laws.iter().enumerate() {
+            let cell = cells
+                .iter()
+                .find(|c| c.controller == *law && c.control_rate_hz == *rate)
+                .unwrap();
+            let text = quoted[l];
+            let at = format!("{file}, {} kHz, {law}", rate / 1e3);
+            if let Some(ms) = text
+                .strip_prefix("diverges at ")
+                .and_then(|t| t.strip_suffix(" ms"))
+            {
+                let t = cell
+                    .diverged_at_s
+                    .unwrap_or_else(|| panic!("{at}: the run did not diverge"));
+                assert_eq!(as_quoted(1e3 * t, ms), ms, "{at}");
+            } else {
+                let list = text
+                    .strip_prefix("stable, RMSE ")
+                    .unwrap_or_else(|| panic!("{at}: `{text}`"))
+                    .trim_end_matches(" deg");
+                assert!(cell.stable, "{at}: diverged at {:?}", cell.diverged_at_s);
+                let rmse = &cell.metrics.as_ref().unwrap().rmse_deg;
+                for (i, q) in list.split(", ").enumerate() {
+                    let got = rmse[i].unwrap();
+                    assert_eq!(as_quoted(got, q), q, "{at}, joint {}", i + 1);
+                }
+            }
+        }
+    }
+}
+
 #[test]
 fn model_bounds_hold() {
     let scenario = paper();

@@ -999,3 +999,34 @@ fn a_prismatic_joint_is_plotted_in_millimetres() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// docs/viewer.md quotes the size of the default paper recording (`cargo run -p viewer --
+/// --save paper.rrd`): it is this build's, at the precision printed, so that the page cannot
+/// drift as the recording gains or loses series.
+#[test]
+fn the_documented_recording_size_is_the_recordings() {
+    let dir = temp_dir("size");
+    let rrd = dir.join("paper.rrd");
+    let (out, _) = run(&["--save", rrd.to_str().unwrap()], &dir, None);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let size = std::fs::metadata(&rrd).unwrap().len() as f64 / 1e6;
+    let page =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/viewer.md"))
+            .unwrap();
+    let quoted = page
+        .split("`paper.rrd` is ")
+        .nth(1)
+        .and_then(|rest| rest.split(" MB").next())
+        .expect("docs/viewer.md: `paper.rrd` is X MB");
+    let decimals = quoted.split('.').nth(1).map_or(0, str::len);
+    assert_eq!(
+        format!("{size:.decimals$}"),
+        quoted,
+        "docs/viewer.md says paper.rrd is {quoted} MB; this build writes {size:.3} MB"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
