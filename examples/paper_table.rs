@@ -145,6 +145,8 @@ fn run() -> Result<()> {
     if let Some(dir) = &args.csv {
         std::fs::create_dir_all(dir)
             .with_context(|| format!("--csv: cannot create the folder {}", dir.display()))?;
+        study::atomic_file::check_writable(&dir.join(CSV_MANIFEST))
+            .with_context(|| format!("--csv: cannot write in {}", dir.display()))?;
     }
     if let Some(dir) = &args.figures {
         std::fs::create_dir_all(dir)
@@ -204,6 +206,11 @@ fn run() -> Result<()> {
         }
         return Ok(());
     }
+    if let Some(dir) = &args.csv {
+        for path in write_csv_folder(dir, &runs, &scenario, args.plant)? {
+            eprintln!("wrote {}", path.display());
+        }
+    }
     let results: Vec<Run> = runs.into_iter().filter(Run::is_complete).collect();
     // The model bounds only serve Theorem 3.1, which needs the proposed law.
     // A Ctrl-C during the bounds or the sampling study drops that part, and the program
@@ -229,12 +236,6 @@ fn run() -> Result<()> {
     } else {
         None
     };
-    if let Some(dir) = &args.csv {
-        for r in &results {
-            let path = write_csv(dir, r, &scenario.model)?;
-            eprintln!("wrote {}", path.display());
-        }
-    }
     if let Some(dir) = &args.figures {
         let paper: &[(&str, [f64; 3])] = if scenario.name == "paper" {
             &PAPER_TABLE_I
@@ -547,13 +548,85 @@ fn print_report(
     Ok(out)
 }
 
-/// Writes one controller's recording as `DIR/<controller>.csv`, whole or not at all (see
-/// `study::atomic_file`), and returns its path. Columns: `t_s`, then per joint `q`, `q_d`,
+/// The file `--csv DIR` writes last, listing the run's files: what an earlier run into DIR
+/// wrote and this one does not is removed by the list, never by a guess.
+const CSV_MANIFEST: &str = "manifest.json";
+
+/// Writes every run's recording as `DIR/<controller>.csv` (a run that stopped early too: its
+/// samples up to the stop) and `DIR/manifest.json` naming them, each run's status and why it
+/// stopped, as one set (every file written before any replaces its predecessor, the manifest
+/// last); files that the previous manifest in DIR listed and this run does not write are
+/// removed, so that no stale `<controller>.csv` of an earlier run (a law that diverged this
+/// time and completed then) sits beside this run's. Returns the paths written.
+fn write_csv_folder(
+    dir: &Path,
+    runs: &[Run],
+    scenario: &study::Scenario,
+    plant: PlantKind,
+) -> Result<Vec<PathBuf>> {
+    let manifest_path = dir.join(CSV_MANIFEST);
+    let earlier: Vec<String> = std::fs::read_to_string(&manifest_path)
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .and_then(|v| {
+            v["runs"].as_array().map(|runs| {
+                runs.iter()
+                    .filter_map(|r| r["file"].as_str().map(str::to_string))
+                    .collect()
+            })
+        })
+        .unwrap_or_default();
+    let mut files: Vec<(PathBuf, String)> = Vec::new();
+    let mut listed = Vec::new();
+    for r in runs {
+        let name = format!("{}.csv", r.controller);
+        files.push((dir.join(&name), csv_text(r, &scenario.model)?));
+        listed.push(serde_json::json!({
+            "controller": r.controller,
+            "file": name,
+            "status": if r.is_complete() { "complete" } else { "stopped" },
+            "stop": r.stop.as_ref().map(|e| e.to_string()),
+            "samples": r.recording.len(),
+        }));
+    }
+    let manifest = serde_json::json!({
+        "scenario": scenario.name,
+        "plant": plant.to_string(),
+        "runs": listed,
+    });
+    files.push((manifest_path, format!("{manifest:#}\n")));
+    let set: Vec<(&Path, &[u8])> = files
+        .iter()
+        .map(|(p, t)| (p.as_path(), t.as_bytes()))
+        .collect();
+    study::atomic_file::write_set_replacing(&set)
+        .with_context(|| format!("--csv: cannot write the files in {}", dir.display()))?;
+    for stale in earlier {
+        // Only a plain file name that this run did not write (the manifest is ours, but a
+        // hand-edited one must not reach outside DIR).
+        let plain = Path::new(&stale).file_name() == Some(std::ffi::OsStr::new(&stale));
+        if plain
+            && !files
+                .iter()
+                .any(|(p, _)| p.file_name() == Some(stale.as_ref()))
+        {
+            let path = dir.join(&stale);
+            if std::fs::remove_file(&path).is_ok() {
+                eprintln!(
+                    "removed {} (an earlier run's; this run has no such controller)",
+                    path.display()
+                );
+            }
+        }
+    }
+    Ok(files.into_iter().map(|(p, _)| p).collect())
+}
+
+/// One controller's recording as CSV text. Columns: `t_s`, then per joint `q`, `q_d`,
 /// `e`, the sliding variable, `tau`, `tau_p`, each with its unit in the name (`q1_rad`,
 /// `s1_rad_per_s`, `tau1_Nm`; `m`, `m_per_s` and `N` for a prismatic joint), in SI units,
 /// radians (not degrees).
-fn write_csv(dir: &Path, r: &Run, model: &dynamics::Model) -> Result<PathBuf> {
-    let path = dir.join(format!("{}.csv", r.controller));
+fn csv_text(r: &Run, model: &dynamics::Model) -> Result<String> {
     let rec = &r.recording;
     let n = rec.n;
     let units = |i: usize| match model.joints().get(i).map(|j| j.kind) {
@@ -586,7 +659,5 @@ fn write_csv(dir: &Path, r: &Run, model: &dynamics::Model) -> Result<PathBuf> {
         }
         writeln!(text)?;
     }
-    study::atomic_file::write_replacing(&path, text.as_bytes())
-        .with_context(|| format!("cannot write {}", path.display()))?;
-    Ok(path)
+    Ok(text)
 }
