@@ -305,6 +305,26 @@ fn resume_and_merge_refuse_rows_of_another_sweep_cut_files_and_duplicates() {
     );
     run(&[f, "--merge", r, "--out", first.to_str().unwrap()]);
     assert!(!merged.join("results.csv").exists());
+    // A sweep refused by its work estimate leaves nothing that the next run must --resume.
+    let long = dir.join("long.toml");
+    std::fs::write(
+        &long,
+        std::fs::read_to_string(&file)
+            .unwrap()
+            .replace("values = [0.1]", "values = [100000.0]"),
+    )
+    .unwrap();
+    let refused_out = dir.join("long_out");
+    refused(
+        &[
+            long.to_str().unwrap(),
+            "--out",
+            refused_out.to_str().unwrap(),
+        ],
+        "--allow-long",
+    );
+    assert!(!refused_out.join("results.journal.csv").exists());
+    assert!(!refused_out.join("results.csv").exists());
 }
 
 const CLUSTER: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/cluster");

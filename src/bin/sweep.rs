@@ -156,19 +156,12 @@ fn check_shard(rows: &[SweepRow], (shard, shards): (usize, usize), path: &Path) 
     Ok(())
 }
 
-/// The journal: the rows of the runs done since the results file was last written, appended
-/// whole as each run ends, so that a run killed at any moment loses only the runs under way.
-/// Opened for appending: a new one gets the header; an existing one (on `--resume`) is read,
-/// a last line cut by a kill dropped, and appending goes on after its last whole line.
-fn open_journal(sweep: &Sweep, path: &Path) -> Result<(Vec<SweepRow>, std::fs::File)> {
-    use std::io::Write;
-    let context = || format!("cannot write the journal {}", path.display());
+/// The rows of the journal at `path`, if there is one (a run was killed or stopped before it
+/// wrote its results file), and the length of its whole lines: a last line cut by a kill is
+/// dropped, with a notice.
+fn read_journal(sweep: &Sweep, path: &Path) -> Result<(Vec<SweepRow>, Option<u64>)> {
     if !path.exists() {
-        let mut file = std::fs::File::create_new(path).with_context(context)?;
-        file.write_all(header_line(sweep).as_bytes())
-            .with_context(context)?;
-        file.sync_all().with_context(context)?;
-        return Ok((Vec::new(), file));
+        return Ok((Vec::new(), None));
     }
     let text = std::fs::read_to_string(path)
         .with_context(|| format!("--resume: cannot read {}", path.display()))?;
@@ -184,16 +177,33 @@ fn open_journal(sweep: &Sweep, path: &Path) -> Result<(Vec<SweepRow>, std::fs::F
     } else {
         read_rows(sweep, whole).map_err(|e| anyhow::anyhow!("--resume: {}: {e}", path.display()))?
     };
-    let mut file = std::fs::OpenOptions::new()
-        .append(true)
-        .open(path)
-        .with_context(context)?;
-    file.set_len(whole.len() as u64).with_context(context)?;
-    if whole.is_empty() {
+    Ok((rows, Some(whole.len() as u64)))
+}
+
+/// The journal: the rows of the runs done since the results file was last written, appended
+/// whole as each run ends, so that a run killed at any moment loses only the runs under way.
+/// Opened for appending once the run is sure to start: a new one gets the header; an existing
+/// one is cut back to `whole` bytes (its whole lines, [`read_journal`]) and appended to.
+fn open_journal(sweep: &Sweep, path: &Path, whole: Option<u64>) -> Result<std::fs::File> {
+    use std::io::Write;
+    let context = || format!("cannot write the journal {}", path.display());
+    let mut file = match whole {
+        None => std::fs::File::create_new(path).with_context(context)?,
+        Some(len) => {
+            let file = std::fs::OpenOptions::new()
+                .append(true)
+                .open(path)
+                .with_context(context)?;
+            file.set_len(len).with_context(context)?;
+            file
+        }
+    };
+    if whole.unwrap_or(0) == 0 {
         file.write_all(header_line(sweep).as_bytes())
             .with_context(context)?;
     }
-    Ok((rows, file))
+    file.sync_all().with_context(context)?;
+    Ok(file)
 }
 
 /// `--merge`: the parts joined into the file the unsharded run writes, and its summary.
@@ -281,7 +291,7 @@ fn run() -> Result<Whole> {
         Vec::new()
     };
     check_shard(&previous, (shard, shards), &file)?;
-    let (journaled, journal) = open_journal(&sweep, &journal_path)?;
+    let (journaled, journal_whole) = read_journal(&sweep, &journal_path)?;
     check_shard(&journaled, (shard, shards), &journal_path)?;
     // The journal's rows that the results file lacks (a run killed before it wrote the file;
     // one killed after has both, equal but for the wall time).
@@ -308,6 +318,10 @@ fn run() -> Result<Whole> {
     if let Some(t) = args.threads {
         options.threads = t.max(1);
     }
+    // The work is checked before the journal is made: a refused sweep leaves nothing behind
+    // that the next run would have to --resume.
+    study::sweep::estimate(&sweep, &options)?.check(options.allow_long)?;
+    let journal = open_journal(&sweep, &journal_path, journal_whole)?;
     eprintln!(
         "sweep `{}` ({}): {} cases x {} controllers on the {} plant{}, {} threads{}",
         sweep.name,
