@@ -17,7 +17,7 @@
 
 use std::borrow::Cow;
 
-use crate::xml_scan::{TagKind, line_at, tags};
+use crate::xml_scan::{Lines, TagKind, tags};
 
 /// One repair: the 1-based line of the file it concerns and what was done.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -42,8 +42,12 @@ pub(crate) fn repaired(text: &str) -> (Cow<'_, str>, Vec<Repair>) {
     let mut stack: Vec<(&[u8], usize, usize)> = Vec::new();
     // An element being blanked: the stack depth at which it opened and its start.
     let mut blanking: Option<(usize, usize)> = None;
-    let mut declared: Vec<Vec<u8>> = Vec::new();
+    // Sets, and each prefix's first use only: a text of 20 000 prefixed names must not cost
+    // 20 000^2 comparisons.
+    let mut declared: std::collections::HashSet<Vec<u8>> = std::collections::HashSet::new();
     let mut used: Vec<(Vec<u8>, usize)> = Vec::new();
+    let mut seen: std::collections::HashSet<Vec<u8>> = std::collections::HashSet::new();
+    let mut lines = Lines::new(text);
     let mut root_name_end: Option<usize> = None;
     for tag in tags(text) {
         match tag.kind {
@@ -54,15 +58,17 @@ pub(crate) fn repaired(text: &str) -> (Cow<'_, str>, Vec<Repair>) {
                 }
                 if let Some(p) = prefix(name)
                     && p != b"xml"
+                    && seen.insert(p.to_vec())
                 {
                     used.push((p.to_vec(), tag.start));
                 }
                 for attribute in tag.attribute_names(text) {
                     if let Some(p) = attribute.strip_prefix(b"xmlns:") {
-                        declared.push(p.to_vec());
+                        declared.insert(p.to_vec());
                     } else if let Some(p) = prefix(attribute)
                         && p != b"xmlns"
                         && p != b"xml"
+                        && seen.insert(p.to_vec())
                     {
                         used.push((p.to_vec(), tag.start));
                     }
@@ -82,7 +88,7 @@ pub(crate) fn repaired(text: &str) -> (Cow<'_, str>, Vec<Repair>) {
                         });
                         if count.unwrap_or(0) > 1 {
                             repairs.push(Repair {
-                                line: line_at(text, tag.start),
+                                line: lines.at(tag.start),
                                 what: "a second <material> in one <visual> ignored (ROS's parser reads the first)".into(),
                             });
                             if self_closing {
@@ -108,12 +114,11 @@ pub(crate) fn repaired(text: &str) -> (Cow<'_, str>, Vec<Repair>) {
             }
         }
     }
-    let mut undeclared: Vec<(Vec<u8>, usize)> = Vec::new();
-    for (p, at) in used {
-        if !declared.contains(&p) && !undeclared.iter().any(|(q, _)| *q == p) {
-            undeclared.push((p, at));
-        }
-    }
+    // Each prefix once (its first use), in order of use.
+    let undeclared: Vec<(Vec<u8>, usize)> = used
+        .into_iter()
+        .filter(|(p, _)| !declared.contains(p))
+        .collect();
     if blank.is_empty() && undeclared.is_empty() {
         return (Cow::Borrowed(text), repairs);
     }
@@ -135,7 +140,7 @@ pub(crate) fn repaired(text: &str) -> (Cow<'_, str>, Vec<Repair>) {
                 format!(" xmlns:{p_text}=\"urn:smc-arm:undeclared:{p_text}\"").as_bytes(),
             );
             repairs.push(Repair {
-                line: line_at(text, *first),
+                line: lines.at(*first),
                 what: format!(
                     "the namespace prefix `{p_text}:` is used but never declared (ROS's parser does not check namespaces): declared, and its elements ignored as unknown ones are"
                 ),

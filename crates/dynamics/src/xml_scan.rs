@@ -82,6 +82,40 @@ pub(crate) fn line_at(text: &str, offset: usize) -> usize {
         .count()
 }
 
+/// Line numbers of offsets into one text, asked in increasing order: each call counts only
+/// the line breaks since the previous one, so that numbering every tag of a text costs its
+/// length once, not once per tag ([`line_at`] per tag was quadratic: a fuzzed URDF of 20 000
+/// repaired tags took 24 s).
+pub(crate) struct Lines<'t> {
+    text: &'t [u8],
+    offset: usize,
+    line: usize,
+}
+
+impl<'t> Lines<'t> {
+    pub(crate) fn new(text: &'t str) -> Self {
+        Self {
+            text: text.as_bytes(),
+            offset: 0,
+            line: 1,
+        }
+    }
+
+    /// The 1-based line of `offset`; an offset before the previous one counts from the start.
+    pub(crate) fn at(&mut self, offset: usize) -> usize {
+        let offset = offset.min(self.text.len());
+        if offset < self.offset {
+            (self.offset, self.line) = (0, 1);
+        }
+        self.line += self.text[self.offset..offset]
+            .iter()
+            .filter(|&&b| b == b'\n')
+            .count();
+        self.offset = offset;
+        self.line
+    }
+}
+
 /// The tags of `text`, in order.
 pub(crate) fn tags(text: &str) -> Tags<'_> {
     Tags {
@@ -182,5 +216,16 @@ mod tests {
         // `filename=` inside another attribute's value is not the attribute.
         assert!(!found[2].has_attribute(text, b"filename"));
         assert!(found[2].has_attribute(text, b"file"));
+    }
+
+    /// Lines counted incrementally are the lines counted from the start, for offsets in
+    /// increasing order and after a step back.
+    #[test]
+    fn incremental_lines_equal_lines_from_the_start() {
+        let text = "a\nbb\n\nccc\nd";
+        let mut lines = Lines::new(text);
+        for offset in (0..=text.len() + 2).chain([3, 0, 9, 4]) {
+            assert_eq!(lines.at(offset), line_at(text, offset), "offset {offset}");
+        }
     }
 }
