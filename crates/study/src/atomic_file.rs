@@ -100,16 +100,7 @@ pub fn writes_through(path: &Path) -> bool {
 /// Writes `bytes` to `path`, replacing what is there (renamed into place: atomic); a symbolic
 /// link is followed, a character device written through (see the module's documentation).
 pub fn write_replacing(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    match resolve(path)? {
-        Target::Device(device) => {
-            let mut out = std::fs::OpenOptions::new().write(true).open(device)?;
-            out.write_all(bytes)?;
-            out.flush()
-        }
-        Target::File(file) => {
-            write_then(&file, bytes, |temporary| std::fs::rename(temporary, &file))
-        }
-    }
+    write_set_replacing(&[(path, bytes)])
 }
 
 /// Writes several files as one set, each as [`write_replacing`] would: every temporary is
