@@ -446,7 +446,7 @@ fn seed_inputs(target: &str) -> Result<Vec<String>> {
         "results" => {
             let sweep = results_sweep();
             let rows = study::sweep::run_sweep(
-                &sweep,
+                sweep,
                 &study::sweep::SweepOptions {
                     threads: 1,
                     ..Default::default()
@@ -454,7 +454,7 @@ fn seed_inputs(target: &str) -> Result<Vec<String>> {
                 &std::sync::atomic::AtomicBool::new(false),
                 &|_, _, _| {},
             )?;
-            let csv = study::sweep::rows_csv(&sweep, &rows);
+            let csv = study::sweep::rows_csv(sweep, &rows);
             // Also a journal cut mid-line, as a killed run leaves it.
             let cut = csv[..csv.len() * 2 / 3].to_string();
             vec![csv, cut]
@@ -473,8 +473,14 @@ fn seed_inputs(target: &str) -> Result<Vec<String>> {
     })
 }
 
-/// The results target's sweep: 4 cases of 10 ms, every axis kind.
-fn results_sweep() -> study::sweep::Sweep {
+/// The results target's sweep: 4 cases of 10 ms, every axis kind. Loaded once per worker
+/// (every case reads its input against the same sweep).
+fn results_sweep() -> &'static study::sweep::Sweep {
+    static SWEEP: std::sync::OnceLock<study::sweep::Sweep> = std::sync::OnceLock::new();
+    SWEEP.get_or_init(load_results_sweep)
+}
+
+fn load_results_sweep() -> study::sweep::Sweep {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/sweeps/fuzz.toml");
     let text = "name = \"results\"\nscenario = \"../scenarios/paper.toml\"\nseed = 3\nsamples = 2\n\
                 [[grid]]\nkey = \"simulation.duration\"\nvalues = [0.01]\n\
@@ -632,8 +638,8 @@ fn run_case(target: &str, input: &str) {
 fn results_case(text: &str) {
     let sweep = results_sweep();
     let (whole, _) = study::sweep::whole_lines(text);
-    let _ = study::sweep::read_rows(&sweep, whole);
-    let Ok(rows) = study::sweep::read_rows(&sweep, text) else {
+    let _ = study::sweep::read_rows(sweep, whole);
+    let Ok(rows) = study::sweep::read_rows(sweep, text) else {
         return;
     };
     assert!(
@@ -641,19 +647,19 @@ fn results_case(text: &str) {
         "{} rows",
         rows.len()
     );
-    let csv = study::sweep::rows_csv(&sweep, &rows);
-    let back = study::sweep::read_rows(&sweep, &csv)
+    let csv = study::sweep::rows_csv(sweep, &rows);
+    let back = study::sweep::read_rows(sweep, &csv)
         .unwrap_or_else(|e| panic!("accepted rows, written again, do not read back: {e}"));
     assert_eq!(
-        study::sweep::rows_csv(&sweep, &back),
+        study::sweep::rows_csv(sweep, &back),
         csv,
         "the rows read back to themselves"
     );
-    if let Err(e) = study::sweep::merge_rows(&sweep, vec![back]) {
+    if let Err(e) = study::sweep::merge_rows(sweep, vec![back]) {
         panic!("accepted rows do not merge: {e}");
     }
-    let _ = study::sweep::summary_json(&sweep, &rows);
-    if let Err(e) = study::sweep::rows_arrow(&sweep, &rows) {
+    let _ = study::sweep::summary_json(sweep, &rows);
+    if let Err(e) = study::sweep::rows_arrow(sweep, &rows) {
         panic!("accepted rows do not form an Arrow table: {e}");
     }
 }
@@ -835,19 +841,23 @@ fn sweep_case(text: &str) {
         shard: (0, cases),
         ..SweepOptions::default()
     };
-    let small = study::sweep::estimate(&sweep, &options)
-        .is_ok_and(|work| work.joint_steps <= 2e6 && work.record_bytes <= 1e8);
-    if !small || sweep.plant != study::PlantKind::Analytic {
-        return;
-    }
-    let Ok(rows) = study::sweep::run_sweep(
-        &sweep,
-        &options,
-        &std::sync::atomic::AtomicBool::new(false),
-        &|_, _, _| {},
-    ) else {
+    let Ok(plan) = study::sweep::plan(&sweep, &options) else {
         return;
     };
+    let work = plan.work();
+    if work.joint_steps > 2e6
+        || work.record_bytes > 1e8
+        || sweep.plant != study::PlantKind::Analytic
+    {
+        return;
+    }
+    let rows = study::sweep::run_plan(
+        &sweep,
+        &plan,
+        options.threads,
+        &std::sync::atomic::AtomicBool::new(false),
+        &|_, _, _| {},
+    );
     let csv = study::sweep::rows_csv(&sweep, &rows);
     let back = study::sweep::read_rows(&sweep, &csv)
         .unwrap_or_else(|e| panic!("the CSV the sweep wrote does not read back: {e}"));

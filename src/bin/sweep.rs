@@ -318,14 +318,16 @@ fn run() -> Result<Whole> {
     if let Some(t) = args.threads {
         options.threads = t.max(1);
     }
-    // The work is checked before the journal is made: a refused sweep leaves nothing behind
-    // that the next run would have to --resume.
-    study::sweep::estimate(&sweep, &options)?.check(options.allow_long)?;
+    // Planned once, and the work checked before the journal is made: a refused sweep leaves
+    // nothing behind that the next run would have to --resume.
+    let plan = study::sweep::plan(&sweep, &options)?;
+    plan.work().check(options.allow_long)?;
     let journal = open_journal(&sweep, &journal_path, journal_whole)?;
+    let fingerprint = sweep.fingerprint();
     eprintln!(
         "sweep `{}` ({}): {} cases x {} controllers on the {} plant{}, {} threads{}",
         sweep.name,
-        sweep.fingerprint(),
+        fingerprint,
         sweep.cases(),
         sweep.laws.len(),
         sweep.plant,
@@ -343,7 +345,6 @@ fn run() -> Result<Whole> {
     );
     let started = Instant::now();
     let display = smc_arm::progress::Progress::new("runs", false);
-    let fingerprint = sweep.fingerprint();
     let journal = Mutex::new(journal);
     let journal_error: Mutex<Option<std::io::Error>> = Mutex::new(None);
     let progress = |done: usize, total: usize, rows: &[SweepRow]| {
@@ -363,7 +364,7 @@ fn run() -> Result<Whole> {
         }
         display.update(done, total, "");
     };
-    let rows = study::sweep::run_sweep(&sweep, &options, &INTERRUPTED, &progress)?;
+    let rows = study::sweep::run_plan(&sweep, &plan, options.threads, &INTERRUPTED, &progress);
     display.finish();
     let new = rows.len();
     let rows = merge_rows(&sweep, vec![known, rows]).map_err(|e| anyhow::anyhow!("{e}"))?;

@@ -434,23 +434,28 @@ impl Default for SweepOptions {
     }
 }
 
-/// The runs `options` selects (as (case, controller) pairs), their work added up, and the
-/// groups of them that run in one batch (indices into the pairs).
-struct Plan {
+/// A sweep's runs as `options` selected them, planned without running anything: the (case,
+/// controller) pairs, their work added up from every case's own settings, and the groups of
+/// them that run in one batch. Made by [`plan`], run by [`run_plan`]; a caller that must act
+/// between the check of the work and the first run (the sweep command makes its journal there)
+/// plans once and runs the plan, instead of planning again in [`run_sweep`].
+pub struct SweepPlan {
     jobs: Vec<(usize, usize)>,
-    total: WorkEstimate,
+    work: WorkEstimate,
     groups: Vec<Vec<usize>>,
 }
 
-/// The work of the runs that `options` selects, added up from every case's own settings,
-/// without running anything: what [`run_sweep`] checks against the limits (its
-/// `allow_long`) before it starts. A case whose settings are absurd (beyond any limit on their
-/// own) is an error here too.
-pub fn estimate(sweep: &Sweep, options: &SweepOptions) -> Result<WorkEstimate, StudyError> {
-    Ok(plan(sweep, options)?.total)
+impl SweepPlan {
+    /// The work of the planned runs: what [`run_sweep`] checks against the limits (its
+    /// `allow_long`) before it starts.
+    pub fn work(&self) -> &WorkEstimate {
+        &self.work
+    }
 }
 
-fn plan(sweep: &Sweep, options: &SweepOptions) -> Result<Plan, StudyError> {
+/// The runs of `sweep` that `options` selects (its shard, less what is done), planned. A case
+/// whose settings are absurd (beyond any limit on their own) is an error here.
+pub fn plan(sweep: &Sweep, options: &SweepOptions) -> Result<SweepPlan, StudyError> {
     let (shard, shards) = options.shard;
     // A set, so that resuming costs O(jobs + done), not O(jobs x done).
     let done: std::collections::HashSet<(usize, &str)> = options
@@ -514,35 +519,50 @@ fn plan(sweep: &Sweep, options: &SweepOptions) -> Result<Plan, StudyError> {
         batching.case(key);
         batching.job(k, law);
     }
-    Ok(Plan {
+    Ok(SweepPlan {
         jobs,
-        total,
+        work: total,
         groups: batching.finish(),
     })
 }
 
 /// Runs the sweep's (case, controller) pairs that `options` selects on `options.threads`
-/// threads, calling `progress(done, total, rows)` with the rows of each run or batch as it
-/// ends (for a file written as the runs go, or a progress display); stops taking new runs once
-/// `interrupt` is set (runs under way stop at their next control sample and are not
-/// returned). The rows come sorted by case, then controller order.
+/// threads, once their work is within the limits ([`plan`], then [`run_plan`]).
 pub fn run_sweep(
     sweep: &Sweep,
     options: &SweepOptions,
     interrupt: &AtomicBool,
     progress: &(dyn Fn(usize, usize, &[SweepRow]) + Sync),
 ) -> Result<Vec<SweepRow>, StudyError> {
-    let Plan {
-        jobs,
-        total,
-        groups,
-    } = plan(sweep, options)?;
-    total.check(options.allow_long)?;
+    let planned = plan(sweep, options)?;
+    planned.work().check(options.allow_long)?;
+    Ok(run_plan(
+        sweep,
+        &planned,
+        options.threads,
+        interrupt,
+        progress,
+    ))
+}
+
+/// Runs the planned runs of `sweep` on `threads` threads, calling `progress(done, total, rows)`
+/// with the rows of each run or batch as it ends (for a file written as the runs go, or a
+/// progress display); stops taking new runs once `interrupt` is set (runs under way stop at
+/// their next control sample and are not returned). The rows come sorted by case, then
+/// controller order. The plan's work is not checked here: [`run_sweep`] checks it.
+pub fn run_plan(
+    sweep: &Sweep,
+    plan: &SweepPlan,
+    threads: usize,
+    interrupt: &AtomicBool,
+    progress: &(dyn Fn(usize, usize, &[SweepRow]) + Sync),
+) -> Vec<SweepRow> {
+    let (jobs, groups) = (&plan.jobs, &plan.groups);
     let next = AtomicUsize::new(0);
     let finished = AtomicUsize::new(0);
     let rows: Mutex<Vec<(usize, SweepRow)>> = Mutex::new(Vec::with_capacity(jobs.len()));
     std::thread::scope(|scope| {
-        for _ in 0..options.threads.max(1) {
+        for _ in 0..threads.max(1) {
             scope.spawn(|| {
                 loop {
                     if interrupt.load(Ordering::Relaxed) {
@@ -566,21 +586,20 @@ pub fn run_sweep(
                         }
                     };
                     let interrupted = done.iter().any(|(_, r)| r.status == "interrupted");
-                    let kept: Vec<_> = done
+                    let (ks, kept): (Vec<usize>, Vec<SweepRow>) = done
                         .into_iter()
                         .filter(|(_, r)| r.status != "interrupted")
-                        .collect();
+                        .unzip();
                     let count = kept.len();
                     if count > 0 {
-                        let new: Vec<SweepRow> = kept.iter().map(|(_, r)| r.clone()).collect();
                         progress(
                             finished.fetch_add(count, Ordering::Relaxed) + count,
                             jobs.len(),
-                            &new,
+                            &kept,
                         );
                     }
                     if let Ok(mut rows) = rows.lock() {
-                        rows.extend(kept);
+                        rows.extend(ks.into_iter().zip(kept));
                     }
                     if interrupted {
                         return;
@@ -591,7 +610,7 @@ pub fn run_sweep(
     });
     let mut rows = rows.into_inner().unwrap_or_else(|e| e.into_inner());
     rows.sort_by_key(|(k, _)| *k);
-    Ok(rows.into_iter().map(|(_, r)| r).collect())
+    rows.into_iter().map(|(_, r)| r).collect()
 }
 
 impl Sweep {
