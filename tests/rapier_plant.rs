@@ -11,6 +11,8 @@ use control::{AnalyticPlant, Plant};
 use dynamics::{Data, Model};
 use plant::RapierPlant;
 
+#[path = "support/quoted.rs"]
+mod quoted;
 #[path = "support/robots.rs"]
 mod robots;
 
@@ -273,9 +275,8 @@ fn paper_scenario_rmse_agrees_with_the_analytic_plant() {
         .nth(1)
         .and_then(|rest| rest.split(" %").next())
         .expect("`within X %` in the row");
-    let decimals = quoted.split('.').nth(1).map_or(0, str::len);
     assert_eq!(
-        format!("{:.*}", decimals, 100.0 * worst),
+        quoted::as_quoted(100.0 * worst, quoted),
         quoted,
         "docs/results.md says the RMSEs agree within {quoted} %; the largest difference is {:.4} %",
         100.0 * worst

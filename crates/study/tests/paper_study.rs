@@ -7,6 +7,10 @@
 use control::{AnalyticPlant, LawConfig, Run, SimulationConfig, SimulationError, simulate};
 use study::{PlantKind, Scenario};
 
+#[path = "../../../tests/support/quoted.rs"]
+mod quoted;
+use quoted::as_quoted;
+
 fn paper() -> Scenario {
     Scenario::load(concat!(
         env!("CARGO_MANIFEST_DIR"),
@@ -214,15 +218,6 @@ fn bad_configs_are_errors() {
         ),
         "{e}"
     );
-}
-
-/// `x` written as `quoted` is written: as many decimals, or in the same exponent form (`1.6e7`).
-fn as_quoted(x: f64, quoted: &str) -> String {
-    let digits = |t: &str| t.split_once('.').map_or(0, |(_, d)| d.len());
-    match quoted.split_once('e') {
-        Some((mantissa, _)) => format!("{x:.*e}", digits(mantissa)),
-        None => format!("{x:.*}", digits(quoted)),
-    }
 }
 
 /// The cells of the row of the Markdown tables in `text` that starts with `label`.

@@ -15,6 +15,9 @@ use re_chunk::Chunk;
 use re_log_encoding::DecoderApp;
 use study::Scenario;
 
+#[path = "../../../tests/support/quoted.rs"]
+mod quoted;
+
 const VIEWER: &str = env!("CARGO_BIN_EXE_viewer");
 
 fn paper() -> PathBuf {
@@ -1022,9 +1025,8 @@ fn the_documented_recording_size_is_the_recordings() {
         .nth(1)
         .and_then(|rest| rest.split(" MB").next())
         .expect("docs/viewer.md: `paper.rrd` is X MB");
-    let decimals = quoted.split('.').nth(1).map_or(0, str::len);
     assert_eq!(
-        format!("{size:.decimals$}"),
+        quoted::as_quoted(size, quoted),
         quoted,
         "docs/viewer.md says paper.rrd is {quoted} MB; this build writes {size:.3} MB"
     );
