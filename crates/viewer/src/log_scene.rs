@@ -52,6 +52,17 @@ impl RobotExtent {
         (2.2 * self.reach + 0.1 * self.height).max(0.3)
     }
 
+    /// The height of arm `index`'s label above its base, m: above the arm, and neighbours'
+    /// labels at two heights, so that long names of arms side by side do not overlap.
+    pub(crate) fn label_height(&self, index: usize) -> f64 {
+        let stagger = if index % 2 == 1 {
+            0.12 * self.spacing()
+        } else {
+            0.0
+        };
+        (1.15 * self.height + 0.05).max(0.1) + stagger
+    }
+
     /// Where the base of arm `index` of `count` stands (x, y), m: side by side along x,
     /// centred on the origin. (Rows of arms were tried for many controllers: Rerun's default
     /// camera, which the blueprint cannot set in 0.36, then framed fewer of them.)
@@ -98,13 +109,8 @@ pub(crate) fn log_frame(rec: &RecordingStream, extent: RobotExtent, count: usize
     let [x_first, _] = extent.place(0, count);
     let [x_last, _] = extent.place(count.saturating_sub(1), count);
     let r = extent.reach.max(0.1) as f32;
-    // Up to the higher of the staggered labels (see `log_arm`).
-    let stagger = if count > 1 {
-        0.12 * extent.spacing()
-    } else {
-        0.0
-    };
-    let top = ((1.15 * extent.height + 0.05).max(0.1) + stagger) as f32;
+    // Up to the highest label: the second arm's is raised, when there is one.
+    let top = extent.label_height(count.clamp(1, 2) - 1) as f32;
     rec.log_static(
         "world/frame",
         &rerun::Points3D::new([[x_first as f32 - r, -r, 0.0], [x_last as f32 + r, r, top]])
@@ -559,14 +565,7 @@ pub(crate) fn log_arm(
     let name = &run.controller;
     let root = format!("world/{name}");
     let [x, y] = extent.place(index, count);
-    // Neighbours' labels at two heights, so that long names of arms side by side do not
-    // overlap.
-    let stagger = if index % 2 == 1 {
-        0.12 * extent.spacing()
-    } else {
-        0.0
-    };
-    let label_height = ((1.15 * extent.height + 0.05).max(0.1) + stagger) as f32;
+    let label_height = extent.label_height(index) as f32;
     rec.log_static(
         root.as_str(),
         &rerun::Transform3D::from_translation([x as f32, y as f32, 0.0]),
