@@ -5,11 +5,13 @@
 //! beside the built-in ones.
 
 mod blueprint;
+mod blueprint_stream;
 mod log_scene;
 mod log_series;
 mod mesh_assets;
 mod output;
 mod palette;
+mod plot_frame;
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
@@ -43,20 +45,22 @@ pub fn log_runs(
     options: &RecordOptions,
     interrupt: &AtomicBool,
 ) -> Result<Vec<String>> {
-    let warnings = log_all(rec, scenario, runs, laws, options, interrupt)?;
+    let (warnings, plots, extent) = log_all(rec, scenario, runs, laws, options, interrupt)?;
     let names: Vec<&str> = runs.iter().map(|r| r.controller.as_str()).collect();
     let v_s = runs.iter().any(|r| r.controller == "proposed");
     // Every run of one viewer invocation is on one plant: the 3D view's title says which.
     let mut plants: Vec<&str> = runs.iter().map(|r| r.plant.as_str()).collect();
     plants.dedup();
-    blueprint::blueprint(
+    let layout = blueprint::blueprint(
         &scenario.model,
         &names,
         &plants.join(", "),
         scenario.config.transient_end,
         v_s,
-    )
-    .send(rec, rerun::blueprint::BlueprintActivation::default())?;
+        &plots,
+        extent.eye(runs.len()),
+    );
+    blueprint_stream::send(rec, layout, "sim_time")?;
     rec.flush_blocking()?;
     Ok(warnings)
 }
@@ -77,7 +81,8 @@ pub fn save_recording(
     Ok((warnings, bytes.len()))
 }
 
-/// Logs the scene, the series and the events; returns warnings for the user.
+/// Logs the scene, the series and the events; returns warnings for the user, the series'
+/// sketches (for the plots' ranges and legends) and the robot's extent (for the 3D eye).
 fn log_all(
     rec: &rerun::RecordingStream,
     scenario: &Scenario,
@@ -85,7 +90,7 @@ fn log_all(
     laws: &[control::LawConfig],
     args: &RecordOptions,
     interrupt: &AtomicBool,
-) -> Result<Vec<String>> {
+) -> Result<(Vec<String>, plot_frame::Plots, log_scene::RobotExtent)> {
     let model = &scenario.model;
     let mut warnings = Vec::new();
     rec.log_static("world", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP())?;
@@ -122,12 +127,14 @@ fn log_all(
     };
     let extent = match runs.first() {
         Some(run) => log_scene::RobotExtent::of(model, run)?,
-        None => log_scene::RobotExtent {
-            reach: 0.4,
-            height: 1.0,
-        },
+        None => log_scene::RobotExtent::unknown(),
     };
     log_scene::log_frame(rec, extent, runs.len())?;
+    let t0 = scenario.config.t0;
+    let mut plots = plot_frame::Plots::new(
+        [t0, t0 + scenario.config.duration],
+        scenario.config.transient_end,
+    );
     let samples = runs.iter().map(|r| r.recording.len()).max().unwrap_or(0);
     let stride =
         log_scene::pose_stride(model, role, samples, scenario.config.duration, &mut meshes);
@@ -144,12 +151,12 @@ fn log_all(
             &mut meshes,
         )?;
         let lambda_h = bounds.as_ref().map(|b| b.lambda_h);
-        log_series::log_controller(rec, model, lambda_h, run, k)?;
+        log_series::log_controller(rec, &mut plots, model, lambda_h, run, k)?;
     }
     log_scene::log_shared_meshes(rec, model, runs, extent, role, stride, &mut meshes)?;
     warnings.extend(meshes.take_warnings());
     if let Some(longest) = runs.iter().max_by_key(|r| r.recording.len()) {
-        log_series::log_shared(rec, model, longest)?;
+        log_series::log_shared(rec, &mut plots, model, longest)?;
     }
     // Events: the runs' own (perturbation on, saturation, reaching, a stop), and Theorem 3.1.
     let mut events: Vec<(f64, String, &str)> = Vec::new();
@@ -170,7 +177,6 @@ fn log_all(
             events.push((e.t, format!("{}: {e}", run.controller), level));
         }
     }
-    let t0 = scenario.config.t0;
     if let Some(th) = bounds
         .as_ref()
         .and_then(|b| study::theorem_report(scenario, b))
@@ -207,5 +213,5 @@ fn log_all(
         );
         rec.log("events", &rerun::TextLog::new(message).with_level(level))?;
     }
-    Ok(warnings)
+    Ok((warnings, plots, extent))
 }

@@ -11,23 +11,36 @@ use rerun::{RecordingStream, TimeColumn};
 
 use crate::mesh_assets::{MeshAssets, MeshFile};
 
-/// How big the robot is where it moves: the largest horizontal distance of a link from the
-/// base and the highest link, over the reference of the run (every 10th sample) and q = 0.
+/// How big the robot is where it moves, over the reference of the run (every 10th sample)
+/// and q = 0: the largest horizontal distance of a link from the base, the highest link, and
+/// the box (x, y) of the links' origins around the base, which sets how closely arms stand.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct RobotExtent {
     /// m.
     pub(crate) reach: f64,
     /// m.
     pub(crate) height: f64,
+    /// The least and largest x and y of a link's origin, m, base frame.
+    pub(crate) footprint: [[f64; 2]; 2],
 }
 
 impl RobotExtent {
+    /// The extent of a robot that has not run: a 0.4 m reach, 1 m high.
+    pub(crate) fn unknown() -> Self {
+        Self {
+            reach: 0.4,
+            height: 1.0,
+            footprint: [[-0.4, 0.4], [-0.4, 0.4]],
+        }
+    }
+
     pub(crate) fn of(model: &Model, run: &Run) -> Result<Self> {
         let n = model.dof();
         let mut data = Data::new(model);
         let mut extent = Self {
             reach: 0.0,
             height: 0.0,
+            footprint: [[0.0; 2]; 2],
         };
         let zero = vec![0.0; n];
         let samples = run
@@ -42,37 +55,115 @@ impl RobotExtent {
                 let p = link.translation.vector;
                 extent.reach = extent.reach.max(p.x.hypot(p.y));
                 extent.height = extent.height.max(p.z);
+                for (axis, v) in [p.x, p.y].into_iter().enumerate() {
+                    let [lo, hi] = &mut extent.footprint[axis];
+                    *lo = lo.min(v);
+                    *hi = hi.max(v);
+                }
             }
         }
         Ok(extent)
     }
 
-    /// Spacing of the arms: two reaches and a margin, m.
-    pub(crate) fn spacing(&self) -> f64 {
-        (2.2 * self.reach + 0.1 * self.height).max(0.3)
+    /// The gap between two arms' footprints: room for the links' own size, m.
+    fn margin(&self) -> f64 {
+        (0.3 * self.reach + 0.1 * self.height).max(0.15)
+    }
+
+    /// Spacing of the arms along x and along y, m: their footprint and a margin, so that arms
+    /// that move along their reference do not overlap, and a flat arm is not lost in space
+    /// kept for a turn it never makes.
+    pub(crate) fn spacing(&self) -> [f64; 2] {
+        self.footprint
+            .map(|[lo, hi]| (hi - lo).max(0.0) + self.margin())
     }
 
     /// The height of arm `index`'s label above its base, m: above the arm, and neighbours'
     /// labels at two heights, so that long names of arms side by side do not overlap.
     pub(crate) fn label_height(&self, index: usize) -> f64 {
         let stagger = if index % 2 == 1 {
-            0.12 * self.spacing()
+            0.3 * self.reach.max(0.2)
         } else {
             0.0
         };
-        (1.15 * self.height + 0.05).max(0.1) + stagger
+        (1.15 * self.height + 0.05).max(0.4 * self.reach).max(0.1) + stagger
     }
 
-    /// Where the base of arm `index` of `count` stands (x, y), m: side by side along x,
-    /// centred on the origin. (Rows of arms were tried for many controllers: Rerun's default
-    /// camera, which the blueprint cannot set in 0.36, then framed fewer of them.)
+    /// How many arms stand in a row: all of them up to 3, else a square-ish grid.
+    fn columns(count: usize) -> usize {
+        if count <= 3 {
+            count.max(1)
+        } else {
+            (count as f64).sqrt().ceil() as usize
+        }
+    }
+
+    /// Where the base of arm `index` of `count` stands (x, y), m: in rows along x, spaced by
+    /// [`Self::spacing`], the rows one behind the other along +y (away from the eye), the
+    /// footprints' grid centred on the origin and a short last row centred in it.
     pub(crate) fn place(&self, index: usize, count: usize) -> [f64; 2] {
+        let columns = Self::columns(count);
+        let rows = count.max(1).div_ceil(columns);
+        let (row, column) = (index / columns, index % columns);
+        let in_row = if row + 1 == rows {
+            count.saturating_sub(row * columns).max(1)
+        } else {
+            columns
+        };
+        let [sx, sy] = self.spacing();
+        let [[x0, x1], [y0, y1]] = self.footprint;
         [
-            (index as f64 - (count as f64 - 1.0) / 2.0) * self.spacing(),
-            0.0,
+            (column as f64 - (in_row as f64 - 1.0) / 2.0) * sx - 0.5 * (x0 + x1),
+            (row as f64 - (rows as f64 - 1.0) / 2.0) * sy - 0.5 * (y0 + y1),
         ]
     }
+
+    /// The box every arm of `count` moves in, up to the highest label: (least corner,
+    /// largest corner), m.
+    pub(crate) fn bounds(&self, count: usize) -> ([f64; 3], [f64; 3]) {
+        let r = self.reach.max(0.1);
+        let mut lo = [f64::INFINITY, f64::INFINITY, 0.0];
+        let mut hi = [f64::NEG_INFINITY, f64::NEG_INFINITY, 0.0];
+        for k in 0..count.max(1) {
+            let [x, y] = self.place(k, count);
+            lo = [lo[0].min(x - r), lo[1].min(y - r), 0.0];
+            hi = [
+                hi[0].max(x + r),
+                hi[1].max(y + r),
+                hi[2].max(self.label_height(k)),
+            ];
+        }
+        (lo, hi)
+    }
+
+    /// The 3D view's eye for `count` arms: in front of them (-y), to the left and above,
+    /// looking at the middle of their box from as far as the whole box needs.
+    pub(crate) fn eye(&self, count: usize) -> crate::blueprint::Eye {
+        let (lo, hi) = self.bounds(count);
+        let centre = [0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.4 * hi[2]];
+        let half = [0.5 * (hi[0] - lo[0]), 0.5 * (hi[1] - lo[1]), 0.5 * hi[2]];
+        // Far enough that the box's width, or its height, fills the view (its depth adds to
+        // the distance: the front row is that much nearer).
+        let direction = nalgebra::Vector3::new(-0.3, -1.0, 0.55).normalize();
+        let distance = (EYE_PER_WIDTH * half[0]).max(EYE_PER_HEIGHT * half[2]) + half[1];
+        let f = |v: f64| v as f32;
+        crate::blueprint::Eye {
+            position: [
+                f(centre[0] + distance * direction.x),
+                f(centre[1] + distance * direction.y),
+                f(centre[2] + distance * direction.z),
+            ],
+            look_target: centre.map(f),
+        }
+    }
 }
+
+/// The eye's distance per half width, and per half height, of the arms' box: measured in
+/// the viewer (0.36.3, its default field of view, the 3D view as the blueprint lays it out)
+/// with screenshots of the paper's two A465s (tall) and five UR5s (wide and flat), each then
+/// filling nine tenths of the view across or up to the labels.
+const EYE_PER_WIDTH: f64 = 0.9;
+const EYE_PER_HEIGHT: f64 = 2.8;
 
 fn f32x3(v: &nalgebra::Vector3<f64>) -> [f32; 3] {
     [v.x as f32, v.y as f32, v.z as f32]
@@ -102,18 +193,15 @@ fn rgba_color(rgba: [f64; 4], alpha: f32) -> rerun::Color {
     )
 }
 
-/// Two invisible points at opposite corners of the box every arm moves in (`world/frame`):
-/// Rerun's default camera frames the scene's bounding box, which does not count instanced
-/// meshes, so without them it frames only part of a mesh robot's arms.
+/// Two invisible points at opposite corners of the box every arm moves in (`world/frame`).
+/// The view opens at the blueprint's eye, but resetting the view (a double click) goes to
+/// Rerun's default camera, which frames the scene's bounding box; that box does not count
+/// instanced meshes, so without the points it would frame only part of a mesh robot's arms.
 pub(crate) fn log_frame(rec: &RecordingStream, extent: RobotExtent, count: usize) -> Result<()> {
-    let [x_first, _] = extent.place(0, count);
-    let [x_last, _] = extent.place(count.saturating_sub(1), count);
-    let r = extent.reach.max(0.1) as f32;
-    // Up to the highest label: the second arm's is raised, when there is one.
-    let top = extent.label_height(count.clamp(1, 2) - 1) as f32;
+    let (lo, hi) = extent.bounds(count);
     rec.log_static(
         "world/frame",
-        &rerun::Points3D::new([[x_first as f32 - r, -r, 0.0], [x_last as f32 + r, r, top]])
+        &rerun::Points3D::new([lo.map(|v| v as f32), hi.map(|v| v as f32)])
             .with_colors([rerun::Color::from_unmultiplied_rgba(0, 0, 0, 0)])
             .with_radii([0.0f32]),
     )?;
@@ -580,7 +668,8 @@ pub(crate) fn log_arm(
     let base = crate::palette::controller(index);
     // A plinth under the arm in its controller's colour, so that every arm says whose it is
     // (its base's meshes are shared by all arms, in the URDF's colours).
-    let half = (0.3 * extent.spacing()) as f32;
+    let [sx, sy] = extent.spacing();
+    let half = (0.25 * sx.min(sy)) as f32;
     rec.log_static(
         format!("{root}/plinth").as_str(),
         &rerun::Boxes3D::from_centers_and_half_sizes([[0.0, 0.0, -0.004]], [[half, half, 0.004]])

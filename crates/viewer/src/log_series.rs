@@ -12,14 +12,20 @@ use dynamics::{Data, Model};
 use rerun::{RecordingStream, TimeColumn};
 
 use crate::palette;
+use crate::plot_frame::Plots;
 
-/// Sends `values` (one per time) to `path` as a scalar column.
-pub(crate) fn send_series(
+/// Sends `values` (one per time) to `path` as a scalar column, and sketches it into `plots`
+/// as a series of the plot whose origin is `plot` (for its range and legend).
+fn send_series(
     rec: &RecordingStream,
+    plots: &mut Plots,
+    plot: &str,
     path: &str,
     times: &[f64],
     values: impl IntoIterator<Item = f64>,
 ) -> Result<()> {
+    let values: Vec<f64> = values.into_iter().collect();
+    plots.add(plot, times, &values);
     rec.send_columns(
         path,
         [TimeColumn::new_duration_secs(
@@ -42,19 +48,22 @@ fn style(rec: &RecordingStream, path: &str, name: &str, color: rerun::Color) -> 
     Ok(())
 }
 
-/// Plots of one quantity, per joint: entity `plots/<quantity>/joint<i>/<series>`.
-pub(crate) fn joint_path(quantity: &str, joint: usize, series: &str) -> String {
-    format!("plots/{quantity}/joint{}/{series}", joint + 1)
+/// The plot of one quantity for joint `joint` (from 0), `plots/<quantity>/joint<i>`; its
+/// series are `<plot>/<series>`.
+fn joint_plot(quantity: &str, joint: usize) -> String {
+    format!("plots/{quantity}/joint{}", joint + 1)
 }
 
-/// Plots of one quantity, per controller: entity `plots/<quantity>/<controller>/joint<i>`.
-pub(crate) fn controller_path(quantity: &str, controller: &str, joint: usize) -> String {
-    format!("plots/{quantity}/{controller}/joint{}", joint + 1)
+/// The plot of one quantity for one controller, `plots/<quantity>/<controller>`; its series
+/// are `<plot>/joint<i>`.
+fn controller_plot(quantity: &str, controller: &str) -> String {
+    format!("plots/{quantity}/{controller}")
 }
 
 /// Logs one controller's series.
 pub(crate) fn log_controller(
     rec: &RecordingStream,
+    plots: &mut Plots,
     model: &Model,
     lambda_h: Option<f64>,
     run: &Run,
@@ -70,29 +79,36 @@ pub(crate) fn log_controller(
     for i in 0..n {
         let unit = position_scale(model, i);
         for (quantity, series) in [("q", &r.q), ("e", &r.e)] {
-            let path = joint_path(quantity, i, name);
+            let plot = joint_plot(quantity, i);
+            let path = format!("{plot}/{name}");
             style(rec, &path, name, color)?;
-            send_series(rec, &path, &r.t, r.joint(series, i).map(unit))?;
+            send_series(rec, plots, &plot, &path, &r.t, r.joint(series, i).map(unit))?;
         }
         if after > 0 && after < r.len() {
-            let path = joint_path("e_steady", i, name);
+            let plot = joint_plot("e_steady", i);
+            let path = format!("{plot}/{name}");
             style(rec, &path, name, color)?;
             send_series(
                 rec,
+                plots,
+                &plot,
                 &path,
                 &r.t[after..],
                 r.joint(&r.e, i).skip(after).map(unit),
             )?;
         }
-        let path = controller_path("s", name, i);
+        let joint = format!("joint{}", i + 1);
+        let plot = controller_plot("s", name);
+        let path = format!("{plot}/{joint}");
         style(rec, &path, &format!("{sym}{}", i + 1), palette::joint(i))?;
-        send_series(rec, &path, &r.t, r.joint(&r.s, i))?;
+        send_series(rec, plots, &plot, &path, &r.t, r.joint(&r.s, i))?;
         // The torque at each recorded sample, and under it the band of the control samples it
         // stands for (their least and largest torque, control::Recording::tau_min/tau_max):
         // chatter faster than the record rate shows as a band, not as aliasing.
-        let path = controller_path("tau", name, i);
+        let plot = controller_plot("tau", name);
+        let path = format!("{plot}/{joint}");
         style(rec, &path, &format!("tau{}", i + 1), palette::joint(i))?;
-        send_series(rec, &path, &r.t, r.joint(&r.tau, i))?;
+        send_series(rec, plots, &plot, &path, &r.t, r.joint(&r.tau, i))?;
         for (bound, series) in [("min", &r.tau_min), ("max", &r.tau_max)] {
             let band = format!("{path}/{bound}");
             rec.log_static(
@@ -102,13 +118,15 @@ pub(crate) fn log_controller(
                     .with_names([format!("tau{} {bound}", i + 1)])
                     .with_widths([0.75f32]),
             )?;
-            send_series(rec, &band, &r.t, r.joint(series, i))?;
+            send_series(rec, plots, &plot, &band, &r.t, r.joint(series, i))?;
         }
     }
     let norm_path = format!("plots/s_norm/{name}");
     style(rec, &norm_path, &format!("{name} ||{sym}||"), color)?;
     send_series(
         rec,
+        plots,
+        "plots/s_norm",
         &norm_path,
         &r.t,
         r.s.chunks_exact(n)
@@ -134,9 +152,9 @@ pub(crate) fn log_controller(
         // Zero (s = 0 exactly) is drawn at the smallest positive f64.
         v_s.push((v / lambda_h).max(f64::MIN_POSITIVE).log10());
     }
-    let v_path = format!("plots/V_s/{name}");
+    let v_path = controller_plot("V_s", name);
     style(rec, &v_path, &format!("{name} log10 V_s"), color)?;
-    send_series(rec, &v_path, &r.t, v_s)?;
+    send_series(rec, plots, &v_path, &v_path, &r.t, v_s)?;
     Ok(())
 }
 
@@ -151,20 +169,28 @@ fn position_scale(model: &Model, i: usize) -> impl Fn(f64) -> f64 + Copy {
 }
 
 /// Logs the series every controller shares: q_d and tau_p, from the longest run.
-pub(crate) fn log_shared(rec: &RecordingStream, model: &Model, run: &Run) -> Result<()> {
+pub(crate) fn log_shared(
+    rec: &RecordingStream,
+    plots: &mut Plots,
+    model: &Model,
+    run: &Run,
+) -> Result<()> {
     let r = &run.recording;
     for i in 0..r.n {
-        let path = joint_path("q", i, "desired");
+        let plot = joint_plot("q", i);
+        let path = format!("{plot}/desired");
         style(rec, &path, "desired", palette::desired())?;
         send_series(
             rec,
+            plots,
+            &plot,
             &path,
             &r.t,
             r.joint(&r.q_d, i).map(position_scale(model, i)),
         )?;
         let path = format!("plots/tau_p/joint{}", i + 1);
         style(rec, &path, &format!("tau_p{}", i + 1), palette::joint(i))?;
-        send_series(rec, &path, &r.t, r.joint(&r.tau_p, i))?;
+        send_series(rec, plots, "plots/tau_p", &path, &r.t, r.joint(&r.tau_p, i))?;
     }
     Ok(())
 }

@@ -1006,17 +1006,144 @@ fn a_prismatic_joint_is_plotted_in_millimetres() {
 /// docs/viewer.md quotes the size of the default paper recording (`cargo run -p viewer --
 /// --save paper.rrd`): it is this build's, at the precision printed, so that the page cannot
 /// drift as the recording gains or loses series.
+/// The paper study recorded whole by the viewer, once for the tests that read it.
+fn paper_recording() -> &'static Path {
+    static RRD: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    RRD.get_or_init(|| {
+        let dir = temp_dir("paper");
+        let rrd = dir.join("paper.rrd");
+        let (out, _) = run(&["--save", rrd.to_str().unwrap()], &dir, None);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        rrd
+    })
+}
+
+/// Every chunk of the recording's blueprint, by entity path.
+fn blueprint_chunks(path: &Path) -> BTreeMap<String, Vec<Chunk>> {
+    let file = std::fs::File::open(path).unwrap();
+    let mut chunks: BTreeMap<String, Vec<Chunk>> = BTreeMap::new();
+    for msg in DecoderApp::decode_eager(std::io::BufReader::new(file)).unwrap() {
+        let msg = msg.unwrap();
+        let re_log_types::LogMsg::ArrowMsg(store, arrow) = &msg else {
+            continue;
+        };
+        if !store.is_recording() {
+            let chunk = Chunk::from_arrow_msg(arrow).unwrap();
+            chunks
+                .entry(chunk.entity_path().to_string())
+                .or_default()
+                .push(chunk);
+        }
+    }
+    chunks
+}
+
+/// The first value of component `C` at `entity` in `chunks`.
+fn component<C: rerun::Component + Clone>(
+    chunks: &BTreeMap<String, Vec<Chunk>>,
+    entity: &str,
+    descriptor: rerun::ComponentDescriptor,
+) -> Option<C> {
+    chunks.get(entity)?.iter().find_map(|chunk| {
+        chunk
+            .iter_component::<C>(descriptor.component)
+            .find_map(|values| values.first().cloned())
+    })
+}
+
+/// The blueprint frames what the study shows: the proposed law's torque plot opens on its
+/// band after the transient (read from the recorded band itself) and says so, with the start
+/// (thousands of N m) outside; every plot places its legend; the 3D eye looks at the arms from
+/// in front and above.
+#[test]
+fn the_blueprint_frames_the_plots_and_the_arms() {
+    use rerun::external::re_sdk_types::blueprint::archetypes::{
+        EyeControls3D, PlotLegend, ScalarAxis, ViewBlueprint,
+    };
+    use rerun::external::re_sdk_types::blueprint::components::{Corner2D, ViewClass};
+    let rrd = paper_recording();
+    let chunks = blueprint_chunks(rrd);
+    let views: Vec<(String, String, String)> = chunks
+        .keys()
+        .filter(|e| e.starts_with("/view/") && e.matches('/').count() == 2)
+        .map(|e| {
+            let name: rerun::components::Name =
+                component(&chunks, e, ViewBlueprint::descriptor_display_name()).unwrap();
+            let class: ViewClass =
+                component(&chunks, e, ViewBlueprint::descriptor_class_identifier()).unwrap();
+            (e.clone(), name.to_string(), class.0.to_string())
+        })
+        .collect();
+    let plots: Vec<_> = views.iter().filter(|v| v.2 == "TimeSeries").collect();
+    // q, e and e after the transient per joint; s, tau and V_s per law; tau_p and ||s||.
+    assert_eq!(plots.len(), 3 * 3 + 3 * 2 + 2, "{views:?}");
+    for (entity, name, _) in &plots {
+        let corner: Option<Corner2D> = component(
+            &chunks,
+            &format!("{entity}/PlotLegend"),
+            PlotLegend::descriptor_corner(),
+        );
+        assert!(corner.is_some(), "{name}: no legend corner");
+    }
+    // The recorded band of the proposed law's torque, after t = 8 s and over the whole run.
+    let (scalars, _) = decode_scalars(rrd);
+    let (mut steady, mut whole) = ((f64::INFINITY, f64::NEG_INFINITY), 0.0f64);
+    for (entity, (t, v)) in &scalars {
+        if entity.starts_with("/plots/tau/proposed/")
+            && (entity.ends_with("/min") || entity.ends_with("/max"))
+        {
+            for (t, v) in t.iter().zip(v) {
+                whole = whole.max(v.abs());
+                if *t >= 8.0 {
+                    steady = (steady.0.min(*v), steady.1.max(*v));
+                }
+            }
+        }
+    }
+    let (entity, name, _) = plots
+        .iter()
+        .find(|v| v.1.starts_with("proposed: tau"))
+        .expect("the proposed law's torque plot");
+    assert!(name.contains("zoomed to t > 8 s"), "{name}");
+    let range: rerun::components::Range1D = component(
+        &chunks,
+        &format!("{entity}/ScalarAxis"),
+        ScalarAxis::descriptor_range(),
+    )
+    .expect("a y range");
+    let [lo, hi] = [range.0.0[0], range.0.0[1]];
+    let span = steady.1 - steady.0;
+    assert!(
+        lo <= steady.0 && hi >= steady.1 && hi - lo <= 1.25 * span,
+        "[{lo}, {hi}] for {steady:?}"
+    );
+    assert!(
+        whole > 4.0 * hi.abs().max(lo.abs()),
+        "the start, {whole} N m, is outside [{lo}, {hi}]"
+    );
+    // The errors' plots show the transient: no range set.
+    let (e1, ..) = plots.iter().find(|v| v.1.starts_with("e1 [")).unwrap();
+    assert!(!chunks.contains_key(&format!("{e1}/ScalarAxis")));
+    let (scene, ..) = views.iter().find(|v| v.2 == "3D").unwrap();
+    let eye = format!("{scene}/EyeControls3D");
+    let position: rerun::components::Position3D =
+        component(&chunks, &eye, EyeControls3D::descriptor_position()).unwrap();
+    let target: rerun::components::Position3D =
+        component(&chunks, &eye, EyeControls3D::descriptor_look_target()).unwrap();
+    assert!(
+        position.y() < target.y() && position.z() > target.z(),
+        "{position:?} -> {target:?}"
+    );
+}
+
 #[test]
 fn the_documented_recording_size_is_the_recordings() {
-    let dir = temp_dir("size");
-    let rrd = dir.join("paper.rrd");
-    let (out, _) = run(&["--save", rrd.to_str().unwrap()], &dir, None);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let size = std::fs::metadata(&rrd).unwrap().len() as f64 / 1e6;
+    let rrd = paper_recording();
+    let size = std::fs::metadata(rrd).unwrap().len() as f64 / 1e6;
     let page =
         std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/viewer.md"))
             .unwrap();
@@ -1030,5 +1157,4 @@ fn the_documented_recording_size_is_the_recordings() {
         quoted,
         "docs/viewer.md says paper.rrd is {quoted} MB; this build writes {size:.3} MB"
     );
-    let _ = std::fs::remove_dir_all(&dir);
 }
