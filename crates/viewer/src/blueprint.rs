@@ -81,8 +81,8 @@ pub(crate) fn blueprint(
             .replace("{unit}", unit(i));
         plot(title, format!("plots/{quantity}/joint{i}"), entries, false)
     };
-    // A row per quantity for up to 4 joints; a tab per quantity (a square-ish grid of joints)
-    // up to 9, so that no plot is a sliver; beyond, a tab per joint (the joint selector) with
+    // A row per quantity for up to 4 joints; a tab per quantity (a grid of joints) up to 9, so
+    // that no plot is a sliver; beyond, a tab per joint (the joint selector) with
     // its quantities above each other.
     let per_joint: Node = if n <= 4 {
         let views = per_joint_quantities
@@ -90,7 +90,8 @@ pub(crate) fn blueprint(
             .flat_map(|(q, title, _, entries)| (1..=n).map(|i| joint_view(q, title, *entries, i)));
         Container::grid(views.collect::<Vec<_>>(), n).into()
     } else if n <= 9 {
-        let columns = (n as f64).sqrt().ceil() as usize;
+        // Two rows up to 8 joints (a plot tall enough for its legend), three for 9.
+        let columns = if n <= 8 { n.div_ceil(2) } else { 3 };
         Container::tabs(per_joint_quantities.iter().map(|(q, title, tab, entries)| {
             let views = (1..=n).map(|i| joint_view(q, title, *entries, i));
             Container::grid(views.collect::<Vec<_>>(), columns)
@@ -110,7 +111,8 @@ pub(crate) fn blueprint(
         .into()
     };
     // Per controller, every joint in one plot: each scaled to its own law. A row per quantity
-    // for up to 3 controllers, a tab per quantity beyond.
+    // for up to 3 controllers of up to 4 joints; beyond, a tab per quantity, so that a plot is
+    // tall enough for its legend to list every joint.
     let prismatic = kinds.contains(&JointKind::Prismatic);
     let (rate, effort) = if prismatic {
         (
@@ -152,7 +154,7 @@ pub(crate) fn blueprint(
             })
             .collect::<Vec<_>>()
     };
-    let per_controller: Node = if k <= 3 {
+    let per_controller: Node = if k <= 3 && n <= 4 {
         let views = quantities
             .iter()
             .flat_map(|(q, title, _, entries, steady)| {
@@ -160,7 +162,11 @@ pub(crate) fn blueprint(
             });
         Container::grid(views.collect::<Vec<_>>(), k).into()
     } else {
-        let columns = (k as f64).sqrt().ceil() as usize;
+        let columns = if k <= 3 {
+            k
+        } else {
+            (k as f64).sqrt().ceil() as usize
+        };
         Container::tabs(quantities.iter().map(|(q, title, tab, entries, steady)| {
             Container::grid(controller_views(q, title, *entries, *steady), columns)
                 .named(*tab)
