@@ -80,7 +80,7 @@ pub use metrics::{Metrics, MetricsAccumulator};
 pub use nominal::Nominal;
 pub use perturbation::{Perturbation, PerturbationError, PerturbationSampler, PerturbationTerm};
 pub use plant::{MAX_SUBSTEPS, Plant, PlantError, check_state, check_step, substeps};
-pub use recording::Recording;
+pub use recording::{Recording, SeriesBand};
 pub use registry::{LawConfig, LawSpec, Registry, RegistryError};
 pub use simulation::{
     BatchRun, DEFAULT_TAIL_SAMPLES, MAX_CONTROL_SAMPLES, MAX_POSITION, MeasurementNoise, Run,

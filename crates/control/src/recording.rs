@@ -1,5 +1,49 @@
 //! The recorded time series of a run, in columns.
 
+/// A signal's band between recorded samples: for each recorded sample and joint, the least,
+/// largest and mean value over the control samples it stands for (those since the previous
+/// recorded sample, this one included), row-major as the signal. A recording decimated below
+/// the control rate shows a chatter in it where the recorded samples alone would alias (a
+/// 20 kHz chatter sampled at 1 kHz). Equal to the signal when every control sample is
+/// recorded.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SeriesBand {
+    /// The least value.
+    pub min: Vec<f64>,
+    /// The largest value.
+    pub max: Vec<f64>,
+    /// The mean value.
+    pub mean: Vec<f64>,
+}
+
+impl SeriesBand {
+    fn with_capacity(capacity: usize) -> Self {
+        Self {
+            min: Vec::with_capacity(capacity),
+            max: Vec::with_capacity(capacity),
+            mean: Vec::with_capacity(capacity),
+        }
+    }
+
+    /// Appends one recorded sample's band: `spread`'s (least, largest, summed over `count`
+    /// samples) when it holds the sample's values, else the values themselves.
+    fn push(&mut self, values: &[f64], spread: Option<([&[f64]; 3], usize)>) {
+        match spread {
+            Some(([min, max, sum], count)) if count > 0 && min.len() == values.len() => {
+                self.min.extend_from_slice(min);
+                self.max.extend_from_slice(max);
+                let count = count as f64;
+                self.mean.extend(sum.iter().map(|x| x / count));
+            }
+            _ => {
+                self.min.extend_from_slice(values);
+                self.max.extend_from_slice(values);
+                self.mean.extend_from_slice(values);
+            }
+        }
+    }
+}
+
 /// Columnar time series of a run: each per-joint series is row-major, `n` values per sample.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Recording {
@@ -23,16 +67,12 @@ pub struct Recording {
     pub s: Vec<f64>,
     /// The applied (possibly saturated) torque, N m.
     pub tau: Vec<f64>,
-    /// The least applied torque over the control samples this sample stands for (those since
-    /// the previous recorded sample, this one included), N m: with `tau_max` and `tau_mean`,
-    /// the band a torque fills between recorded samples. A recording decimated below the control
-    /// rate shows it where `tau` alone would alias (a 20 kHz chatter sampled at 1 kHz). Equal
-    /// to `tau` when every control sample is recorded.
-    pub tau_min: Vec<f64>,
-    /// The largest applied torque over the same samples, N m.
-    pub tau_max: Vec<f64>,
-    /// The mean applied torque over the same samples, N m.
-    pub tau_mean: Vec<f64>,
+    /// The torque's band between recorded samples, N m.
+    pub tau_band: SeriesBand,
+    /// The sliding variable's band between recorded samples.
+    pub s_band: SeriesBand,
+    /// The error's band between recorded samples, rad (m for a prismatic joint).
+    pub e_band: SeriesBand,
     /// The perturbation torque, N m.
     pub tau_p: Vec<f64>,
 }
@@ -51,9 +91,9 @@ impl Recording {
             de: series(),
             s: series(),
             tau: series(),
-            tau_min: series(),
-            tau_max: series(),
-            tau_mean: series(),
+            tau_band: SeriesBand::with_capacity(capacity * n),
+            s_band: SeriesBand::with_capacity(capacity * n),
+            e_band: SeriesBand::with_capacity(capacity * n),
             tau_p: series(),
         }
     }
@@ -68,33 +108,28 @@ impl Recording {
         self.t.is_empty()
     }
 
-    /// Appends one sample, with e = q - q_d and de = dq - dq_d from its series, and the
-    /// torque's band over the samples it stands for from `spread` (its own torque without).
+    /// Appends one sample, with e = q - q_d and de = dq - dq_d from its series, and the bands
+    /// of the torque, s and e over the samples it stands for from `spread` (the sample's own
+    /// values without). A sliding variable of another length than the joints' (a custom
+    /// controller's) is recorded as it is, its band as its values.
     pub(crate) fn push(&mut self, sample: SampleRef<'_>, spread: Option<&Envelope>) {
+        let n = sample.q.len();
         self.t.push(sample.t);
         self.q.extend_from_slice(sample.q);
         self.dq.extend_from_slice(sample.dq);
         self.q_d.extend_from_slice(sample.q_d);
         self.dq_d.extend_from_slice(sample.dq_d);
+        let e_start = self.e.len();
         self.e
             .extend(sample.q.iter().zip(sample.q_d).map(|(a, b)| a - b));
         self.de
             .extend(sample.dq.iter().zip(sample.dq_d).map(|(a, b)| a - b));
         self.s.extend_from_slice(sample.s);
         self.tau.extend_from_slice(sample.tau);
-        match spread {
-            Some(e) if e.count > 0 => {
-                self.tau_min.extend_from_slice(&e.min);
-                self.tau_max.extend_from_slice(&e.max);
-                let count = e.count as f64;
-                self.tau_mean.extend(e.sum.iter().map(|x| x / count));
-            }
-            _ => {
-                self.tau_min.extend_from_slice(sample.tau);
-                self.tau_max.extend_from_slice(sample.tau);
-                self.tau_mean.extend_from_slice(sample.tau);
-            }
-        }
+        let part = |k: usize| spread.map(|band| (band.signal(k, n), band.count));
+        self.tau_band.push(sample.tau, part(0));
+        self.s_band.push(sample.s, part(1));
+        self.e_band.push(&self.e[e_start..], part(2));
         self.tau_p.extend_from_slice(sample.tau_p);
     }
 
@@ -105,50 +140,70 @@ impl Recording {
     }
 }
 
-/// The applied torque's least, largest and summed values per joint over the control samples
-/// since the last recorded one (see [`Recording::tau_min`]). No allocation after construction.
+/// The least, largest and summed torque, sliding variable and error per joint over the control
+/// samples since the last recorded one (see [`SeriesBand`]). No allocation after construction.
 #[derive(Clone, Debug)]
 pub(crate) struct Envelope {
+    /// tau, s and e side by side: `3 n` values each.
     min: Vec<f64>,
     max: Vec<f64>,
     sum: Vec<f64>,
     count: usize,
 }
 
+/// Widens the band (`min`, `max`) to hold `x` and adds `x` to `sum`, entry by entry (as many
+/// as the shortest holds). Plain comparisons, not f64::min/max: this runs at every control
+/// sample, and a NaN state or torque ends the run anyway (its state check).
+#[inline]
+fn widen(min: &mut [f64], max: &mut [f64], sum: &mut [f64], x: &[f64]) {
+    for (((lo, hi), total), &v) in min.iter_mut().zip(max.iter_mut()).zip(sum).zip(x) {
+        if v < *lo {
+            *lo = v;
+        }
+        if v > *hi {
+            *hi = v;
+        }
+        *total += v;
+    }
+}
+
 impl Envelope {
     /// An empty band of `n` joints.
     pub(crate) fn new(n: usize) -> Self {
         Self {
-            min: vec![f64::INFINITY; n],
-            max: vec![f64::NEG_INFINITY; n],
-            sum: vec![0.0; n],
+            min: vec![f64::INFINITY; 3 * n],
+            max: vec![f64::NEG_INFINITY; 3 * n],
+            sum: vec![0.0; 3 * n],
             count: 0,
         }
     }
 
-    /// Adds one control sample's torque.
+    /// Adds one control sample's torque, sliding variable and error (`n` values each; an `s`
+    /// of another length widens only the entries it has, and is recorded without its band).
     #[inline]
-    pub(crate) fn add(&mut self, tau: &[f64]) {
-        let n = self.min.len().min(tau.len());
-        let (min, max, sum, tau) = (
-            &mut self.min[..n],
-            &mut self.max[..n],
-            &mut self.sum[..n],
-            &tau[..n],
-        );
-        // Plain comparisons, not f64::min/max: this runs at every control sample, and a NaN
-        // torque ends the run anyway (its state check).
-        for i in 0..n {
-            let x = tau[i];
-            if x < min[i] {
-                min[i] = x;
-            }
-            if x > max[i] {
-                max[i] = x;
-            }
-            sum[i] += x;
+    pub(crate) fn add(&mut self, tau: &[f64], s: &[f64], e: &[f64]) {
+        let n = self.min.len() / 3;
+        for (k, x) in [tau, s, e].into_iter().enumerate() {
+            let span = k * n..(k + 1) * n;
+            widen(
+                &mut self.min[span.clone()],
+                &mut self.max[span.clone()],
+                &mut self.sum[span],
+                x,
+            );
         }
         self.count += 1;
+    }
+
+    /// Signal `k`'s (0: tau, 1: s, 2: e) least, largest and summed values; `n` each, or none
+    /// for an `s` of another length than `n`, whose band it does not hold.
+    fn signal(&self, k: usize, n: usize) -> [&[f64]; 3] {
+        let span = (k * n).min(self.min.len())..((k + 1) * n).min(self.min.len());
+        [
+            &self.min[span.clone()],
+            &self.max[span.clone()],
+            &self.sum[span],
+        ]
     }
 
     /// Empties the band (its samples were recorded).

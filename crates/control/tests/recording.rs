@@ -123,13 +123,14 @@ fn the_last_samples_of_a_run_that_stops_are_the_samples_it_took() {
     assert!(b.tau_p[n_b - 2 * n..n_b - n].iter().all(|v| *v != 0.0));
 }
 
-/// The torque's band between decimated samples: each recorded sample's `tau_min`, `tau_max`
-/// and `tau_mean` are the least, largest and mean torque of the control samples it stands for
+/// The torque's band between decimated samples: each recorded sample's `tau_band` (`min`, `max`
+/// and `mean`) is the least, largest and mean torque of the control samples it stands for
 /// (those since the previous recorded sample, itself included), as a run that records every
 /// sample shows them. The law is SFSSMC, whose switching term chatters sample to sample, so
-/// that the band is wide where `tau` alone would alias.
+/// that the band is wide where `tau` alone would alias. The sliding variable's and the
+/// error's bands (`s_band`, `e_band`) follow the same rule.
 #[test]
-fn a_decimated_recording_keeps_the_torque_band_of_the_samples_between() {
+fn a_decimated_recording_keeps_the_bands_of_the_samples_between() {
     let task = TrackingTask {
         trajectory: Trajectory::SumOfSines {
             offset: vec![0.0, 0.4, 0.9],
@@ -155,10 +156,11 @@ fn a_decimated_recording_keeps_the_torque_band_of_the_samples_between() {
     let (a, b) = (&all.recording, &decimated.recording);
     let n = a.n;
     // Every control sample recorded: the band is the torque itself.
-    assert_eq!(a.tau_min, a.tau);
-    assert_eq!(a.tau_max, a.tau);
-    assert_eq!(a.tau_mean, a.tau);
+    for (band, signal) in [(&a.tau_band, &a.tau), (&a.s_band, &a.s), (&a.e_band, &a.e)] {
+        assert_eq!((&band.min, &band.max, &band.mean), (signal, signal, signal));
+    }
     let mut widest: f64 = 0.0;
+    let mut widest_s: f64 = 0.0;
     for j in 0..b.len() {
         let k = j * every;
         assert_eq!(a.t[k].to_bits(), b.t[j].to_bits());
@@ -168,13 +170,24 @@ fn a_decimated_recording_keeps_the_torque_band_of_the_samples_between() {
             let lo = window.iter().copied().fold(f64::INFINITY, f64::min);
             let hi = window.iter().copied().fold(f64::NEG_INFINITY, f64::max);
             let mean = window.iter().sum::<f64>() / window.len() as f64;
-            assert_eq!(b.tau_min[j * n + i], lo, "sample {j}, joint {i}");
-            assert_eq!(b.tau_max[j * n + i], hi, "sample {j}, joint {i}");
-            let m = b.tau_mean[j * n + i];
+            assert_eq!(b.tau_band.min[j * n + i], lo, "sample {j}, joint {i}");
+            assert_eq!(b.tau_band.max[j * n + i], hi, "sample {j}, joint {i}");
+            let m = b.tau_band.mean[j * n + i];
             assert!((m - mean).abs() <= 1e-12 * hi.abs().max(lo.abs()).max(1.0));
             assert!(lo <= b.tau[j * n + i] && b.tau[j * n + i] <= hi);
             widest = widest.max(hi - lo);
+            for (full, band, name) in [(&a.s, &b.s_band, "s"), (&a.e, &b.e_band, "e")] {
+                let window = (first..=k).map(|m| full[m * n + i]);
+                let lo = window.clone().fold(f64::INFINITY, f64::min);
+                let hi = window.fold(f64::NEG_INFINITY, f64::max);
+                assert_eq!(band.min[j * n + i], lo, "{name}: sample {j}, joint {i}");
+                assert_eq!(band.max[j * n + i], hi, "{name}: sample {j}, joint {i}");
+                if name == "s" {
+                    widest_s = widest_s.max(hi - lo);
+                }
+            }
         }
     }
     assert!(widest > 1.0, "the chatter fills a band of {widest} N m");
+    assert!(widest_s > 0.0, "sigma moves between recorded samples");
 }

@@ -132,7 +132,7 @@ pub(crate) fn blueprint(
         ),
         (
             "tau",
-            format!("{{c}}: tau, faint: its min/max band [{effort}]"),
+            format!("{{c}}: tau mean, faint: min/max band [{effort}]"),
             "tau",
             3 * n,
             true,

@@ -1,7 +1,7 @@
 //! Time series on the `sim_time` timeline, logged as columns. Per joint, every controller in
 //! the same plot: q with q_d, e, and e after the transient (so that the steady-state errors the
 //! study reports are not flattened by the initial 10 deg). Per controller, every joint in the
-//! same plot: s (sigma for SFSSMC), tau with its band between recorded samples, and log10 V_s
+//! same plot: s (sigma for SFSSMC), tau (mean and band between recorded samples), and log10 V_s
 //! of (15), so that one law's chatter (thousands of N m) does not flatten another's torques. Shared: tau_p and ||s||. Positions and errors in
 //! degrees, or millimetres for a prismatic joint (plots are reports, `study::units`), the rest
 //! in SI units.
@@ -102,14 +102,15 @@ pub(crate) fn log_controller(
         let path = format!("{plot}/{joint}");
         style(rec, &path, &format!("{sym}{}", i + 1), palette::joint(i))?;
         send_series(rec, plots, &plot, &path, &r.t, r.joint(&r.s, i))?;
-        // The torque at each recorded sample, and under it the band of the control samples it
-        // stands for (their least and largest torque, control::Recording::tau_min/tau_max):
-        // chatter faster than the record rate shows as a band, not as aliasing.
+        // The torque's mean over the control samples each recorded sample stands for, and
+        // under it their band (least and largest torque, control::Recording::tau_band), as
+        // Fig. 4 draws it: chatter faster than the record rate shows as a band around its
+        // mean, not as aliasing.
         let plot = controller_plot("tau", name);
         let path = format!("{plot}/{joint}");
-        style(rec, &path, &format!("tau{}", i + 1), palette::joint(i))?;
-        send_series(rec, plots, &plot, &path, &r.t, r.joint(&r.tau, i))?;
-        for (bound, series) in [("min", &r.tau_min), ("max", &r.tau_max)] {
+        style(rec, &path, &format!("tau{} mean", i + 1), palette::joint(i))?;
+        send_series(rec, plots, &plot, &path, &r.t, r.joint(&r.tau_band.mean, i))?;
+        for (bound, series) in [("min", &r.tau_band.min), ("max", &r.tau_band.max)] {
             let band = format!("{path}/{bound}");
             rec.log_static(
                 band.as_str(),

@@ -195,18 +195,18 @@ fn saved_recording_holds_the_simulated_values() {
             assert!((t_after[0] - rec.t[first]).abs() < 1e-12 && t_after[0] >= transient_end);
             assert_eq!(e_after[..], e[first..]);
             let (_, tau) = &scalars[&format!("/plots/tau/{}/joint{}", r.controller, i + 1)];
-            let expected: Vec<f64> = rec.joint(&rec.tau, i).collect();
+            let expected: Vec<f64> = rec.joint(&rec.tau_band.mean, i).collect();
             assert_eq!(tau, &expected);
             // The band between recorded samples (20 control samples each here).
-            for (bound, series) in [("min", &rec.tau_min), ("max", &rec.tau_max)] {
+            for (bound, series) in [("min", &rec.tau_band.min), ("max", &rec.tau_band.max)] {
                 let (_, band) =
                     &scalars[&format!("/plots/tau/{}/joint{}/{bound}", r.controller, i + 1)];
                 let expected: Vec<f64> = rec.joint(series, i).collect();
                 assert_eq!(band, &expected, "tau {bound}");
             }
             assert!(
-                rec.joint(&rec.tau_min, i)
-                    .zip(rec.joint(&rec.tau_max, i))
+                rec.joint(&rec.tau_band.min, i)
+                    .zip(rec.joint(&rec.tau_band.max, i))
                     .any(|(lo, hi)| hi > lo),
                 "a band wider than a line somewhere"
             );

@@ -256,7 +256,7 @@ impl<'a> RunState<'a> {
             tau_p: &self.tau_p,
         };
         if let Some(envelope) = &mut self.envelope {
-            envelope.add(&self.tau);
+            envelope.add(&self.tau, s, &self.e);
         }
         if k.is_multiple_of(config.record_every) {
             self.recording.push(sample, self.envelope.as_ref());

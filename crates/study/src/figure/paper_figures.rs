@@ -8,11 +8,17 @@
 //!
 //! Positions and errors are in degrees (metres for prismatic joints), torques in N m (N).
 //! Curves are drawn from the recorded samples (the scenario's record rate), decimated to each
-//! bin's minimum and maximum so that peaks and chattering bands stay visible.
+//! bin's minimum and maximum so that peaks and chattering bands stay visible. The torque, the
+//! errors and the sliding variables are drawn over their band between recorded samples (the
+//! least and largest value of the control samples each recorded one stands for,
+//! `control::Recording::tau_band` and the like) and their mean over them, so that a chatter
+//! faster than the record rate shows as the band it fills around its mean, not as aliasing. q and tau_p have no band: q moves by at most
+//! |dq| T_record between two recorded samples (a milliradian at 1 rad/s and 1 kHz), and tau_p
+//! is a smooth function of time.
 
 use std::path::{Path, PathBuf};
 
-use control::{Recording, Run};
+use control::{Recording, Run, SeriesBand};
 use dynamics::{JointKind, Model};
 use plotters::style::{BLACK, RGBColor};
 
@@ -55,16 +61,24 @@ fn curve(rec: &Recording, series: &[f64], i: usize, scale: f64, t_from: f64) -> 
     decimate(&pts, BINS)
 }
 
-/// Joint i's torque band from `t_from` to `t_to`: (t, tau_min, tau_max) of every recorded
-/// sample, merged into [`BINS`] bins (each bin's least and largest) when there are more.
-fn torque_band(rec: &Recording, i: usize, t_from: f64, t_to: f64) -> Vec<(f64, f64, f64)> {
+/// Joint i's band between recorded samples from `t_from` to `t_to`, scaled: (t, least,
+/// largest) of every recorded sample of `series` (a recording's `tau_band`, `s_band` or
+/// `e_band`), merged into [`BINS`] bins (each
+/// bin's least and largest) when there are more.
+fn band(
+    rec: &Recording,
+    series: &SeriesBand,
+    i: usize,
+    scale: f64,
+    (t_from, t_to): (f64, f64),
+) -> Vec<(f64, f64, f64)> {
     let pts: Vec<(f64, f64, f64)> = rec
         .t
         .iter()
         .copied()
-        .zip(rec.joint(&rec.tau_min, i).zip(rec.joint(&rec.tau_max, i)))
+        .zip(rec.joint(&series.min, i).zip(rec.joint(&series.max, i)))
         .filter(|(t, _)| *t >= t_from && *t <= t_to)
-        .map(|(t, (lo, hi))| (t, lo, hi))
+        .map(|(t, (lo, hi))| (t, lo * scale, hi * scale))
         .collect();
     if pts.len() <= 2 * BINS {
         return pts;
@@ -74,6 +88,30 @@ fn torque_band(rec: &Recording, i: usize, t_from: f64, t_to: f64) -> Vec<(f64, f
             let lo = c.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
             let hi = c.iter().map(|p| p.2).fold(f64::NEG_INFINITY, f64::max);
             (c[0].0, lo, hi)
+        })
+        .collect()
+}
+
+/// One band per run: joint i's band between recorded samples, from the pair of series that
+/// `series` picks from each run's recording, scaled, from `t_from` on, in the run's colour.
+fn run_bands(
+    runs: &[Run],
+    series: fn(&Recording) -> &SeriesBand,
+    i: usize,
+    scale: f64,
+    t_from: f64,
+) -> Vec<Band> {
+    runs.iter()
+        .enumerate()
+        .map(|(k, r)| Band {
+            color: controller_color(k),
+            points: band(
+                &r.recording,
+                series(&r.recording),
+                i,
+                scale,
+                (t_from, f64::MAX),
+            ),
         })
         .collect()
 }
@@ -178,7 +216,8 @@ pub fn paper_figures(
                 format!("joint {}: e{} after t = {transient_end} s", i + 1, i + 1)
             };
             let mut p = Panel::new(title, "t (s)", format!("e{} ({unit})", i + 1));
-            p.lines = run_lines(runs, |r| &r.e, i, scale, from);
+            p.bands = run_bands(runs, |r| &r.e_band, i, scale, from);
+            p.lines = run_lines(runs, |r| &r.e_band.mean, i, scale, from);
             p.legend = if i == 0 && col == 1 {
                 Legend::UpperRight
             } else {
@@ -188,7 +227,9 @@ pub fn paper_figures(
         }
     }
     let fig = Chart {
-        title: "Fig. 2: tracking errors e = q - q_d".into(),
+        title:
+            "Fig. 2: tracking errors e = q - q_d (mean and min-max band between recorded samples)"
+                .into(),
         rows: n,
         cols: 2,
         panels,
@@ -232,7 +273,7 @@ pub fn paper_figures(
     // (the paper, too, shows a window), one window per law on its own scale: on a shared scale
     // one law's chatter flattens the other's torque, and clipping it would read as saturation.
     // Each law's torque is drawn as its band (the least and largest torque of the control
-    // samples between recorded ones, control::Recording::tau_min/tau_max) and the mean over
+    // samples between recorded ones, control::Recording::tau_band) and the mean over
     // them: a recording decimated below a 20 kHz chatter would otherwise draw aliasing.
     let t_end = runs[0].recording.t.last().copied().unwrap_or(0.0);
     let window = (0.5 * t_end, 0.5 * t_end + 0.1_f64.min(0.5 * t_end));
@@ -269,13 +310,13 @@ pub fn paper_figures(
                 let r = &runs[k].recording;
                 p.bands.push(Band {
                     color: controller_color(k),
-                    points: torque_band(r, i, from, to),
+                    points: band(r, &r.tau_band, i, 1.0, (from, to)),
                 });
                 let mut line = Line {
                     label: format!("{} (mean; band: min-max)", runs[k].controller),
                     color: controller_color(k),
                     stroke: stroke(k),
-                    points: curve(r, &r.tau_mean, i, 1.0, from),
+                    points: curve(r, &r.tau_band.mean, i, 1.0, from),
                 };
                 line.points.retain(|(t, _)| *t <= to);
                 p.lines.push(line);
@@ -302,7 +343,8 @@ pub fn paper_figures(
     };
     written.extend(write_figure(&fig, dir, "fig4_torques")?);
 
-    // The sliding variables, one column per law (their definitions and sizes differ).
+    // The sliding variables, one column per law (their definitions and sizes differ), each as
+    // its band between recorded samples and its mean over them, as the torque.
     let mut panels = Vec::new();
     for i in 0..n {
         for (k, r) in runs.iter().enumerate() {
@@ -311,18 +353,25 @@ pub fn paper_figures(
                 "t (s)",
                 format!("{}{} (rad/s)", r.sliding_symbol, i + 1),
             );
+            let rec = &r.recording;
+            p.bands.push(Band {
+                color: controller_color(k),
+                points: band(rec, &rec.s_band, i, 1.0, (f64::MIN, f64::MAX)),
+            });
             p.lines.push(Line {
                 label: String::new(),
                 color: controller_color(k),
                 stroke: Stroke::Solid,
-                points: curve(&r.recording, &r.recording.s, i, 1.0, f64::MIN),
+                points: curve(rec, &rec.s_band.mean, i, 1.0, f64::MIN),
             });
             p.legend = Legend::None;
             panels.push(p);
         }
     }
     let fig = Chart {
-        title: "Sliding variables, each law on its own scale".into(),
+        title:
+            "Sliding variables, each law on its own scale (mean and min-max band between recorded samples)"
+                .into(),
         rows: n,
         cols: runs.len(),
         panels,
