@@ -431,3 +431,102 @@ fn model_bounds_hold() {
         );
     }
 }
+
+/// docs/results.md's table of the other laws on the paper's study with their default gains
+/// (each a `[[controllers]]` table naming only its law), and its line on the paper's law, are
+/// what the code gives at the precision they are printed with: every cell of every row.
+#[test]
+fn the_default_gains_table_is_what_the_code_gives() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../assets/scenarios/paper.toml"
+    );
+    let file = "docs/results.md";
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../docs/results.md"
+    ))
+    .unwrap();
+    let section = text
+        .split("### The other laws on the paper's study, default gains")
+        .nth(1)
+        .and_then(|rest| rest.split("\n### ").next())
+        .expect("docs/results.md: the default-gains section");
+    let laws: Vec<&str> = section
+        .lines()
+        .filter_map(|l| l.strip_prefix("| `"))
+        .filter_map(|l| l.split_once('`').map(|(law, _)| law))
+        .take_while(|law| *law != "proposed")
+        .collect();
+    assert!(laws.len() >= 9, "{file}: the table's laws: {laws:?}");
+    let toml = std::fs::read_to_string(path).unwrap();
+    let base = toml.split("[[controllers]]").next().unwrap();
+    let mut scenario_text = base.to_owned();
+    for law in &laws {
+        scenario_text.push_str(&format!("[[controllers]]\nlaw = \"{law}\"\n\n"));
+    }
+    let scenario = Scenario::from_toml(&scenario_text, std::path::Path::new(path)).unwrap();
+    let runs = run_all(&scenario);
+    let check = |what: String, got: f64, quoted: &str| {
+        assert_eq!(
+            as_quoted(got, quoted),
+            quoted,
+            "{file}: {what} is quoted as {quoted}, the code gives {got}"
+        );
+    };
+    let cells = |values: &[f64], cell: &str, what: &str| {
+        let quoted: Vec<&str> = cell.split(", ").collect();
+        assert_eq!(quoted.len(), values.len(), "{file}: {what}: {cell}");
+        for (i, (got, q)) in values.iter().zip(quoted).enumerate() {
+            check(format!("{what}, joint {}", i + 1), *got, q);
+        }
+    };
+    let deg = |v: &[f64]| v.iter().map(|x| x.to_degrees()).collect::<Vec<_>>();
+    for (law, run) in laws.iter().zip(&runs) {
+        assert_eq!(run.controller, *law);
+        let m = &run.metrics;
+        let row = row(section, file, &format!("`{law}`"));
+        cells(&deg(&m.rmse), row[1], &format!("{law} RMSE"));
+        cells(&deg(&m.max_abs_e_after), row[2], &format!("{law} max |e|"));
+        cells(&m.rms_tau, row[3], &format!("{law} RMS torque"));
+        cells(&m.torque_tv_per_s, row[4], &format!("{law} torque TV"));
+        check(
+            format!("{law} reaching time"),
+            m.reach_time_s.unwrap(),
+            row[5],
+        );
+    }
+    // The paper's law, as the section's comparison quotes it.
+    let proposed = run_all(&paper())
+        .into_iter()
+        .find(|r| r.controller == "proposed")
+        .unwrap()
+        .metrics;
+    let line = section
+        .split("Against the paper's law (")
+        .nth(1)
+        .and_then(|rest| rest.split(')').next())
+        .expect("docs/results.md: the paper's law's line");
+    // One line, as the page's wrapping does not matter.
+    let line = line.split_whitespace().collect::<Vec<_>>().join(" ");
+    let part = |label: &str| {
+        line.split("; ")
+            .find_map(|p| p.strip_prefix(label))
+            .unwrap_or_else(|| panic!("{file}: `{label}` in `{line}`"))
+            .trim()
+            .trim_end_matches(" N m/s")
+            .trim_end_matches(" N m")
+    };
+    cells(&deg(&proposed.rmse), part("RMSE "), "proposed RMSE");
+    cells(
+        &deg(&proposed.max_abs_e_after),
+        part("max |e| "),
+        "proposed max |e|",
+    );
+    cells(
+        &proposed.rms_tau,
+        part("RMS torque "),
+        "proposed RMS torque",
+    );
+    cells(&proposed.torque_tv_per_s, part("TV "), "proposed torque TV");
+}
