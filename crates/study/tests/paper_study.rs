@@ -221,6 +221,30 @@ fn bad_configs_are_errors() {
 }
 
 /// The cells of the row of the Markdown tables in `text` that starts with `label`.
+/// docs/results.md.
+fn results_page() -> String {
+    std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../docs/results.md"
+    ))
+    .unwrap()
+}
+
+/// The part of `page` after `heading`, up to the next heading of its level or above.
+fn section<'t>(page: &'t str, heading: &str) -> &'t str {
+    let level = heading.split(' ').next().unwrap_or("#");
+    let rest = page
+        .split_once(heading)
+        .unwrap_or_else(|| panic!("docs/results.md: no `{heading}`"))
+        .1;
+    rest.match_indices("\n#")
+        .find(|(at, _)| {
+            let hashes = rest[at + 1..].chars().take_while(|c| *c == '#').count();
+            hashes <= level.len()
+        })
+        .map_or(rest, |(at, _)| &rest[..at])
+}
+
 fn row<'t>(text: &'t str, file: &str, label: &str) -> Vec<&'t str> {
     let start = format!("| {label} |");
     let line = text
@@ -350,15 +374,8 @@ fn quoted_figures_are_what_the_code_gives() {
 fn the_sampling_table_is_what_the_study_gives() {
     let scenario = paper();
     let file = "docs/results.md";
-    let page = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../docs/results.md"
-    ))
-    .unwrap();
-    let section = page
-        .split("#### Sampling rate")
-        .nth(1)
-        .expect("the sampling-rate section of docs/results.md");
+    let page = results_page();
+    let section = section(&page, "#### Sampling rate");
     let rows: Vec<(f64, Vec<&str>)> = section
         .lines()
         .skip_while(|l| !l.starts_with("| control rate"))
@@ -442,16 +459,11 @@ fn the_default_gains_table_is_what_the_code_gives() {
         "/../../assets/scenarios/paper.toml"
     );
     let file = "docs/results.md";
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../docs/results.md"
-    ))
-    .unwrap();
-    let section = text
-        .split("### The other laws on the paper's study, default gains")
-        .nth(1)
-        .and_then(|rest| rest.split("\n### ").next())
-        .expect("docs/results.md: the default-gains section");
+    let page = results_page();
+    let section = section(
+        &page,
+        "### The other laws on the paper's study, default gains",
+    );
     let laws: Vec<&str> = section
         .lines()
         .filter_map(|l| l.strip_prefix("| `"))

@@ -92,7 +92,7 @@ fn band(
         .collect()
 }
 
-/// One band per run: joint i's band between recorded samples, from the pair of series that
+/// One band per run: joint i's band between recorded samples, of the signal whose band
 /// `series` picks from each run's recording, scaled, from `t_from` on, in the run's colour.
 fn run_bands(
     runs: &[Run],
