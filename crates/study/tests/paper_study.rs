@@ -221,6 +221,25 @@ fn bad_configs_are_errors() {
 }
 
 /// The cells of the row of the Markdown tables in `text` that starts with `label`.
+/// The paper scenario with a `[[controllers]]` table naming only its law (its default
+/// gains) for each of `laws`, after the paper's own two laws when `keep_paper_laws`.
+fn paper_with_defaults(laws: &[&str], keep_paper_laws: bool) -> Scenario {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../assets/scenarios/paper.toml"
+    );
+    let toml = std::fs::read_to_string(path).unwrap();
+    let mut text = if keep_paper_laws {
+        toml.clone()
+    } else {
+        toml.split("[[controllers]]").next().unwrap().to_owned()
+    };
+    for law in laws {
+        text.push_str(&format!("\n[[controllers]]\nlaw = \"{law}\"\n"));
+    }
+    Scenario::from_toml(&text, std::path::Path::new(path)).unwrap()
+}
+
 /// docs/results.md.
 fn results_page() -> String {
     std::fs::read_to_string(concat!(
@@ -454,10 +473,6 @@ fn model_bounds_hold() {
 /// what the code gives at the precision they are printed with: every cell of every row.
 #[test]
 fn the_default_gains_table_is_what_the_code_gives() {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../assets/scenarios/paper.toml"
-    );
     let file = "docs/results.md";
     let page = results_page();
     let section = section(
@@ -471,14 +486,7 @@ fn the_default_gains_table_is_what_the_code_gives() {
         .take_while(|law| *law != "proposed")
         .collect();
     assert!(laws.len() >= 9, "{file}: the table's laws: {laws:?}");
-    let toml = std::fs::read_to_string(path).unwrap();
-    let base = toml.split("[[controllers]]").next().unwrap();
-    let mut scenario_text = base.to_owned();
-    for law in &laws {
-        scenario_text.push_str(&format!("[[controllers]]\nlaw = \"{law}\"\n\n"));
-    }
-    let scenario = Scenario::from_toml(&scenario_text, std::path::Path::new(path)).unwrap();
-    let runs = run_all(&scenario);
+    let runs = run_all(&paper_with_defaults(&laws, false));
     let check = |what: String, got: f64, quoted: &str| {
         assert_eq!(
             as_quoted(got, quoted),
@@ -541,4 +549,80 @@ fn the_default_gains_table_is_what_the_code_gives() {
         "proposed RMS torque",
     );
     cells(&proposed.torque_tv_per_s, part("TV "), "proposed torque TV");
+}
+
+/// docs/results.md's table of the lowest control rate at which each law completes the paper's
+/// study (the paper's two laws with the paper's gains, the others with their defaults) is what
+/// `study::sampling_study` gives: every cell, "diverges" or the largest RMSE over the joints
+/// at its printed precision, and the lowest rate.
+#[test]
+fn the_per_law_sampling_table_is_what_the_study_gives() {
+    let file = "docs/results.md";
+    let page = results_page();
+    let section = section(
+        &page,
+        "### The other laws on the paper's study, default gains",
+    );
+    let table: Vec<&str> = section
+        .lines()
+        .skip_while(|l| !l.starts_with("| law | 1 kHz"))
+        .take_while(|l| l.starts_with('|'))
+        .collect();
+    fn split<'t>(l: &&'t str) -> Vec<&'t str> {
+        l.trim_matches('|').split('|').map(str::trim).collect()
+    }
+    let header = split(&table[0]);
+    let rates: Vec<f64> = header[1..header.len() - 1]
+        .iter()
+        .map(|h| h.trim_end_matches(" kHz").parse::<f64>().unwrap() * 1e3)
+        .collect();
+    let rows: Vec<Vec<&str>> = table[2..].iter().map(split).collect();
+    let laws: Vec<&str> = rows.iter().map(|r| r[0].trim_matches('`')).collect();
+    assert!(laws.len() >= 14, "{file}: {laws:?}");
+    let others: Vec<&str> = laws
+        .iter()
+        .copied()
+        .filter(|l| !["proposed", "sfssmc"].contains(l))
+        .collect();
+    let scenario = paper_with_defaults(&others, true);
+    let cells = study::sampling_study(
+        &scenario,
+        &rates,
+        PlantKind::Analytic,
+        &std::sync::atomic::AtomicBool::new(false),
+    )
+    .unwrap()
+    .unwrap();
+    for (row, law) in rows.iter().zip(&laws) {
+        let mut lowest = None;
+        for (j, rate) in rates.iter().enumerate() {
+            let cell = cells
+                .iter()
+                .find(|c| c.controller == *law && c.control_rate_hz == *rate)
+                .unwrap_or_else(|| panic!("{law} at {rate} Hz"));
+            let quoted = row[1 + j];
+            let at = format!("{file}, {law} at {} kHz", rate / 1e3);
+            if quoted == "diverges" {
+                assert!(!cell.stable, "{at}: the run completed");
+                continue;
+            }
+            assert!(cell.stable, "{at}: diverged at {:?}", cell.diverged_at_s);
+            lowest.get_or_insert(*rate);
+            let worst = cell
+                .metrics
+                .as_ref()
+                .unwrap()
+                .rmse_deg
+                .iter()
+                .flatten()
+                .fold(f64::NEG_INFINITY, |a, &b| a.max(b));
+            assert_eq!(as_quoted(worst, quoted), quoted, "{at}");
+        }
+        let lowest = lowest.map(|r| format!("{} kHz", r / 1e3));
+        assert_eq!(
+            lowest.as_deref(),
+            Some(row[row.len() - 1]),
+            "{file}, {law}: lowest rate"
+        );
+    }
 }
