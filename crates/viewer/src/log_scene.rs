@@ -74,19 +74,31 @@ impl RobotExtent {
     /// that move along their reference do not overlap, and a flat arm is not lost in space
     /// kept for a turn it never makes.
     pub(crate) fn spacing(&self) -> [f64; 2] {
-        self.footprint
-            .map(|[lo, hi]| (hi - lo).max(0.0) + self.margin())
+        let [sx, sy] = self
+            .footprint
+            .map(|[lo, hi]| (hi - lo).max(0.0) + self.margin());
+        // Rows at least 0.6 of the columns' spacing apart: seen from above at an angle, rows
+        // closer than that stack their arms' labels on each other.
+        [sx, sy.max(0.6 * sx)]
     }
 
-    /// The height of arm `index`'s label above its base, m: above the arm, and neighbours'
-    /// labels at two heights, so that long names of arms side by side do not overlap.
-    pub(crate) fn label_height(&self, index: usize) -> f64 {
-        let stagger = if index % 2 == 1 {
+    /// The height of arm `index` of `count`'s label above its base, m: above the arm, and
+    /// neighbours' labels (along a row and from row to row, a checkerboard) at two heights, so
+    /// that long names of arms side by side do not overlap.
+    pub(crate) fn label_height(&self, index: usize, count: usize) -> f64 {
+        let columns = Self::columns(count);
+        let stagger = if (index / columns + index % columns) % 2 == 1 {
             0.3 * self.reach.max(0.2)
         } else {
             0.0
         };
         (1.15 * self.height + 0.05).max(0.4 * self.reach).max(0.1) + stagger
+    }
+
+    /// Half the side of the square plinth under each arm, m.
+    pub(crate) fn plinth_half(&self) -> f64 {
+        let [sx, sy] = self.spacing();
+        0.25 * sx.min(sy)
     }
 
     /// How many arms stand in a row: all of them up to 3, else a square-ish grid.
@@ -121,31 +133,38 @@ impl RobotExtent {
     /// The box every arm of `count` moves in, up to the highest label: (least corner,
     /// largest corner), m.
     pub(crate) fn bounds(&self, count: usize) -> ([f64; 3], [f64; 3]) {
-        let r = self.reach.max(0.1);
+        // Each arm's footprint with its plinth, and half the margin around it: room for the
+        // links' own size.
+        let m = 0.5 * self.margin();
+        let p = self.plinth_half();
+        let [[x0, x1], [y0, y1]] = self.footprint.map(|[lo, hi]| [lo.min(-p), hi.max(p)]);
         let mut lo = [f64::INFINITY, f64::INFINITY, 0.0];
         let mut hi = [f64::NEG_INFINITY, f64::NEG_INFINITY, 0.0];
         for k in 0..count.max(1) {
             let [x, y] = self.place(k, count);
-            lo = [lo[0].min(x - r), lo[1].min(y - r), 0.0];
+            lo = [lo[0].min(x + x0 - m), lo[1].min(y + y0 - m), 0.0];
             hi = [
-                hi[0].max(x + r),
-                hi[1].max(y + r),
-                hi[2].max(self.label_height(k)),
+                hi[0].max(x + x1 + m),
+                hi[1].max(y + y1 + m),
+                hi[2].max(self.label_height(k, count)),
             ];
         }
         (lo, hi)
     }
 
-    /// The 3D view's eye for `count` arms: in front of them (-y), to the left and above,
+    /// The 3D view's eye for `count` arms: in front of them (-y) and above,
     /// looking at the middle of their box from as far as the whole box needs.
     pub(crate) fn eye(&self, count: usize) -> crate::blueprint::Eye {
         let (lo, hi) = self.bounds(count);
-        let centre = [0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.4 * hi[2]];
+        let centre = [0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * hi[2]];
         let half = [0.5 * (hi[0] - lo[0]), 0.5 * (hi[1] - lo[1]), 0.5 * hi[2]];
         // Far enough that the box's width, or its height, fills the view (its depth adds to
-        // the distance: the front row is that much nearer).
-        let direction = nalgebra::Vector3::new(-0.3, -1.0, 0.55).normalize();
-        let distance = (EYE_PER_WIDTH * half[0]).max(EYE_PER_HEIGHT * half[2]) + half[1];
+        // the distance: the front row is that much nearer). 37 deg above the horizon.
+        let direction = nalgebra::Vector3::new(0.0, -1.0, 0.75).normalize();
+        // The box as the eye sees it: its width across, and up the view its height
+        // (cos 37 deg) and its depth (sin 37 deg).
+        let (across, up) = (half[0], 0.8 * half[2] + 0.6 * half[1]);
+        let distance = (EYE_PER_WIDTH * across).max(EYE_PER_HEIGHT * up) + half[1];
         let f = |v: f64| v as f32;
         crate::blueprint::Eye {
             position: [
@@ -158,12 +177,12 @@ impl RobotExtent {
     }
 }
 
-/// The eye's distance per half width, and per half height, of the arms' box: measured in
-/// the viewer (0.36.3, its default field of view, the 3D view as the blueprint lays it out)
-/// with screenshots of the paper's two A465s (tall) and five UR5s (wide and flat), each then
-/// filling nine tenths of the view across or up to the labels.
-const EYE_PER_WIDTH: f64 = 0.9;
-const EYE_PER_HEIGHT: f64 = 2.8;
+/// The eye's distance per half width, and per half height as the eye sees it, of the arms'
+/// box: measured in the viewer (0.36.3, its default field of view, the 3D view as the
+/// blueprint lays it out) with screenshots of the paper's two A465s (tall), five and fourteen
+/// UR5s (wide and flat), the arms then filling the view across or up to their labels.
+const EYE_PER_WIDTH: f64 = 1.7;
+const EYE_PER_HEIGHT: f64 = 2.7;
 
 fn f32x3(v: &nalgebra::Vector3<f64>) -> [f32; 3] {
     [v.x as f32, v.y as f32, v.z as f32]
@@ -653,7 +672,7 @@ pub(crate) fn log_arm(
     let name = &run.controller;
     let root = format!("world/{name}");
     let [x, y] = extent.place(index, count);
-    let label_height = extent.label_height(index) as f32;
+    let label_height = extent.label_height(index, count) as f32;
     rec.log_static(
         root.as_str(),
         &rerun::Transform3D::from_translation([x as f32, y as f32, 0.0]),
@@ -668,8 +687,7 @@ pub(crate) fn log_arm(
     let base = crate::palette::controller(index);
     // A plinth under the arm in its controller's colour, so that every arm says whose it is
     // (its base's meshes are shared by all arms, in the URDF's colours).
-    let [sx, sy] = extent.spacing();
-    let half = (0.25 * sx.min(sy)) as f32;
+    let half = extent.plinth_half() as f32;
     rec.log_static(
         format!("{root}/plinth").as_str(),
         &rerun::Boxes3D::from_centers_and_half_sizes([[0.0, 0.0, -0.004]], [[half, half, 0.004]])
