@@ -468,6 +468,9 @@ fn model_bounds_hold() {
     }
 }
 
+/// docs/results.md's section on the other laws with their default gains.
+const DEFAULT_GAINS: &str = "### The other laws on the paper's study, default gains";
+
 /// docs/results.md's table of the other laws on the paper's study with their default gains
 /// (each a `[[controllers]]` table naming only its law), and its line on the paper's law, are
 /// what the code gives at the precision they are printed with: every cell of every row.
@@ -475,10 +478,7 @@ fn model_bounds_hold() {
 fn the_default_gains_table_is_what_the_code_gives() {
     let file = "docs/results.md";
     let page = results_page();
-    let section = section(
-        &page,
-        "### The other laws on the paper's study, default gains",
-    );
+    let section = section(&page, DEFAULT_GAINS);
     let laws: Vec<&str> = section
         .lines()
         .filter_map(|l| l.strip_prefix("| `"))
@@ -559,10 +559,7 @@ fn the_default_gains_table_is_what_the_code_gives() {
 fn the_per_law_sampling_table_is_what_the_study_gives() {
     let file = "docs/results.md";
     let page = results_page();
-    let section = section(
-        &page,
-        "### The other laws on the paper's study, default gains",
-    );
+    let section = section(&page, DEFAULT_GAINS);
     let table: Vec<&str> = section
         .lines()
         .skip_while(|l| !l.starts_with("| law | 1 kHz"))
