@@ -26,9 +26,11 @@ python=${PYTHON:-$(dirname "$(command -v rerun)")/python3}
 log=$(mktemp --suffix=.log)
 # A port of its own: rerun's default 9876 may be held by a viewer already open.
 port=$("$python" -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
-rerun --headless --port "$port" --window-size "$size" --hide-welcome-screen >"$log" 2>&1 &
+# In a session of its own: `rerun` from pip is a wrapper that starts the viewer as its child,
+# and stopping the wrapper alone would leave the viewer running; the whole group is stopped.
+setsid rerun --headless --port "$port" --window-size "$size" --hide-welcome-screen >"$log" 2>&1 &
 viewer=$!
-trap 'kill "$viewer" 2>/dev/null || true; rm -f "$log"' EXIT
+trap 'kill -TERM -- "-$viewer" 2>/dev/null || true; rm -f "$log"' EXIT
 set +e
 timeout 600 "$python" - "$rrd" "$out" "$port" "$viewer" <<'PY'
 import hashlib, os, socket, sys, time
