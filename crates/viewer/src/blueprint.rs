@@ -4,6 +4,7 @@ use dynamics::{JointKind, Model};
 use rerun::external::re_sdk_types::blueprint::archetypes::{EyeControls3D, PlotLegend, ScalarAxis};
 
 use crate::blueprint_stream::{Container, Node, View};
+use crate::log_series::{S_NORM_PLOT, TAU_P_PLOT, controller_plot, joint_plot};
 use crate::plot_frame::Plots;
 
 /// Where the 3D view's eye is and what it looks at (m, world frame, z up).
@@ -36,6 +37,7 @@ fn plot(
     }
     view.into()
 }
+
 /// The blueprint for `model`'s joints and the runs of `controllers` (in logging order) on
 /// `plant` (named in the 3D view's title, not in every arm's label), with the steady-state
 /// window from `transient_end` (s), V_s when `v_s` (it is logged only when the proposed law
@@ -79,7 +81,7 @@ pub(crate) fn blueprint(
         let title = title
             .replace("{i}", &i.to_string())
             .replace("{unit}", unit(i));
-        plot(title, format!("plots/{quantity}/joint{i}"), entries, false)
+        plot(title, joint_plot(quantity, i - 1), entries, false)
     };
     // A row per quantity for up to 4 joints; a tab per quantity (a grid of joints) up to 9, so
     // that no plot is a sliver; beyond, a tab per joint (the joint selector) with
@@ -147,7 +149,7 @@ pub(crate) fn blueprint(
             .map(|c| {
                 plot(
                     title.replace("{c}", c),
-                    format!("plots/{quantity}/{c}"),
+                    controller_plot(quantity, c),
                     entries,
                     steady,
                 )
@@ -177,13 +179,13 @@ pub(crate) fn blueprint(
     let shared = Container::horizontal([
         plot(
             format!("perturbation tau_p [{effort}]"),
-            "plots/tau_p".into(),
+            TAU_P_PLOT.into(),
             n,
             false,
         ),
         plot(
             format!("||s|| / ||sigma|| [{rate}]"),
-            "plots/s_norm".into(),
+            S_NORM_PLOT.into(),
             k,
             true,
         ),

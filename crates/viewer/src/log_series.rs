@@ -48,15 +48,21 @@ fn style(rec: &RecordingStream, path: &str, name: &str, color: rerun::Color) -> 
     Ok(())
 }
 
+/// The plot of the perturbation torque, every joint; its series are `<plot>/joint<i>`.
+pub(crate) const TAU_P_PLOT: &str = "plots/tau_p";
+
+/// The plot of ||s||, every controller; its series are `<plot>/<controller>`.
+pub(crate) const S_NORM_PLOT: &str = "plots/s_norm";
+
 /// The plot of one quantity for joint `joint` (from 0), `plots/<quantity>/joint<i>`; its
 /// series are `<plot>/<series>`.
-fn joint_plot(quantity: &str, joint: usize) -> String {
+pub(crate) fn joint_plot(quantity: &str, joint: usize) -> String {
     format!("plots/{quantity}/joint{}", joint + 1)
 }
 
 /// The plot of one quantity for one controller, `plots/<quantity>/<controller>`; its series
 /// are `<plot>/joint<i>`.
-fn controller_plot(quantity: &str, controller: &str) -> String {
+pub(crate) fn controller_plot(quantity: &str, controller: &str) -> String {
     format!("plots/{quantity}/{controller}")
 }
 
@@ -122,12 +128,12 @@ pub(crate) fn log_controller(
             send_series(rec, plots, &plot, &band, &r.t, r.joint(series, i))?;
         }
     }
-    let norm_path = format!("plots/s_norm/{name}");
+    let norm_path = format!("{S_NORM_PLOT}/{name}");
     style(rec, &norm_path, &format!("{name} ||{sym}||"), color)?;
     send_series(
         rec,
         plots,
-        "plots/s_norm",
+        S_NORM_PLOT,
         &norm_path,
         &r.t,
         r.s.chunks_exact(n)
@@ -189,9 +195,9 @@ pub(crate) fn log_shared(
             &r.t,
             r.joint(&r.q_d, i).map(position_scale(model, i)),
         )?;
-        let path = format!("plots/tau_p/joint{}", i + 1);
+        let path = format!("{TAU_P_PLOT}/joint{}", i + 1);
         style(rec, &path, &format!("tau_p{}", i + 1), palette::joint(i))?;
-        send_series(rec, plots, "plots/tau_p", &path, &r.t, r.joint(&r.tau_p, i))?;
+        send_series(rec, plots, TAU_P_PLOT, &path, &r.t, r.joint(&r.tau_p, i))?;
     }
     Ok(())
 }
