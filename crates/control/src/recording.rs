@@ -113,7 +113,6 @@ impl Recording {
     /// values without). A sliding variable of another length than the joints' (a custom
     /// controller's) is recorded as it is, its band as its values.
     pub(crate) fn push(&mut self, sample: SampleRef<'_>, spread: Option<&Envelope>) {
-        let n = sample.q.len();
         self.t.push(sample.t);
         self.q.extend_from_slice(sample.q);
         self.dq.extend_from_slice(sample.dq);
@@ -126,7 +125,7 @@ impl Recording {
             .extend(sample.dq.iter().zip(sample.dq_d).map(|(a, b)| a - b));
         self.s.extend_from_slice(sample.s);
         self.tau.extend_from_slice(sample.tau);
-        let part = |k: usize| spread.map(|band| (band.signal(k, n), band.count));
+        let part = |k: usize| spread.map(|band| (band.signal(k), band.count));
         self.tau_band.push(sample.tau, part(0));
         self.s_band.push(sample.s, part(1));
         self.e_band.push(&self.e[e_start..], part(2));
@@ -195,10 +194,11 @@ impl Envelope {
         self.count += 1;
     }
 
-    /// Signal `k`'s (0: tau, 1: s, 2: e) least, largest and summed values; `n` each, or none
-    /// for an `s` of another length than `n`, whose band it does not hold.
-    fn signal(&self, k: usize, n: usize) -> [&[f64]; 3] {
-        let span = (k * n).min(self.min.len())..((k + 1) * n).min(self.min.len());
+    /// Signal `k`'s (0: tau, 1: s, 2: e) least, largest and summed values, one per joint (an
+    /// `s` of another length is recorded without them: [`SeriesBand::push`] checks).
+    fn signal(&self, k: usize) -> [&[f64]; 3] {
+        let n = self.min.len() / 3;
+        let span = k * n..(k + 1) * n;
         [
             &self.min[span.clone()],
             &self.max[span.clone()],
