@@ -264,6 +264,31 @@ fn section<'t>(page: &'t str, heading: &str) -> &'t str {
         .map_or(rest, |(at, _)| &rest[..at])
 }
 
+/// A table line's cells, trimmed.
+fn cells_of(line: &str) -> Vec<&str> {
+    line.trim_matches('|').split('|').map(str::trim).collect()
+}
+
+/// `study::sampling_study` of `scenario` at `rates_hz` on the analytic plant.
+fn sampling(scenario: &Scenario, rates_hz: &[f64]) -> Vec<study::RateResult> {
+    study::sampling_study(
+        scenario,
+        rates_hz,
+        PlantKind::Analytic,
+        &std::sync::atomic::AtomicBool::new(false),
+    )
+    .unwrap()
+    .unwrap()
+}
+
+/// Law `law`'s cell at `rate` (Hz) of a sampling study.
+fn cell<'c>(cells: &'c [study::RateResult], law: &str, rate: f64) -> &'c study::RateResult {
+    cells
+        .iter()
+        .find(|c| c.controller == law && c.control_rate_hz == rate)
+        .unwrap_or_else(|| panic!("no cell for {law} at {rate} Hz"))
+}
+
 fn row<'t>(text: &'t str, file: &str, label: &str) -> Vec<&'t str> {
     let start = format!("| {label} |");
     let line = text
@@ -401,28 +426,18 @@ fn the_sampling_table_is_what_the_study_gives() {
         .skip(2)
         .take_while(|l| l.starts_with('|'))
         .map(|l| {
-            let cells: Vec<&str> = l.trim_matches('|').split('|').map(str::trim).collect();
+            let cells = cells_of(l);
             let rate: f64 = cells[0].trim_end_matches(" kHz").parse().unwrap();
             (rate * 1e3, cells[1..].to_vec())
         })
         .collect();
     assert!(rows.len() >= 5, "{file}: {} rows", rows.len());
     let rates: Vec<f64> = rows.iter().map(|(r, _)| *r).collect();
-    let cells = study::sampling_study(
-        &scenario,
-        &rates,
-        PlantKind::Analytic,
-        &std::sync::atomic::AtomicBool::new(false),
-    )
-    .unwrap()
-    .unwrap();
+    let cells = sampling(&scenario, &rates);
     let laws = ["proposed", "sfssmc"];
     for (rate, quoted) in &rows {
         for (l, law) in laws.iter().enumerate() {
-            let cell = cells
-                .iter()
-                .find(|c| c.controller == *law && c.control_rate_hz == *rate)
-                .unwrap();
+            let cell = cell(&cells, law, *rate);
             let text = quoted[l];
             let at = format!("{file}, {} kHz, {law}", rate / 1e3);
             if let Some(ms) = text
@@ -565,15 +580,12 @@ fn the_per_law_sampling_table_is_what_the_study_gives() {
         .skip_while(|l| !l.starts_with("| law | 1 kHz"))
         .take_while(|l| l.starts_with('|'))
         .collect();
-    fn split<'t>(l: &&'t str) -> Vec<&'t str> {
-        l.trim_matches('|').split('|').map(str::trim).collect()
-    }
-    let header = split(&table[0]);
+    let header = cells_of(table[0]);
     let rates: Vec<f64> = header[1..header.len() - 1]
         .iter()
         .map(|h| h.trim_end_matches(" kHz").parse::<f64>().unwrap() * 1e3)
         .collect();
-    let rows: Vec<Vec<&str>> = table[2..].iter().map(split).collect();
+    let rows: Vec<Vec<&str>> = table[2..].iter().map(|l| cells_of(l)).collect();
     let laws: Vec<&str> = rows.iter().map(|r| r[0].trim_matches('`')).collect();
     assert!(laws.len() >= 14, "{file}: {laws:?}");
     let others: Vec<&str> = laws
@@ -582,21 +594,11 @@ fn the_per_law_sampling_table_is_what_the_study_gives() {
         .filter(|l| !["proposed", "sfssmc"].contains(l))
         .collect();
     let scenario = paper_with_defaults(&others, true);
-    let cells = study::sampling_study(
-        &scenario,
-        &rates,
-        PlantKind::Analytic,
-        &std::sync::atomic::AtomicBool::new(false),
-    )
-    .unwrap()
-    .unwrap();
+    let cells = sampling(&scenario, &rates);
     for (row, law) in rows.iter().zip(&laws) {
         let mut lowest = None;
         for (j, rate) in rates.iter().enumerate() {
-            let cell = cells
-                .iter()
-                .find(|c| c.controller == *law && c.control_rate_hz == *rate)
-                .unwrap_or_else(|| panic!("{law} at {rate} Hz"));
+            let cell = cell(&cells, law, *rate);
             let quoted = row[1 + j];
             let at = format!("{file}, {law} at {} kHz", rate / 1e3);
             if quoted == "diverges" {
