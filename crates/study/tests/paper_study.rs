@@ -10,6 +10,9 @@ use study::{PlantKind, Scenario};
 #[path = "../../../tests/support/quoted.rs"]
 mod quoted;
 use quoted::as_quoted;
+#[path = "../../../tests/support/pages.rs"]
+mod pages;
+use pages::{cells_of, row, section};
 
 fn paper() -> Scenario {
     Scenario::load(concat!(
@@ -242,31 +245,7 @@ fn paper_with_defaults(laws: &[&str], keep_paper_laws: bool) -> Scenario {
 
 /// docs/results.md.
 fn results_page() -> String {
-    std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../docs/results.md"
-    ))
-    .unwrap()
-}
-
-/// The part of `page` after `heading`, up to the next heading of its level or above.
-fn section<'t>(page: &'t str, heading: &str) -> &'t str {
-    let level = heading.split(' ').next().unwrap_or("#");
-    let rest = page
-        .split_once(heading)
-        .unwrap_or_else(|| panic!("docs/results.md: no `{heading}`"))
-        .1;
-    rest.match_indices("\n#")
-        .find(|(at, _)| {
-            let hashes = rest[at + 1..].chars().take_while(|c| *c == '#').count();
-            hashes <= level.len()
-        })
-        .map_or(rest, |(at, _)| &rest[..at])
-}
-
-/// A table line's cells, trimmed.
-fn cells_of(line: &str) -> Vec<&str> {
-    line.trim_matches('|').split('|').map(str::trim).collect()
+    pages::page("docs/results.md")
 }
 
 /// `study::sampling_study` of `scenario` at `rates_hz` on the analytic plant.
@@ -289,20 +268,6 @@ fn cell<'c>(cells: &'c [study::RateResult], law: &str, rate: f64) -> &'c study::
         .unwrap_or_else(|| panic!("no cell for {law} at {rate} Hz"))
 }
 
-fn row<'t>(text: &'t str, file: &str, label: &str) -> Vec<&'t str> {
-    let start = format!("| {label} |");
-    let line = text
-        .lines()
-        .find(|l| l.starts_with(&start))
-        .unwrap_or_else(|| panic!("{file}: no table row `{label}`"));
-    // After the label (which may hold escaped pipes), the cells.
-    line[start.len()..]
-        .trim_end_matches('|')
-        .split('|')
-        .map(str::trim)
-        .collect()
-}
-
 /// The numbers the README and docs/results.md quote from the paper study are what the code
 /// gives, at the precision they are printed with: read from the pages themselves, so that a
 /// change that moves a figure fails here until the pages say the new one (and a page edited by
@@ -314,8 +279,7 @@ fn quoted_figures_are_what_the_code_gives() {
     let runs = run_all(&scenario);
     let run = |name: &str| runs.iter().find(|r| r.controller == name).unwrap();
     let (proposed, sfssmc) = (&run("proposed").metrics, &run("sfssmc").metrics);
-    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../../");
-    let read = |file: &str| std::fs::read_to_string(format!("{root}{file}")).unwrap();
+    let read = pages::page;
     let check = |file: &str, what: &str, got: f64, quoted: &str| {
         let quoted = quoted.trim_end_matches(" s");
         assert_eq!(

@@ -1,0 +1,47 @@
+//! How the docs' drift tests read a page: its text, a section of it, a table row's cells.
+//! Shared by the tests that compare the README's and docs/' figures with the code (included
+//! by path, beside `quoted.rs`).
+#![allow(dead_code, unreachable_pub)]
+
+/// The text of `file`, a path from the repository's root (`docs/results.md`).
+pub fn page(file: &str) -> String {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .join(file);
+    std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// The part of `page` after `heading`, up to the next heading of its level or above.
+pub fn section<'t>(page: &'t str, heading: &str) -> &'t str {
+    let level = heading.split(' ').next().unwrap_or("#");
+    let rest = page
+        .split_once(heading)
+        .unwrap_or_else(|| panic!("no `{heading}` on the page"))
+        .1;
+    rest.match_indices("\n#")
+        .find(|(at, _)| {
+            let hashes = rest[at + 1..].chars().take_while(|c| *c == '#').count();
+            hashes <= level.len()
+        })
+        .map_or(rest, |(at, _)| &rest[..at])
+}
+
+/// A table line's cells, trimmed.
+pub fn cells_of(line: &str) -> Vec<&str> {
+    line.trim_matches('|').split('|').map(str::trim).collect()
+}
+
+/// The cells after the label of the table row of `text` that starts with `| label |` (the
+/// label may hold escaped pipes); `file` names the page in the failure.
+pub fn row<'t>(text: &'t str, file: &str, label: &str) -> Vec<&'t str> {
+    let start = format!("| {label} |");
+    let line = text
+        .lines()
+        .find(|l| l.starts_with(&start))
+        .unwrap_or_else(|| panic!("{file}: no table row `{label}`"));
+    line[start.len()..]
+        .trim_end_matches('|')
+        .split('|')
+        .map(str::trim)
+        .collect()
+}
