@@ -99,6 +99,15 @@ class Run:
     @property
     def s(self) -> Matrix: ...
     @property
+    def tau_band(self) -> dict[str, Matrix]:
+        """min, max and mean of the torque over the control samples each recorded one stands for."""
+    @property
+    def s_band(self) -> dict[str, Matrix]:
+        """min, max and mean of s between recorded samples, as tau_band."""
+    @property
+    def e_band(self) -> dict[str, Matrix]:
+        """min, max and mean of e between recorded samples, as tau_band."""
+    @property
     def metrics(self) -> dict[str, Any]:
         """The keys of `paper_table --json`: rmse_deg, max_abs_e_after_deg, rms_tau, ..."""
     @property

@@ -2,13 +2,15 @@
 
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 
 /// One controller's run of a scenario.
 ///
 /// `controller`, `status` ("complete", "diverged" or "interrupted"), `reason` (None, or why it
 /// stopped), the series at the record rate as float64 arrays (`t`: samples; `q`, `dq`, `q_ref`,
-/// `dq_ref`, `e`, `tau`, `tau_p`, `s`: samples x joints, SI units, radians) and `metrics`, a
-/// dict with the keys `paper_table --json` writes (`rmse_deg`, `max_abs_e_after_deg`,
+/// `dq_ref`, `e`, `tau`, `tau_p`, `s`: samples x joints, SI units, radians), the bands of
+/// `tau`, `s` and `e` between recorded samples (`tau_band`, `s_band`, `e_band`) and `metrics`,
+/// a dict with the keys `paper_table --json` writes (`rmse_deg`, `max_abs_e_after_deg`,
 /// `rms_tau`, `max_abs_tau`, `torque_tv_per_s`, `reach_time_s`, ...).
 #[pyclass(name = "Run", module = "smc_arm", frozen)]
 pub struct Run {
@@ -45,6 +47,19 @@ impl Run {
         let n = self.recording.n.max(1);
         let rows: Vec<Vec<f64>> = values.chunks(n).map(<[f64]>::to_vec).collect();
         PyArray2::from_vec2(py, &rows).unwrap_or_else(|_| PyArray2::zeros(py, [0, n], false))
+    }
+
+    /// `band` as a dict of `min`, `max` and `mean`, each samples x joints.
+    fn band<'py>(
+        &self,
+        py: Python<'py>,
+        band: &control::SeriesBand,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let dict = PyDict::new(py);
+        dict.set_item("min", self.series(py, &band.min))?;
+        dict.set_item("max", self.series(py, &band.max))?;
+        dict.set_item("mean", self.series(py, &band.mean))?;
+        Ok(dict)
     }
 }
 
@@ -109,6 +124,25 @@ impl Run {
     #[getter]
     fn s<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
         self.series(py, &self.recording.s)
+    }
+    /// The torque's band between recorded samples: a dict of `min`, `max` and `mean`, each
+    /// samples x joints, over the control samples each recorded sample stands for (those since
+    /// the previous one, itself included). Where the record rate is below the control rate, a
+    /// chatter that `tau` alone would alias shows here; equal to `tau` where every control
+    /// sample is recorded.
+    #[getter]
+    fn tau_band<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        self.band(py, &self.recording.tau_band)
+    }
+    /// The sliding variable's band between recorded samples, as `tau_band`.
+    #[getter]
+    fn s_band<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        self.band(py, &self.recording.s_band)
+    }
+    /// The tracking error's band between recorded samples, as `tau_band`.
+    #[getter]
+    fn e_band<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        self.band(py, &self.recording.e_band)
     }
     /// The metrics, as `paper_table --json` writes them.
     #[getter]

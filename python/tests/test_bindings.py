@@ -272,3 +272,37 @@ def test_mimic_joints_equal_pinocchio_mimic_model(tmp_path):
         assert np.allclose(model.mass_matrix(q), h, rtol=0, atol=1e-12 * np.abs(h).max())
         bias = pin.rnea(ref, data, q, dq, np.zeros(3))
         assert np.allclose(model.bias(q, dq), bias, rtol=0, atol=1e-12 * np.abs(bias).max())
+
+
+def test_the_bands_hold_the_control_samples_between_recorded_ones(tmp_path):
+    """The paper's study records at 1 kHz of a 20 kHz control: each recorded sample's band is
+    the least, largest and mean value over the 20 control samples it stands for, as a run that
+    records every control sample shows them."""
+    text = (ROOT / "assets/scenarios/paper.toml").read_text()
+    urdf = (ROOT / "assets/crs_a465/crs_a465.urdf").as_posix()
+    text = text.replace('"../crs_a465/crs_a465.urdf"', f'"{urdf}"')
+    assert "record_rate = 1000.0" in text
+    full = tmp_path / "full.toml"
+    full.write_text(text.replace("record_rate = 1000.0", "record_rate = 20000.0"))
+    decimated_scenario = smc_arm.Scenario.paper()
+    full_scenario = smc_arm.Scenario.load(full)
+    for scenario in (decimated_scenario, full_scenario):
+        scenario.duration = 0.2
+    decimated = decimated_scenario.run(controllers=["sfssmc"])[0]
+    every = full_scenario.run(controllers=["sfssmc"])[0]
+    assert every.t.shape[0] == 20 * decimated.t.shape[0]
+    np.testing.assert_array_equal(every.t[::20], decimated.t)
+    for name in ("tau", "s", "e"):
+        band, signal = getattr(decimated, f"{name}_band"), getattr(every, name)
+        # Recording every control sample, the band is the signal itself.
+        full_band = getattr(every, f"{name}_band")
+        for key in ("min", "max", "mean"):
+            np.testing.assert_array_equal(full_band[key], signal)
+        for j in range(1, decimated.t.shape[0]):
+            window = signal[20 * j - 19 : 20 * j + 1]
+            np.testing.assert_array_equal(band["min"][j], window.min(axis=0))
+            np.testing.assert_array_equal(band["max"][j], window.max(axis=0))
+            np.testing.assert_allclose(band["mean"][j], window.mean(axis=0), rtol=1e-12, atol=1e-12)
+    # SFSSMC's switching term chatters between recorded samples: the torque's band is wide.
+    widest = float((decimated.tau_band["max"] - decimated.tau_band["min"]).max())
+    assert widest > 1.0, widest
