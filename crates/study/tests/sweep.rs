@@ -9,7 +9,7 @@ mod robots;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
 
-use study::sweep::{Sweep, SweepOptions, merge_rows, read_rows, rows_csv, run_sweep};
+use study::sweep::{Sweep, SweepOptions, merge_rows, plan, read_rows, rows_csv, run_sweep};
 
 const SCENARIOS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/scenarios");
 
@@ -751,4 +751,40 @@ fn write_sweep_file(tag: &str, body: &str) -> PathBuf {
     )
     .unwrap();
     path
+}
+
+/// A sweep of fewer runs than lanes x threads is batched narrower, so that every thread has a
+/// batch (a tune's generation of 7 to 12 candidates in one batch of 8 kept one core of two
+/// idle); the rows are those of runs alone.
+#[test]
+fn a_small_sweep_gives_every_thread_a_batch() {
+    let s = sweep(
+        "small_batches",
+        r#"
+[[grid]]
+key = "simulation.duration"
+values = [0.05]
+[[grid]]
+key = "payload.mass"
+values = [0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0]
+"#,
+    );
+    let options = |threads: usize, lanes: usize| SweepOptions {
+        threads,
+        lanes,
+        ..SweepOptions::default()
+    };
+    // 7 cases x the paper's 2 laws: two batches of 7 on one thread, four on four.
+    assert_eq!(plan(&s, &options(1, 8)).unwrap().batches(), 2);
+    assert_eq!(plan(&s, &options(4, 8)).unwrap().batches(), 4);
+    let stop = AtomicBool::new(false);
+    let rows = |o: SweepOptions| run_sweep(&s, &o, &stop, &|_, _, _| {}).unwrap();
+    let (wide, alone) = (rows(options(4, 8)), rows(options(1, 1)));
+    assert_eq!(wide.len(), 14);
+    for (a, b) in wide.iter().zip(&alone) {
+        assert_eq!(
+            (&a.controller, &a.rmse, &a.tv_tau),
+            (&b.controller, &b.rmse, &b.tv_tau)
+        );
+    }
 }

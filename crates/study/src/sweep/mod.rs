@@ -418,7 +418,8 @@ pub struct SweepOptions {
     /// period and RK4 step share a batch, `lanes` cases at a time, controller by controller
     /// (see `batching.rs`); each gives the same row as alone, bit for
     /// bit, so this changes only the speed (and the rows' wall time, which is the batch's
-    /// shared equally between its runs).
+    /// shared equally between its runs). A sweep of fewer than `lanes` runs per thread
+    /// batches them narrower, so that every thread has work.
     pub lanes: usize,
 }
 
@@ -451,6 +452,11 @@ impl SweepPlan {
     pub fn work(&self) -> &WorkEstimate {
         &self.work
     }
+
+    /// The number of batches (a run alone counts as one): the units the threads take in turn.
+    pub fn batches(&self) -> usize {
+        self.groups.len()
+    }
 }
 
 /// The runs of `sweep` that `options` selects (its shard, less what is done), planned. A case
@@ -481,8 +487,11 @@ pub fn plan(sweep: &Sweep, options: &SweepOptions) -> Result<SweepPlan, StudyErr
     // (case, plant steps and joint steps of one run of it): the controllers of a case share
     // its settings.
     let mut last: Option<(usize, (f64, f64))> = None;
-    // Groups of jobs that can run in one batch, built in the same pass.
-    let lanes = options.lanes.clamp(1, BATCH_LANES);
+    // Groups of jobs that can run in one batch, built in the same pass. No wider than a share
+    // of the jobs per thread: a small sweep (a tune's generation of 7 to 12 candidates) in one
+    // batch would leave the other threads idle, and the rows are the same at any width.
+    let per_thread = jobs.len().div_ceil(options.threads.max(1));
+    let lanes = options.lanes.clamp(1, BATCH_LANES).min(per_thread.max(1));
     let mut batching = Batching::new(lanes);
     for (k, &(c, law)) in jobs.iter().enumerate() {
         if let Some((case, steps)) = last
