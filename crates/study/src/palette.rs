@@ -1,8 +1,11 @@
 //! The controllers' colours, one list for the viewer, the figures and the docs' pictures: the
 //! k-th controller of a run has colour k in every panel and figure. Fourteen, one per
 //! registered law, so that a run of every law repeats none: Tableau's ten (matplotlib's
-//! `tab10`, blue first: the proposed law in the paper scenario) and four darker hues far from
-//! them (navy, teal, maroon, black). Beyond fourteen the list repeats.
+//! `tab10`, blue first: the proposed law in the paper scenario) and four saturated hues far
+//! from them (violet, magenta, azure, crimson). Every one is of middle lightness, so that it
+//! reads as a line or a label on Rerun's dark panels as on a figure's white (the four darker
+//! hues of before, navy, teal, maroon and black, vanished on the dark panels). Beyond fourteen
+//! the list repeats.
 
 /// The controllers' colours, sRGB.
 pub const CONTROLLER_RGB: [[u8; 3]; 14] = [
@@ -16,10 +19,10 @@ pub const CONTROLLER_RGB: [[u8; 3]; 14] = [
     [127, 127, 127], // grey
     [188, 189, 34],  // olive
     [23, 190, 207],  // cyan
-    [0, 0, 128],     // navy
-    [0, 110, 110],   // teal
-    [128, 0, 0],     // maroon
-    [0, 0, 0],       // black
+    [150, 30, 255],  // violet
+    [255, 0, 210],   // magenta
+    [0, 105, 255],   // azure
+    [255, 0, 120],   // crimson
 ];
 
 /// The colour of the `k`-th controller of a run, sRGB.
@@ -32,7 +35,9 @@ mod tests {
     use super::*;
 
     /// Every pair of colours is at least 25 apart in CIE76 (L*a*b* distance from sRGB, D65):
-    /// clearly distinct side by side, a just-noticeable difference being about 2.3.
+    /// clearly distinct side by side, a just-noticeable difference being about 2.3. Every
+    /// colour's lightness L* is within [40, 75]: at least 30 from the viewer's dark panels
+    /// (L* about 5) and from a figure's white (100).
     #[test]
     fn fourteen_distinguishable_colours() {
         fn lab([r, g, b]: [u8; 3]) -> [f64; 3] {
@@ -62,6 +67,10 @@ mod tests {
             ]
         }
         let mut closest = f64::INFINITY;
+        for c in &CONTROLLER_RGB {
+            let l = lab(*c)[0];
+            assert!((40.0..=75.0).contains(&l), "{c:?}: lightness {l:.1}");
+        }
         for (i, a) in CONTROLLER_RGB.iter().enumerate() {
             for b in &CONTROLLER_RGB[i + 1..] {
                 let (la, lb) = (lab(*a), lab(*b));

@@ -679,7 +679,10 @@ pub(crate) fn log_arm(
     )?;
     rec.log_static(
         format!("{root}/label").as_str(),
-        &rerun::Points3D::new([[0.0f32, 0.0, label_height]])
+        // Over the front edge of the plinth, toward the eye: Rerun draws a label below its
+        // point and hides it behind the meshes in front of it, and above the base itself the
+        // arm's own column covered it.
+        &rerun::Points3D::new([[0.0f32, -extent.plinth_half() as f32, label_height]])
             .with_labels([name.as_str()])
             .with_colors([crate::palette::controller(index)])
             .with_radii([0.01f32]),
