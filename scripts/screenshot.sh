@@ -71,6 +71,10 @@ set -e
 if [[ $code -ne 0 ]] || [[ ! -s "$out" ]]; then
   echo "screenshot.sh: no image (exit $code); the viewer's output:" >&2
   tail -n 40 "$log" >&2
+  if grep -q "Failed to get render context" "$log"; then
+    echo "screenshot.sh: the viewer found no Vulkan driver (it fell back to GL, which headless" \
+      "mode cannot use); a software one does: apt-get install mesa-vulkan-drivers" >&2
+  fi
   rm -f "$out.part.png"
   exit 1
 fi
