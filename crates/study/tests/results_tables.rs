@@ -1,7 +1,8 @@
 //! The docs' long tables are what the code gives, cell by cell at the precision printed:
 //! docs/results.md's every law tuned the same way (fourteen CMA-ES tunes, about 3 min on 2
-//! cores) and every law on two public arms, docs/benchmark.md's quick and full benchmarks and
-//! the README's list of places. The public robots come from example-robot-data, fetched by
+//! cores) and every law on two public arms, docs/tuning.md's two bundled tunes (and what the
+//! README quotes of them), docs/benchmark.md's quick and full benchmarks and the README's list
+//! of places. The public robots come from example-robot-data, fetched by
 //! `python3 scripts/fetch_robots.py DIR` and named by `SMC_ARM_ROBOTS=DIR`. These tests are
 //! `#[ignore]`d by `cargo test` for their cost; `.ci/run` fetches the robots and runs all but
 //! the full benchmark (13 min), which is run by hand after a change that can move it. The
@@ -25,26 +26,40 @@ use pages::{cells_of, section};
 
 const FILE: &str = "docs/results.md";
 
-/// The rows of the first table of `section`: each line's cells, the law's backticks removed.
-fn table_rows(section: &str) -> Vec<Vec<&str>> {
-    section
+/// The rows of the first table under `heading` of docs/results.md, one per registered law:
+/// each line's cells, the law's backticks removed.
+fn law_rows(heading: &str) -> Vec<Vec<String>> {
+    let page = pages::page(FILE);
+    let rows: Vec<Vec<String>> = section(&page, heading)
         .lines()
         .skip_while(|l| !l.starts_with("| law |"))
         .skip(2)
         .take_while(|l| l.starts_with('|'))
         .map(|l| {
-            let mut cells = cells_of(l);
-            cells[0] = cells[0].trim_matches('`');
+            let mut cells: Vec<String> = cells_of(l).into_iter().map(str::to_owned).collect();
+            cells[0] = cells[0].trim_matches('`').to_owned();
             cells
         })
-        .collect()
+        .collect();
+    let registered = control::Registry::builtin().names().len();
+    assert_eq!(
+        rows.len(),
+        registered,
+        "{FILE}: `{heading}`: one row per registered law"
+    );
+    rows
 }
 
 fn check(what: &str, got: f64, quoted: &str) {
+    check_in(FILE, what, got, quoted);
+}
+
+/// `got` written as `quoted` is written, on page `file`.
+fn check_in(file: &str, what: &str, got: f64, quoted: &str) {
     assert_eq!(
         as_quoted(got, quoted),
         quoted,
-        "{FILE}: {what} is quoted as {quoted}, the code gives {got}"
+        "{file}: {what} is quoted as {quoted}, the code gives {got}"
     );
 }
 
@@ -61,13 +76,7 @@ fn largest(values: &[f64]) -> f64 {
 #[test]
 #[ignore = "fourteen tunes, about 3 min: .ci/run runs it"]
 fn the_tuned_table_is_what_the_tuner_gives() {
-    let page = pages::page(FILE);
-    let rows = table_rows(section(
-        &page,
-        "### Every law tuned the same way (the paper's study at 1 kHz)",
-    ));
-    let registered = control::Registry::builtin().names().len();
-    assert_eq!(rows.len(), registered, "{FILE}: one row per registered law");
+    let rows = law_rows("### Every law tuned the same way (the paper's study at 1 kHz)");
     let file =
         PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/tunes/every_law_1khz.toml");
     let options = SweepOptions {
@@ -76,8 +85,8 @@ fn the_tuned_table_is_what_the_tuner_gives() {
     };
     let stop = AtomicBool::new(false);
     let mut previous = f64::NEG_INFINITY;
-    for row in rows {
-        let law = row[0];
+    for row in &rows {
+        let law = row[0].as_str();
         let tune = Tune::load_for(&file, Some(law)).unwrap();
         let effort = efforts(&tune.scenario.model);
         let result = run_tune(&tune, &options, &[], &stop, &|_, _, _| {}).unwrap();
@@ -105,7 +114,7 @@ fn the_tuned_table_is_what_the_tuner_gives() {
             check(
                 &format!("{law}'s start RMSE mean"),
                 start.rows[0].rmse_mean(),
-                row[1],
+                &row[1],
             );
         } else {
             assert_eq!(row[1], "diverges", "{FILE}: {law}'s start");
@@ -119,12 +128,12 @@ fn the_tuned_table_is_what_the_tuner_gives() {
         check(
             &format!("{law}'s max |e| after"),
             tuned.max_e_after_max(),
-            row[3],
+            &row[3],
         );
         check(
             &format!("{law}'s peak torque / rating"),
             peak_over_effort(tuned, &effort),
-            row[4],
+            &row[4],
         );
         let factors: Vec<(&str, &str)> = row[5]
             .split(", ")
@@ -147,13 +156,8 @@ fn the_tuned_table_is_what_the_tuner_gives() {
 #[ignore = "needs example-robot-data (SMC_ARM_ROBOTS): .ci/run fetches it and runs this"]
 fn the_public_arms_table_is_what_the_starter_gives() {
     let robots = robots_dir().join("example-robot-data/robots");
-    let page = pages::page(FILE);
-    let rows = table_rows(section(
-        &page,
-        "### Every law on two public arms, starter gains",
-    ));
-    let registered = control::Registry::builtin().names().len();
-    assert_eq!(rows.len(), registered, "{FILE}: one row per registered law");
+    let rows = law_rows("### Every law on two public arms, starter gains");
+    let registered = rows.len();
     let arms = [
         ("UR5", "ur_description/urdf/ur5_robot.urdf", vec![]),
         (
@@ -176,7 +180,7 @@ fn the_public_arms_table_is_what_the_starter_gives() {
         .unwrap();
         assert_eq!(runs.len(), registered, "{arm}: the starter's laws");
         for row in &rows {
-            let law = row[0];
+            let law = row[0].as_str();
             let run = runs
                 .iter()
                 .find(|r| r.controller == law)
@@ -185,21 +189,21 @@ fn the_public_arms_table_is_what_the_starter_gives() {
             let m = &run.metrics;
             let deg = |v: &[f64]| largest(v).to_degrees();
             let cells = &row[1 + 4 * a..5 + 4 * a];
-            check(&format!("{arm} {law} RMSE"), deg(&m.rmse), cells[0]);
+            check(&format!("{arm} {law} RMSE"), deg(&m.rmse), &cells[0]);
             check(
                 &format!("{arm} {law} max |e| after"),
                 deg(&m.max_abs_e_after),
-                cells[1],
+                &cells[1],
             );
             check(
                 &format!("{arm} {law} RMS tau"),
                 largest(&m.rms_tau),
-                cells[2],
+                &cells[2],
             );
             check(
                 &format!("{arm} {law} TV"),
                 largest(&m.torque_tv_per_s),
-                cells[3],
+                &cells[3],
             );
         }
     }
@@ -394,4 +398,178 @@ fn the_readme_places_are_the_benchmark_page_s() {
             "README.md: `{line}`, docs/benchmark.md's table gives `{expected}`"
         );
     }
+}
+
+/// The numbers of `text` after `label`: a parenthesised list `(a, b, c)`, or one number.
+fn numbers_after<'t>(text: &'t str, label: &str) -> Vec<&'t str> {
+    let rest = text
+        .split_once(label)
+        .unwrap_or_else(|| panic!("no `{label}` in `{text}`"))
+        .1;
+    if let Some(list) = rest.strip_prefix('(') {
+        list.split(')').next().unwrap().split(", ").collect()
+    } else {
+        let end = rest
+            .find(|c: char| !(c.is_ascii_digit() || c == '.'))
+            .unwrap_or(rest.len());
+        vec![rest[..end].trim_end_matches('.')]
+    }
+}
+
+/// The whole table line of `page` whose first cell is `label` (its cells may hold escaped
+/// pipes, `max \|e\|`, so it is not split).
+fn table_line<'t>(page: &'t str, file: &str, label: &str) -> &'t str {
+    let start = format!("| {label} |");
+    page.lines()
+        .find(|l| l.starts_with(&start))
+        .unwrap_or_else(|| panic!("{file}: no table row `{label}`"))
+}
+
+/// A range `lo-hi` of `text` after `label`, as its two ends.
+fn range_after<'t>(text: &'t str, label: &str) -> (&'t str, &'t str) {
+    let rest = text
+        .split_once(label)
+        .unwrap_or_else(|| panic!("no `{label}` in `{text}`"))
+        .1;
+    let end = rest
+        .find(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-'))
+        .unwrap_or(rest.len());
+    rest[..end].split_once('-').unwrap()
+}
+
+/// `tune FILE` as the command runs it (all threads): its best evaluation.
+fn best_of(file: &str) -> study::tune::Evaluation {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .join(file);
+    let tune = Tune::load(&path).unwrap();
+    let options = SweepOptions {
+        threads: 2,
+        ..SweepOptions::default()
+    };
+    let mut result =
+        run_tune(&tune, &options, &[], &AtomicBool::new(false), &|_, _, _| {}).unwrap();
+    let best = result.best.unwrap();
+    result.evaluations.swap_remove(best)
+}
+
+/// Each of `got` against its quote, docs/tuning.md.
+fn check_all(what: &str, got: &[f64], quoted: &[&str]) {
+    assert_eq!(got.len(), quoted.len(), "{what}: {quoted:?}");
+    for (j, (g, q)) in got.iter().zip(quoted).enumerate() {
+        check_in("docs/tuning.md", &format!("{what}, {}", j + 1), *g, q);
+    }
+}
+
+/// The least and the largest of `got` against a quoted range `lo-hi` on page `file`.
+fn check_range(file: &str, what: &str, got: &[f64], (lo, hi): (&str, &str)) {
+    let least = got.iter().copied().fold(f64::INFINITY, f64::min);
+    check_in(file, &format!("{what}, least"), least, lo);
+    check_in(file, &format!("{what}, largest"), largest(got), hi);
+}
+
+/// docs/tuning.md's bundled tunes and what it and the README quote of them: `proposed_1khz.toml`'s
+/// gains and metrics (and the four-decimal RMSE `paper_table --tuned` gives), `pid_paper.toml`'s
+/// gains and its RMSE range and error after the transient at both rates.
+#[test]
+#[ignore = "two tunes, about a minute: .ci/run runs it"]
+fn the_bundled_tunes_are_what_the_tuner_gives() {
+    let file = "docs/tuning.md";
+    let page = pages::page(file);
+    let readme = pages::page("README.md");
+    let one_line = |t: &str| t.split_whitespace().collect::<Vec<_>>().join(" ");
+
+    let proposed = best_of("assets/tunes/proposed_1khz.toml");
+    assert!(proposed.feasible);
+    let text = table_line(&page, file, "`assets/tunes/proposed_1khz.toml`");
+    let v = &proposed.values;
+    check_all(
+        "proposed_1khz K_v",
+        &v[0..3],
+        &numbers_after(text, "K_v = "),
+    );
+    check_all(
+        "proposed_1khz Lambda",
+        &v[3..4],
+        &numbers_after(text, "Lambda = "),
+    );
+    check_all(
+        "proposed_1khz K_p",
+        &v[4..5],
+        &numbers_after(text, "K_p = "),
+    );
+    let row = &proposed.rows[0];
+    let rmse = text
+        .split_once("RMSE ")
+        .unwrap()
+        .1
+        .split(" deg")
+        .next()
+        .unwrap();
+    check_all(
+        "proposed_1khz RMSE",
+        &row.rmse,
+        &rmse.split(", ").collect::<Vec<_>>(),
+    );
+    let after = text
+        .split_once("after the transient ")
+        .unwrap()
+        .1
+        .split(" deg")
+        .next()
+        .unwrap();
+    check_all(
+        "proposed_1khz max |e| after",
+        &row.max_e_after,
+        &after.split(", ").collect::<Vec<_>>(),
+    );
+    let rerun = one_line(&page);
+    let digits = rerun
+        .split_once("to every digit (RMSE ")
+        .unwrap()
+        .1
+        .split(" deg")
+        .next()
+        .unwrap();
+    check_all(
+        "paper_table --tuned RMSE",
+        &row.rmse,
+        &digits.split(", ").collect::<Vec<_>>(),
+    );
+    let readme_line = one_line(&readme);
+    check_range(
+        "README.md",
+        "the tuned proposed law's RMSE",
+        &row.rmse,
+        range_after(&readme_line, "the paper study at 1 kHz (RMSE "),
+    );
+
+    let pid = best_of("assets/tunes/pid_paper.toml");
+    assert!(pid.feasible);
+    let text = table_line(&page, file, "`assets/tunes/pid_paper.toml`");
+    let v = &pid.values;
+    check_all("pid_paper Kp", &v[0..3], &numbers_after(text, "Kp = "));
+    check_all("pid_paper Ki", &v[3..4], &numbers_after(text, "Ki = "));
+    check_all("pid_paper Kd", &v[4..7], &numbers_after(text, "Kd = "));
+    assert_eq!(pid.rows.len(), 2, "pid_paper: its two rates");
+    let rmse: Vec<f64> = pid.rows.iter().flat_map(|r| r.rmse.clone()).collect();
+    check_range(file, "pid_paper RMSE", &rmse, range_after(text, "RMSE "));
+    let after: Vec<&str> = text
+        .split_once("after the transient ")
+        .unwrap()
+        .1
+        .split(" deg")
+        .next()
+        .unwrap()
+        .split(", ")
+        .collect();
+    for r in &pid.rows {
+        check_all("pid_paper max |e| after, each rate", &r.max_e_after, &after);
+    }
+    check_range(
+        file,
+        "the tuned PID's RMSE against the paper's law",
+        &rmse,
+        range_after(&rerun, "at 20 kHz (RMSE "),
+    );
 }
