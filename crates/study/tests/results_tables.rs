@@ -425,6 +425,18 @@ fn table_line<'t>(page: &'t str, file: &str, label: &str) -> &'t str {
         .unwrap_or_else(|| panic!("{file}: no table row `{label}`"))
 }
 
+/// The list `a, b, c` of `text` between `label` and the next " deg".
+fn degrees_after<'t>(text: &'t str, label: &str) -> Vec<&'t str> {
+    text.split_once(label)
+        .unwrap_or_else(|| panic!("no `{label}` in `{text}`"))
+        .1
+        .split(" deg")
+        .next()
+        .unwrap()
+        .split(", ")
+        .collect()
+}
+
 /// A range `lo-hi` of `text` after `label`, as its two ends.
 fn range_after<'t>(text: &'t str, label: &str) -> (&'t str, &'t str) {
     let rest = text
@@ -499,42 +511,21 @@ fn the_bundled_tunes_are_what_the_tuner_gives() {
         &numbers_after(text, "K_p = "),
     );
     let row = &proposed.rows[0];
-    let rmse = text
-        .split_once("RMSE ")
-        .unwrap()
-        .1
-        .split(" deg")
-        .next()
-        .unwrap();
     check_all(
         "proposed_1khz RMSE",
         &row.rmse,
-        &rmse.split(", ").collect::<Vec<_>>(),
+        &degrees_after(text, "RMSE "),
     );
-    let after = text
-        .split_once("after the transient ")
-        .unwrap()
-        .1
-        .split(" deg")
-        .next()
-        .unwrap();
     check_all(
         "proposed_1khz max |e| after",
         &row.max_e_after,
-        &after.split(", ").collect::<Vec<_>>(),
+        &degrees_after(text, "after the transient "),
     );
     let rerun = one_line(&page);
-    let digits = rerun
-        .split_once("to every digit (RMSE ")
-        .unwrap()
-        .1
-        .split(" deg")
-        .next()
-        .unwrap();
     check_all(
         "paper_table --tuned RMSE",
         &row.rmse,
-        &digits.split(", ").collect::<Vec<_>>(),
+        &degrees_after(&rerun, "to every digit (RMSE "),
     );
     let readme_line = one_line(&readme);
     check_range(
@@ -554,15 +545,7 @@ fn the_bundled_tunes_are_what_the_tuner_gives() {
     assert_eq!(pid.rows.len(), 2, "pid_paper: its two rates");
     let rmse: Vec<f64> = pid.rows.iter().flat_map(|r| r.rmse.clone()).collect();
     check_range(file, "pid_paper RMSE", &rmse, range_after(text, "RMSE "));
-    let after: Vec<&str> = text
-        .split_once("after the transient ")
-        .unwrap()
-        .1
-        .split(" deg")
-        .next()
-        .unwrap()
-        .split(", ")
-        .collect();
+    let after = degrees_after(text, "after the transient ");
     for r in &pid.rows {
         check_all("pid_paper max |e| after, each rate", &r.max_e_after, &after);
     }
