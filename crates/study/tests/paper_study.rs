@@ -12,7 +12,7 @@ mod quoted;
 use quoted::as_quoted;
 #[path = "../../../tests/support/pages.rs"]
 mod pages;
-use pages::{cells_of, row, section};
+use pages::{row, section};
 
 fn paper() -> Scenario {
     Scenario::load(concat!(
@@ -384,13 +384,10 @@ fn the_sampling_table_is_what_the_study_gives() {
     let file = "docs/results.md";
     let page = results_page();
     let section = section(&page, "#### Sampling rate");
-    let rows: Vec<(f64, Vec<&str>)> = section
-        .lines()
-        .skip_while(|l| !l.starts_with("| control rate"))
-        .skip(2)
-        .take_while(|l| l.starts_with('|'))
-        .map(|l| {
-            let cells = cells_of(l);
+    let rows: Vec<(f64, Vec<&str>)> = pages::table(section, "| control rate")
+        .1
+        .into_iter()
+        .map(|cells| {
             let rate: f64 = cells[0].trim_end_matches(" kHz").parse().unwrap();
             (rate * 1e3, cells[1..].to_vec())
         })
@@ -539,17 +536,11 @@ fn the_per_law_sampling_table_is_what_the_study_gives() {
     let file = "docs/results.md";
     let page = results_page();
     let section = section(&page, DEFAULT_GAINS);
-    let table: Vec<&str> = section
-        .lines()
-        .skip_while(|l| !l.starts_with("| law | 1 kHz"))
-        .take_while(|l| l.starts_with('|'))
-        .collect();
-    let header = cells_of(table[0]);
+    let (header, rows) = pages::table(section, "| law | 1 kHz");
     let rates: Vec<f64> = header[1..header.len() - 1]
         .iter()
         .map(|h| h.trim_end_matches(" kHz").parse::<f64>().unwrap() * 1e3)
         .collect();
-    let rows: Vec<Vec<&str>> = table[2..].iter().map(|l| cells_of(l)).collect();
     let laws: Vec<&str> = rows.iter().map(|r| r[0].trim_matches('`')).collect();
     assert!(laws.len() >= 14, "{file}: {laws:?}");
     let others: Vec<&str> = laws

@@ -22,7 +22,7 @@ mod quoted;
 use quoted::as_quoted;
 #[path = "../../../tests/support/pages.rs"]
 mod pages;
-use pages::{cells_of, section};
+use pages::section;
 
 const FILE: &str = "docs/results.md";
 
@@ -30,13 +30,11 @@ const FILE: &str = "docs/results.md";
 /// each line's cells, the law's backticks removed.
 fn law_rows(heading: &str) -> Vec<Vec<String>> {
     let page = pages::page(FILE);
-    let rows: Vec<Vec<String>> = section(&page, heading)
-        .lines()
-        .skip_while(|l| !l.starts_with("| law |"))
-        .skip(2)
-        .take_while(|l| l.starts_with('|'))
-        .map(|l| {
-            let mut cells: Vec<String> = cells_of(l).into_iter().map(str::to_owned).collect();
+    let rows: Vec<Vec<String>> = pages::table(section(&page, heading), "| law |")
+        .1
+        .into_iter()
+        .map(|cells| {
+            let mut cells: Vec<String> = cells.into_iter().map(str::to_owned).collect();
             cells[0] = cells[0].trim_matches('`').to_owned();
             cells
         })
@@ -77,19 +75,13 @@ fn largest(values: &[f64]) -> f64 {
 #[ignore = "fourteen tunes, about 3 min: .ci/run runs it"]
 fn the_tuned_table_is_what_the_tuner_gives() {
     let rows = law_rows("### Every law tuned the same way (the paper's study at 1 kHz)");
-    let file =
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/tunes/every_law_1khz.toml");
-    let options = SweepOptions {
-        threads: 2,
-        ..SweepOptions::default()
-    };
-    let stop = AtomicBool::new(false);
+    let file = pages::repo("assets/tunes/every_law_1khz.toml");
     let mut previous = f64::NEG_INFINITY;
     for row in &rows {
         let law = row[0].as_str();
         let tune = Tune::load_for(&file, Some(law)).unwrap();
         let effort = efforts(&tune.scenario.model);
-        let result = run_tune(&tune, &options, &[], &stop, &|_, _, _| {}).unwrap();
+        let result = tuned(&tune);
         let best = &result.evaluations[result.best.unwrap()];
         assert!(best.feasible, "{law}: the tuned gains fail");
         let start = &result.start;
@@ -225,8 +217,7 @@ fn robots_dir() -> PathBuf {
 /// `benchmark` command runs it: its leaderboard.
 fn benchmark_board(quick: bool) -> study::benchmark::Leaderboard {
     use study::benchmark::{Benchmark, BenchmarkOptions, leaderboard, run_benchmark};
-    let file =
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/benchmark/benchmark.toml");
+    let file = pages::repo("assets/benchmark/benchmark.toml");
     let mut bench = Benchmark::load(&file, &robots_dir()).unwrap();
     if quick {
         bench = bench.quick();
@@ -249,20 +240,14 @@ fn check_standings(file: &str, intro: &str, board: &study::benchmark::Leaderboar
         .split_once(intro)
         .unwrap_or_else(|| panic!("{file}: no `{intro}`"))
         .1;
-    let lines: Vec<&str> = text
-        .lines()
-        .skip_while(|l| !l.starts_with("| place |"))
-        .take_while(|l| l.starts_with('|'))
-        .collect();
+    let (header, rows) = pages::table(text, "| place |");
     assert!(
-        lines.len() > 2,
+        !rows.is_empty(),
         "{file}: no standings table after `{intro}`"
     );
-    let header = cells_of(lines[0]);
     let cells_run = board.cells.len();
     let mut shown = 0;
-    for line in &lines[2..] {
-        let cells = cells_of(line);
+    for cells in &rows {
         if cells[0] == "..." {
             continue;
         }
@@ -279,12 +264,7 @@ fn check_standings(file: &str, intro: &str, board: &study::benchmark::Leaderboar
             "{file}: place {place}'s law"
         );
         let number = |h: &str, got: f64, cell: &str| {
-            assert_eq!(
-                as_quoted(got, cell),
-                cell,
-                "{file}: place {place} ({}), {h}: quoted {cell}, the benchmark gives {got}",
-                s.law
-            );
+            check_in(file, &format!("place {place} ({}), {h}", s.law), got, cell);
         };
         let held = |h: &str, got: usize, cell: &str| {
             assert_eq!(
@@ -294,7 +274,7 @@ fn check_standings(file: &str, intro: &str, board: &study::benchmark::Leaderboar
                 s.law
             );
         };
-        for (h, cell) in header.iter().zip(&cells).skip(2) {
+        for (h, cell) in header.iter().zip(cells).skip(2) {
             match *h {
                 "mean rank" => number(h, s.mean_rank, cell),
                 "held (tuned)" => held(h, s.held_tuned, cell),
@@ -336,10 +316,7 @@ fn the_full_benchmark_tables_are_what_the_benchmark_gives() {
     let board = benchmark_board(false);
     check_standings("docs/benchmark.md", "The full benchmark (", &board);
     let readme = pages::page("README.md");
-    let list: Vec<&str> = readme
-        .lines()
-        .filter(|l| l.contains("(mean rank "))
-        .collect();
+    let list = readme_places(&readme);
     assert_eq!(
         list.len(),
         board.standings.len(),
@@ -361,27 +338,28 @@ fn the_full_benchmark_tables_are_what_the_benchmark_gives() {
     }
 }
 
+/// The lines of the README's list of every law's place (`1. `law` (mean rank ...`).
+fn readme_places(readme: &str) -> Vec<&str> {
+    readme
+        .lines()
+        .filter(|l| l.contains("(mean rank "))
+        .collect()
+}
+
 /// The README's list of every law's place is docs/benchmark.md's full table, law by law (its
 /// place, mean rank and tuned cells held): the two pages cannot drift apart without a rerun of
 /// the benchmark, which the test above checks against the code.
 #[test]
 fn the_readme_places_are_the_benchmark_page_s() {
     let page = pages::page("docs/benchmark.md");
-    let table: Vec<Vec<&str>> = page
-        .split_once("The full benchmark (")
-        .expect("docs/benchmark.md: the full benchmark")
-        .1
-        .lines()
-        .skip_while(|l| !l.starts_with("| place |"))
-        .skip(2)
-        .take_while(|l| l.starts_with('|'))
-        .map(cells_of)
-        .collect();
+    let (_, table) = pages::table(
+        page.split_once("The full benchmark (")
+            .expect("docs/benchmark.md: the full benchmark")
+            .1,
+        "| place |",
+    );
     let readme = pages::page("README.md");
-    let list: Vec<&str> = readme
-        .lines()
-        .filter(|l| l.contains("(mean rank "))
-        .collect();
+    let list = readme_places(&readme);
     assert!(
         table.len() >= 14,
         "docs/benchmark.md: {} places",
@@ -416,15 +394,6 @@ fn numbers_after<'t>(text: &'t str, label: &str) -> Vec<&'t str> {
     }
 }
 
-/// The whole table line of `page` whose first cell is `label` (its cells may hold escaped
-/// pipes, `max \|e\|`, so it is not split).
-fn table_line<'t>(page: &'t str, file: &str, label: &str) -> &'t str {
-    let start = format!("| {label} |");
-    page.lines()
-        .find(|l| l.starts_with(&start))
-        .unwrap_or_else(|| panic!("{file}: no table row `{label}`"))
-}
-
 /// The list `a, b, c` of `text` between `label` and the next " deg".
 fn degrees_after<'t>(text: &'t str, label: &str) -> Vec<&'t str> {
     text.split_once(label)
@@ -449,23 +418,22 @@ fn range_after<'t>(text: &'t str, label: &str) -> (&'t str, &'t str) {
     rest[..end].split_once('-').unwrap()
 }
 
-/// `tune FILE` as the command runs it (all threads): its best evaluation.
-fn best_of(file: &str) -> study::tune::Evaluation {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(file);
-    let tune = Tune::load(&path).unwrap();
+/// `tune` run as the `tune` command runs it on this machine's two cores.
+fn tuned(tune: &Tune) -> study::tune::TuneResult {
     let options = SweepOptions {
         threads: 2,
         ..SweepOptions::default()
     };
-    let mut result =
-        run_tune(&tune, &options, &[], &AtomicBool::new(false), &|_, _, _| {}).unwrap();
+    run_tune(tune, &options, &[], &AtomicBool::new(false), &|_, _, _| {}).unwrap()
+}
+
+/// `tune FILE` (a path from the repository's root): its best evaluation.
+fn best_of(file: &str) -> study::tune::Evaluation {
+    let mut result = tuned(&Tune::load(pages::repo(file)).unwrap());
     let best = result.best.unwrap();
     result.evaluations.swap_remove(best)
 }
 
-/// Each of `got` against its quote, docs/tuning.md.
 fn check_all(what: &str, got: &[f64], quoted: &[&str]) {
     assert_eq!(got.len(), quoted.len(), "{what}: {quoted:?}");
     for (j, (g, q)) in got.iter().zip(quoted).enumerate() {
@@ -493,7 +461,7 @@ fn the_bundled_tunes_are_what_the_tuner_gives() {
 
     let proposed = best_of("assets/tunes/proposed_1khz.toml");
     assert!(proposed.feasible);
-    let text = table_line(&page, file, "`assets/tunes/proposed_1khz.toml`");
+    let text = pages::line(&page, file, "`assets/tunes/proposed_1khz.toml`");
     let v = &proposed.values;
     check_all(
         "proposed_1khz K_v",
@@ -537,7 +505,7 @@ fn the_bundled_tunes_are_what_the_tuner_gives() {
 
     let pid = best_of("assets/tunes/pid_paper.toml");
     assert!(pid.feasible);
-    let text = table_line(&page, file, "`assets/tunes/pid_paper.toml`");
+    let text = pages::line(&page, file, "`assets/tunes/pid_paper.toml`");
     let v = &pid.values;
     check_all("pid_paper Kp", &v[0..3], &numbers_after(text, "Kp = "));
     check_all("pid_paper Ki", &v[3..4], &numbers_after(text, "Ki = "));
